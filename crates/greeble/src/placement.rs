@@ -1,0 +1,84 @@
+//! The placement formula of `docs/semantics.md`:
+//!
+//! ```text
+//! F_D    = F_P * T(S_P o loc) * R(D.up -> nrm) * Sc(D.scale)
+//! mesh_D = F_D * Sc(D.size)
+//! ```
+//!
+//! Everything that does not depend on the parent's frame (the part after
+//! `F_P`) is the *local* transform; the evaluator computes it once per
+//! (node, parent size) and multiplies it into each parent placement.
+
+use glam::{Affine3A, Quat, Vec3, Vec3A};
+
+use crate::{SurfacePoint, selection::Selection};
+
+/// |a x b| <= PARALLEL_EPSILON |a| |b| counts as parallel (the spec's 1e-6).
+pub const PARALLEL_EPSILON: f32 = 1e-6;
+
+/// The shortest-arc rotation taking direction `from` onto direction `to`.
+///
+/// When the two are opposite, the shortest arc is not unique and the
+/// rotation is half a turn about `half_turn_axis` (the selection's own axis).
+/// Where that axis is not perpendicular to `from` a half turn about it cannot
+/// reach `to`; then Greeble turns about the part of the axis perpendicular to
+/// `from`, or about +Y, then +X, when the axis is parallel to `from`
+/// (an extension recorded in `docs/semantics.md`).
+pub fn rotation_between(from: Vec3, to: Vec3, half_turn_axis: Vec3) -> Quat {
+    let (len_from, len_to) = (from.length(), to.length());
+    if len_from == 0.0 || len_to == 0.0 || !(len_from * len_to).is_finite() {
+        return Quat::IDENTITY;
+    }
+    let (a, b) = (from / len_from, to / len_to);
+    let cross = a.cross(b);
+    if cross.length() <= PARALLEL_EPSILON {
+        if a.dot(b) >= 0.0 {
+            return Quat::IDENTITY;
+        }
+        let axis = [half_turn_axis, Vec3::Y, Vec3::X]
+            .into_iter()
+            .map(|axis| axis - a * axis.dot(a))
+            .find(|perp| perp.length() > 1e-3)
+            .map_or(Vec3::Z, Vec3::normalize);
+        return Quat::from_axis_angle(axis, std::f32::consts::PI);
+    }
+    Quat::from_rotation_arc(a, b)
+}
+
+/// `T(parent_size o loc) * R(up -> nrm) * Sc(scale)`: the placement of a
+/// detail relative to its parent's frame.
+pub fn local_transform(
+    point: &SurfacePoint,
+    parent_size: Vec3,
+    selection: &Selection,
+    up: Vec3,
+    scale: Vec3,
+) -> Affine3A {
+    let rotation = rotation_between(up, point.normal, selection.half_turn_axis());
+    Affine3A::from_scale_rotation_translation(scale, rotation, parent_size * point.location)
+}
+
+/// `frame * Sc(size)`, the mesh's world matrix, without a full multiply.
+#[inline]
+pub fn mesh_transform(frame: &Affine3A, size: Vec3A) -> Affine3A {
+    let m = &frame.matrix3;
+    Affine3A {
+        matrix3: glam::Mat3A::from_cols(m.x_axis * size.x, m.y_axis * size.y, m.z_axis * size.z),
+        translation: frame.translation,
+    }
+}
+
+/// The largest half-extent of a unit primitive under `mesh`: the length of
+/// its longest axis column. Used by the minimum world size cut-off.
+#[inline]
+pub fn world_half_extent_squared(mesh: &Affine3A) -> f32 {
+    let m = &mesh.matrix3;
+    m.x_axis.length_squared().max(m.y_axis.length_squared()).max(m.z_axis.length_squared())
+}
+
+/// Turns `local` about the point's normal by `angle` radians (spin jitter),
+/// keeping its translation.
+pub fn spin_about_normal(local: Affine3A, normal: Vec3, angle: f32) -> Affine3A {
+    let spin = Affine3A::from_quat(Quat::from_axis_angle(normal.normalize_or(Vec3::Y), angle));
+    Affine3A { matrix3: spin.matrix3 * local.matrix3, translation: local.translation }
+}

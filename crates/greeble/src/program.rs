@@ -1,0 +1,314 @@
+//! The compiled program: an arena of nodes that the evaluator walks.
+//!
+//! Both front ends build this: the Rust DSL ([`crate::DetailGen`]) and the
+//! graph document (`greeble-graph`). A node may be the child of several
+//! parents (the graph's shared continuation) and may refer back to an
+//! ancestor (recursion), so a program is a directed graph, not a tree; the
+//! evaluator unfolds it, trimmed by depth, size and the instance budget.
+
+use crate::{MAX_SELECTION_POINTS, Selection, Step, random};
+
+/// The index of a node in its [`Program`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct NodeId(pub u32);
+
+impl NodeId {
+    pub const fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// One alternative of a [`Node::Choice`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Alternative {
+    /// Relative weight (>= 0; the weights need not sum to 1).
+    pub weight: f32,
+    /// What this alternative places at the choice's point.
+    pub nodes: Vec<NodeId>,
+}
+
+/// A program node.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Node {
+    /// Places `step` at every selected point of the parent, then `children`
+    /// below each placement.
+    Detail {
+        step: Step,
+        children: Vec<NodeId>,
+        /// Reported with every instance this node makes (a document node's
+        /// index, or the node's own index for DSL programs).
+        origin: u32,
+        /// Names this node's random streams (see [`crate::random`]).
+        key: u64,
+    },
+    /// Places `children` at the parent's placement (a `branch`; also the
+    /// target of recursive references).
+    Group { children: Vec<NodeId> },
+    /// Places one alternative, picked per parent placement by weight.
+    Choice { alternatives: Vec<Alternative>, key: u64 },
+}
+
+impl Node {
+    fn child_lists(&self) -> impl Iterator<Item = &[NodeId]> {
+        let (single, alternatives): (Option<&[NodeId]>, &[Alternative]) = match self {
+            Node::Detail { children, .. } | Node::Group { children } => (Some(children), &[]),
+            Node::Choice { alternatives, .. } => (None, alternatives),
+        };
+        single.into_iter().chain(alternatives.iter().map(|a| a.nodes.as_slice()))
+    }
+}
+
+/// A problem found while building a program.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProgramError {
+    pub node: NodeId,
+    /// The node's `origin`, for detail nodes.
+    pub origin: Option<u32>,
+    pub message: String,
+}
+
+impl std::fmt::Display for ProgramError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.origin {
+            Some(origin) => write!(f, "program node {} (origin {origin}): {}", self.node.0, self.message),
+            None => write!(f, "program node {}: {}", self.node.0, self.message),
+        }
+    }
+}
+
+impl std::error::Error for ProgramError {}
+
+/// A checked program, ready to evaluate.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Program {
+    nodes: Vec<Node>,
+    roots: Vec<NodeId>,
+    acyclic: bool,
+}
+
+impl Program {
+    /// The nodes, indexed by [`NodeId`].
+    pub fn nodes(&self) -> &[Node] {
+        &self.nodes
+    }
+    /// The top-level forest, placed on the implicit root.
+    pub fn roots(&self) -> &[NodeId] {
+        &self.roots
+    }
+    /// Whether the program has no recursion (its tree is finite).
+    pub fn is_acyclic(&self) -> bool {
+        self.acyclic
+    }
+    pub(crate) fn node(&self, id: NodeId) -> &Node {
+        &self.nodes[id.index()]
+    }
+}
+
+/// Builds a [`Program`] node by node; children may be set after creation so
+/// that recursive references can be tied.
+#[derive(Debug, Default)]
+pub struct ProgramBuilder {
+    nodes: Vec<Node>,
+}
+
+impl ProgramBuilder {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds a detail node reporting `origin`; its random key comes from the
+    /// step's key, or else from its parameters.
+    pub fn detail(&mut self, step: Step, origin: Option<u32>) -> NodeId {
+        let id = self.next_id();
+        let key = step.key.unwrap_or_else(|| step_parameter_key(&step));
+        let origin = origin.unwrap_or(id.0);
+        self.nodes.push(Node::Detail { step, children: Vec::new(), origin, key });
+        id
+    }
+
+    /// Adds an empty group.
+    pub fn group(&mut self) -> NodeId {
+        let id = self.next_id();
+        self.nodes.push(Node::Group { children: Vec::new() });
+        id
+    }
+
+    /// Adds a choice without alternatives; `key` names its random stream.
+    pub fn choice(&mut self, key: u64) -> NodeId {
+        let id = self.next_id();
+        self.nodes.push(Node::Choice { alternatives: Vec::new(), key });
+        id
+    }
+
+    /// Sets the children of a detail or group node.
+    ///
+    /// # Panics
+    /// If `id` is a choice (a builder misuse, not a data error).
+    pub fn set_children(&mut self, id: NodeId, new_children: Vec<NodeId>) {
+        match &mut self.nodes[id.index()] {
+            Node::Detail { children, .. } | Node::Group { children } => *children = new_children,
+            Node::Choice { .. } => panic!("set_children on a choice node; use set_alternatives"),
+        }
+    }
+
+    /// Sets the alternatives of a choice node.
+    ///
+    /// # Panics
+    /// If `id` is not a choice (a builder misuse, not a data error).
+    pub fn set_alternatives(&mut self, id: NodeId, new_alternatives: Vec<Alternative>) {
+        match &mut self.nodes[id.index()] {
+            Node::Choice { alternatives, .. } => *alternatives = new_alternatives,
+            _ => panic!("set_alternatives on a node that is not a choice"),
+        }
+    }
+
+    /// How many nodes have been added.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// Checks every node and returns the program, or the first problem.
+    pub fn finish(self, roots: Vec<NodeId>) -> Result<Program, ProgramError> {
+        let count = self.nodes.len();
+        let dangling = |node: NodeId, ids: &[NodeId]| {
+            ids.iter().find(|c| c.index() >= count).map(|c| ProgramError {
+                node,
+                origin: None,
+                message: format!("refers to node {} but the program has {count} nodes", c.0),
+            })
+        };
+        if let Some(err) = dangling(NodeId(u32::MAX), &roots) {
+            return Err(err);
+        }
+        for (index, node) in self.nodes.iter().enumerate() {
+            let id = NodeId(index as u32);
+            for list in node.child_lists() {
+                if let Some(err) = dangling(id, list) {
+                    return Err(err);
+                }
+            }
+            check_node(id, node)?;
+        }
+        let acyclic = check_cycles(&self.nodes)?;
+        Ok(Program { nodes: self.nodes, roots, acyclic })
+    }
+
+    fn next_id(&self) -> NodeId {
+        NodeId(u32::try_from(self.nodes.len()).expect("more than 2^32 program nodes"))
+    }
+}
+
+/// The random key of a step without an explicit key: a hash of its parameters.
+fn step_parameter_key(step: &Step) -> u64 {
+    let d = &step.detail;
+    let v = &step.variation;
+    let words = [d.scale, d.size, d.up].into_iter().flat_map(|v| v.to_array()).map(f32::to_bits);
+    let selection = format!("{:?}{:?}", d.shape, d.selection);
+    let words = words
+        .chain([v.keep, v.scale_jitter, v.spin_jitter].map(f32::to_bits))
+        .chain(selection.bytes().map(u32::from));
+    random::key_of_words(words)
+}
+
+fn check_node(id: NodeId, node: &Node) -> Result<(), ProgramError> {
+    let fail = |origin: Option<u32>, message: String| Err(ProgramError { node: id, origin, message });
+    match node {
+        Node::Detail { step, origin, .. } => {
+            let origin = Some(*origin);
+            let d = &step.detail;
+            for (name, v) in [("scale", d.scale), ("size", d.size), ("up", d.up)] {
+                if !v.is_finite() {
+                    return fail(origin, format!("{name} {v} is not a finite vector"));
+                }
+            }
+            if d.up.length_squared() == 0.0 {
+                return fail(origin, "up is the zero vector".into());
+            }
+            let count = d.selection.point_count();
+            if count > MAX_SELECTION_POINTS {
+                return fail(origin, format!("the selection yields {count} points; at most {MAX_SELECTION_POINTS} are allowed"));
+            }
+            let finite_selection = match d.selection {
+                Selection::CylinderLoop { h: x, .. } | Selection::SphereLoop { p: x, .. } => x.is_finite(),
+                _ => true,
+            };
+            if !finite_selection {
+                return fail(origin, "the selection's parameter is not a finite number".into());
+            }
+            let v = &step.variation;
+            if !(0.0..=1.0).contains(&v.keep) {
+                return fail(origin, format!("keep {} is not a probability in [0, 1]", v.keep));
+            }
+            if !(0.0..1.0).contains(&v.scale_jitter) {
+                return fail(origin, format!("scale jitter {} is not in [0, 1)", v.scale_jitter));
+            }
+            if !v.spin_jitter.is_finite() {
+                return fail(origin, "spin jitter is not a finite number".into());
+            }
+        }
+        Node::Group { .. } => {}
+        Node::Choice { alternatives, .. } => {
+            if let Some(a) = alternatives.iter().find(|a| !(a.weight.is_finite() && a.weight >= 0.0)) {
+                return fail(None, format!("alternative weight {} is not a finite number >= 0", a.weight));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Refuses cycles that pass through no detail (they would place nothing
+/// forever without going deeper) and reports whether any cycle exists.
+fn check_cycles(nodes: &[Node]) -> Result<bool, ProgramError> {
+    #[derive(Clone, Copy, PartialEq)]
+    enum Mark {
+        New,
+        Open,
+        Closed,
+    }
+    let mut mark = vec![Mark::New; nodes.len()];
+    let mut acyclic = true;
+    // Iterative depth-first search; each frame holds a node and its flattened children.
+    for start in 0..nodes.len() {
+        if mark[start] != Mark::New {
+            continue;
+        }
+        let mut stack: Vec<(usize, Vec<NodeId>, usize)> = Vec::new();
+        let children = |i: usize| nodes[i].child_lists().flatten().copied().collect::<Vec<_>>();
+        mark[start] = Mark::Open;
+        stack.push((start, children(start), 0));
+        while let Some((node, kids, next)) = stack.last_mut() {
+            let node = *node;
+            if let Some(&child) = kids.get(*next) {
+                *next += 1;
+                match mark[child.index()] {
+                    Mark::New => {
+                        mark[child.index()] = Mark::Open;
+                        stack.push((child.index(), children(child.index()), 0));
+                    }
+                    Mark::Open => {
+                        acyclic = false;
+                        // The cycle is the stack from `child` up to `node`.
+                        let from = stack.iter().position(|(n, _, _)| *n == child.index()).unwrap_or(0);
+                        let has_detail = stack[from..].iter().any(|(n, _, _)| matches!(nodes[*n], Node::Detail { .. }));
+                        if !has_detail {
+                            return Err(ProgramError {
+                                node: child,
+                                origin: None,
+                                message: "a cycle of groups and choices with no detail in it".into(),
+                            });
+                        }
+                    }
+                    Mark::Closed => {}
+                }
+            } else {
+                mark[node] = Mark::Closed;
+                stack.pop();
+            }
+        }
+    }
+    Ok(acyclic)
+}
