@@ -202,16 +202,13 @@ impl ProgramBuilder {
     }
 }
 
-/// The random key of a step without an explicit key: a hash of its parameters.
+/// The random key of a step without an explicit key: a hash of its shape
+/// and selection. Scale, size, up and variation are left out so that
+/// dragging them never re-rolls the step's own randomness (lowering `keep`
+/// then removes points instead of drawing new ones).
 fn step_parameter_key(step: &Step) -> u64 {
     let d = &step.detail;
-    let v = &step.variation;
-    let words = [d.scale, d.size, d.up].into_iter().flat_map(|v| v.to_array()).map(f32::to_bits);
-    let selection = format!("{:?}{:?}", d.shape, d.selection);
-    let words = words
-        .chain([v.keep, v.scale_jitter, v.spin_jitter].map(f32::to_bits))
-        .chain(selection.bytes().map(u32::from));
-    random::key_of_words(words)
+    random::key_of_str(&format!("{:?}{:?}", d.shape, d.selection))
 }
 
 fn check_node(id: NodeId, node: &Node) -> Result<(), ProgramError> {
