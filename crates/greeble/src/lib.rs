@@ -47,6 +47,7 @@ pub mod detail;
 pub mod dsl;
 pub mod eval;
 pub mod instances;
+pub mod paper;
 pub mod placement;
 pub mod program;
 pub mod random;
