@@ -1,1 +1,42 @@
-//! placeholder
+//! # greeble-graph: the Greeble document
+//!
+//! The graph that artists edit in the node editor and share as JSON: detail
+//! nodes wired below a root, values nodes (the paper's `pure_branch`) whose
+//! values downstream parameters read through expressions, random picks,
+//! `done`, and reusable subgraphs with exposed parameters. This crate owns
+//! the JSON format and its versions ([`Document::from_json`],
+//! [`Document::to_json`]), validation with problems that name their node
+//! ([`Document::validate`]), and compilation to a core program
+//! ([`Document::compile`]).
+//!
+//! ```
+//! let doc = greeble_graph::Document::from_json(r#"{
+//!   "format": "greeble", "version": 2, "name": "ring",
+//!   "nodes": [
+//!     {"id": "root", "kind": "root"},
+//!     {"id": "post", "kind": "detail", "shape": "cylinder", "selection": {"kind": "centre"}},
+//!     {"id": "h", "kind": "values", "variable": "h", "values": [-0.5, 0.5]},
+//!     {"id": "bolts", "kind": "detail", "shape": "cube",
+//!      "selection": {"kind": "cylinder_loop", "n": 6, "h": "h"}, "scale": "0.1 + 0.1 * h", "up": [1, 0, 0]}
+//!   ],
+//!   "wires": [{"from": "root", "to": "post"}, {"from": "post", "to": "h"}, {"from": "h", "to": "bolts"}]
+//! }"#).unwrap();
+//! let compiled = doc.compile().unwrap();
+//! assert_eq!(compiled.evaluate().instances.len(), 1 + 2 * 6);
+//! ```
+
+pub mod compile;
+pub mod document;
+pub mod expr;
+pub mod migrate;
+pub mod problem;
+pub mod selection;
+pub mod validate;
+
+pub use compile::Compiled;
+pub use document::{
+    DetailNode, Document, FORMAT_NAME, FORMAT_VERSION, Graph, InstanceNode, LoadError, Node, NodeKind, ParamDef,
+    RandomNode, SelectionParam, Settings, Subgraph, ValueList, ValueRange, ValuesNode, VariationParam, Wire,
+};
+pub use expr::{Expr, Num, Vec3Param};
+pub use problem::{NodeRef, Problem, Severity};
