@@ -1,1 +1,192 @@
-fn main(){}
+//! The `greeble` command: check, measure and list Greeble documents for
+//! pipelines and tests. Every failure is one line on stderr and a non-zero
+//! exit; nothing here panics on user data.
+
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::{Parser, Subcommand};
+use greeble::{Evaluation, Shape};
+use greeble_graph::{Compiled, Document};
+use serde_json::json;
+
+#[derive(Parser)]
+#[command(name = "greeble", version, about = "Procedural incidental detail: check, measure and list Greeble documents")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Validate a document: exit 0 (printing warnings) or 1 (printing every error).
+    Check { file: PathBuf },
+    /// Instance counts per shape and depth, bounds, truncation and timing.
+    Stats {
+        file: PathBuf,
+        /// Print exactly one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Every placement in canonical (depth-first) order.
+    Placements {
+        file: PathBuf,
+        /// Print a JSON array of {"shape", "depth", "node", "matrix"}.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// A failure to report: one line, then exit 1.
+struct Failure(String);
+
+fn main() -> ExitCode {
+    // A bug must still end in one line, not a backtrace.
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!("greeble: internal error: {info}");
+    }));
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Check { file } => check(&file),
+        Command::Stats { file, json } => stats(&file, json),
+        Command::Placements { file, json } => placements(&file, json),
+    };
+    match result {
+        Ok(code) => code,
+        Err(Failure(message)) => {
+            eprintln!("greeble: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn load(path: &Path) -> Result<Document, Failure> {
+    let text = std::fs::read_to_string(path).map_err(|e| Failure(format!("cannot read {}: {e}", path.display())))?;
+    Document::from_json(&text).map_err(|e| Failure(format!("{}: {e}", path.display())))
+}
+
+fn compile(path: &Path) -> Result<Compiled, Failure> {
+    let doc = load(path)?;
+    doc.compile().map_err(|problems| {
+        let list: Vec<String> = problems.iter().map(ToString::to_string).collect();
+        Failure(format!("{}: invalid document: {}", path.display(), list.join("; ")))
+    })
+}
+
+fn check(path: &Path) -> Result<ExitCode, Failure> {
+    let doc = load(path)?;
+    let problems = doc.validate();
+    // Values only compilation sees (an expression giving a negative count) are checked too.
+    let problems = if problems.iter().any(|p| p.is_error()) {
+        problems
+    } else {
+        match doc.compile() {
+            Ok(compiled) => compiled.warnings,
+            Err(errors) => errors,
+        }
+    };
+    for p in &problems {
+        println!("{}: {p}", path.display());
+    }
+    let errors = problems.iter().filter(|p| p.is_error()).count();
+    if errors > 0 {
+        println!("{}: {errors} error(s)", path.display());
+        Ok(ExitCode::FAILURE)
+    } else {
+        println!("{}: ok ({} warning(s))", path.display(), problems.len());
+        Ok(ExitCode::SUCCESS)
+    }
+}
+
+fn evaluate(compiled: &Compiled) -> (Evaluation, f64) {
+    let start = Instant::now();
+    let evaluation = compiled.evaluate();
+    (evaluation, start.elapsed().as_secs_f64() * 1e3)
+}
+
+fn stats(path: &Path, as_json: bool) -> Result<ExitCode, Failure> {
+    let start = Instant::now();
+    let compiled = compile(path)?;
+    let compile_ms = start.elapsed().as_secs_f64() * 1e3;
+    let (out, eval_ms) = evaluate(&compiled);
+    let instances = &out.instances;
+    let by_shape: serde_json::Map<String, serde_json::Value> =
+        Shape::ALL.iter().map(|s| (s.name().to_owned(), instances.batch(*s).len().into())).collect();
+    let by_depth = instances.count_by_depth();
+    let bounds = instances.bounds();
+    if as_json {
+        let report = json!({
+            "instances": instances.len(),
+            "by_shape": by_shape,
+            "by_depth": by_depth,
+            "truncated": out.report.truncated,
+            "depth_limited": out.report.depth_limited,
+            "culled_by_size": out.report.culled_by_size,
+            "bounds": bounds.map(|b| json!({ "min": b.min.to_array(), "max": b.max.to_array() })),
+            "compile_ms": compile_ms,
+            "eval_ms": eval_ms,
+        });
+        println!("{report}");
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!("instances: {}", instances.len());
+    for shape in Shape::ALL {
+        println!("  {:<9} {}", shape.name(), instances.batch(shape).len());
+    }
+    println!("by depth:  {by_depth:?}");
+    match bounds {
+        Some(b) => println!("bounds:    min {:?} max {:?}", b.min.to_array(), b.max.to_array()),
+        None => println!("bounds:    (empty)"),
+    }
+    if out.report.truncated {
+        println!("truncated: yes, the budget of {} instances was reached", compiled.options.budget);
+    } else {
+        println!("truncated: no");
+    }
+    if out.report.depth_limited {
+        println!("depth:     limited to {} levels", compiled.options.max_depth);
+    }
+    if out.report.culled_by_size > 0 {
+        println!("size:      {} placements below {} dropped", out.report.culled_by_size, compiled.options.min_size);
+    }
+    println!("time:      compile {compile_ms:.2} ms, evaluate {eval_ms:.2} ms");
+    Ok(ExitCode::SUCCESS)
+}
+
+fn placements(path: &Path, as_json: bool) -> Result<ExitCode, Failure> {
+    let compiled = compile(path)?;
+    let (out, _) = evaluate(&compiled);
+    let stdout = std::io::stdout();
+    let mut w = BufWriter::new(stdout.lock());
+    let write = |w: &mut BufWriter<_>| -> std::io::Result<()> {
+        if as_json {
+            w.write_all(b"[")?;
+        }
+        for (i, p) in out.instances.iter_canonical().enumerate() {
+            let node = compiled.origin(p.origin).map(ToString::to_string).unwrap_or_default();
+            let matrix = p.transform.to_cols_array();
+            if as_json {
+                let item = json!({ "shape": p.shape.name(), "depth": p.depth, "node": node, "matrix": matrix });
+                if i > 0 {
+                    w.write_all(b",")?;
+                }
+                write!(w, "\n{item}")?;
+            } else {
+                let numbers: Vec<String> = matrix.iter().map(|v| v.to_string()).collect();
+                writeln!(w, "{} depth {} node {} matrix [{}]", p.shape.name(), p.depth, node, numbers.join(", "))?;
+            }
+        }
+        if as_json {
+            w.write_all(b"\n]\n")?;
+        }
+        w.flush()
+    };
+    match write(&mut w) {
+        Ok(()) => Ok(ExitCode::SUCCESS),
+        // A closed pipe (`| head`) is not an error worth a message.
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(ExitCode::SUCCESS),
+        Err(e) => Err(Failure(format!("cannot write the placements: {e}"))),
+    }
+}
