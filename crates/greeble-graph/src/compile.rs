@@ -23,7 +23,7 @@ use crate::selection::resolve;
 use crate::validate::count_from;
 
 /// The most program nodes a document may expand to.
-pub const MAX_PROGRAM_NODES: usize = 1 << 21;
+pub const MAX_PROGRAM_NODES: usize = 1 << 18;
 
 /// A compiled document, ready to evaluate.
 #[derive(Clone, Debug)]

@@ -355,7 +355,8 @@ impl Document {
     /// Writes the document as pretty, diff-friendly JSON (one field per line,
     /// nodes and wires in document order).
     pub fn to_json(&self) -> String {
-        let mut text = serde_json::to_string_pretty(&self.to_value()).expect("documents always serialise");
+        let pretty = serde_json::to_string_pretty(&self.to_value()).expect("documents always serialise");
+        let mut text = compact_scalar_arrays(&pretty);
         text.push('\n');
         text
     }
@@ -381,6 +382,67 @@ impl Document {
         }
         Value::Object(doc)
     }
+}
+
+/// Puts arrays that hold only numbers and strings (positions, vectors,
+/// value lists) on one line: `[0, 1, 0]` reads better than five lines.
+fn compact_scalar_arrays(pretty: &str) -> String {
+    let bytes = pretty.as_bytes();
+    let mut out = String::with_capacity(pretty.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'"' => {
+                let end = string_end(bytes, i);
+                out.push_str(&pretty[i..end]);
+                i = end;
+            }
+            b'[' => {
+                // Find the matching bracket; give up on nesting.
+                let mut j = i + 1;
+                let mut scalar = true;
+                while j < bytes.len() && bytes[j] != b']' {
+                    match bytes[j] {
+                        b'"' => j = string_end(bytes, j),
+                        b'[' | b'{' => {
+                            scalar = false;
+                            break;
+                        }
+                        _ => j += 1,
+                    }
+                }
+                if scalar && j < bytes.len() {
+                    let items: Vec<&str> = pretty[i + 1..j].split(",\n").map(str::trim).filter(|s| !s.is_empty()).collect();
+                    out.push('[');
+                    out.push_str(&items.join(", "));
+                    out.push(']');
+                    i = j + 1;
+                } else {
+                    out.push('[');
+                    i += 1;
+                }
+            }
+            _ => {
+                let next = pretty[i..].find(['"', '[']).map_or(bytes.len(), |k| i + k);
+                out.push_str(&pretty[i..next]);
+                i = next;
+            }
+        }
+    }
+    out
+}
+
+/// The index just past the JSON string starting at `start` (a quote).
+fn string_end(bytes: &[u8], start: usize) -> usize {
+    let mut j = start + 1;
+    while j < bytes.len() {
+        match bytes[j] {
+            b'\\' => j += 2,
+            b'"' => return j + 1,
+            _ => j += 1,
+        }
+    }
+    bytes.len()
 }
 
 fn write_graph(graph: &Graph, into: &mut Map<String, Value>) {

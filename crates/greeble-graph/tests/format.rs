@@ -1,0 +1,73 @@
+//! The JSON format: versions, migration, refusals with clear messages.
+
+use greeble_graph::{Document, FORMAT_VERSION, LoadError};
+use serde_json::json;
+
+#[test]
+fn malformed_json_is_a_syntax_error() {
+    let err = Document::from_json("{ \"format\": \"greeble\", ").unwrap_err();
+    assert!(matches!(err, LoadError::Syntax(_)));
+    assert!(err.to_string().starts_with("not valid JSON"), "{err}");
+    assert!(matches!(Document::from_json("").unwrap_err(), LoadError::Syntax(_)));
+}
+
+#[test]
+fn other_json_is_not_greeble() {
+    for text in ["[1, 2]", r#"{"nodes": []}"#, r#"{"format": "gltf", "version": 2}"#] {
+        let err = Document::from_json(text).unwrap_err();
+        assert!(matches!(err, LoadError::NotGreeble(_)), "{text}: {err}");
+    }
+}
+
+#[test]
+fn newer_and_unknown_versions_are_refused_clearly() {
+    let newer = json!({ "format": "greeble", "version": FORMAT_VERSION + 1, "nodes": [] }).to_string();
+    let err = Document::from_json(&newer).unwrap_err();
+    assert!(err.to_string().contains("newer than this Greeble reads"), "{err}");
+    for version in [json!(0), json!("2"), json!(1.5), json!(null)] {
+        let text = json!({ "format": "greeble", "version": version, "nodes": [] }).to_string();
+        let err = Document::from_json(&text).unwrap_err();
+        assert!(err.to_string().contains("unknown format version"), "{version}: {err}");
+    }
+}
+
+#[test]
+fn version_1_is_migrated() {
+    // Version 1 listed children on each node instead of a wire list.
+    let v1 = json!({
+        "format": "greeble", "version": 1, "name": "old",
+        "nodes": [
+            { "id": "root", "kind": "root", "children": ["trunk"] },
+            { "id": "trunk", "kind": "detail", "shape": "cylinder", "selection": { "kind": "centre" }, "children": ["ring"] },
+            { "id": "ring", "kind": "detail", "shape": "cube", "selection": { "kind": "cylinder_loop", "n": 6, "h": 0 }, "scale": 0.2, "up": [1, 0, 0] }
+        ]
+    });
+    let doc = Document::from_json(&v1.to_string()).unwrap();
+    assert_eq!(doc.graph.wires.len(), 2);
+    assert_eq!(doc.compile().unwrap().evaluate().instances.len(), 7);
+    // Saving writes the current version.
+    let saved: serde_json::Value = serde_json::from_str(&doc.to_json()).unwrap();
+    assert_eq!(saved["version"], json!(FORMAT_VERSION));
+    assert!(saved["nodes"][0].get("children").is_none());
+    let bad = json!({ "format": "greeble", "version": 1, "nodes": [{ "id": "root", "kind": "root", "children": [3] }] });
+    assert!(Document::from_json(&bad.to_string()).unwrap_err().to_string().contains("root"));
+}
+
+#[test]
+fn saved_json_is_stable_and_readable() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/examples/paper-fig3.json")).unwrap();
+    let doc = Document::from_json(&text).unwrap();
+    let saved = doc.to_json();
+    // Pretty-printed, top-level fields first, one node field per line.
+    assert!(saved.starts_with("{\n  \"format\": \"greeble\",\n  \"version\": 2,\n"), "{saved}");
+    assert!(saved.contains("\"h\": \"height\""));
+    assert_eq!(Document::from_json(&saved).unwrap().to_json(), saved);
+}
+
+#[test]
+fn unknown_document_fields_are_reported() {
+    let text = json!({ "format": "greeble", "version": 2, "nodes": [{ "id": "root", "kind": "root" }], "extra": 1, "settings": { "seed": 1, "speed": 3 } });
+    let LoadError::Invalid(p) = Document::from_json(&text.to_string()).unwrap_err() else { panic!() };
+    assert!(p.iter().any(|p| p.message.contains("unknown document field `extra`")), "{p:?}");
+    assert!(p.iter().any(|p| p.message.contains("speed")));
+}
