@@ -124,7 +124,7 @@ fn stats(path: &Path, as_json: bool) -> Result<ExitCode, Failure> {
             "truncated": out.report.truncated,
             "depth_limited": out.report.depth_limited,
             "culled_by_size": out.report.culled_by_size,
-            "bounds": bounds.map(|b| json!({ "min": b.min.to_array(), "max": b.max.to_array() })),
+            "bounds": bounds.map(|b| json!({ "min": floats(&b.min.to_array()), "max": floats(&b.max.to_array()) })),
             "compile_ms": compile_ms,
             "eval_ms": eval_ms,
         });
@@ -155,6 +155,16 @@ fn stats(path: &Path, as_json: bool) -> Result<ExitCode, Failure> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// f32s as JSON numbers in their shortest round-trip form (`0.2`, not the
+/// f64 widening `0.20000000298023224`); parsing them as f32 gives the same bits.
+fn floats(values: &[f32]) -> serde_json::Value {
+    let numbers = values.iter().map(|v| {
+        let shortest: f64 = v.to_string().parse().expect("a float's display parses");
+        serde_json::Number::from_f64(shortest).map_or(serde_json::Value::Null, serde_json::Value::Number)
+    });
+    serde_json::Value::Array(numbers.collect())
+}
+
 fn placements(path: &Path, as_json: bool) -> Result<ExitCode, Failure> {
     let compiled = compile(path)?;
     let (out, _) = evaluate(&compiled);
@@ -168,7 +178,7 @@ fn placements(path: &Path, as_json: bool) -> Result<ExitCode, Failure> {
             let node = compiled.origin(p.origin).map(ToString::to_string).unwrap_or_default();
             let matrix = p.transform.to_cols_array();
             if as_json {
-                let item = json!({ "shape": p.shape.name(), "depth": p.depth, "node": node, "matrix": matrix });
+                let item = json!({ "shape": p.shape.name(), "depth": p.depth, "node": node, "matrix": floats(&matrix) });
                 if i > 0 {
                     w.write_all(b",")?;
                 }

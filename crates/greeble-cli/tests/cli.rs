@@ -1,0 +1,140 @@
+//! The `greeble` command as a pipeline would run it.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use greeble_graph::Document;
+use serde_json::Value;
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/examples").join(name)
+}
+
+fn greeble(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_greeble")).args(args).output().unwrap()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+fn write(dir: &tempfile::TempDir, name: &str, text: &str) -> String {
+    let path = dir.path().join(name);
+    std::fs::write(&path, text).unwrap();
+    path.to_str().unwrap().to_owned()
+}
+
+#[test]
+fn check_passes_examples_and_fails_invalid_documents_with_node_ids() {
+    let ok = greeble(&["check", example("paper-fig2.json").to_str().unwrap()]);
+    assert!(ok.status.success(), "{}", stderr(&ok));
+    assert!(stdout(&ok).contains("ok (0 warning(s))"));
+
+    let dir = tempfile::tempdir().unwrap();
+    let bad = write(&dir, "bad.json", r#"{"format": "greeble", "version": 2, "nodes": [
+        {"id": "root", "kind": "root"},
+        {"id": "box", "kind": "detail", "shape": "cube", "selection": {"kind": "centre"}},
+        {"id": "ring", "kind": "detail", "shape": "cube", "selection": {"kind": "cylinder_loop", "n": 6, "h": 0.5}},
+        {"id": "broken", "kind": "detail", "shape": "cube", "selection": {"kind": "cylinder_loop", "n": -2, "h": 0}}
+    ], "wires": [{"from": "root", "to": "box"}, {"from": "box", "to": "ring"}, {"from": "box", "to": "broken"}, {"from": "box", "to": "void"}]}"#);
+    let out = greeble(&["check", &bad]);
+    assert_eq!(out.status.code(), Some(1));
+    let text = stdout(&out);
+    assert!(text.contains("node `broken`") && text.contains("negative"), "{text}");
+    assert!(text.contains("node `box`") && text.contains("`void`"), "{text}");
+    assert!(text.contains("2 error(s)"), "{text}");
+
+    // Warnings alone pass.
+    let warn = write(&dir, "warn.json", r#"{"format": "greeble", "version": 2, "nodes": [
+        {"id": "root", "kind": "root"},
+        {"id": "box", "kind": "detail", "shape": "cube", "selection": {"kind": "centre"}},
+        {"id": "ring", "kind": "detail", "shape": "cube", "selection": {"kind": "cylinder_loop", "n": 6, "h": 0.5}}
+    ], "wires": [{"from": "root", "to": "box"}, {"from": "box", "to": "ring"}]}"#);
+    let out = greeble(&["check", &warn]);
+    assert!(out.status.success());
+    assert!(stdout(&out).contains("warning: node `ring`"), "{}", stdout(&out));
+}
+
+#[test]
+fn stats_json_is_one_object_with_the_counts() {
+    let out = greeble(&["stats", example("paper-fig2.json").to_str().unwrap(), "--json"]);
+    assert!(out.status.success());
+    let text = stdout(&out);
+    assert_eq!(text.trim().lines().count(), 1);
+    let v: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(v["instances"], 631);
+    assert_eq!(v["by_shape"]["cube"], 18);
+    assert_eq!(v["by_shape"]["cylinder"], 121);
+    assert_eq!(v["by_shape"]["sphere"], 492);
+    assert_eq!(v["by_depth"], serde_json::json!([1, 6, 24, 120, 480]));
+    assert_eq!(v["truncated"], false);
+    assert!(v["eval_ms"].as_f64().unwrap() >= 0.0);
+    assert_eq!(v["bounds"]["min"][1], -1.0);
+    let human = stdout(&greeble(&["stats", example("paper-fig2.json").to_str().unwrap()]));
+    assert!(human.contains("instances: 631") && human.contains("truncated: no"), "{human}");
+}
+
+#[test]
+fn stats_reports_truncation_by_the_budget() {
+    let text = std::fs::read_to_string(example("paper-fig2.json")).unwrap();
+    let mut doc = Document::from_json(&text).unwrap();
+    doc.settings.budget = 100;
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(&dir, "small.json", &doc.to_json());
+    let v: Value = serde_json::from_str(&stdout(&greeble(&["stats", &path, "--json"]))).unwrap();
+    assert_eq!(v["instances"], 100);
+    assert_eq!(v["truncated"], true);
+}
+
+#[test]
+fn placements_json_lists_every_matrix_in_canonical_order() {
+    let path = example("paper-fig2.json");
+    let out = greeble(&["placements", path.to_str().unwrap(), "--json"]);
+    assert!(out.status.success());
+    let list: Vec<Value> = serde_json::from_str(&stdout(&out)).unwrap();
+    let doc = Document::from_json(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let core: Vec<_> = doc.compile().unwrap().evaluate().instances.iter_canonical().collect();
+    assert_eq!(list.len(), core.len());
+    for (item, p) in list.iter().zip(&core) {
+        assert_eq!(item["shape"], p.shape.name());
+        assert_eq!(item["depth"], p.depth);
+        let m: Vec<f32> = item["matrix"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap() as f32).collect();
+        assert_eq!(m, p.transform.to_cols_array(), "the printed numbers round-trip exactly");
+    }
+    assert_eq!(list[1]["node"], "cubes");
+    let human = stdout(&greeble(&["placements", path.to_str().unwrap()]));
+    assert_eq!(human.lines().count(), 631);
+    assert!(human.lines().next().unwrap().starts_with("cylinder depth 0 node trunk matrix [1, 0, 0, 0,"));
+}
+
+#[test]
+fn bad_input_is_one_line_and_a_nonzero_exit() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (dir.path().join("missing.json").to_str().unwrap().to_owned(), "cannot read"),
+        (write(&dir, "malformed.json", "{\"format\": \"greeble\", \"version\": "), "not valid JSON"),
+        (write(&dir, "newer.json", r#"{"format": "greeble", "version": 99, "nodes": []}"#), "newer than this Greeble reads"),
+        (write(&dir, "other.json", r#"{"asset": {"version": "2.0"}}"#), "not a Greeble document"),
+        (write(&dir, "invalid.json", r#"{"format": "greeble", "version": 2, "nodes": [{"id": "root", "kind": "root"}], "wires": [{"from": "root", "to": "x"}]}"#), "node `root`"),
+    ];
+    for command in ["check", "stats", "placements"] {
+        for (path, expected) in &cases {
+            let out = greeble(&[command, path]);
+            let err = stderr(&out);
+            if command == "check" && expected == &"node `root`" {
+                // check reports problems on stdout with exit 1.
+                assert_eq!(out.status.code(), Some(1));
+                assert!(stdout(&out).contains(expected));
+                continue;
+            }
+            assert_eq!(out.status.code(), Some(1), "{command} {path}: {err}");
+            assert_eq!(err.trim().lines().count(), 1, "{command} {path}: {err}");
+            assert!(err.contains(expected), "{command} {path}: {err}");
+            assert!(!err.contains("panicked") && !err.contains("backtrace"), "{err}");
+        }
+    }
+}
