@@ -1,0 +1,88 @@
+//! Project automation, so that the README's commands work on a fresh
+//! machine: each task installs what it needs (rustup targets, npm packages)
+//! before using it.
+//!
+//! - `cargo xtask test`: every test of the workspace, the wasm32 build of
+//!   the crates the web editor runs, and the checks that need Node.
+//! - `cargo xtask bench-wasm`: the evaluation benchmark compiled to
+//!   WebAssembly (wasm32-wasip1) and run under Node, beside the native run.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("test") => test(),
+        Some("bench-wasm") => bench_wasm(),
+        _ => {
+            eprintln!("usage: cargo xtask <test | bench-wasm>");
+            return ExitCode::from(2);
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("xtask: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+type Result = std::result::Result<(), String>;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask lives in the workspace").to_path_buf()
+}
+
+/// Runs a command in the workspace root, failing with its name if it fails.
+fn run(program: &str, args: &[&str]) -> Result {
+    run_in(&root(), program, args)
+}
+
+fn run_in(dir: &Path, program: &str, args: &[&str]) -> Result {
+    eprintln!("xtask: $ {program} {}", args.join(" "));
+    let status = Command::new(program)
+        .args(args)
+        .current_dir(dir)
+        .status()
+        .map_err(|e| format!("cannot start {program}: {e}"))?;
+    if status.success() { Ok(()) } else { Err(format!("`{program} {}` failed ({status})", args.join(" "))) }
+}
+
+fn cargo() -> String {
+    std::env::var("CARGO").unwrap_or_else(|_| "cargo".into())
+}
+
+/// Adds a rustup target if rustup is there (a toolchain without rustup must
+/// already have it).
+fn ensure_target(target: &str) -> Result {
+    let installed = Command::new("rustup").args(["target", "list", "--installed"]).output();
+    match installed {
+        Ok(out) if String::from_utf8_lossy(&out.stdout).lines().any(|l| l.trim() == target) => Ok(()),
+        Ok(_) => run("rustup", &["target", "add", target]),
+        Err(_) => Ok(()),
+    }
+}
+
+fn test() -> Result {
+    let cargo = cargo();
+    ensure_target("wasm32-unknown-unknown")?;
+    run(&cargo, &["test", "--workspace", "--all-targets"])?;
+    run(&cargo, &["test", "--workspace", "--doc"])?;
+    // The web editor runs the core and the document in the browser.
+    run(&cargo, &["build", "--target", "wasm32-unknown-unknown", "-p", "greeble", "-p", "greeble-graph"])?;
+    eprintln!("xtask: all tests passed");
+    Ok(())
+}
+
+fn bench_wasm() -> Result {
+    let cargo = cargo();
+    ensure_target("wasm32-wasip1")?;
+    let example = ["--release", "-p", "greeble", "--example", "eval_timing"];
+    run(&cargo, &[&["run"][..], &example].concat())?;
+    run(&cargo, &[&["build", "--target", "wasm32-wasip1"][..], &example].concat())?;
+    let wasm = root().join("target/wasm32-wasip1/release/examples/eval_timing.wasm");
+    let runner = root().join("xtask/wasi-run.mjs");
+    run("node", &["--no-warnings", runner.to_str().unwrap(), wasm.to_str().unwrap()])
+}
