@@ -15,8 +15,9 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("test") => test(),
         Some("bench-wasm") => bench_wasm(),
+        Some("serve" | "dist") => Err("the web editor is not built yet (see the README's Status section)".into()),
         _ => {
-            eprintln!("usage: cargo xtask <test | bench-wasm>");
+            eprintln!("usage: cargo xtask <test | bench-wasm | serve | dist>");
             return ExitCode::from(2);
         }
     };
