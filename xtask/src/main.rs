@@ -73,8 +73,27 @@ fn test() -> Result {
     run(&cargo, &["test", "--workspace", "--doc"])?;
     // The web editor runs the core and the document in the browser.
     run(&cargo, &["build", "--target", "wasm32-unknown-unknown", "-p", "greeble", "-p", "greeble-graph"])?;
+    node_tests()?;
     eprintln!("xtask: all tests passed");
     Ok(())
+}
+
+/// The tests in `tests/js`: glTF validation and read-back by independent
+/// readers, driving the `greeble` command.
+fn node_tests() -> Result {
+    let cargo = cargo();
+    run(&cargo, &["build", "-p", "greeble-cli"])?;
+    let js = root().join("tests/js");
+    run_in(&js, "npm", &["ci", "--no-audit", "--no-fund"])?;
+    let greeble = root().join("target/debug/greeble");
+    eprintln!("xtask: $ node --test (tests/js)");
+    let status = Command::new("node")
+        .arg("--test")
+        .current_dir(&js)
+        .env("GREEBLE_BIN", &greeble)
+        .status()
+        .map_err(|e| format!("cannot start node: {e}"))?;
+    if status.success() { Ok(()) } else { Err(format!("the Node tests failed ({status})")) }
 }
 
 fn bench_wasm() -> Result {

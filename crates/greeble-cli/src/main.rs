@@ -30,6 +30,21 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Export the placements: glTF (GLB or .gltf + .bin) or the paper's Maya script.
+    Export {
+        file: PathBuf,
+        /// Where to write; the format follows the extension (.glb, .gltf, .py) unless --format says.
+        #[arg(short, long)]
+        output: PathBuf,
+        #[arg(long, value_enum)]
+        format: Option<Format>,
+        /// glTF only: instancing data (small) or one node per placement (for readers without EXT_mesh_gpu_instancing).
+        #[arg(long, value_enum, default_value_t = LayoutArg::Instanced)]
+        layout: LayoutArg,
+        /// glTF only: one default material per shape or per depth level.
+        #[arg(long, value_enum, default_value_t = ColorsArg::Shape)]
+        colors: ColorsArg,
+    },
     /// Every placement in canonical (depth-first) order.
     Placements {
         file: PathBuf,
@@ -37,6 +52,25 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Format {
+    Glb,
+    Gltf,
+    Maya,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum LayoutArg {
+    Instanced,
+    Nodes,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum ColorsArg {
+    Shape,
+    Depth,
 }
 
 /// A failure to report: one line, then exit 1.
@@ -52,6 +86,7 @@ fn main() -> ExitCode {
         Command::Check { file } => check(&file),
         Command::Stats { file, json } => stats(&file, json),
         Command::Placements { file, json } => placements(&file, json),
+        Command::Export { file, output, format, layout, colors } => export(&file, &output, format, layout, colors),
     };
     match result {
         Ok(code) => code,
@@ -199,4 +234,67 @@ fn placements(path: &Path, as_json: bool) -> Result<ExitCode, Failure> {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(ExitCode::SUCCESS),
         Err(e) => Err(Failure(format!("cannot write the placements: {e}"))),
     }
+}
+
+fn export(path: &Path, output: &Path, format: Option<Format>, layout: LayoutArg, colors: ColorsArg) -> Result<ExitCode, Failure> {
+    let format = match format {
+        Some(f) => f,
+        None => match output.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+            Some("glb") => Format::Glb,
+            Some("gltf") => Format::Gltf,
+            Some("py") => Format::Maya,
+            _ => return Err(Failure(format!("cannot tell the format of {} from its extension; use --format glb|gltf|maya", output.display()))),
+        },
+    };
+    let compiled = compile(path)?;
+    let doc_name = load(path)?.name;
+    let (out, _) = evaluate(&compiled);
+    let names: Vec<String> = compiled.origins.iter().map(ToString::to_string).collect();
+    let name = if doc_name.is_empty() { path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default() } else { doc_name };
+    let scene = greeble_gltf::Scene { name: &name, instances: &out.instances, origin_names: &names };
+    let options = greeble_gltf::gltf::Options {
+        layout: match layout {
+            LayoutArg::Instanced => greeble_gltf::gltf::Layout::Instanced,
+            LayoutArg::Nodes => greeble_gltf::gltf::Layout::Nodes,
+        },
+        materials: match colors {
+            ColorsArg::Shape => greeble_gltf::gltf::Materials::PerShape,
+            ColorsArg::Depth => greeble_gltf::gltf::Materials::PerDepth,
+        },
+        ..Default::default()
+    };
+    let start = Instant::now();
+    let written = match format {
+        Format::Glb => atomic_write(output, |f| greeble_gltf::gltf::write_glb(&scene, &options, f).map(|s| s.placements)),
+        Format::Maya => atomic_write(output, |f| greeble_gltf::maya::write_script(&scene, f)),
+        Format::Gltf => {
+            let bin_path = output.with_extension("bin");
+            let bin_uri = bin_path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            atomic_write(&bin_path, |bin| {
+                atomic_write(output, |json| greeble_gltf::gltf::write_gltf(&scene, &options, json, &mut *bin, &bin_uri).map(|s| s.placements))
+                    .map_err(|Failure(m)| std::io::Error::other(m))
+            })
+        }
+    }?;
+    eprintln!("greeble: wrote {} placements to {} in {:.0} ms", written, output.display(), start.elapsed().as_secs_f64() * 1e3);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Writes through a temporary file beside `path` and renames it into place,
+/// so that a failure never leaves a half-written file at `path`.
+fn atomic_write<T>(path: &Path, write: impl FnOnce(&mut std::fs::File) -> std::io::Result<T>) -> Result<T, Failure> {
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let file_name = path.file_name().ok_or_else(|| Failure(format!("{} is not a file path", path.display())))?;
+    let temp = dir.join(format!(".{}.greeble-{}.tmp", file_name.to_string_lossy(), std::process::id()));
+    let result = std::fs::File::create(&temp)
+        .and_then(|mut file| {
+            let value = write(&mut file)?;
+            file.sync_all()?;
+            Ok(value)
+        })
+        .and_then(|value| std::fs::rename(&temp, path).map(|()| value));
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&temp);
+        Failure(format!("cannot write {}: {e}", path.display()))
+    })
 }

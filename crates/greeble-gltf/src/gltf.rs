@@ -1,0 +1,754 @@
+//! glTF 2.0 export: GLB, or `.gltf` + `.bin`.
+//!
+//! The document model is `gltf-json`'s. Export is planned first (which
+//! meshes, materials and instance groups there are, and the exact size of
+//! every binary section), then written in one pass: the GLB header and JSON
+//! chunk need the lengths up front, so JSON that can be large (the `nodes`
+//! layout has a node per placement) is serialised twice, once to count its
+//! bytes and once for real, instead of being held in memory.
+//!
+//! Placements whose matrix is not TRS (shear from non-uniform scale under
+//! rotation) are never approximated: see [`crate::decompose`]. In the
+//! `instanced` layout they are grouped by the rotation their mesh needs
+//! first and instanced on a copy of the mesh turned by it; a placement that
+//! fits no such group becomes a pair of nodes (TRS, then a rotation holding
+//! the mesh). In the `nodes` layout every sheared placement is such a pair.
+
+use std::collections::HashMap;
+use std::io::{self, Write};
+
+use glam::{Mat4, Quat, Vec3};
+use gltf_json as json;
+use greeble::{Mesh, Shape, Tessellation};
+use json::validation::{Checked::Valid, USize64};
+use serde_json::{Value, json};
+
+use crate::Scene;
+use crate::decompose::{Decomposed, decompose};
+
+/// How placements are laid out in the file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Layout {
+    /// One mesh per primitive, placements as EXT_mesh_gpu_instancing data.
+    #[default]
+    Instanced,
+    /// One node per placement, grouped under a node per depth (like the
+    /// paper's Maya output); readable without the extension.
+    Nodes,
+}
+
+/// Which default materials the meshes get.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Materials {
+    /// One material per primitive shape.
+    #[default]
+    PerShape,
+    /// One material per depth level.
+    PerDepth,
+}
+
+/// Export settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    pub layout: Layout,
+    pub materials: Materials,
+    pub tessellation: Tessellation,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { layout: Layout::Instanced, materials: Materials::PerShape, tessellation: Tessellation::EXPORT }
+    }
+}
+
+/// What an export wrote.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Summary {
+    pub placements: usize,
+    /// Placements written as instancing data (TRS, on the primitive's mesh).
+    pub instanced: usize,
+    /// Placements written as instancing data on a turned copy of the mesh.
+    pub instanced_sheared: usize,
+    /// Placements written as nodes (all of them in the `nodes` layout).
+    pub as_nodes: usize,
+    pub json_bytes: u64,
+    pub bin_bytes: u64,
+}
+
+/// The extension that carries instancing data.
+pub const INSTANCING: &str = "EXT_mesh_gpu_instancing";
+
+/// Writes a binary glTF (GLB).
+pub fn write_glb(scene: &Scene, options: &Options, mut out: impl Write) -> io::Result<Summary> {
+    let plan = Plan::new(scene, options);
+    let root = plan.root(None);
+    let json_len = {
+        let mut counter = Counter(0);
+        plan.write_json(&root, &mut counter)?;
+        counter.0
+    };
+    let json_padded = json_len.div_ceil(4) * 4;
+    let bin_padded = plan.bin_len.div_ceil(4) * 4;
+    let total = 12 + 8 + json_padded + if plan.bin_len > 0 { 8 + bin_padded } else { 0 };
+    let total = u32::try_from(total).map_err(|_| io::Error::other("the export exceeds the 4 GiB limit of a GLB file; use the .gltf format"))?;
+    out.write_all(b"glTF")?;
+    out.write_all(&2u32.to_le_bytes())?;
+    out.write_all(&total.to_le_bytes())?;
+    out.write_all(&(json_padded as u32).to_le_bytes())?;
+    out.write_all(b"JSON")?;
+    plan.write_json(&root, &mut out)?;
+    out.write_all(&b"    "[..(json_padded - json_len) as usize])?;
+    if plan.bin_len > 0 {
+        out.write_all(&(bin_padded as u32).to_le_bytes())?;
+        out.write_all(b"BIN\0")?;
+        plan.write_bin(&mut out)?;
+        out.write_all(&[0u8; 3][..(bin_padded - plan.bin_len) as usize])?;
+    }
+    out.flush()?;
+    Ok(plan.summary(json_len, plan.bin_len))
+}
+
+/// Writes a `.gltf` JSON file whose buffer is the file `bin_uri` (written to `bin`).
+pub fn write_gltf(scene: &Scene, options: &Options, mut json_out: impl Write, mut bin: impl Write, bin_uri: &str) -> io::Result<Summary> {
+    let plan = Plan::new(scene, options);
+    let root = plan.root(Some(bin_uri));
+    let mut counter = Counter(0);
+    plan.write_json(&root, &mut Tee(&mut json_out, &mut counter))?;
+    json_out.flush()?;
+    plan.write_bin(&mut bin)?;
+    bin.flush()?;
+    Ok(plan.summary(counter.0, plan.bin_len))
+}
+
+/// Counts the bytes written through it.
+struct Counter(u64);
+
+impl Write for Counter {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.0 += buf.len() as u64;
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        Ok(())
+    }
+}
+
+struct Tee<'a, A, B>(&'a mut A, &'a mut B);
+
+impl<A: Write, B: Write> Write for Tee<'_, A, B> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.0.write_all(buf)?;
+        self.1.write_all(buf)?;
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        self.0.flush()?;
+        self.1.flush()
+    }
+}
+
+/// The JSON document minus its nodes, with what the node writer needs.
+struct Document {
+    root: json::Root,
+    /// (translation, rotation, scale) accessor indices per instance group.
+    group_accessors: Vec<[u32; 3]>,
+}
+
+/// A mesh's vertex data: the primitive's, or a copy turned by a rotation.
+struct Geometry {
+    shape: Shape,
+    pre_rotation: Option<Quat>,
+    mesh: Mesh,
+    /// Byte offsets of positions, normals and indices in the buffer.
+    offsets: [u64; 3],
+    wide_indices: bool,
+}
+
+impl Geometry {
+    fn sizes(&self) -> [u64; 3] {
+        let v = self.mesh.vertex_count() as u64;
+        let index_size = if self.wide_indices { 4 } else { 2 };
+        [12 * v, 12 * v, (index_size * self.mesh.indices.len() as u64).div_ceil(4) * 4]
+    }
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+enum MaterialKey {
+    Shape(Shape),
+    Depth(u32),
+}
+
+/// Instances placed by one EXT_mesh_gpu_instancing node.
+struct InstanceGroup {
+    shape: Shape,
+    origin: u32,
+    /// Set when materials are per depth (groups then never mix depths).
+    depth: Option<u32>,
+    /// Index into `Plan::meshes`.
+    mesh: usize,
+    /// The turn baked into the group's mesh (none for TRS placements).
+    pre_rotation: Option<Quat>,
+    /// Indices into the shape's batch.
+    members: Vec<u32>,
+    /// Byte offset of the translations; rotations and scales follow.
+    offset: u64,
+}
+
+/// Everything decided before writing.
+struct Plan<'a> {
+    scene: &'a Scene<'a>,
+    options: Options,
+    geometries: Vec<Geometry>,
+    materials: Vec<MaterialKey>,
+    /// (geometry, material) per glTF mesh.
+    meshes: Vec<(usize, usize)>,
+    groups: Vec<InstanceGroup>,
+    /// Placements written as nodes, as (shape, index in batch), in canonical order.
+    node_placements: Vec<(Shape, u32)>,
+    /// Whether each entry of `node_placements` needs the two-node form.
+    node_sheared: Vec<bool>,
+    bin_len: u64,
+}
+
+/// At most this many turned mesh copies per instance group; beyond them
+/// (placements whose shear takes many different turns) nodes are written.
+const MAX_TURNED_MESHES_PER_GROUP: usize = 64;
+
+/// Quantisation of a turn for grouping: about 0.03 degrees.
+fn turn_key(q: Quat) -> [i32; 4] {
+    let q = if q.w < 0.0 { -q } else { q };
+    q.to_array().map(|v| (v * 4096.0).round() as i32)
+}
+
+/// The instancing TRS of a placement on a mesh turned by `pre_rotation`:
+/// `m = trs * R(pre_rotation)`; `None` when that is not exact.
+fn trs_on_turned_mesh(m: &Mat4, pre_rotation: Quat) -> Option<(Vec3, Quat, Vec3)> {
+    let b = *m * Mat4::from_quat(pre_rotation.conjugate());
+    let (scale, rotation, translation) = b.to_scale_rotation_translation();
+    let back = Mat4::from_scale_rotation_translation(scale, rotation, translation) * Mat4::from_quat(pre_rotation);
+    let tolerance = 2e-5 * m.to_cols_array().iter().fold(1.0f32, |a, v| a.max(v.abs()));
+    back.abs_diff_eq(*m, tolerance).then_some((translation, rotation.normalize(), scale))
+}
+
+impl<'a> Plan<'a> {
+    fn new(scene: &'a Scene<'a>, options: &Options) -> Plan<'a> {
+        let mut plan = Plan {
+            scene,
+            options: *options,
+            geometries: Vec::new(),
+            materials: Vec::new(),
+            meshes: Vec::new(),
+            groups: Vec::new(),
+            node_placements: Vec::new(),
+            node_sheared: Vec::new(),
+            bin_len: 0,
+        };
+        match options.layout {
+            Layout::Instanced => plan.plan_instanced(),
+            Layout::Nodes => plan.plan_nodes(),
+        }
+        plan.lay_out_buffer();
+        plan
+    }
+
+    fn material_key(&self, shape: Shape, depth: u32) -> MaterialKey {
+        match self.options.materials {
+            Materials::PerShape => MaterialKey::Shape(shape),
+            Materials::PerDepth => MaterialKey::Depth(depth),
+        }
+    }
+
+    fn geometry(&mut self, shape: Shape, pre_rotation: Option<Quat>) -> usize {
+        let found = self.geometries.iter().position(|g| {
+            g.shape == shape && g.pre_rotation.map(turn_key) == pre_rotation.map(turn_key)
+        });
+        if let Some(i) = found {
+            return i;
+        }
+        let mut mesh = Mesh::primitive(shape, self.options.tessellation);
+        if let Some(q) = pre_rotation {
+            for p in mesh.positions.iter_mut().chain(mesh.normals.iter_mut()) {
+                *p = (q * Vec3::from(*p)).to_array();
+            }
+        }
+        let wide_indices = mesh.vertex_count() > u16::MAX as usize;
+        self.geometries.push(Geometry { shape, pre_rotation, mesh, offsets: [0; 3], wide_indices });
+        self.geometries.len() - 1
+    }
+
+    fn mesh(&mut self, geometry: usize, material: MaterialKey) -> usize {
+        let material = match self.materials.iter().position(|m| *m == material) {
+            Some(i) => i,
+            None => {
+                self.materials.push(material);
+                self.materials.len() - 1
+            }
+        };
+        match self.meshes.iter().position(|m| *m == (geometry, material)) {
+            Some(i) => i,
+            None => {
+                self.meshes.push((geometry, material));
+                self.meshes.len() - 1
+            }
+        }
+    }
+
+    fn plan_instanced(&mut self) {
+        // (shape, origin, depth?, turn) -> group index
+        let mut index: HashMap<(Shape, u32, Option<u32>, Option<[i32; 4]>), usize> = HashMap::new();
+        let mut turned_per_group: HashMap<(Shape, u32, Option<u32>), usize> = HashMap::new();
+        let mut fallbacks: Vec<(u32, Shape, u32)> = Vec::new();
+        for shape in Shape::ALL {
+            let batch = self.scene.instances.batch(shape);
+            for (i, (m, info)) in batch.transforms().iter().zip(batch.info()).enumerate() {
+                let depth = (self.options.materials == Materials::PerDepth).then_some(info.depth);
+                let turn = match decompose(m) {
+                    Decomposed::Trs { .. } => None,
+                    Decomposed::Sheared { pre_rotation, .. } => Some(pre_rotation),
+                };
+                let key = (shape, info.origin, depth, turn.map(turn_key));
+                let group = match index.get(&key) {
+                    Some(&g) => Some(g),
+                    None => {
+                        let turned = turned_per_group.entry((shape, info.origin, depth)).or_default();
+                        if turn.is_some() && *turned >= MAX_TURNED_MESHES_PER_GROUP {
+                            None
+                        } else {
+                            *turned += turn.is_some() as usize;
+                            let geometry = self.geometry(shape, turn);
+                            let mesh = self.mesh(geometry, self.material_key(shape, info.depth));
+                            self.groups.push(InstanceGroup {
+                                shape,
+                                origin: info.origin,
+                                depth,
+                                mesh,
+                                pre_rotation: turn,
+                                members: Vec::new(),
+                                offset: 0,
+                            });
+                            index.insert(key, self.groups.len() - 1);
+                            Some(self.groups.len() - 1)
+                        }
+                    }
+                };
+                // A member must reproduce its matrix on the group's (representative) turn.
+                let exact = group.filter(|&g| match self.groups[g].pre_rotation {
+                    None => true,
+                    Some(q) => trs_on_turned_mesh(m, q).is_some(),
+                });
+                match exact {
+                    Some(g) => self.groups[g].members.push(i as u32),
+                    None => fallbacks.push((batch.sequence()[i], shape, i as u32)),
+                }
+            }
+        }
+        self.groups.retain(|g| !g.members.is_empty());
+        fallbacks.sort_unstable();
+        for (_, shape, i) in fallbacks {
+            self.add_node_placement(shape, i);
+        }
+    }
+
+    fn plan_nodes(&mut self) {
+        let instances = self.scene.instances;
+        let mut cursor = [0u32; Shape::COUNT];
+        for p in instances.iter_canonical() {
+            let i = cursor[p.shape.index()];
+            cursor[p.shape.index()] += 1;
+            self.add_node_placement(p.shape, i);
+        }
+    }
+
+    fn add_node_placement(&mut self, shape: Shape, i: u32) {
+        let batch = self.scene.instances.batch(shape);
+        let sheared = matches!(decompose(&batch.transforms()[i as usize]), Decomposed::Sheared { .. });
+        let depth = batch.info()[i as usize].depth;
+        let geometry = self.geometry(shape, None);
+        self.mesh(geometry, self.material_key(shape, depth));
+        self.node_placements.push((shape, i));
+        self.node_sheared.push(sheared);
+    }
+
+    fn lay_out_buffer(&mut self) {
+        let mut offset = 0u64;
+        for g in &mut self.geometries {
+            let sizes = g.sizes();
+            for (slot, size) in g.offsets.iter_mut().zip(sizes) {
+                *slot = offset;
+                offset += size;
+            }
+        }
+        for group in &mut self.groups {
+            group.offset = offset;
+            offset += 40 * group.members.len() as u64;
+        }
+        self.bin_len = offset;
+    }
+
+    fn summary(&self, json_bytes: u64, bin_bytes: u64) -> Summary {
+        let (mut instanced, mut instanced_sheared) = (0, 0);
+        for g in &self.groups {
+            if g.pre_rotation.is_some() {
+                instanced_sheared += g.members.len();
+            } else {
+                instanced += g.members.len();
+            }
+        }
+        Summary {
+            placements: self.scene.instances.len(),
+            instanced,
+            instanced_sheared,
+            as_nodes: self.node_placements.len(),
+            json_bytes,
+            bin_bytes,
+        }
+    }
+
+    /// The document without its nodes (those are streamed), and the
+    /// (translation, rotation, scale) accessors of each instance group.
+    fn root(&self, bin_uri: Option<&str>) -> Document {
+        let mut root = json::Root {
+            asset: json::Asset { generator: Some(format!("Greeble {}", env!("CARGO_PKG_VERSION"))), ..Default::default() },
+            ..Default::default()
+        };
+        if self.bin_len > 0 {
+            root.buffers.push(json::Buffer {
+                byte_length: USize64(self.bin_len),
+                name: Some("greeble".into()),
+                uri: bin_uri.map(str::to_owned),
+                extensions: None,
+                extras: None,
+            });
+        }
+        for key in &self.materials {
+            let (name, colour) = match *key {
+                MaterialKey::Shape(shape) => (format!("greeble {shape}"), shape_colour(shape)),
+                MaterialKey::Depth(d) => (format!("greeble depth {d}"), depth_colour(d)),
+            };
+            let mut material = json::Material { name: Some(name), ..Default::default() };
+            material.pbr_metallic_roughness.base_color_factor = json::material::PbrBaseColorFactor(colour);
+            material.pbr_metallic_roughness.metallic_factor = json::material::StrengthFactor(0.1);
+            material.pbr_metallic_roughness.roughness_factor = json::material::StrengthFactor(0.6);
+            root.materials.push(material);
+        }
+        let mut geometry_accessors = Vec::new();
+        for g in &self.geometries {
+            let [positions, normals, indices] = g.offsets;
+            let v = g.mesh.vertex_count() as u64;
+            let (min, max) = bounds(&g.mesh.positions);
+            let pos = add_accessor(&mut root, positions, 12 * v, Some(json::buffer::Target::ArrayBuffer), v, json::accessor::Type::Vec3, json::accessor::ComponentType::F32, Some((min, max)));
+            let nrm = add_accessor(&mut root, normals, 12 * v, Some(json::buffer::Target::ArrayBuffer), v, json::accessor::Type::Vec3, json::accessor::ComponentType::F32, None);
+            let index_count = g.mesh.indices.len() as u64;
+            let (component, size) = if g.wide_indices { (json::accessor::ComponentType::U32, 4) } else { (json::accessor::ComponentType::U16, 2) };
+            let idx = add_accessor(&mut root, indices, size * index_count, Some(json::buffer::Target::ElementArrayBuffer), index_count, json::accessor::Type::Scalar, component, None);
+            geometry_accessors.push((pos, nrm, idx));
+        }
+        for &(geometry, material) in &self.meshes {
+            let (pos, nrm, idx) = geometry_accessors[geometry];
+            let g = &self.geometries[geometry];
+            let name = match (self.materials[material], g.pre_rotation) {
+                (MaterialKey::Shape(_), None) => format!("{}", g.shape),
+                (MaterialKey::Depth(d), None) => format!("{} depth {d}", g.shape),
+                (MaterialKey::Shape(_), Some(_)) => format!("{} (turned {geometry})", g.shape),
+                (MaterialKey::Depth(d), Some(_)) => format!("{} depth {d} (turned {geometry})", g.shape),
+            };
+            let mut attributes = std::collections::BTreeMap::new();
+            attributes.insert(Valid(json::mesh::Semantic::Positions), pos);
+            attributes.insert(Valid(json::mesh::Semantic::Normals), nrm);
+            root.meshes.push(json::Mesh {
+                extensions: None,
+                extras: None,
+                name: Some(name),
+                primitives: vec![json::mesh::Primitive {
+                    attributes,
+                    extensions: None,
+                    extras: None,
+                    indices: Some(idx),
+                    material: Some(json::Index::new(material as u32)),
+                    mode: Valid(json::mesh::Mode::Triangles),
+                    targets: None,
+                }],
+                weights: None,
+            });
+        }
+        let mut group_accessors = Vec::with_capacity(self.groups.len());
+        for group in &self.groups {
+            let n = group.members.len() as u64;
+            let t = add_accessor(&mut root, group.offset, 12 * n, None, n, json::accessor::Type::Vec3, json::accessor::ComponentType::F32, None);
+            let r = add_accessor(&mut root, group.offset + 12 * n, 16 * n, None, n, json::accessor::Type::Vec4, json::accessor::ComponentType::F32, None);
+            let s = add_accessor(&mut root, group.offset + 28 * n, 12 * n, None, n, json::accessor::Type::Vec3, json::accessor::ComponentType::F32, None);
+            group_accessors.push([t, r, s].map(|a| a.value() as u32));
+        }
+        if !self.groups.is_empty() {
+            root.extensions_used.push(INSTANCING.into());
+        }
+        root.scenes.push(json::Scene { extensions: None, extras: None, name: Some(self.scene.name.to_owned()), nodes: vec![json::Index::new(0)] });
+        root.scene = Some(json::Index::new(0));
+        Document { root, group_accessors }
+    }
+
+    /// Writes the JSON document, streaming the nodes.
+    fn write_json(&self, doc: &Document, w: &mut impl Write) -> io::Result<()> {
+        let Value::Object(fields) = serde_json::to_value(&doc.root).map_err(io::Error::other)? else {
+            unreachable!("a glTF root serialises to an object")
+        };
+        w.write_all(b"{")?;
+        for (key, value) in fields.iter().filter(|(k, _)| k.as_str() != "nodes") {
+            serde_json::to_writer(&mut *w, key).map_err(io::Error::other)?;
+            w.write_all(b":")?;
+            serde_json::to_writer(&mut *w, value).map_err(io::Error::other)?;
+            w.write_all(b",")?;
+        }
+        w.write_all(b"\"nodes\":[")?;
+        NodeWriter { plan: self, group_accessors: &doc.group_accessors, w, first: true }.write_all()?;
+        w.write_all(b"]}")?;
+        Ok(())
+    }
+
+    /// Writes the binary buffer, in the order `lay_out_buffer` planned.
+    fn write_bin(&self, w: &mut impl Write) -> io::Result<()> {
+        let mut w = io::BufWriter::with_capacity(1 << 16, w);
+        for g in &self.geometries {
+            w.write_all(bytemuck::cast_slice(&g.mesh.positions))?;
+            w.write_all(bytemuck::cast_slice(&g.mesh.normals))?;
+            if g.wide_indices {
+                w.write_all(bytemuck::cast_slice(&g.mesh.indices))?;
+            } else {
+                for &i in &g.mesh.indices {
+                    w.write_all(&(i as u16).to_le_bytes())?;
+                }
+                if g.mesh.indices.len() % 2 == 1 {
+                    w.write_all(&[0, 0])?;
+                }
+            }
+        }
+        for group in &self.groups {
+            let batch = self.scene.instances.batch(group.shape);
+            let trs = |i: &u32| -> (Vec3, Quat, Vec3) {
+                let m = &batch.transforms()[*i as usize];
+                match group.pre_rotation {
+                    None => match decompose(m) {
+                        Decomposed::Trs { translation, rotation, scale } => (translation, rotation, scale),
+                        Decomposed::Sheared { .. } => unreachable!("planned as TRS"),
+                    },
+                    Some(q) => trs_on_turned_mesh(m, q).expect("planned as exact"),
+                }
+            };
+            for i in &group.members {
+                w.write_all(bytemuck::cast_slice(&trs(i).0.to_array()))?;
+            }
+            for i in &group.members {
+                w.write_all(bytemuck::cast_slice(&trs(i).1.to_array()))?;
+            }
+            for i in &group.members {
+                w.write_all(bytemuck::cast_slice(&trs(i).2.to_array()))?;
+            }
+        }
+        w.flush()
+    }
+}
+
+fn add_accessor(
+    root: &mut json::Root,
+    byte_offset: u64,
+    byte_length: u64,
+    target: Option<json::buffer::Target>,
+    count: u64,
+    type_: json::accessor::Type,
+    component: json::accessor::ComponentType,
+    min_max: Option<([f32; 3], [f32; 3])>,
+) -> json::Index<json::Accessor> {
+    let view = root.push(json::buffer::View {
+        buffer: json::Index::new(0),
+        byte_length: USize64(byte_length),
+        byte_offset: Some(USize64(byte_offset)),
+        byte_stride: None,
+        name: None,
+        target: target.map(Valid),
+        extensions: None,
+        extras: None,
+    });
+    root.push(json::Accessor {
+        buffer_view: Some(view),
+        byte_offset: None,
+        count: USize64(count),
+        component_type: Valid(json::accessor::GenericComponentType(component)),
+        extensions: None,
+        extras: None,
+        type_: Valid(type_),
+        min: min_max.map(|(min, _)| json!(min)),
+        max: min_max.map(|(_, max)| json!(max)),
+        name: None,
+        normalized: false,
+        sparse: None,
+    })
+}
+
+fn bounds(points: &[[f32; 3]]) -> ([f32; 3], [f32; 3]) {
+    let mut min = [f32::MAX; 3];
+    let mut max = [f32::MIN; 3];
+    for p in points {
+        for k in 0..3 {
+            min[k] = min[k].min(p[k]);
+            max[k] = max[k].max(p[k]);
+        }
+    }
+    (min, max)
+}
+
+/// Linear-space base colours of the default materials.
+fn shape_colour(shape: Shape) -> [f32; 4] {
+    match shape {
+        Shape::Cube => [0.78, 0.42, 0.16, 1.0],
+        Shape::Cylinder => [0.22, 0.50, 0.78, 1.0],
+        Shape::Sphere => [0.85, 0.84, 0.78, 1.0],
+    }
+}
+
+fn depth_colour(depth: u32) -> [f32; 4] {
+    const PALETTE: [[f32; 4]; 8] = [
+        [0.80, 0.80, 0.80, 1.0],
+        [0.85, 0.45, 0.15, 1.0],
+        [0.20, 0.55, 0.80, 1.0],
+        [0.35, 0.70, 0.30, 1.0],
+        [0.80, 0.25, 0.35, 1.0],
+        [0.60, 0.40, 0.80, 1.0],
+        [0.90, 0.75, 0.20, 1.0],
+        [0.25, 0.75, 0.70, 1.0],
+    ];
+    PALETTE[depth as usize % PALETTE.len()]
+}
+
+/// Streams the node array. Node 0 is the scene's root; in the instanced
+/// layout one node per instance group follows, then the node placements; in
+/// the nodes layout one node per depth follows, then the placements. A
+/// sheared node placement is two nodes: its TRS, then the turn holding the mesh.
+struct NodeWriter<'p, 'a, W> {
+    plan: &'p Plan<'a>,
+    group_accessors: &'p [[u32; 3]],
+    w: &'p mut W,
+    first: bool,
+}
+
+impl<W: Write> NodeWriter<'_, '_, W> {
+    fn node(&mut self, node: &json::Node) -> io::Result<()> {
+        if !self.first {
+            self.w.write_all(b",")?;
+        }
+        self.first = false;
+        serde_json::to_writer(&mut *self.w, node).map_err(io::Error::other)
+    }
+
+    fn write_all(mut self) -> io::Result<()> {
+        let plan = self.plan;
+        let scene = plan.scene;
+        let depth_groups: Vec<u32> = match plan.options.layout {
+            Layout::Instanced => Vec::new(),
+            Layout::Nodes => {
+                let mut depths: Vec<u32> = plan.node_placements.iter().map(|&(s, i)| scene.instances.batch(s).info()[i as usize].depth).collect();
+                depths.sort_unstable();
+                depths.dedup();
+                depths
+            }
+        };
+        // Indices: root, instance groups or depth groups, then placements.
+        let header = 1 + plan.groups.len() + depth_groups.len();
+        let placement_index: Vec<u32> = {
+            let mut next = header as u32;
+            plan.node_sheared.iter().map(|&sheared| {
+                let here = next;
+                next += 1 + sheared as u32;
+                here
+            }).collect()
+        };
+        let root_children: Vec<u32> = match plan.options.layout {
+            // Placements that could not be instanced hang directly under the root.
+            Layout::Instanced => (1..header as u32).chain(placement_index.iter().copied()).collect(),
+            Layout::Nodes => (1..header as u32).collect(),
+        };
+        let mut root = named_node(format!("greeble: {}", scene.name));
+        root.children = Some(root_children.into_iter().map(json::Index::new).collect());
+        self.node(&root)?;
+        for (g, group) in plan.groups.iter().enumerate() {
+            let origin = scene.origin_name(group.origin);
+            let mut name = origin.to_string();
+            if let Some(d) = group.depth {
+                name.push_str(&format!(" depth {d}"));
+            }
+            if group.pre_rotation.is_some() {
+                name.push_str(&format!(" (sheared {g})"));
+            }
+            let mut node = named_node(name);
+            node.mesh = Some(json::Index::new(group.mesh as u32));
+            let [t, r, s] = self.group_accessors[g];
+            let mut others = serde_json::Map::new();
+            others.insert(INSTANCING.into(), json!({ "attributes": { "TRANSLATION": t, "ROTATION": r, "SCALE": s } }));
+            node.extensions = Some(json::extensions::scene::Node { others });
+            node.extras = extras(json!({ "greeble_node": origin, "shape": group.shape.name(), "instances": group.members.len() }));
+            self.node(&node)?;
+        }
+        for &depth in &depth_groups {
+            let mut node = named_node(format!("depth {depth}"));
+            let children = plan
+                .node_placements
+                .iter()
+                .zip(&placement_index)
+                .filter(|((s, i), _)| scene.instances.batch(*s).info()[*i as usize].depth == depth)
+                .map(|(_, &index)| json::Index::new(index))
+                .collect();
+            node.children = Some(children);
+            self.node(&node)?;
+        }
+        for (k, (&(shape, i), &index)) in plan.node_placements.iter().zip(&placement_index).enumerate() {
+            let batch = scene.instances.batch(shape);
+            let info = batch.info()[i as usize];
+            let origin = scene.origin_name(info.origin);
+            let sequence = batch.sequence()[i as usize];
+            let mesh = plan
+                .meshes
+                .iter()
+                .position(|&(g, m)| plan.geometries[g].shape == shape && plan.geometries[g].pre_rotation.is_none() && plan.materials[m] == plan.material_key(shape, info.depth))
+                .expect("planned") as u32;
+            let mut node = named_node(format!("{origin} #{sequence}"));
+            node.extras = extras(json!({ "greeble_node": origin, "shape": shape.name(), "depth": info.depth, "index": sequence }));
+            match decompose(&batch.transforms()[i as usize]) {
+                Decomposed::Trs { translation, rotation, scale } => {
+                    set_trs(&mut node, translation, rotation, scale);
+                    node.mesh = Some(json::Index::new(mesh));
+                    self.node(&node)?;
+                }
+                Decomposed::Sheared { translation, rotation, scale, pre_rotation } => {
+                    debug_assert!(plan.node_sheared[k]);
+                    set_trs(&mut node, translation, rotation, scale);
+                    node.children = Some(vec![json::Index::new(index + 1)]);
+                    self.node(&node)?;
+                    let mut turn = named_node(format!("{origin} #{sequence} mesh"));
+                    turn.rotation = Some(json::scene::UnitQuaternion(pre_rotation.to_array()));
+                    turn.mesh = Some(json::Index::new(mesh));
+                    self.node(&turn)?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn named_node(name: String) -> json::Node {
+    json::Node { name: Some(name), ..Default::default() }
+}
+
+fn set_trs(node: &mut json::Node, translation: Vec3, rotation: Quat, scale: Vec3) {
+    if translation != Vec3::ZERO {
+        node.translation = Some(translation.to_array());
+    }
+    if rotation != Quat::IDENTITY {
+        node.rotation = Some(json::scene::UnitQuaternion(rotation.to_array()));
+    }
+    if scale != Vec3::ONE {
+        node.scale = Some(scale.to_array());
+    }
+}
+
+fn extras(value: Value) -> json::Extras {
+    Some(serde_json::value::to_raw_value(&value).expect("JSON values serialise"))
+}

@@ -1,0 +1,261 @@
+//! Exports read back in Rust: every placement's geometry lands exactly where
+//! the core put it (sheared ones included), names and extras trace back to
+//! graph nodes, and the Maya script carries the core's matrices.
+
+use glam::{Mat4, Quat, Vec3};
+use greeble::{Mesh, Shape, Tessellation};
+use greeble_gltf::Scene;
+use greeble_gltf::gltf::{self, Layout, Materials, Options};
+use serde_json::Value;
+
+struct Example {
+    name: String,
+    out: greeble::Evaluation,
+    origins: Vec<String>,
+}
+
+fn example(file: &str) -> Example {
+    let path = format!("{}/../../assets/examples/{file}", env!("CARGO_MANIFEST_DIR"));
+    let doc = greeble_graph::Document::from_json(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let compiled = doc.compile().unwrap();
+    Example { name: doc.name.clone(), out: compiled.evaluate(), origins: compiled.origins.iter().map(ToString::to_string).collect() }
+}
+
+impl Example {
+    fn scene(&self) -> Scene<'_> {
+        Scene { name: &self.name, instances: &self.out.instances, origin_names: &self.origins }
+    }
+}
+
+/// A parsed GLB: its JSON and its binary chunk.
+struct Glb {
+    json: Value,
+    bin: Vec<u8>,
+}
+
+fn parse_glb(bytes: &[u8]) -> Glb {
+    assert_eq!(&bytes[0..4], b"glTF");
+    let u32_at = |at: usize| u32::from_le_bytes(bytes[at..at + 4].try_into().unwrap()) as usize;
+    assert_eq!(u32_at(4), 2);
+    assert_eq!(u32_at(8), bytes.len());
+    let json_len = u32_at(12);
+    assert_eq!(&bytes[16..20], b"JSON");
+    assert_eq!(json_len % 4, 0);
+    let json: Value = serde_json::from_slice(&bytes[20..20 + json_len]).unwrap();
+    // The document model must also parse as typed glTF.
+    let _: gltf_json::Root = serde_json::from_slice(&bytes[20..20 + json_len]).unwrap();
+    let bin_at = 20 + json_len;
+    let bin = if bin_at < bytes.len() {
+        assert_eq!(&bytes[bin_at + 4..bin_at + 8], b"BIN\0");
+        bytes[bin_at + 8..bin_at + 8 + u32_at(bin_at)].to_vec()
+    } else {
+        Vec::new()
+    };
+    Glb { json, bin }
+}
+
+impl Glb {
+    fn floats(&self, accessor: usize) -> Vec<f32> {
+        let a = &self.json["accessors"][accessor];
+        let view = &self.json["bufferViews"][a["bufferView"].as_u64().unwrap() as usize];
+        let start = view["byteOffset"].as_u64().unwrap_or(0) as usize + a["byteOffset"].as_u64().unwrap_or(0) as usize;
+        let width = match a["type"].as_str().unwrap() {
+            "VEC3" => 3,
+            "VEC4" => 4,
+            other => panic!("{other}"),
+        };
+        let n = a["count"].as_u64().unwrap() as usize * width;
+        self.bin[start..start + 4 * n].chunks(4).map(|c| f32::from_le_bytes(c.try_into().unwrap())).collect()
+    }
+
+    fn node_local(&self, node: &Value) -> Mat4 {
+        let v3 = |k: &str, d: Vec3| node.get(k).map_or(d, |v| Vec3::new(v[0].as_f64().unwrap() as f32, v[1].as_f64().unwrap() as f32, v[2].as_f64().unwrap() as f32));
+        let r = node.get("rotation").map_or(Quat::IDENTITY, |v| Quat::from_xyzw(v[0].as_f64().unwrap() as f32, v[1].as_f64().unwrap() as f32, v[2].as_f64().unwrap() as f32, v[3].as_f64().unwrap() as f32));
+        assert!(node.get("matrix").is_none(), "Greeble writes TRS nodes only");
+        Mat4::from_scale_rotation_translation(v3("scale", Vec3::ONE), r, v3("translation", Vec3::ZERO))
+    }
+
+    /// Every mesh placement as (world matrix, mesh index, node), walking from the scene.
+    fn placements(&self) -> Vec<(Mat4, usize, Value)> {
+        let mut out = Vec::new();
+        let nodes = self.json["nodes"].as_array().unwrap();
+        let mut stack: Vec<(usize, Mat4)> = self.json["scenes"][0]["nodes"].as_array().unwrap().iter().map(|n| (n.as_u64().unwrap() as usize, Mat4::IDENTITY)).collect();
+        while let Some((i, parent)) = stack.pop() {
+            let node = &nodes[i];
+            let world = parent * self.node_local(node);
+            if let Some(mesh) = node["mesh"].as_u64() {
+                match node.pointer("/extensions/EXT_mesh_gpu_instancing/attributes") {
+                    Some(attrs) => {
+                        let t = self.floats(attrs["TRANSLATION"].as_u64().unwrap() as usize);
+                        let r = self.floats(attrs["ROTATION"].as_u64().unwrap() as usize);
+                        let s = self.floats(attrs["SCALE"].as_u64().unwrap() as usize);
+                        for k in 0..t.len() / 3 {
+                            let q = Quat::from_slice(&r[4 * k..4 * k + 4]);
+                            assert!((q.length() - 1.0).abs() < 1e-5, "unit rotations");
+                            let trs = Mat4::from_scale_rotation_translation(Vec3::from_slice(&s[3 * k..]), q, Vec3::from_slice(&t[3 * k..]));
+                            out.push((world * trs, mesh as usize, node.clone()));
+                        }
+                    }
+                    None => out.push((world, mesh as usize, node.clone())),
+                }
+            }
+            for c in node["children"].as_array().into_iter().flatten() {
+                stack.push((c.as_u64().unwrap() as usize, world));
+            }
+        }
+        out
+    }
+
+    /// The first few vertex positions of a mesh, as written.
+    fn mesh_vertices(&self, mesh: usize, count: usize) -> Vec<Vec3> {
+        let accessor = self.json["meshes"][mesh]["primitives"][0]["attributes"]["POSITION"].as_u64().unwrap() as usize;
+        self.floats(accessor).chunks(3).take(count).map(Vec3::from_slice).collect()
+    }
+}
+
+fn export(example: &Example, options: &Options) -> Glb {
+    let mut bytes = Vec::new();
+    let summary = gltf::write_glb(&example.scene(), options, &mut bytes).unwrap();
+    assert_eq!(summary.placements, example.out.instances.len());
+    assert_eq!(summary.instanced + summary.instanced_sheared + summary.as_nodes, summary.placements);
+    parse_glb(&bytes)
+}
+
+/// Every placement's geometry in the file matches the core's: the same
+/// world positions for the first vertices of its mesh.
+fn assert_geometry_matches(example: &Example, glb: &Glb) {
+    let placements = glb.placements();
+    assert_eq!(placements.len(), example.out.instances.len());
+    // The world positions of the first vertices of each placement's mesh.
+    let expected: Vec<Vec<Vec3>> = example
+        .out
+        .instances
+        .iter_canonical()
+        .map(|p| {
+            let base = Mesh::primitive(p.shape, Tessellation::EXPORT);
+            base.positions.iter().take(4).map(|v| p.transform.transform_point3(Vec3::from(*v))).collect()
+        })
+        .collect();
+    let got: Vec<Vec<Vec3>> = placements
+        .iter()
+        .map(|(world, mesh, _)| glb.mesh_vertices(*mesh, 4).iter().map(|v| world.transform_point3(*v)).collect())
+        .collect();
+    // Match each placement in the file to an unused one of the core's.
+    let close = |a: &[Vec3], b: &[Vec3]| a.iter().zip(b).all(|(x, y)| x.abs_diff_eq(*y, 1e-4));
+    let mut used = vec![false; expected.len()];
+    for g in &got {
+        let found = (0..expected.len()).find(|&i| !used[i] && close(g, &expected[i]));
+        let i = found.unwrap_or_else(|| panic!("no core placement has its vertices at {g:?}"));
+        used[i] = true;
+    }
+}
+
+#[test]
+fn instanced_exports_place_every_vertex_where_the_core_does() {
+    for file in ["paper-fig2.json", "paper-fig3.json", "scifi-panel.json", "greebled-tower.json", "railing.json"] {
+        let ex = example(file);
+        let glb = export(&ex, &Options::default());
+        assert_geometry_matches(&ex, &glb);
+        assert_eq!(glb.json["extensionsUsed"], serde_json::json!(["EXT_mesh_gpu_instancing"]));
+        assert!(glb.json.get("extensionsRequired").is_none(), "readers without the extension still load it");
+    }
+}
+
+#[test]
+fn node_exports_place_every_vertex_where_the_core_does() {
+    for file in ["paper-fig2.json", "greebled-tower.json"] {
+        let ex = example(file);
+        let glb = export(&ex, &Options { layout: Layout::Nodes, ..Options::default() });
+        assert_geometry_matches(&ex, &glb);
+        // Grouped by depth under the root, like the paper's Maya output.
+        let names: Vec<&str> = glb.json["nodes"].as_array().unwrap().iter().filter_map(|n| n["name"].as_str()).filter(|n| n.starts_with("depth ")).collect();
+        assert_eq!(names.len(), ex.out.instances.count_by_depth().len());
+    }
+}
+
+#[test]
+fn fig2_shear_is_instanced_on_turned_meshes() {
+    let ex = example("paper-fig2.json");
+    let mut bytes = Vec::new();
+    let summary = gltf::write_glb(&ex.scene(), &Options::default(), &mut bytes).unwrap();
+    // Non-uniform cube scale under the sphere loop's rotations shears most of Fig. 2.
+    assert!(summary.instanced_sheared > 100, "{summary:?}");
+    assert_eq!(summary.as_nodes, 0, "every sheared placement found a turned mesh");
+    assert!(bytes.len() < 400_000, "{} bytes", bytes.len());
+}
+
+#[test]
+fn names_and_extras_trace_back_to_graph_nodes() {
+    let ex = example("scifi-panel.json");
+    let glb = export(&ex, &Options::default());
+    let nodes = glb.json["nodes"].as_array().unwrap();
+    let rivets = nodes.iter().find(|n| n["name"] == "rivets").expect("an instancing node named after the graph node");
+    assert_eq!(rivets["extras"]["greeble_node"], "rivets");
+    assert_eq!(rivets["extras"]["instances"], 48);
+    let nodes_layout = export(&ex, &Options { layout: Layout::Nodes, ..Options::default() });
+    let placed: Vec<&Value> = nodes_layout.json["nodes"].as_array().unwrap().iter().filter(|n| n["extras"]["index"].is_u64()).collect();
+    assert_eq!(placed.len(), 129);
+    assert!(placed.iter().any(|n| n["name"].as_str().unwrap().starts_with("rivets #") && n["extras"]["greeble_node"] == "rivets"));
+}
+
+#[test]
+fn materials_per_shape_or_per_depth() {
+    let ex = example("paper-fig2.json");
+    let per_shape = export(&ex, &Options::default());
+    let names = |g: &Glb| -> Vec<String> { g.json["materials"].as_array().unwrap().iter().map(|m| m["name"].as_str().unwrap().to_owned()).collect() };
+    let mut shape_names = names(&per_shape);
+    shape_names.sort();
+    assert_eq!(shape_names, ["greeble cube", "greeble cylinder", "greeble sphere"]);
+    let per_depth = export(&ex, &Options { materials: Materials::PerDepth, ..Options::default() });
+    assert_eq!(names(&per_depth).len(), 5);
+    assert_geometry_matches(&ex, &per_depth);
+}
+
+#[test]
+fn an_empty_scene_is_still_a_valid_file() {
+    let instances = greeble::Instances::new();
+    let scene = Scene { name: "empty", instances: &instances, origin_names: &[] };
+    let mut bytes = Vec::new();
+    gltf::write_glb(&scene, &Options::default(), &mut bytes).unwrap();
+    let glb = parse_glb(&bytes);
+    assert_eq!(glb.json["nodes"].as_array().unwrap().len(), 1);
+    assert!(glb.json.get("buffers").is_none_or(|b| b.as_array().unwrap().is_empty()));
+}
+
+#[test]
+fn the_maya_script_builds_the_core_placements() {
+    let ex = example("paper-fig2.json");
+    let mut script = Vec::new();
+    let count = greeble_gltf::maya::write_script(&ex.scene(), &mut script).unwrap();
+    let script = String::from_utf8(script).unwrap();
+    assert_eq!(count, 631);
+    assert!(script.contains("import maya.cmds as cmds"));
+    assert!(script.contains("def generate():"));
+    assert!(script.contains("cmds.polyCube(name=name, width=2, height=2, depth=2)"));
+    assert!(script.contains("cmds.polyCylinder(name=name, radius=1, height=2, axis=(0, 1, 0)"));
+    assert!(script.contains("cmds.polySphere(name=name, radius=1"));
+    assert!(script.contains("cmds.xform(node, matrix=matrix, worldSpace=True)"));
+    for d in 0..5 {
+        assert!(script.contains(&format!("name='depth_{d}'")));
+    }
+    // Parse every placement back: shape, depth group and the exact matrix.
+    let placed: Vec<(String, u32, Vec<f32>)> = script
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("_place('"))
+        .map(|rest| {
+            let (shape, rest) = rest.split_once('\'').unwrap();
+            let numbers = &rest[rest.find('[').unwrap() + 1..rest.find(']').unwrap()];
+            let matrix = numbers.split(", ").map(|v| v.parse::<f32>().unwrap()).collect();
+            let depth = rest[rest.rfind("depth[").unwrap() + 6..rest.rfind(']').unwrap()].parse().unwrap();
+            (shape.to_owned(), depth, matrix)
+        })
+        .collect();
+    let core: Vec<_> = ex.out.instances.iter_canonical().collect();
+    assert_eq!(placed.len(), core.len());
+    for ((shape, depth, matrix), p) in placed.iter().zip(&core) {
+        assert_eq!(shape, p.shape.name());
+        assert_eq!(*depth, p.depth);
+        assert_eq!(matrix.as_slice(), &p.transform.to_cols_array(), "full precision, bit for bit");
+    }
+    let _ = Shape::ALL;
+}

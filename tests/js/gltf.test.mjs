@@ -1,0 +1,95 @@
+// Exports every example in both glTF layouts with the `greeble` command,
+// validates each file with the Khronos glTF Validator, and reads it back
+// with an independent reader (glTF Transform) to check the instance count
+// and every world position against the core's placements.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, readdirSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import validator from 'gltf-validator';
+import { NodeIO } from '@gltf-transform/core';
+import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
+
+const root = resolve(import.meta.dirname, '../..');
+const greeble = process.env.GREEBLE_BIN ?? join(root, 'target/debug/greeble');
+const examples = join(root, 'assets/examples');
+const out = mkdtempSync(join(tmpdir(), 'greeble-gltf-'));
+const io = new NodeIO().registerExtensions(ALL_EXTENSIONS);
+
+function run(...args) {
+  return execFileSync(greeble, args, { encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] });
+}
+
+/** The core's world positions (matrix translations), as sorted strings. */
+function corePositions(file) {
+  const placements = JSON.parse(run('placements', file, '--json'));
+  return placements.map((p) => p.matrix.slice(12, 15));
+}
+
+/** Instance count and world positions as read by glTF Transform. */
+async function readBack(path) {
+  const doc = await io.read(path);
+  const positions = [];
+  for (const node of doc.getRoot().listNodes()) {
+    const instancing = node.getExtension('EXT_mesh_gpu_instancing');
+    if (instancing) {
+      const world = node.getWorldMatrix();
+      const t = instancing.getAttribute('TRANSLATION');
+      for (let i = 0; i < t.getCount(); i++) {
+        const [x, y, z] = t.getElement(i, []);
+        // Apply the instancing node's own world transform.
+        positions.push([
+          world[0] * x + world[4] * y + world[8] * z + world[12],
+          world[1] * x + world[5] * y + world[9] * z + world[13],
+          world[2] * x + world[6] * y + world[10] * z + world[14],
+        ]);
+      }
+    } else if (node.getExtras().index !== undefined) {
+      // A placement node (a sheared one holds its mesh in a child node).
+      assert.equal(typeof node.getExtras().greeble_node, 'string', 'placements name their graph node');
+      positions.push(node.getWorldTranslation());
+    }
+  }
+  return positions;
+}
+
+function sorted(points) {
+  return points.map((p) => p.map((v) => Math.round(v * 1e4) / 1e4 + 0)).map((p) => p.join(',')).sort();
+}
+
+for (const name of readdirSync(examples).filter((f) => f.endsWith('.json'))) {
+  const file = join(examples, name);
+  for (const layout of ['instanced', 'nodes']) {
+    test(`${name} (${layout}) is valid glTF and reads back the core's placements`, async () => {
+      const glb = join(out, `${name}.${layout}.glb`);
+      run('export', file, '-o', glb, '--layout', layout);
+      const report = await validator.validateBytes(new Uint8Array(readFileSync(glb)));
+      const problems = report.issues.messages.filter((m) => m.severity <= 1);
+      assert.equal(report.issues.numErrors, 0, JSON.stringify(problems, null, 1));
+      assert.equal(report.issues.numWarnings, 0, JSON.stringify(problems, null, 1));
+
+      const expected = corePositions(file);
+      const stats = JSON.parse(run('stats', file, '--json'));
+      const got = await readBack(glb);
+      assert.equal(got.length, stats.instances, 'instance count');
+      assert.equal(got.length, expected.length);
+      assert.deepEqual(sorted(got), sorted(expected), 'world positions');
+    });
+  }
+}
+
+test('.gltf with a separate .bin validates and reads back', async () => {
+  const file = join(examples, 'greebled-tower.json');
+  const gltf = join(out, 'tower.gltf');
+  run('export', file, '-o', gltf, '--colors', 'depth');
+  const report = await validator.validateBytes(new Uint8Array(readFileSync(gltf)), {
+    uri: 'tower.gltf',
+    externalResourceFunction: (uri) => Promise.resolve(new Uint8Array(readFileSync(join(out, decodeURIComponent(uri))))),
+  });
+  assert.equal(report.issues.numErrors, 0);
+  assert.equal(report.issues.numWarnings, 0);
+  const got = await readBack(gltf);
+  assert.equal(got.length, JSON.parse(run('stats', file, '--json')).instances);
+});
