@@ -1,0 +1,39 @@
+//! Times exporting the paper's Fig. 2 scaled to N placements, for
+//! `docs/performance.md`; run it under `/usr/bin/time -v` for peak memory:
+//!
+//! ```text
+//! cargo run --release -p greeble-gltf --example export_bench -- 1000000 glb /tmp/out.glb
+//! ```
+//! Formats: `glb` (instanced), `glb-nodes`, `maya`, or `none` (evaluate only,
+//! the memory baseline).
+
+use std::time::Instant;
+
+use greeble::{EvalOptions, paper};
+use greeble_gltf::Scene;
+use greeble_gltf::gltf::{Layout, Options, write_glb};
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let placements: u64 = args.first().and_then(|a| a.parse().ok()).unwrap_or(100_000);
+    let format = args.get(1).map_or("glb", String::as_str);
+    let path = args.get(2).map_or("/tmp/greeble-bench.glb", String::as_str);
+    let program = paper::fig2(paper::fig2_cubes_for(placements)).to_program().expect("valid");
+    let out = program.evaluate(&EvalOptions::default());
+    let names: Vec<String> = (0..program.nodes().len()).map(|i| format!("node{i}")).collect();
+    let scene = Scene { name: "fig2", instances: &out.instances, origin_names: &names };
+    let file = std::io::BufWriter::new(std::fs::File::create(path).expect("writable"));
+    let start = Instant::now();
+    let summary = match format {
+        "glb" => Some(write_glb(&scene, &Options::default(), file).expect("written")),
+        "glb-nodes" => Some(write_glb(&scene, &Options { layout: Layout::Nodes, ..Options::default() }, file).expect("written")),
+        "maya" => {
+            greeble_gltf::maya::write_script(&scene, file).expect("written");
+            None
+        }
+        _ => None,
+    };
+    let ms = start.elapsed().as_secs_f64() * 1e3;
+    let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
+    println!("{format}: {} placements, {ms:.0} ms, {:.1} MB file; {summary:?}", out.instances.len(), size as f64 / 1e6);
+}
