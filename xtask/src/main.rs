@@ -66,9 +66,28 @@ fn ensure_target(target: &str) -> Result {
     }
 }
 
+/// Installs Debian packages that are missing (as root, as on CI).
+fn ensure_apt_packages(packages: &[&str]) -> Result {
+    let missing: Vec<&str> = packages
+        .iter()
+        .copied()
+        .filter(|p| !Command::new("dpkg").args(["-s", p]).output().is_ok_and(|o| o.status.success()))
+        .collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    if Command::new("apt-get").arg("--version").output().is_err() {
+        return Err(format!("missing packages {missing:?} and no apt-get to install them"));
+    }
+    run("apt-get", &["update", "-qq"])?;
+    run("apt-get", &[&["install", "-y", "-qq", "--no-install-recommends"][..], &missing].concat())
+}
+
 fn test() -> Result {
     let cargo = cargo();
     ensure_target("wasm32-unknown-unknown")?;
+    // The renderer's tests draw on Mesa's software Vulkan (lavapipe) and GL (llvmpipe).
+    ensure_apt_packages(&["mesa-vulkan-drivers", "libvulkan1", "libegl1", "libgl1-mesa-dri"])?;
     run(&cargo, &["test", "--workspace", "--all-targets"])?;
     run(&cargo, &["test", "--workspace", "--doc"])?;
     // The web editor runs the core and the document in the browser.

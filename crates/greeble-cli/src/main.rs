@@ -45,6 +45,22 @@ enum Command {
         #[arg(long, value_enum, default_value_t = ColorsArg::Shape)]
         colors: ColorsArg,
     },
+    /// Render the placements offscreen to a PNG (any adapter wgpu finds: a GPU, or lavapipe).
+    Render {
+        file: PathBuf,
+        #[arg(short, long)]
+        output: PathBuf,
+        #[arg(long, default_value_t = 1280)]
+        width: u32,
+        #[arg(long, default_value_t = 720)]
+        height: u32,
+        /// yaw,pitch,distance (degrees, degrees, world units) around the scene's centre;
+        /// by default the camera frames the whole scene.
+        #[arg(long, value_parser = parse_camera, allow_hyphen_values = true)]
+        camera: Option<[f32; 3]>,
+        #[arg(long, value_enum, default_value_t = ColorsArg::Shape)]
+        colors: ColorsArg,
+    },
     /// Every placement in canonical (depth-first) order.
     Placements {
         file: PathBuf,
@@ -87,6 +103,7 @@ fn main() -> ExitCode {
         Command::Stats { file, json } => stats(&file, json),
         Command::Placements { file, json } => placements(&file, json),
         Command::Export { file, output, format, layout, colors } => export(&file, &output, format, layout, colors),
+        Command::Render { file, output, width, height, camera, colors } => render(&file, &output, [width, height], camera, colors),
     };
     match result {
         Ok(code) => code,
@@ -297,4 +314,43 @@ fn atomic_write<T>(path: &Path, write: impl FnOnce(&mut std::fs::File) -> std::i
         let _ = std::fs::remove_file(&temp);
         Failure(format!("cannot write {}: {e}", path.display()))
     })
+}
+
+fn parse_camera(text: &str) -> Result<[f32; 3], String> {
+    let parts: Vec<f32> = text.split(',').map(|p| p.trim().parse::<f32>()).collect::<Result<_, _>>().map_err(|e| format!("{e}"))?;
+    match parts.as_slice() {
+        [yaw, pitch, distance] if parts.iter().all(|v| v.is_finite()) && *distance > 0.0 => Ok([*yaw, *pitch, *distance]),
+        _ => Err("expected yaw,pitch,distance: three finite numbers, distance > 0".into()),
+    }
+}
+
+fn render(path: &Path, output: &Path, size: [u32; 2], camera: Option<[f32; 3]>, colors: ColorsArg) -> Result<ExitCode, Failure> {
+    use greeble_render::{ColorScheme, Offscreen, OrbitCamera, ViewStyle};
+    let compiled = compile(path)?;
+    let (out, _) = evaluate(&compiled);
+    let mut offscreen = Offscreen::new().map_err(|e| Failure(e.to_string()))?;
+    offscreen.update(&out.instances);
+    let bounds = out.instances.bounds().unwrap_or(greeble::Aabb { min: glam::Vec3::splat(-1.0), max: glam::Vec3::splat(1.0) });
+    let aspect = size[0] as f32 / size[1].max(1) as f32;
+    let view = match camera {
+        Some([yaw, pitch, distance]) => OrbitCamera::new(bounds.centre(), yaw.to_radians(), pitch.to_radians(), distance),
+        None => {
+            let mut c = OrbitCamera::default();
+            c.frame(&bounds, aspect);
+            c
+        }
+    };
+    let style = ViewStyle { colors: match colors { ColorsArg::Shape => ColorScheme::Shape, ColorsArg::Depth => ColorScheme::Depth }, ..ViewStyle::default() };
+    let pixels = offscreen.render(&view, size[0], size[1], &style).map_err(|e| Failure(e.to_string()))?;
+    atomic_write(output, |file| {
+        let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), size[0], size[1]);
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+        let mut writer = encoder.write_header().map_err(std::io::Error::other)?;
+        writer.write_image_data(&pixels).map_err(std::io::Error::other)?;
+        writer.finish().map_err(std::io::Error::other)
+    })?;
+    eprintln!("greeble: rendered {} instances to {} on {}", out.instances.len(), output.display(), offscreen.adapter());
+    Ok(ExitCode::SUCCESS)
 }

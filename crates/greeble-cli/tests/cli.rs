@@ -173,3 +173,28 @@ fn export_writes_each_format_and_never_leaves_half_a_file() {
     let leftovers: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).filter(|n| n.contains(".tmp")).collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
 }
+
+#[test]
+fn render_writes_a_png_or_says_there_is_no_adapter() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_path = dir.path().join("fig2.png");
+    let src = example("paper-fig2.json");
+    let out = greeble(&["render", src.to_str().unwrap(), "-o", out_path.to_str().unwrap(), "--width", "160", "--height", "90", "--camera", "30,-10,6"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let png = std::fs::read(&out_path).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    assert_eq!(u32::from_be_bytes(png[16..20].try_into().unwrap()), 160);
+    assert_eq!(u32::from_be_bytes(png[20..24].try_into().unwrap()), 90);
+    // A backend this machine cannot have: a clear one-line error, no file.
+    let none = dir.path().join("none.png");
+    let out = Command::new(env!("CARGO_BIN_EXE_greeble"))
+        .args(["render", src.to_str().unwrap(), "-o", none.to_str().unwrap()])
+        .env("WGPU_BACKEND", "dx12")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("no graphics adapter found"), "{}", stderr(&out));
+    assert!(!none.exists());
+    let bad = greeble(&["render", src.to_str().unwrap(), "-o", none.to_str().unwrap(), "--camera", "1,2"]);
+    assert_eq!(bad.status.code(), Some(2), "clap reports a malformed --camera");
+}

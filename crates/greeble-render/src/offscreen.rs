@@ -1,0 +1,179 @@
+//! Rendering without a window: a device of its own, a colour target (with
+//! MSAA where the adapter supports it), and read-back to RGBA8 pixels. Used
+//! by `greeble render`, the image tests and the benchmarks.
+
+use greeble::Instances;
+
+use crate::camera::OrbitCamera;
+use crate::renderer::{BACKGROUND, Renderer, TargetFormat, UploadStats, ViewStyle};
+
+/// Why offscreen rendering could not start.
+#[derive(Debug)]
+pub enum RenderError {
+    /// No GPU or software adapter at all.
+    NoAdapter(String),
+    Device(String),
+    InvalidSize { width: u32, height: u32, max: u32 },
+}
+
+impl std::fmt::Display for RenderError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RenderError::NoAdapter(e) => write!(
+                f,
+                "no graphics adapter found ({e}); install a Vulkan or OpenGL driver (Mesa's lavapipe or llvmpipe works without a GPU)"
+            ),
+            RenderError::Device(e) => write!(f, "the graphics device could not be opened: {e}"),
+            RenderError::InvalidSize { width, height, max } => write!(f, "image size {width}x{height} is outside 1..{max}"),
+        }
+    }
+}
+
+impl std::error::Error for RenderError {}
+
+/// The colour format of offscreen images (sRGB-encoded RGBA8).
+pub const OFFSCREEN_COLOR: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// The depth format of every Greeble pass (eframe's `depth_buffer = 24` is the same).
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
+
+fn request_adapter(backends: wgpu::Backends) -> Result<wgpu::Adapter, RenderError> {
+    let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+    descriptor.backends = backends;
+    let instance = wgpu::Instance::new(descriptor);
+    pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+        power_preference: wgpu::PowerPreference::HighPerformance,
+        force_fallback_adapter: false,
+        compatible_surface: None,
+        apply_limit_buckets: false,
+    }))
+    .map_err(|e| RenderError::NoAdapter(e.to_string()))
+}
+
+/// An offscreen device and renderer.
+pub struct Offscreen {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    adapter_info: wgpu::AdapterInfo,
+    renderer: Renderer,
+}
+
+impl Offscreen {
+    /// Opens the default adapter (any backend wgpu finds, software included).
+    pub fn new() -> Result<Offscreen, RenderError> {
+        // WGPU_BACKEND (vulkan, gl, ...) picks a backend. By default the
+        // primary ones (Vulkan, Metal, DX12) are tried first and GL only if
+        // they have no adapter: probing GL talks to the windowing system.
+        let adapter = match wgpu::Backends::from_env() {
+            Some(backends) => request_adapter(backends),
+            None => request_adapter(wgpu::Backends::PRIMARY).or_else(|_| request_adapter(wgpu::Backends::GL)),
+        }?;
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("greeble offscreen"),
+            required_limits: wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits()),
+            ..Default::default()
+        }))
+        .map_err(|e| RenderError::Device(e.to_string()))?;
+        let samples = if adapter.get_texture_format_features(OFFSCREEN_COLOR).flags.sample_count_supported(4) { 4 } else { 1 };
+        let renderer = Renderer::new(&device, TargetFormat { color: OFFSCREEN_COLOR, depth: DEPTH_FORMAT, samples });
+        Ok(Offscreen { device, queue, adapter_info: adapter.get_info(), renderer })
+    }
+
+    /// The adapter's name and backend, for reports.
+    pub fn adapter(&self) -> String {
+        format!("{} ({:?})", self.adapter_info.name, self.adapter_info.backend)
+    }
+
+    pub fn renderer(&self) -> &Renderer {
+        &self.renderer
+    }
+
+    /// Uploads instances (see [`Renderer::update_instances`]), waiting for the GPU.
+    pub fn update(&mut self, instances: &Instances) -> UploadStats {
+        let stats = self.renderer.update_instances(&self.device, &self.queue, instances);
+        self.queue.submit([]);
+        let _ = self.device.poll(wgpu::PollType::wait_indefinitely());
+        stats
+    }
+
+    /// Renders a frame and reads it back as tightly packed RGBA8 rows (sRGB).
+    pub fn render(&mut self, camera: &OrbitCamera, width: u32, height: u32, style: &ViewStyle) -> Result<Vec<u8>, RenderError> {
+        let max = self.device.limits().max_texture_dimension_2d;
+        if width == 0 || height == 0 || width > max || height > max {
+            return Err(RenderError::InvalidSize { width, height, max });
+        }
+        let target = self.renderer.target();
+        let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
+        let texture = |format, samples, usage| {
+            self.device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some("greeble offscreen"),
+                    size,
+                    mip_level_count: 1,
+                    sample_count: samples,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage,
+                    view_formats: &[],
+                })
+        };
+        let resolved = texture(target.color, 1, wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC);
+        let resolved_view = resolved.create_view(&Default::default());
+        let msaa = (target.samples > 1).then(|| texture(target.color, target.samples, wgpu::TextureUsages::RENDER_ATTACHMENT));
+        let msaa_view = msaa.as_ref().map(|t| t.create_view(&Default::default()));
+        let depth = texture(target.depth, target.samples, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let depth_view = depth.create_view(&Default::default());
+        self.renderer.prepare(&self.queue, camera, [width, height], style);
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        {
+            let (view, resolve_target) = match &msaa_view {
+                Some(msaa) => (msaa, Some(&resolved_view)),
+                None => (&resolved_view, None),
+            };
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("greeble offscreen"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target,
+                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(BACKGROUND), store: wgpu::StoreOp::Store },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &depth_view,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    stencil_ops: None,
+                }),
+                ..Default::default()
+            });
+            self.renderer.paint(&mut pass);
+        }
+        // Rows are copied at 256-byte strides, then packed.
+        let row = width * 4;
+        let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("greeble readback"),
+            size: (padded * height) as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        encoder.copy_texture_to_buffer(
+            resolved.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &readback,
+                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: Some(height) },
+            },
+            size,
+        );
+        self.queue.submit([encoder.finish()]);
+        let slice = readback.slice(..);
+        slice.map_async(wgpu::MapMode::Read, |_| {});
+        self.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Device(e.to_string()))?;
+        let mapped = slice.get_mapped_range().map_err(|e| RenderError::Device(e.to_string()))?;
+        let mut pixels = Vec::with_capacity((row * height) as usize);
+        for y in 0..height as usize {
+            pixels.extend_from_slice(&mapped[y * padded as usize..y * padded as usize + row as usize]);
+        }
+        drop(mapped);
+        readback.unmap();
+        Ok(pixels)
+    }
+}

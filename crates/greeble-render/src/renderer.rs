@@ -1,0 +1,451 @@
+//! The instanced renderer: GPU resources for the primitives and the
+//! instances, and the draw calls, recorded into a render pass someone else
+//! owns (the editor's egui paint callback, or [`crate::Offscreen`]).
+//!
+//! Per shape there is one vertex and index buffer per level of detail, and
+//! two instance buffers (world matrices, and origin/depth), uploaded straight
+//! from the core's per-shape [`greeble::ShapeBatch`] bytes. A frame is one
+//! uniform upload and one instanced draw per shape, plus the ground grid.
+
+use glam::{Mat4, Vec3};
+use greeble::{Aabb, Instances, Mesh, Shape, Tessellation};
+use wgpu::util::DeviceExt;
+
+use crate::camera::OrbitCamera;
+
+/// The formats of the pass the renderer draws into.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TargetFormat {
+    pub color: wgpu::TextureFormat,
+    pub depth: wgpu::TextureFormat,
+    /// MSAA sample count of the pass (1 = none).
+    pub samples: u32,
+}
+
+/// How instances are coloured.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ColorScheme {
+    #[default]
+    Shape,
+    Depth,
+}
+
+/// What a frame shows besides the instances themselves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ViewStyle {
+    pub colors: ColorScheme,
+    /// Instances made by this program-node origin are drawn in the highlight colour.
+    pub highlight: Option<u32>,
+    pub grid: bool,
+}
+
+impl Default for ViewStyle {
+    fn default() -> Self {
+        ViewStyle { colors: ColorScheme::Shape, highlight: None, grid: true }
+    }
+}
+
+/// The background colour the renderer is designed against (linear RGB).
+pub const BACKGROUND: wgpu::Color = wgpu::Color { r: 0.045, g: 0.05, b: 0.06, a: 1.0 };
+
+/// Segment counts of the levels of detail of cylinders and spheres, coarse to fine.
+pub const LOD_TESSELLATIONS: [Tessellation; 3] = [
+    Tessellation { segments: 8, rings: 5 },
+    Tessellation { segments: 16, rings: 9 },
+    Tessellation { segments: 32, rings: 16 },
+];
+
+/// Projected radii (in pixels) above which the next finer level is used.
+const LOD_PIXEL_THRESHOLDS: [f32; 2] = [6.0, 28.0];
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct FrameUniform {
+    view_proj: [[f32; 4]; 4],
+    eye: [f32; 4],
+    key_dir: [f32; 4],
+    fill_dir: [f32; 4],
+    params: [f32; 4],
+    params2: [f32; 4],
+    shape_colours: [[f32; 4]; 3],
+    depth_colours: [[f32; 4]; 8],
+    highlight_colour: [f32; 4],
+    grid_colour: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Vertex {
+    position: [f32; 3],
+    normal: [f32; 3],
+}
+
+struct GpuMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+}
+
+/// One shape's instance buffers and what was last uploaded to them.
+struct InstanceBuffers {
+    transforms: Option<wgpu::Buffer>,
+    info: Option<wgpu::Buffer>,
+    /// Capacity in instances.
+    capacity: usize,
+    count: usize,
+    /// A hash of the uploaded bytes, to skip uploads of unchanged batches.
+    content: u64,
+    /// A typical instance's world half-extent, for choosing the level of detail.
+    typical_radius: f32,
+}
+
+/// Counts of what the last [`Renderer::update_instances`] did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct UploadStats {
+    pub uploaded_bytes: u64,
+    pub reallocations: u32,
+    pub skipped_shapes: u32,
+}
+
+/// The renderer. Create one per device and target format.
+pub struct Renderer {
+    target: TargetFormat,
+    instance_pipeline: wgpu::RenderPipeline,
+    grid_pipeline: wgpu::RenderPipeline,
+    frame_buffer: wgpu::Buffer,
+    frame_bind_group: wgpu::BindGroup,
+    draw_bind_groups: [wgpu::BindGroup; Shape::COUNT],
+    /// Per shape, per level of detail (the cube has one).
+    meshes: [Vec<GpuMesh>; Shape::COUNT],
+    instances: [InstanceBuffers; Shape::COUNT],
+    bounds: Option<Aabb>,
+    /// The level of detail drawn per shape in the last prepared frame.
+    lods: [usize; Shape::COUNT],
+}
+
+/// The WGSL source of the renderer's shaders.
+pub const SHADER_SOURCE: &str = include_str!("shader.wgsl");
+
+impl Renderer {
+    pub fn new(device: &wgpu::Device, target: TargetFormat) -> Renderer {
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("greeble shader"),
+            source: wgpu::ShaderSource::Wgsl(SHADER_SOURCE.into()),
+        });
+        let uniform_layout = |label| {
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some(label),
+                entries: &[wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+                    count: None,
+                }],
+            })
+        };
+        let frame_layout = uniform_layout("greeble frame");
+        let draw_layout = uniform_layout("greeble draw");
+        let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("greeble frame uniform"),
+            size: std::mem::size_of::<FrameUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("greeble frame"),
+            layout: &frame_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() }],
+        });
+        let draw_bind_groups = Shape::ALL.map(|shape| {
+            let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("greeble draw uniform"),
+                contents: bytemuck::cast_slice(&[shape.index() as u32, 0, 0, 0]),
+                usage: wgpu::BufferUsages::UNIFORM,
+            });
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("greeble draw"),
+                layout: &draw_layout,
+                entries: &[wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }],
+            })
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("greeble"),
+            bind_group_layouts: &[Some(&frame_layout), Some(&draw_layout)],
+            ..Default::default()
+        });
+        let depth = |write: bool| wgpu::DepthStencilState {
+            format: target.depth,
+            depth_write_enabled: Some(write),
+            depth_compare: Some(wgpu::CompareFunction::LessEqual),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        };
+        let multisample = wgpu::MultisampleState { count: target.samples, mask: !0, alpha_to_coverage_enabled: false };
+        let vertex_layouts = [
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<Vertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+            }),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: 64,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &wgpu::vertex_attr_array![2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4],
+            }),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: 8,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &wgpu::vertex_attr_array![6 => Uint32x2],
+            }),
+        ];
+        let instance_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("greeble instances"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_instance"),
+                compilation_options: Default::default(),
+                buffers: &vertex_layouts,
+            },
+            primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+            depth_stencil: Some(depth(true)),
+            multisample,
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_instance"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState { format: target.color, blend: None, write_mask: wgpu::ColorWrites::ALL })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let grid_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("greeble grid"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState { module: &shader, entry_point: Some("vs_grid"), compilation_options: Default::default(), buffers: &[] },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(depth(false)),
+            multisample,
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_grid"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: target.color,
+                    blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let upload = |mesh: &Mesh| {
+            let vertices: Vec<Vertex> = mesh.positions.iter().zip(&mesh.normals).map(|(p, n)| Vertex { position: *p, normal: *n }).collect();
+            GpuMesh {
+                vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("greeble mesh vertices"),
+                    contents: bytemuck::cast_slice(&vertices),
+                    usage: wgpu::BufferUsages::VERTEX,
+                }),
+                indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("greeble mesh indices"),
+                    contents: bytemuck::cast_slice(&mesh.indices),
+                    usage: wgpu::BufferUsages::INDEX,
+                }),
+                index_count: mesh.indices.len() as u32,
+            }
+        };
+        let meshes = Shape::ALL.map(|shape| match shape {
+            Shape::Cube => vec![upload(&Mesh::primitive(shape, Tessellation::EXPORT))],
+            _ => LOD_TESSELLATIONS.iter().map(|t| upload(&Mesh::primitive(shape, *t))).collect(),
+        });
+        Renderer {
+            target,
+            instance_pipeline,
+            grid_pipeline,
+            frame_buffer,
+            frame_bind_group,
+            draw_bind_groups,
+            meshes,
+            instances: std::array::from_fn(|_| InstanceBuffers {
+                transforms: None,
+                info: None,
+                capacity: 0,
+                count: 0,
+                content: 0,
+                typical_radius: 0.0,
+            }),
+            bounds: None,
+            lods: [0; Shape::COUNT],
+        }
+    }
+
+    pub fn target(&self) -> TargetFormat {
+        self.target
+    }
+
+    /// The bounds of the uploaded instances (for framing the camera).
+    pub fn bounds(&self) -> Option<Aabb> {
+        self.bounds
+    }
+
+    /// How many instances of each shape are uploaded.
+    pub fn instance_counts(&self) -> [usize; Shape::COUNT] {
+        self.instances.each_ref().map(|b| b.count)
+    }
+
+    /// The level of detail each shape was drawn with in the last frame (0 coarsest).
+    pub fn lods(&self) -> [usize; Shape::COUNT] {
+        self.lods
+    }
+
+    /// Uploads the instances. Shapes whose bytes did not change are skipped;
+    /// buffers grow geometrically and are reused when they are big enough.
+    pub fn update_instances(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, instances: &Instances) -> UploadStats {
+        let mut stats = UploadStats::default();
+        self.bounds = instances.bounds();
+        for shape in Shape::ALL {
+            let batch = instances.batch(shape);
+            let slot = &mut self.instances[shape.index()];
+            let transforms = batch.transform_bytes();
+            let info: &[u8] = bytemuck::cast_slice(batch.info());
+            let content = content_hash(transforms, info);
+            if slot.count == batch.len() && slot.content == content && (batch.is_empty() || slot.transforms.is_some()) {
+                stats.skipped_shapes += 1;
+                continue;
+            }
+            if batch.len() > slot.capacity {
+                let capacity = batch.len().next_power_of_two().max(1024);
+                let buffer = |label, stride: usize| {
+                    device.create_buffer(&wgpu::BufferDescriptor {
+                        label: Some(label),
+                        size: (capacity * stride) as u64,
+                        usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                        mapped_at_creation: false,
+                    })
+                };
+                slot.transforms = Some(buffer("greeble instance transforms", 64));
+                slot.info = Some(buffer("greeble instance info", 8));
+                slot.capacity = capacity;
+                stats.reallocations += 1;
+            }
+            if let (Some(t), Some(i)) = (&slot.transforms, &slot.info)
+                && !batch.is_empty()
+            {
+                queue.write_buffer(t, 0, transforms);
+                queue.write_buffer(i, 0, info);
+                stats.uploaded_bytes += (transforms.len() + info.len()) as u64;
+            }
+            slot.count = batch.len();
+            slot.content = content;
+            slot.typical_radius = typical_radius(batch.transforms());
+        }
+        stats
+    }
+
+    /// Uploads the frame's uniforms: camera, style, and the grid under the scene.
+    pub fn prepare(&mut self, queue: &wgpu::Queue, camera: &OrbitCamera, viewport: [u32; 2], style: &ViewStyle) {
+        let aspect = viewport[0].max(1) as f32 / viewport[1].max(1) as f32;
+        let bounds = self.bounds.unwrap_or(Aabb { min: Vec3::splat(-1.0), max: Vec3::splat(1.0) });
+        let radius = (bounds.extent().length() * 0.5).max(1e-3);
+        // Far enough for the grid, which reaches well past the scene.
+        let scene_radius = radius + camera.target.distance(bounds.centre()) + radius * 3.0;
+        let view_proj: Mat4 = camera.view_projection(aspect, scene_radius);
+        let eye = camera.eye();
+        let grid_spacing = 10f32.powf((radius * 0.5).log10().floor());
+        let srgb_in_shader = !self.target.color.is_srgb();
+        let uniform = FrameUniform {
+            view_proj: view_proj.to_cols_array_2d(),
+            eye: eye.extend(1.0).to_array(),
+            key_dir: Vec3::new(0.45, 0.8, 0.35).normalize().extend(0.0).to_array(),
+            fill_dir: Vec3::new(-0.6, 0.25, -0.5).normalize().extend(0.0).to_array(),
+            params: [
+                (style.colors == ColorScheme::Depth) as u32 as f32,
+                srgb_in_shader as u32 as f32,
+                bounds.min.y,
+                grid_spacing,
+            ],
+            params2: [
+                if style.grid { (radius * 4.0).max(bounds.centre().length() + radius * 2.0) } else { 0.0 },
+                style.highlight.map_or(0.0, |o| o as f32 + 1.0),
+                0.0,
+                0.0,
+            ],
+            shape_colours: [[0.78, 0.42, 0.16, 1.0], [0.22, 0.50, 0.78, 1.0], [0.85, 0.84, 0.78, 1.0]],
+            depth_colours: [
+                [0.80, 0.80, 0.80, 1.0],
+                [0.85, 0.45, 0.15, 1.0],
+                [0.20, 0.55, 0.80, 1.0],
+                [0.35, 0.70, 0.30, 1.0],
+                [0.80, 0.25, 0.35, 1.0],
+                [0.60, 0.40, 0.80, 1.0],
+                [0.90, 0.75, 0.20, 1.0],
+                [0.25, 0.75, 0.70, 1.0],
+            ],
+            highlight_colour: [1.0, 0.85, 0.1, 1.0],
+            grid_colour: [0.55, 0.6, 0.65, 1.0],
+        };
+        queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniform));
+        // Choose each shape's level of detail from a typical instance's projected size.
+        let pixels_per_unit = viewport[1] as f32 * 0.5 / (camera.fov_y * 0.5).tan();
+        let distance = eye.distance(bounds.centre()).max(1e-3);
+        for shape in Shape::ALL {
+            let levels = self.meshes[shape.index()].len();
+            let projected = self.instances[shape.index()].typical_radius * pixels_per_unit / distance;
+            let lod = LOD_PIXEL_THRESHOLDS.iter().filter(|&&t| projected > t).count();
+            self.lods[shape.index()] = lod.min(levels - 1);
+        }
+    }
+
+    /// Records the draws into a pass of [`Renderer::target`]'s formats.
+    pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
+        pass.set_pipeline(&self.instance_pipeline);
+        pass.set_bind_group(0, &self.frame_bind_group, &[]);
+        for shape in Shape::ALL {
+            let slot = &self.instances[shape.index()];
+            let (Some(transforms), Some(info)) = (&slot.transforms, &slot.info) else { continue };
+            if slot.count == 0 {
+                continue;
+            }
+            let mesh = &self.meshes[shape.index()][self.lods[shape.index()]];
+            pass.set_bind_group(1, &self.draw_bind_groups[shape.index()], &[]);
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_vertex_buffer(1, transforms.slice(..));
+            pass.set_vertex_buffer(2, info.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.index_count, 0, 0..slot.count as u32);
+        }
+        pass.set_pipeline(&self.grid_pipeline);
+        pass.set_bind_group(1, &self.draw_bind_groups[0], &[]);
+        pass.draw(0..6, 0..1);
+    }
+}
+
+/// A fast 64-bit hash of the uploaded bytes (8 bytes per step).
+fn content_hash(a: &[u8], b: &[u8]) -> u64 {
+    let mut h = 0x9E37_79B9_7F4A_7C15u64 ^ (a.len() as u64) ^ ((b.len() as u64) << 32);
+    for bytes in [a, b] {
+        let mut chunks = bytes.chunks_exact(8);
+        for c in &mut chunks {
+            h = (h ^ u64::from_le_bytes(c.try_into().expect("8 bytes"))).wrapping_mul(0x0000_0100_0000_01B3).rotate_left(29);
+        }
+        for &byte in chunks.remainder() {
+            h = (h ^ byte as u64).wrapping_mul(0x0000_0100_0000_01B3);
+        }
+    }
+    h
+}
+
+/// The half-extent that decides a shape's level of detail: the largest over
+/// the first 64 instances (the canonical order puts the big, shallow ones
+/// first) and a sample of up to 256 more, so that a few large instances are
+/// drawn smooth while a million tiny ones stay coarse. Sampling keeps this
+/// off the per-instance path.
+fn typical_radius(transforms: &[Mat4]) -> f32 {
+    let step = (transforms.len() / 256).max(1);
+    let head = transforms.iter().take(64);
+    let sample = transforms.iter().step_by(step);
+    head.chain(sample)
+        .map(|m| m.x_axis.truncate().length().max(m.y_axis.truncate().length()).max(m.z_axis.truncate().length()))
+        .fold(0.0, f32::max)
+}

@@ -1,0 +1,127 @@
+// Greeble's instanced primitives and ground grid. One WGSL source for every
+// backend (Vulkan, GL/WebGL2, WebGPU): instance data arrives as vertex
+// attributes (step mode instance), never storage buffers, which WebGL2 lacks.
+
+struct Frame {
+    view_proj: mat4x4<f32>,
+    eye: vec4<f32>,
+    // Unit directions towards the key and fill lights.
+    key_dir: vec4<f32>,
+    fill_dir: vec4<f32>,
+    // x: colour by depth (1) or shape (0); y: encode to sRGB in the shader (1)
+    // because the target is not an sRGB format; z: grid height; w: grid spacing.
+    params: vec4<f32>,
+    // x: grid half-extent; y: the highlighted origin + 1 (0: none).
+    params2: vec4<f32>,
+    shape_colours: array<vec4<f32>, 3>,
+    depth_colours: array<vec4<f32>, 8>,
+    highlight_colour: vec4<f32>,
+    grid_colour: vec4<f32>,
+};
+
+struct Draw {
+    // x: the shape index (0 cube, 1 cylinder, 2 sphere).
+    shape: vec4<u32>,
+};
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+@group(1) @binding(0) var<uniform> draw: Draw;
+
+struct InstanceIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) m0: vec4<f32>,
+    @location(3) m1: vec4<f32>,
+    @location(4) m2: vec4<f32>,
+    @location(5) m3: vec4<f32>,
+    // x: origin (the program node that made it), y: depth.
+    @location(6) info: vec2<u32>,
+};
+
+struct InstanceOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) normal: vec3<f32>,
+    @location(1) @interpolate(flat) colour: vec4<f32>,
+    @location(2) world: vec3<f32>,
+};
+
+@vertex
+fn vs_instance(v: InstanceIn) -> InstanceOut {
+    let world = v.m0 * v.position.x + v.m1 * v.position.y + v.m2 * v.position.z + v.m3;
+    // The normal matrix is the cofactor matrix of the 3x3 part: correct under
+    // non-uniform scale and shear, with no inverse.
+    let a = v.m0.xyz;
+    let b = v.m1.xyz;
+    let c = v.m2.xyz;
+    let n = cross(b, c) * v.normal.x + cross(c, a) * v.normal.y + cross(a, b) * v.normal.z;
+    var out: InstanceOut;
+    out.clip = frame.view_proj * world;
+    out.normal = n * sign(dot(a, cross(b, c)));
+    out.world = world.xyz;
+    var colour = frame.shape_colours[min(draw.shape.x, 2u)];
+    if frame.params.x > 0.5 {
+        colour = frame.depth_colours[v.info.y % 8u];
+    }
+    if f32(v.info.x) + 1.0 == frame.params2.y {
+        colour = frame.highlight_colour;
+    }
+    out.colour = colour;
+    return out;
+}
+
+fn encode(linear: vec3<f32>) -> vec3<f32> {
+    if frame.params.y < 0.5 {
+        return linear;
+    }
+    let low = linear * 12.92;
+    let high = 1.055 * pow(linear, vec3<f32>(1.0 / 2.4)) - 0.055;
+    return select(high, low, linear <= vec3<f32>(0.0031308));
+}
+
+@fragment
+fn fs_instance(in: InstanceOut) -> @location(0) vec4<f32> {
+    let n = normalize(in.normal);
+    let key = max(dot(n, frame.key_dir.xyz), 0.0) * 0.85;
+    let fill = max(dot(n, frame.fill_dir.xyz), 0.0) * 0.3;
+    // A hemisphere ambient: sky from above, warm bounce from below.
+    let sky = mix(vec3<f32>(0.10, 0.09, 0.08), vec3<f32>(0.22, 0.25, 0.30), n.y * 0.5 + 0.5);
+    let lit = in.colour.rgb * (sky + vec3<f32>(key + fill));
+    return vec4<f32>(encode(lit), 1.0);
+}
+
+struct GridOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+};
+
+@vertex
+fn vs_grid(@builtin(vertex_index) index: u32) -> GridOut {
+    var corners = array<vec2<f32>, 6>(
+        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
+        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
+    );
+    let c = corners[index] * frame.params2.x;
+    let world = vec3<f32>(c.x, frame.params.z, c.y);
+    var out: GridOut;
+    out.clip = frame.view_proj * vec4<f32>(world, 1.0);
+    out.world = world;
+    return out;
+}
+
+@fragment
+fn fs_grid(in: GridOut) -> @location(0) vec4<f32> {
+    let coord = in.world.xz / frame.params.w;
+    let width = fwidth(coord);
+    let lines = abs(fract(coord - 0.5) - 0.5) / max(width, vec2<f32>(1e-6));
+    let line = 1.0 - min(min(lines.x, lines.y), 1.0);
+    // Major lines every 10 cells.
+    let major_coord = coord / 10.0;
+    let major_lines = abs(fract(major_coord - 0.5) - 0.5) / max(fwidth(major_coord), vec2<f32>(1e-6));
+    let major = 1.0 - min(min(major_lines.x, major_lines.y), 1.0);
+    let fade = 1.0 - smoothstep(0.6, 1.0, length(in.world.xz) / frame.params2.x);
+    let alpha = max(line * 0.35, major * 0.7) * fade * frame.grid_colour.a;
+    if alpha <= 0.002 {
+        discard;
+    }
+    return vec4<f32>(encode(frame.grid_colour.rgb), alpha);
+}

@@ -1,0 +1,144 @@
+//! Image tests in the style of the wgpu examples: each example document is
+//! rendered offscreen at a small size and compared with a reviewed reference
+//! PNG in `tests/reference/`, with a tolerance that absorbs rasteriser noise
+//! (a few pixels along edges) but not a missing, moved or turned part.
+//!
+//! `UPDATE_REFERENCES=1 cargo test -p greeble-render --test images` rewrites
+//! the references; look at them before committing.
+
+use std::path::{Path, PathBuf};
+
+use greeble_graph::Document;
+use greeble_render::{ColorScheme, Offscreen, OrbitCamera, ViewStyle};
+
+const WIDTH: u32 = 320;
+const HEIGHT: u32 = 180;
+
+fn examples() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/examples")
+}
+
+fn load(name: &str) -> Document {
+    Document::from_json(&std::fs::read_to_string(examples().join(name)).unwrap()).unwrap()
+}
+
+/// Renders a document framed from a fixed angle.
+fn render(offscreen: &mut Offscreen, doc: &Document, colors: ColorScheme) -> Vec<u8> {
+    let out = doc.compile().unwrap().evaluate();
+    offscreen.update(&out.instances);
+    let mut camera = OrbitCamera::new(glam::Vec3::ZERO, 35f32.to_radians(), 25f32.to_radians(), 1.0);
+    camera.frame(&out.instances.bounds().unwrap(), WIDTH as f32 / HEIGHT as f32);
+    offscreen.render(&camera, WIDTH, HEIGHT, &ViewStyle { colors, ..ViewStyle::default() }).unwrap()
+}
+
+fn read_png(path: &Path) -> Vec<u8> {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))));
+    let mut reader = decoder.read_info().unwrap();
+    let mut pixels = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut pixels).unwrap();
+    assert_eq!((info.width, info.height), (WIDTH, HEIGHT));
+    pixels.truncate(info.buffer_size());
+    pixels
+}
+
+fn write_png(path: &Path, pixels: &[u8]) {
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(std::fs::File::create(path).unwrap()), WIDTH, HEIGHT);
+    encoder.set_color(png::ColorType::Rgba);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.write_header().unwrap().write_image_data(pixels).unwrap();
+}
+
+/// The share of pixels whose largest channel difference exceeds 40 levels.
+fn differing_share(a: &[u8], b: &[u8]) -> f64 {
+    let differing = a.chunks(4).zip(b.chunks(4)).filter(|(p, q)| p.iter().zip(q.iter()).any(|(x, y)| x.abs_diff(*y) > 40)).count();
+    differing as f64 / (a.len() / 4) as f64
+}
+
+/// More than this share of differing pixels fails: about 58 pixels of a
+/// 320x180 image, room for rasteriser differences along edges (Vulkan and GL
+/// differ in a few), but less than the smallest part the tests remove.
+const TOLERANCE: f64 = 0.001;
+
+fn compare_with_reference(name: &str, colors: ColorScheme, offscreen: &mut Offscreen) {
+    let pixels = render(offscreen, &load(name), colors);
+    let reference = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference").join(name.replace(".json", ".png"));
+    if std::env::var_os("UPDATE_REFERENCES").is_some() {
+        write_png(&reference, &pixels);
+        return;
+    }
+    let expected = read_png(&reference);
+    let share = differing_share(&pixels, &expected);
+    if share > TOLERANCE {
+        let actual = std::env::temp_dir().join(name.replace(".json", ".actual.png"));
+        write_png(&actual, &pixels);
+        panic!("{name}: {:.2}% of pixels differ from {} (wrote {})", share * 100.0, reference.display(), actual.display());
+    }
+}
+
+#[test]
+fn examples_match_their_references() {
+    let mut offscreen = Offscreen::new().expect("an adapter (lavapipe in CI; `cargo xtask test` installs it)");
+    for name in ["paper-fig2.json", "paper-fig3.json", "scifi-panel.json", "greebled-tower.json", "railing.json"] {
+        compare_with_reference(name, ColorScheme::Shape, &mut offscreen);
+    }
+}
+
+#[test]
+fn the_comparison_catches_missing_moved_and_turned_parts() {
+    let mut offscreen = Offscreen::new().expect("an adapter");
+    let original = load("paper-fig2.json");
+    let reference = render(&mut offscreen, &original, ColorScheme::Shape);
+    let mut missing = original.clone();
+    // A missing part: the second branch's cylinders are unwired.
+    missing.graph.wires.retain(|w| w.to != "second-cylinder");
+    // A moved part: the cube loop moves up the trunk.
+    let mut moved = original.clone();
+    set_selection(&mut moved, "cubes", greeble_graph::SelectionParam::CylinderLoop { n: 6.0.into(), h: 0.3.into() });
+    // A turned part: the cubes are turned (another up) on the same points.
+    let mut turned = original.clone();
+    if let greeble_graph::NodeKind::Detail(detail) = &mut node(&mut turned, "cubes").kind {
+        detail.up = greeble_graph::Vec3Param::new(0.0, 0.0, 1.0);
+    }
+    for (what, doc) in [("missing", missing), ("moved", moved), ("turned", turned)] {
+        let share = differing_share(&render(&mut offscreen, &doc, ColorScheme::Shape), &reference);
+        assert!(share > TOLERANCE * 2.0, "a {what} part changes only {:.2}% of pixels", share * 100.0);
+    }
+}
+
+fn node<'a>(doc: &'a mut Document, id: &str) -> &'a mut greeble_graph::Node {
+    doc.graph.nodes.iter_mut().find(|n| n.id == id).unwrap()
+}
+
+fn set_selection(doc: &mut Document, id: &str, selection: greeble_graph::SelectionParam) {
+    if let greeble_graph::NodeKind::Detail(detail) = &mut node(doc, id).kind {
+        detail.selection = selection;
+    }
+}
+
+#[test]
+fn the_same_input_renders_the_same_bytes() {
+    let mut offscreen = Offscreen::new().expect("an adapter");
+    let doc = load("greebled-tower.json");
+    let a = render(&mut offscreen, &doc, ColorScheme::Depth);
+    let b = render(&mut offscreen, &doc, ColorScheme::Depth);
+    assert_eq!(a, b);
+    // Something was drawn: the centre of the frame is not the background.
+    let centre = ((HEIGHT / 2 * WIDTH + WIDTH / 2) * 4) as usize;
+    assert!(a[centre..centre + 3].iter().any(|&c| c > 60), "{:?}", &a[centre..centre + 4]);
+}
+
+#[test]
+fn uploads_skip_unchanged_shapes_and_reuse_buffers() {
+    let mut offscreen = Offscreen::new().expect("an adapter");
+    let fig2 = load("paper-fig2.json").compile().unwrap().evaluate();
+    let first = offscreen.update(&fig2.instances);
+    assert_eq!(first.reallocations, 3);
+    let again = offscreen.update(&fig2.instances);
+    assert_eq!(again.skipped_shapes, 3);
+    assert_eq!(again.uploaded_bytes, 0);
+    // A smaller scene of the same shapes reuses the buffers.
+    let fig3 = load("paper-fig3.json").compile().unwrap().evaluate();
+    let smaller = offscreen.update(&fig3.instances);
+    assert_eq!(smaller.reallocations, 0);
+    assert_eq!(offscreen.renderer().instance_counts(), [12, 1, 0]);
+}

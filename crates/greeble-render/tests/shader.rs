@@ -1,0 +1,12 @@
+//! The WGSL is parsed and validated by naga in a plain `cargo test`, without a GPU.
+
+#[test]
+fn the_shader_validates() {
+    let module = naga::front::wgsl::parse_str(greeble_render::renderer::SHADER_SOURCE).expect("WGSL parses");
+    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
+        .validate(&module)
+        .expect("WGSL validates with no optional capabilities (so it runs on WebGL2)");
+    for entry in ["vs_instance", "fs_instance", "vs_grid", "fs_grid"] {
+        assert!(module.entry_points.iter().any(|e| e.name == entry), "{entry}");
+    }
+}
