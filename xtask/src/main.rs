@@ -100,8 +100,8 @@ fn test() -> Result {
 /// The tests in `tests/js`: glTF validation and read-back by independent
 /// readers, driving the `greeble` command.
 fn node_tests() -> Result {
-    let cargo = cargo();
-    run(&cargo, &["build", "-p", "greeble-cli"])?;
+    // `cargo test --workspace` has built target/debug/greeble (for the CLI's
+    // tests) with the workspace's features; building it alone would rebuild wgpu.
     let js = root().join("tests/js");
     run_in(&js, "npm", &["ci", "--no-audit", "--no-fund"])?;
     let greeble = root().join("target/debug/greeble");

@@ -1,0 +1,45 @@
+//! # greeble-editor: the Greeble editor
+//!
+//! An eframe app: the document's node graph (egui-snarl) beside a live 3D
+//! viewport (greeble-render in an egui paint callback). Everything the
+//! artist changes goes through [`state::Editor`], which owns the one
+//! document; the graph view and viewport are views of it. Runs in the
+//! browser (WebGPU, or WebGL2) and natively.
+
+pub mod app;
+pub mod examples;
+pub mod files;
+pub mod graph_view;
+pub mod properties;
+pub mod state;
+pub mod viewport;
+
+
+/// Browser entry point: starts the app on the canvas `greeble-canvas`.
+#[cfg(target_arch = "wasm32")]
+#[wasm_bindgen::prelude::wasm_bindgen(start)]
+pub fn start() {
+    use wasm_bindgen::JsCast;
+    console_error_panic_hook::set_once();
+    let _ = eframe::WebLogger::init(log::LevelFilter::Info);
+    wasm_bindgen_futures::spawn_local(async {
+        let document = web_sys::window().and_then(|w| w.document()).expect("a document");
+        let canvas = document.get_element_by_id("greeble-canvas").and_then(|c| c.dyn_into::<web_sys::HtmlCanvasElement>().ok()).expect("the page has #greeble-canvas");
+        let options = eframe::WebOptions { depth_buffer: 24, ..Default::default() };
+        let result = eframe::WebRunner::new().start(canvas, options, Box::new(|cc| Ok(Box::new(app::App::new(cc))))).await;
+        let loading = document.get_element_by_id("loading");
+        match result {
+            Ok(()) => {
+                if let Some(l) = loading {
+                    l.remove();
+                }
+            }
+            Err(e) => {
+                log::error!("the editor could not start: {e:?}");
+                if let Some(l) = loading {
+                    l.set_inner_html("<p>Greeble could not start: this browser offers neither WebGPU nor WebGL2.</p>");
+                }
+            }
+        }
+    });
+}

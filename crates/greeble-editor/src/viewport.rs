@@ -1,0 +1,133 @@
+//! The 3D viewport: greeble-render's renderer drawn inside egui through a
+//! paint callback, an orbit camera driven by mouse and touchpad, and the
+//! view options (colours, grid, frame all).
+
+use std::sync::Arc;
+
+use eframe::egui::{self, Ui};
+use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
+use greeble::Evaluation;
+use greeble_render::{ColorScheme, OrbitCamera, Renderer, TargetFormat, ViewStyle};
+
+/// The depth format of eframe's pass (`depth_buffer = 24`).
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
+
+/// Creates the renderer in egui's callback resources (once, at start-up).
+pub fn install(render_state: &egui_wgpu::RenderState) {
+    let renderer = Renderer::new(&render_state.device, TargetFormat { color: render_state.target_format, depth: DEPTH_FORMAT, samples: 1 });
+    render_state.renderer.write().callback_resources.insert(Resources { renderer, uploaded: None });
+}
+
+struct Resources {
+    renderer: Renderer,
+    uploaded: Option<u64>,
+}
+
+/// The viewport's own state.
+pub struct Viewport {
+    pub camera: OrbitCamera,
+    pub style: ViewStyle,
+    /// Frame the scene when the next evaluation arrives (after opening a file).
+    pub frame_next: bool,
+    framed_generation: Option<u64>,
+}
+
+impl Default for Viewport {
+    fn default() -> Self {
+        Viewport { camera: OrbitCamera::default(), style: ViewStyle::default(), frame_next: true, framed_generation: None }
+    }
+}
+
+/// One frame's draw: uploads the instances if they changed, sets the frame's
+/// uniforms, then records the renderer's draws into egui's pass.
+struct Paint {
+    evaluation: Arc<Evaluation>,
+    generation: u64,
+    camera: OrbitCamera,
+    style: ViewStyle,
+    size: [u32; 2],
+}
+
+impl CallbackTrait for Paint {
+    fn prepare(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        _screen: &ScreenDescriptor,
+        _encoder: &mut wgpu::CommandEncoder,
+        resources: &mut CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
+        let Some(res) = resources.get_mut::<Resources>() else { return Vec::new() };
+        if res.uploaded != Some(self.generation) {
+            res.renderer.update_instances(device, queue, &self.evaluation.instances);
+            res.uploaded = Some(self.generation);
+        }
+        res.renderer.prepare(queue, &self.camera, self.size, &self.style);
+        Vec::new()
+    }
+
+    fn paint(&self, _info: egui::PaintCallbackInfo, pass: &mut wgpu::RenderPass<'static>, resources: &CallbackResources) {
+        if let Some(res) = resources.get::<Resources>() {
+            res.renderer.paint(pass);
+        }
+    }
+}
+
+impl Viewport {
+    /// Draws the viewport filling `ui`, handling camera input.
+    pub fn show(&mut self, ui: &mut Ui, snapshot: Option<(&Arc<Evaluation>, u64)>) {
+        let rect = ui.available_rect_before_wrap();
+        let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+        let aspect = rect.width() / rect.height().max(1.0);
+        if let Some((evaluation, generation)) = snapshot
+            && self.frame_next
+            && self.framed_generation != Some(generation)
+            && let Some(bounds) = evaluation.instances.bounds()
+        {
+            self.camera.frame(&bounds, aspect);
+            self.frame_next = false;
+            self.framed_generation = Some(generation);
+        }
+        // Orbit with the primary button, pan with the secondary or middle one
+        // (or Shift + primary), zoom with the wheel or a pinch.
+        let delta = response.drag_delta();
+        let shift = ui.input(|i| i.modifiers.shift);
+        if response.dragged_by(egui::PointerButton::Primary) && !shift {
+            self.camera.orbit(glam::vec2(delta.x, delta.y), rect.height());
+        } else if response.dragged_by(egui::PointerButton::Secondary) || response.dragged_by(egui::PointerButton::Middle) || (response.dragged_by(egui::PointerButton::Primary) && shift) {
+            self.camera.pan(glam::vec2(delta.x, delta.y), rect.height());
+        }
+        if response.hovered() {
+            let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
+            if scroll != 0.0 {
+                self.camera.dolly((-scroll * 0.002).exp());
+            }
+            if zoom != 1.0 {
+                self.camera.dolly(1.0 / zoom);
+            }
+            if ui.input(|i| i.key_pressed(egui::Key::F)) {
+                self.frame_next = true;
+                self.framed_generation = None;
+            }
+        }
+        let Some((evaluation, generation)) = snapshot else { return };
+        let ppp = ui.ctx().pixels_per_point();
+        let size = [(rect.width() * ppp).round().max(1.0) as u32, (rect.height() * ppp).round().max(1.0) as u32];
+        ui.painter_at(rect).add(egui_wgpu::Callback::new_paint_callback(
+            rect,
+            Paint { evaluation: evaluation.clone(), generation, camera: self.camera, style: self.style, size },
+        ));
+    }
+
+    /// The view options, for a toolbar.
+    pub fn options(&mut self, ui: &mut Ui) {
+        ui.label("colour by");
+        ui.selectable_value(&mut self.style.colors, ColorScheme::Shape, "shape");
+        ui.selectable_value(&mut self.style.colors, ColorScheme::Depth, "depth");
+        ui.checkbox(&mut self.style.grid, "grid");
+        if ui.button("Frame all").on_hover_text("F over the viewport").clicked() {
+            self.frame_next = true;
+            self.framed_generation = None;
+        }
+    }
+}
