@@ -4,6 +4,8 @@
 //!
 //! - `cargo xtask test`: every test of the workspace, the wasm32 build of
 //!   the crates the web editor runs, and the checks that need Node.
+//! - `cargo xtask serve`: builds the web editor and serves it on 127.0.0.1;
+//!   `cargo xtask dist` only writes the static site to `dist/`.
 //! - `cargo xtask bench-wasm`: the evaluation benchmark compiled to
 //!   WebAssembly (wasm32-wasip1) and run under Node, beside the native run.
 
@@ -15,7 +17,8 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("test") => test(),
         Some("bench-wasm") => bench_wasm(),
-        Some("serve" | "dist") => Err("the web editor is not built yet (see the README's Status section)".into()),
+        Some("dist") => dist(&root().join("dist")).map(|_| ()),
+        Some("serve") => dist(&root().join("dist")).and_then(|dir| serve(&dir)),
         _ => {
             eprintln!("usage: cargo xtask <test | bench-wasm | serve | dist>");
             return ExitCode::from(2);
@@ -93,6 +96,7 @@ fn test() -> Result {
     // The web editor runs the core and the document in the browser.
     run(&cargo, &["build", "--target", "wasm32-unknown-unknown", "-p", "greeble", "-p", "greeble-graph"])?;
     node_tests()?;
+    browser_tests()?;
     eprintln!("xtask: all tests passed");
     Ok(())
 }
@@ -107,12 +111,30 @@ fn node_tests() -> Result {
     let greeble = root().join("target/debug/greeble");
     eprintln!("xtask: $ node --test (tests/js)");
     let status = Command::new("node")
-        .arg("--test")
+        .args(["--test", "gltf.test.mjs"])
         .current_dir(&js)
         .env("GREEBLE_BIN", &greeble)
         .status()
         .map_err(|e| format!("cannot start node: {e}"))?;
     if status.success() { Ok(()) } else { Err(format!("the Node tests failed ({status})")) }
+}
+
+/// Builds the web editor, serves it on a free local port, and runs the
+/// browser tests against it in headless Chromium.
+fn browser_tests() -> Result {
+    ensure_apt_packages(&["chromium"])?;
+    let dir = dist(&root().join("target/dist-test"))?;
+    let listener = std::net::TcpListener::bind(("127.0.0.1", 0)).map_err(|e| e.to_string())?;
+    let url = format!("http://127.0.0.1:{}/", listener.local_addr().map_err(|e| e.to_string())?.port());
+    std::thread::spawn(move || serve_on(listener, &dir));
+    eprintln!("xtask: $ node --test editor.test.mjs (tests/js, {url})");
+    let status = Command::new("node")
+        .args(["--test", "editor.test.mjs"])
+        .current_dir(root().join("tests/js"))
+        .env("GREEBLE_URL", &url)
+        .status()
+        .map_err(|e| format!("cannot start node: {e}"))?;
+    if status.success() { Ok(()) } else { Err(format!("the browser tests failed ({status}); screenshots are in tests/artifacts/")) }
 }
 
 fn bench_wasm() -> Result {
@@ -124,4 +146,70 @@ fn bench_wasm() -> Result {
     let wasm = root().join("target/wasm32-wasip1/release/examples/eval_timing.wasm");
     let runner = root().join("xtask/wasi-run.mjs");
     run("node", &["--no-warnings", runner.to_str().unwrap(), wasm.to_str().unwrap()])
+}
+
+/// Builds the web editor into `out`: the release wasm, its JS bindings, and `web/`.
+fn dist(out: &Path) -> std::result::Result<PathBuf, String> {
+    let cargo = cargo();
+    ensure_target("wasm32-unknown-unknown")?;
+    run(&cargo, &["build", "--profile", "web", "--target", "wasm32-unknown-unknown", "-p", "greeble-editor", "--lib"])?;
+    let wasm = root().join("target/wasm32-unknown-unknown/web/greeble_editor.wasm");
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    eprintln!("xtask: generating JS bindings");
+    wasm_bindgen_cli_support::Bindgen::new()
+        .input_path(&wasm)
+        .web(true)
+        .map_err(|e| e.to_string())?
+        .omit_default_module_path(false)
+        .generate(out)
+        .map_err(|e| format!("wasm-bindgen: {e}"))?;
+    for entry in std::fs::read_dir(root().join("web")).map_err(|e| e.to_string())? {
+        let entry = entry.map_err(|e| e.to_string())?;
+        std::fs::copy(entry.path(), out.join(entry.file_name())).map_err(|e| e.to_string())?;
+    }
+    let size = std::fs::metadata(out.join("greeble_editor_bg.wasm")).map(|m| m.len()).unwrap_or(0);
+    eprintln!("xtask: wrote {} ({:.1} MB of wasm)", out.display(), size as f64 / 1e6);
+    Ok(out.to_path_buf())
+}
+
+/// Serves `dir` on 127.0.0.1 (port from GREEBLE_PORT, default 8080) until stopped.
+fn serve(dir: &Path) -> Result {
+    let port: u16 = std::env::var("GREEBLE_PORT").ok().and_then(|p| p.parse().ok()).unwrap_or(8080);
+    let listener = std::net::TcpListener::bind(("127.0.0.1", port)).map_err(|e| format!("cannot listen on 127.0.0.1:{port}: {e}"))?;
+    println!("Greeble is at http://127.0.0.1:{port}/ (Ctrl+C to stop)");
+    serve_on(listener, dir);
+    Ok(())
+}
+
+/// Answers GET requests for the files of `dir`, one connection at a time.
+fn serve_on(listener: std::net::TcpListener, dir: &Path) {
+    use std::io::{BufRead, BufReader, Write};
+    for stream in listener.incoming() {
+        let Ok(mut stream) = stream else { continue };
+        let mut request = String::new();
+        if BufReader::new(&stream).read_line(&mut request).is_err() {
+            continue;
+        }
+        let path = request.split_whitespace().nth(1).unwrap_or("/").split('?').next().unwrap_or("/");
+        let name = if path == "/" { "index.html" } else { path.trim_start_matches('/') };
+        // Only plain file names from dist/: no directories, no "..".
+        let file = (!name.contains("..") && !name.contains('/')).then(|| dir.join(name)).and_then(|p| std::fs::read(p).ok());
+        let response = match file {
+            Some(body) => {
+                let mime = match name.rsplit('.').next() {
+                    Some("html") => "text/html; charset=utf-8",
+                    Some("js") => "text/javascript",
+                    Some("wasm") => "application/wasm",
+                    Some("svg") => "image/svg+xml",
+                    Some("json") => "application/json",
+                    _ => "application/octet-stream",
+                };
+                let mut r = format!("HTTP/1.1 200 OK\r\nContent-Type: {mime}\r\nContent-Length: {}\r\nCache-Control: no-cache\r\nConnection: close\r\n\r\n", body.len()).into_bytes();
+                r.extend(body);
+                r
+            }
+            None => b"HTTP/1.1 404 Not Found\r\nContent-Length: 9\r\nConnection: close\r\n\r\nnot found".to_vec(),
+        };
+        let _ = stream.write_all(&response);
+    }
 }

@@ -34,7 +34,7 @@ impl App {
             }
             None => false,
         };
-        cc.egui_ctx.set_visuals(egui::Visuals::dark());
+        cc.egui_ctx.set_theme(egui::Theme::Dark);
         App {
             editor: Editor::new(crate::examples::startup()),
             graph: GraphView::default(),
@@ -128,7 +128,7 @@ impl App {
             }
             ui.separator();
             if let Some(ms) = self.edit_to_frame_ms {
-                ui.label(format!("edit→frame {ms:.1} ms"));
+                ui.label(format!("edit to frame {ms:.1} ms"));
                 ui.separator();
             }
             ui.label(format!("frame {:.1} ms", self.frame_ms));
@@ -155,13 +155,25 @@ impl eframe::App for App {
         self.frame_ms = now - self.last_frame_at;
         self.last_frame_at = now;
         // Files that arrived: picked, or dropped onto the window.
-        let dropped: Vec<(String, Vec<u8>)> = ui.input(|i| {
-            i.raw.dropped_files.iter().filter_map(|f| {
-                let bytes = f.bytes.as_ref().map(|b| b.to_vec()).or_else(|| f.path.as_ref().and_then(|p| std::fs::read(p).ok()))?;
-                Some((f.name.clone(), bytes))
-            }).collect()
-        });
-        for (name, bytes) in self.inbox.take().into_iter().chain(dropped) {
+        let dropped = ui.input(|i| i.raw.dropped_files.clone());
+        for file in dropped {
+            #[cfg(not(target_arch = "wasm32"))]
+            match file.bytes() {
+                Ok(bytes) => self.inbox.push(file.path().display().to_string(), bytes),
+                Err(e) => self.editor.message = Some(format!("Cannot read the dropped file: {e}")),
+            }
+            #[cfg(target_arch = "wasm32")]
+            {
+                let (inbox, ctx) = (self.inbox.clone(), ui.ctx().clone());
+                wasm_bindgen_futures::spawn_local(async move {
+                    if let Ok(bytes) = file.bytes_async().await {
+                        inbox.push(file.path().display().to_string(), bytes);
+                        ctx.request_repaint();
+                    }
+                });
+            }
+        }
+        for (name, bytes) in self.inbox.take() {
             self.open(&name, &bytes);
         }
         // Edits since the last frame are evaluated once, here (coalesced).
@@ -169,9 +181,9 @@ impl eframe::App for App {
         if self.editor.evaluate_if_stale(now_ms) && self.edit_at.is_none() {
             self.edit_at = Some(now);
         }
-        egui::Panel::top("menu").show_inside(ui, |ui| self.menu(ui));
-        egui::Panel::bottom("status").show_inside(ui, |ui| self.status(ui));
-        egui::Panel::right("properties").default_size(300.0).show_inside(ui, |ui| {
+        egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
+        egui::Panel::bottom("status").show(ui, |ui| self.status(ui));
+        egui::Panel::right("properties").default_size(300.0).show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
                 properties::show(ui, &mut self.editor);
                 ui.separator();
@@ -190,10 +202,10 @@ impl eframe::App for App {
                 }
             });
         });
-        egui::Panel::left("graph").default_size(ui.available_width() * 0.45).resizable(true).show_inside(ui, |ui| {
+        egui::Panel::left("graph").default_size(ui.available_width() * 0.45).resizable(true).show(ui, |ui| {
             self.graph.show(ui, &mut self.editor);
         });
-        egui::CentralPanel::default().show_inside(ui, |ui| {
+        egui::CentralPanel::default().show(ui, |ui| {
             if !self.has_renderer {
                 ui.centered_and_justified(|ui| ui.label("No GPU renderer is available in this browser (neither WebGPU nor WebGL2)."));
                 return;

@@ -183,10 +183,10 @@ impl SnarlViewer<String> for Viewer<'_> {
 
     fn show_body(&mut self, node: NodeId, _inputs: &[InPin], _outputs: &[OutPin], ui: &mut Ui, snarl: &mut Snarl<String>) {
         let id = snarl[node].clone();
-        let Some(doc_node) = self.editor.document().graph.node(&id) else { return };
+        let Some(text) = self.editor.document().graph.node(&id).map(|n| summary(&n.kind)) else { return };
+        let problems: Vec<greeble_graph::Problem> = self.editor.problems_of(&id).cloned().collect();
         ui.vertical(|ui| {
-            ui.label(egui::RichText::new(summary(&doc_node.kind)).small());
-            let problems: Vec<_> = self.editor.problems_of(&id).collect();
+            ui.label(egui::RichText::new(text).small());
             if !problems.is_empty() {
                 let error = problems.iter().any(|p| p.severity == Severity::Error);
                 let (text, colour) = if error { ("⚠ error", Color32::from_rgb(230, 80, 70)) } else { ("⚠ warning", Color32::from_rgb(230, 180, 60)) };

@@ -182,6 +182,7 @@ fn vec3_editor(ui: &mut Ui, key: &str, label: &str, v: &mut Vec3Param) -> bool {
 
 /// A number: a drag value, or (after clicking ƒ) a typed expression.
 fn num_editor(ui: &mut Ui, key: &str, label: &str, n: &mut Num, speed: f64) -> bool {
+    let mut replacement = None;
     let mut changed = false;
     ui.horizontal(|ui| {
         ui.label(label);
@@ -189,25 +190,18 @@ fn num_editor(ui: &mut Ui, key: &str, label: &str, n: &mut Num, speed: f64) -> b
             Num::Const(v) => {
                 changed |= ui.add(egui::DragValue::new(v).speed(speed)).changed();
                 if ui.small_button("ƒ").on_hover_text("type an expression (e.g. 0.2 * h)").clicked() {
-                    if let Ok(e) = Expr::parse(&format!("{v}")) {
-                        *n = Num::Expr(e);
-                        changed = true;
-                    }
+                    replacement = Expr::parse(&format!("{v}")).ok().map(Num::Expr);
                 }
             }
             Num::Expr(e) => {
                 let id = ui.id().with(key);
                 let mut text = ui.data_mut(|d| d.get_temp::<String>(id)).unwrap_or_else(|| e.text().to_owned());
                 let response = ui.add(egui::TextEdit::singleline(&mut text).desired_width(120.0));
-                let parsed = Expr::parse(&text);
                 if response.changed() {
                     ui.data_mut(|d| d.insert_temp(id, text.clone()));
                 }
-                match parsed {
-                    Ok(expr) if expr.text() != e.text() => {
-                        *n = Num::Expr(expr);
-                        changed = true;
-                    }
+                match Expr::parse(&text) {
+                    Ok(expr) if expr.text() != e.text() => replacement = Some(Num::Expr(expr)),
                     Ok(_) => {}
                     Err(err) => {
                         ui.colored_label(egui::Color32::from_rgb(230, 80, 70), "✖").on_hover_text(err);
@@ -216,11 +210,14 @@ fn num_editor(ui: &mut Ui, key: &str, label: &str, n: &mut Num, speed: f64) -> b
                 if ui.small_button("#").on_hover_text("back to a number").clicked() {
                     let value = e.eval(|_| None).unwrap_or(0.0);
                     ui.data_mut(|d| d.remove::<String>(id));
-                    *n = Num::Const(if value.is_finite() { value } else { 0.0 });
-                    changed = true;
+                    replacement = Some(Num::Const(if value.is_finite() { value } else { 0.0 }));
                 }
             }
         }
     });
+    if let Some(new) = replacement {
+        *n = new;
+        changed = true;
+    }
     changed
 }

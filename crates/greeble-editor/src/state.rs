@@ -147,7 +147,7 @@ impl Editor {
             Edit::Duplicate { ids, offset } => {
                 let mut renamed = std::collections::HashMap::new();
                 for id in &ids {
-                    let Some(original) = self.document.graph.node(id) else { continue };
+                    let Some(original) = self.document.graph.node(id).cloned() else { continue };
                     if matches!(original.kind, NodeKind::Root) {
                         continue;
                     }

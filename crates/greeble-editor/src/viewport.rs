@@ -110,6 +110,10 @@ impl Viewport {
                 self.framed_generation = None;
             }
         }
+        // The renderer draws into egui's pass without clearing it: paint its background.
+        let b = greeble_render::BACKGROUND;
+        let srgb = egui::Rgba::from_rgb(b.r as f32, b.g as f32, b.b as f32);
+        ui.painter_at(rect).rect_filled(rect, 0.0, egui::Color32::from(srgb));
         let Some((evaluation, generation)) = snapshot else { return };
         let ppp = ui.ctx().pixels_per_point();
         let size = [(rect.width() * ppp).round().max(1.0) as u32, (rect.height() * ppp).round().max(1.0) as u32];

@@ -1,0 +1,133 @@
+//! The editor's logic, natively: edits change the one document, invalid
+//! ones are refused with a reason, bad files leave the document alone.
+
+use greeble_editor::examples::EXAMPLES;
+use greeble_editor::state::{Edit, Editor, Template};
+use greeble_graph::{Document, NodeKind, Num, SelectionParam};
+
+fn editor() -> Editor {
+    let mut e = Editor::new(Document::from_json(EXAMPLES.iter().find(|(n, _)| *n == "paper-fig3.json").unwrap().1).unwrap());
+    e.evaluate_if_stale(|| 0.0);
+    e
+}
+
+fn count(e: &Editor) -> usize {
+    e.snapshot().unwrap().evaluation.instances.len()
+}
+
+#[test]
+fn every_example_is_built_in() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/examples");
+    let mut on_disk: Vec<String> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).filter(|n| n.ends_with(".json")).collect();
+    let mut built_in: Vec<String> = EXAMPLES.iter().map(|(n, _)| n.to_string()).collect();
+    on_disk.sort();
+    built_in.sort();
+    assert_eq!(on_disk, built_in);
+    for (name, text) in EXAMPLES {
+        let doc = Document::from_json(text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(doc.compile().is_ok(), "{name}");
+    }
+}
+
+#[test]
+fn adding_and_wiring_a_node_changes_the_instances() {
+    let mut e = editor();
+    assert_eq!(count(&e), 13);
+    let node = Template::Sphere.node(&mut e, [700.0, 0.0]);
+    let id = node.id.clone();
+    e.apply(Edit::AddNode { node, from: Some("cube-segment".into()) }).unwrap();
+    assert_eq!(e.selected.as_deref(), Some(id.as_str()));
+    assert!(e.is_stale());
+    e.evaluate_if_stale(|| 0.0);
+    assert_eq!(count(&e), 13 + 12, "a sphere on top of each cube");
+    // The document holds it: what is saved is what is seen.
+    let saved = Document::from_json(&e.save_json()).unwrap();
+    assert!(saved.graph.node(&id).is_some());
+    assert!(saved.graph.wires.iter().any(|w| w.from == "cube-segment" && w.to == id));
+}
+
+#[test]
+fn editing_a_parameter_changes_the_instances() {
+    let mut e = editor();
+    let Some(NodeKind::Detail(mut d)) = e.document().graph.node("cube-segment").map(|n| n.kind.clone()) else { panic!() };
+    d.selection = SelectionParam::CylinderLoop { n: Num::Const(9.0), h: d.selection_h() };
+    e.apply(Edit::SetKind { id: "cube-segment".into(), kind: NodeKind::Detail(d) }).unwrap();
+    e.evaluate_if_stale(|| 0.0);
+    assert_eq!(count(&e), 1 + 27);
+}
+
+trait SelectionH {
+    fn selection_h(&self) -> Num;
+}
+impl SelectionH for greeble_graph::DetailNode {
+    fn selection_h(&self) -> Num {
+        match &self.selection {
+            SelectionParam::CylinderLoop { h, .. } => h.clone(),
+            _ => Num::Const(0.0),
+        }
+    }
+}
+
+#[test]
+fn invalid_wires_are_refused_with_the_reason() {
+    let mut e = editor();
+    let before = e.save_json();
+    let err = e.apply(Edit::Connect { from: "cube-segment".into(), to: "trunk".into() }).unwrap_err();
+    assert!(err.contains("cycle"), "{err}");
+    let err = e.apply(Edit::Connect { from: "trunk".into(), to: "root".into() }).unwrap_err();
+    assert!(err.contains("root"), "{err}");
+    let err = e.apply(Edit::RemoveNodes(vec!["root".into()])).unwrap_err();
+    assert!(err.contains("root"), "{err}");
+    assert_eq!(e.save_json(), before, "refused edits change nothing");
+    assert!(!e.apply_or_report(Edit::Connect { from: "trunk".into(), to: "trunk".into() }));
+    assert!(e.message.as_deref().unwrap_or_default().contains("refused"));
+}
+
+#[test]
+fn delete_and_duplicate() {
+    let mut e = editor();
+    e.apply(Edit::Duplicate { ids: vec!["segment".into(), "cube-segment".into()], offset: [40.0, 40.0] }).unwrap();
+    let doc = e.document();
+    assert_eq!(doc.graph.nodes.len(), 6);
+    let copies: Vec<&str> = doc.graph.nodes[4..].iter().map(|n| n.id.as_str()).collect();
+    assert!(doc.graph.wires.iter().any(|w| w.from == copies[0] && w.to == copies[1]), "internal wires are copied");
+    e.apply(Edit::RemoveNodes(vec!["cube-segment".into()])).unwrap();
+    assert!(e.document().graph.wires.iter().all(|w| w.to != "cube-segment"));
+    e.evaluate_if_stale(|| 0.0);
+    assert_eq!(count(&e), 1);
+}
+
+#[test]
+fn malformed_or_newer_files_leave_the_document_alone() {
+    let mut e = editor();
+    let before = e.save_json();
+    for bad in ["{ not json", r#"{"format": "greeble", "version": 99, "nodes": []}"#, r#"{"format": "other"}"#] {
+        let err = e.open_json(bad).unwrap_err();
+        assert!(!err.is_empty());
+        assert_eq!(e.save_json(), before);
+    }
+    assert!(e.open_json(r#"{"format": "greeble", "version": 99, "nodes": []}"#).unwrap_err().contains("newer"));
+    e.open_json(EXAMPLES[0].1).unwrap();
+    e.evaluate_if_stale(|| 0.0);
+    assert!(count(&e) > 100);
+}
+
+#[test]
+fn a_broken_document_keeps_the_last_good_instances() {
+    let mut e = editor();
+    let Some(NodeKind::Detail(mut d)) = e.document().graph.node("cube-segment").map(|n| n.kind.clone()) else { panic!() };
+    d.scale = greeble_graph::Vec3Param::Uniform(Num::Expr(greeble_graph::Expr::parse("nope * 2").unwrap()));
+    e.apply(Edit::SetKind { id: "cube-segment".into(), kind: NodeKind::Detail(d) }).unwrap();
+    e.evaluate_if_stale(|| 0.0);
+    assert_eq!(count(&e), 13);
+    assert!(e.problems_of("cube-segment").any(|p| p.message.contains("nope")));
+}
+
+#[test]
+fn the_selected_node_maps_to_its_instances_origin() {
+    let e = editor();
+    let origin = e.origin_of("cube-segment").unwrap();
+    let instances = &e.snapshot().unwrap().evaluation.instances;
+    assert_eq!(instances.batch(greeble::Shape::Cube).info().iter().filter(|i| i.origin == origin).count(), 12);
+    assert_eq!(e.export_glb().unwrap()[0..4], *b"glTF");
+}
