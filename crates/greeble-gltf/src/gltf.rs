@@ -422,8 +422,8 @@ impl<'a> Plan<'a> {
         }
         for key in &self.materials {
             let (name, colour) = match *key {
-                MaterialKey::Shape(shape) => (format!("greeble {shape}"), shape_colour(shape)),
-                MaterialKey::Depth(d) => (format!("greeble depth {d}"), depth_colour(d)),
+                MaterialKey::Shape(shape) => (format!("greeble {shape}"), greeble::palette::shape_colour(shape)),
+                MaterialKey::Depth(d) => (format!("greeble depth {d}"), greeble::palette::depth_colour(d)),
             };
             let mut material = json::Material { name: Some(name), ..Default::default() };
             material.pbr_metallic_roughness.base_color_factor = json::material::PbrBaseColorFactor(colour);
@@ -594,29 +594,6 @@ fn bounds(points: &[[f32; 3]]) -> ([f32; 3], [f32; 3]) {
         }
     }
     (min, max)
-}
-
-/// Linear-space base colours of the default materials.
-fn shape_colour(shape: Shape) -> [f32; 4] {
-    match shape {
-        Shape::Cube => [0.78, 0.42, 0.16, 1.0],
-        Shape::Cylinder => [0.22, 0.50, 0.78, 1.0],
-        Shape::Sphere => [0.85, 0.84, 0.78, 1.0],
-    }
-}
-
-fn depth_colour(depth: u32) -> [f32; 4] {
-    const PALETTE: [[f32; 4]; 8] = [
-        [0.80, 0.80, 0.80, 1.0],
-        [0.85, 0.45, 0.15, 1.0],
-        [0.20, 0.55, 0.80, 1.0],
-        [0.35, 0.70, 0.30, 1.0],
-        [0.80, 0.25, 0.35, 1.0],
-        [0.60, 0.40, 0.80, 1.0],
-        [0.90, 0.75, 0.20, 1.0],
-        [0.25, 0.75, 0.70, 1.0],
-    ];
-    PALETTE[depth as usize % PALETTE.len()]
 }
 
 /// Streams the node array. Node 0 is the scene's root; in the instanced

@@ -48,6 +48,7 @@ pub mod dsl;
 pub mod eval;
 pub mod instances;
 pub mod mesh;
+pub mod palette;
 pub mod paper;
 pub mod placement;
 pub mod program;
