@@ -4,10 +4,12 @@
 // Screenshots of every step are kept in tests/artifacts/ and checked by pixels.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync, writeFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
+import validator from 'gltf-validator';
+import { EXAMPLE_ITEMS, FILE_ITEMS, menu, status, waitForStatus } from './editor-flow.mjs';
 
 const url = process.env.GREEBLE_URL;
 const artifacts = resolve(import.meta.dirname, '../artifacts');
@@ -70,3 +72,99 @@ for (const [backend, args] of Object.entries(BACKENDS)) {
     }
   });
 }
+
+/** The share of pixels that differ between two screenshots in a region. */
+function changedShare(a, b, { x, y, width, height }) {
+  const [pa, pb] = [PNG.sync.read(a), PNG.sync.read(b)];
+  let changed = 0;
+  for (let j = y; j < y + height; j++) {
+    for (let i = x; i < x + width; i++) {
+      const k = (j * pa.width + i) * 4;
+      if (Math.abs(pa.data[k] - pb.data[k]) + Math.abs(pa.data[k + 1] - pb.data[k + 1]) + Math.abs(pa.data[k + 2] - pb.data[k + 2]) > 60) changed++;
+    }
+  }
+  return changed / (width * height);
+}
+
+const VIEWPORT = { x: 450, y: 32, width: 520, height: 655 };
+
+test('an artist opens an example, adds and edits a node, saves, reopens and exports (webgl2)', { skip: !url && 'GREEBLE_URL not set' }, async () => {
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: BACKENDS.webgl2 });
+  try {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, acceptDownloads: true });
+    const page = await context.newPage();
+    const shot = async (name) => {
+      await page.waitForTimeout(600);
+      const png = await page.screenshot({ path: join(artifacts, `flow-${name}.png`) });
+      return png;
+    };
+    await page.goto(url);
+    await page.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
+    await waitForStatus(page, /618 instances/);
+    const tower = await shot('01-loaded');
+
+    // Examples > paper-fig3.
+    await menu(page, 'examples', EXAMPLE_ITEMS['paper-fig3']);
+    await waitForStatus(page, /^13 instances/);
+    const fig3 = await shot('02-example');
+    assert.ok(changedShare(tower, fig3, VIEWPORT) > 0.05, 'the picture changed to the example');
+
+    // Select the cube loop (click its header), add a sphere below it from the menu (Space, search, Enter).
+    await page.mouse.click(330, 330);
+    await page.waitForTimeout(300);
+    await page.mouse.move(200, 500);
+    await page.keyboard.press('Space');
+    await page.waitForTimeout(400);
+    await page.keyboard.type('sphere');
+    await page.keyboard.press('Enter');
+    const added = await waitForStatus(page, /^25 instances/);
+    assert.match(added, /25 instances/, 'a sphere on each of the 12 cubes');
+    const withSpheres = await shot('03-added');
+    assert.ok(changedShare(fig3, withSpheres, VIEWPORT) > 0.0002, 'the spheres are drawn');
+
+    // Change a parameter of the new node: drag its scale in the properties panel.
+    await page.mouse.move(1040, 161);
+    await page.waitForTimeout(200);
+    await page.mouse.down();
+    await page.mouse.move(1140, 161, { steps: 10 });
+    await page.mouse.up();
+    const edited = await shot('04-parameter');
+    assert.ok(changedShare(withSpheres, edited, VIEWPORT) > 0.002, 'dragging the scale changes the picture');
+
+    // Save: the document downloads as JSON holding the new node.
+    const [download] = await Promise.all([page.waitForEvent('download'), menu(page, 'file', FILE_ITEMS.save)]);
+    const saved = join(artifacts, 'flow-saved.json');
+    await download.saveAs(saved);
+    const doc = JSON.parse(readFileSync(saved, 'utf8'));
+    assert.equal(doc.format, 'greeble');
+    assert.ok(doc.nodes.some((n) => n.kind === 'detail' && n.shape === 'sphere'), 'the saved document has the sphere');
+
+    // Open something else, then reopen the saved file through the file picker.
+    await menu(page, 'examples', EXAMPLE_ITEMS['scifi-panel']);
+    await waitForStatus(page, /^129 instances/);
+    const [chooser] = await Promise.all([page.waitForEvent('filechooser'), menu(page, 'file', FILE_ITEMS.open)]);
+    await chooser.setFiles(saved);
+    await waitForStatus(page, /^25 instances/);
+    await shot('05-reopened');
+
+    // Export a GLB and validate it.
+    const [glb] = await Promise.all([page.waitForEvent('download'), menu(page, 'file', FILE_ITEMS.export)]);
+    const glbPath = join(artifacts, 'flow-export.glb');
+    await glb.saveAs(glbPath);
+    const report = await validator.validateBytes(new Uint8Array(readFileSync(glbPath)));
+    assert.equal(report.issues.numErrors, 0);
+    assert.equal(report.issues.numWarnings, 0);
+
+    // A malformed file: a clear message, and the document stays.
+    const bad = join(artifacts, 'flow-malformed.json');
+    writeFileSync(bad, '{"format": "greeble", "version": 2, "nodes": [');
+    const [chooser2] = await Promise.all([page.waitForEvent('filechooser'), menu(page, 'file', FILE_ITEMS.open)]);
+    await chooser2.setFiles(bad);
+    const message = await waitForStatus(page, /Cannot open/);
+    assert.match(message, /^25 instances/, 'the current document is intact');
+    assert.match(message, /not valid JSON/);
+    await shot('06-malformed');
+  } finally {
+    await browser.close();
+  }
+});

@@ -109,7 +109,38 @@ impl App {
         });
     }
 
+    /// The status line as text, mirrored in the browser into an aria-live
+    /// region (for screen readers, and the browser tests).
+    #[cfg(target_arch = "wasm32")]
+    fn status_text(&self) -> String {
+        let mut parts = Vec::new();
+        if let Some(s) = self.editor.snapshot() {
+            parts.push(format!("{} instances", s.evaluation.report.instances));
+            if s.evaluation.report.truncated {
+                parts.push("truncated".into());
+            }
+        }
+        let errors = self.editor.problems().iter().filter(|p| p.is_error()).count();
+        parts.push(format!("{errors} errors, {} warnings", self.editor.problems().len() - errors));
+        if let Some(m) = &self.editor.message {
+            parts.push(m.clone());
+        }
+        parts.join(" | ")
+    }
+
     fn status(&mut self, ui: &mut Ui) {
+        #[cfg(target_arch = "wasm32")]
+        {
+            let text = self.status_text();
+            if let Some(document) = web_sys::window().and_then(|w| w.document()) {
+                if let Some(status) = document.get_element_by_id("status")
+                    && status.text_content().as_deref() != Some(text.as_str())
+                {
+                    status.set_text_content(Some(&text));
+                    document.set_title(&format!("Greeble: {}", self.editor.document().name));
+                }
+            }
+        }
         ui.horizontal(|ui| {
             match self.editor.snapshot() {
                 Some(s) => {

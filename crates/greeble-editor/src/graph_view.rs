@@ -23,13 +23,14 @@ pub struct GraphView {
     style: SnarlStyle,
     /// Where the add menu was opened (graph coordinates), and its search text.
     add_menu: Option<(Pos2, String)>,
+    last_selection: Vec<String>,
 }
 
 impl Default for GraphView {
     fn default() -> Self {
         let mut style = SnarlStyle::new();
         style.collapsible = Some(false);
-        GraphView { snarl: Snarl::new(), ids: HashMap::new(), built_for: None, style, add_menu: None }
+        GraphView { snarl: Snarl::new(), ids: HashMap::new(), built_for: None, style, add_menu: None, last_selection: Vec::new() }
     }
 }
 
@@ -59,9 +60,12 @@ impl GraphView {
         if self.built_for != Some(editor.structure_version()) {
             self.rebuild(editor);
         }
-        let mut viewer = Viewer { editor, edits: Vec::new(), open_menu: None };
+        let mut viewer = Viewer { editor, edits: Vec::new(), open_menu: None, clicked: None };
         let response = SnarlWidget::new().id(Id::new(GRAPH_ID)).style(self.style).show(&mut self.snarl, &mut viewer, ui);
-        let Viewer { edits, open_menu, .. } = viewer;
+        let Viewer { edits, open_menu, clicked, .. } = viewer;
+        if let Some(id) = clicked {
+            editor.selected = Some(id);
+        }
         // Node positions live in the document too (what is saved is what is seen).
         let mut moves = Vec::new();
         for (node_id, pos, doc_id) in self.snarl.nodes_pos_ids().map(|(n, p, d)| (n, p, d.clone())) {
@@ -74,6 +78,16 @@ impl GraphView {
         }
         for edit in edits.into_iter().chain(moves) {
             editor.apply_or_report(edit);
+        }
+        // Selecting one node in the canvas selects it for the properties panel
+        // and the viewport's highlight (when the canvas selection changes, so a
+        // selection made elsewhere, in the problems list, is kept).
+        let selection = self.selected(ui.ctx());
+        if selection != self.last_selection {
+            if let [only] = selection.as_slice() {
+                editor.selected = Some(only.clone());
+            }
+            self.last_selection = selection;
         }
         if let Some(pos) = open_menu {
             self.add_menu = Some((pos, String::new()));
@@ -125,12 +139,11 @@ impl GraphView {
             }
         });
         if let Some(template) = chosen {
-            let node = template.node(editor, [pos.x, pos.y]);
-            // Wired below the selected node, as artists usually want.
-            let from = editor.selected.clone().filter(|s| {
-                editor.document().graph.node(s).is_some_and(|n| !matches!(n.kind, NodeKind::Done | NodeKind::Output))
-            });
-            editor.apply_or_report(Edit::AddNode { node, from });
+            // Wired below the selected node, as artists usually want, and placed to its right.
+            let parent = editor.selected.clone().and_then(|s| editor.document().graph.node(&s).cloned()).filter(|n| !matches!(n.kind, NodeKind::Done | NodeKind::Output));
+            let position = parent.as_ref().map_or([pos.x, pos.y], |p| [p.position[0] + 200.0, p.position[1] + 40.0]);
+            let node = template.node(editor, position);
+            editor.apply_or_report(Edit::AddNode { node, from: parent.map(|p| p.id) });
         } else if !close {
             self.add_menu = Some((pos, search));
         }
@@ -141,6 +154,8 @@ struct Viewer<'e> {
     editor: &'e mut Editor,
     edits: Vec<Edit>,
     open_menu: Option<Pos2>,
+    /// The node the artist clicked this frame (snarl itself selects only on Shift+click).
+    clicked: Option<String>,
 }
 
 const FLOW: Color32 = Color32::from_rgb(120, 170, 230);
@@ -193,10 +208,16 @@ impl SnarlViewer<String> for Viewer<'_> {
                 let tip: Vec<String> = problems.iter().map(|p| p.message.clone()).collect();
                 ui.label(egui::RichText::new(text).color(colour)).on_hover_text(tip.join("\n"));
             }
-            if ui.small_button("select").clicked() {
-                self.editor.selected = Some(id.clone());
-            }
         });
+    }
+
+    fn final_node_rect(&mut self, node: NodeId, rect: egui::Rect, ui: &mut Ui, snarl: &mut Snarl<String>) {
+        // The canvas is a transformed (pannable, zoomable) layer: bring the pointer into it.
+        let to_canvas = ui.ctx().layer_transform_from_global(ui.layer_id()).unwrap_or_default();
+        let clicked = ui.input(|i| i.pointer.primary_clicked() && i.pointer.interact_pos().is_some_and(|p| rect.contains(to_canvas * p)));
+        if clicked {
+            self.clicked = Some(snarl[node].clone());
+        }
     }
 
     fn connect(&mut self, from: &OutPin, to: &InPin, snarl: &mut Snarl<String>) {
