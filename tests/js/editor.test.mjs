@@ -38,9 +38,12 @@ async function colourfulPixels(page, { x, y, width, height }) {
   return count;
 }
 
-// Known problem: on WebGPU (SwiftShader) the app starts but presents no frame
-// here yet; the test runs and reports as a todo until that is fixed.
-const TODO = { webgpu: 'WebGPU on SwiftShader presents no frame yet (see the open editor issue)' };
+// Known problem: on WebGPU the app starts (wgpu gets SwiftShader's adapter)
+// but no frame is ever seen. A ten-line page that only clears a WebGPU
+// canvas to red reads back 0,0,0,0 here too (headless, and headful under
+// Xvfb), so WebGPU output cannot be observed on this machine; the test runs
+// and reports as a todo until it can.
+const TODO = { webgpu: 'WebGPU output is not observable in this Chromium on SwiftShader (even a plain clear reads back empty)' };
 
 for (const [backend, args] of Object.entries(BACKENDS)) {
   test(`the editor loads and draws geometry (${backend})`, { skip: !url && 'GREEBLE_URL not set', todo: TODO[backend] }, async () => {
