@@ -68,8 +68,7 @@ impl GraphView {
         }
         // Node positions live in the document too (what is saved is what is seen).
         let mut moves = Vec::new();
-        for (node_id, pos, doc_id) in self.snarl.nodes_pos_ids().map(|(n, p, d)| (n, p, d.clone())) {
-            let _ = node_id;
+        for (pos, doc_id) in self.snarl.nodes_pos_ids().map(|(_, p, d)| (p, d.clone())) {
             if let Some(node) = editor.document().graph.node(&doc_id)
                 && (node.position[0] - pos.x).abs() + (node.position[1] - pos.y).abs() > 0.01
             {
