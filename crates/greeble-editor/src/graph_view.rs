@@ -119,34 +119,57 @@ impl GraphView {
     fn show_add_menu(&mut self, ui: &mut Ui, editor: &mut Editor) {
         let Some((pos, mut search)) = self.add_menu.take() else { return };
         let mut close = false;
-        let mut chosen = None;
+        let mut chosen: Option<Choice> = None;
+        let subgraphs: Vec<(String, String)> = editor.document().subgraphs.iter().map(|s| (s.id.clone(), s.name.clone())).collect();
         egui::Window::new("Add node").id(Id::new("greeble-add-menu")).fixed_pos(pos).collapsible(false).resizable(false).show(ui.ctx(), |ui| {
             let field = ui.text_edit_singleline(&mut search);
             field.request_focus();
             let query = search.to_lowercase();
-            let matches: Vec<Template> = Template::ALL.into_iter().filter(|t| t.label().to_lowercase().contains(&query)).collect();
-            for t in &matches {
-                if ui.button(t.label()).clicked() {
-                    chosen = Some(*t);
+            let mut matches: Vec<(String, Choice)> = Template::ALL
+                .into_iter()
+                .filter(|t| t.label().to_lowercase().contains(&query))
+                .map(|t| (t.label().to_owned(), Choice::Template(t)))
+                .collect();
+            matches.extend(
+                subgraphs
+                    .iter()
+                    .map(|(id, name)| (format!("Subgraph: {name}"), Choice::Subgraph(id.clone())))
+                    .filter(|(label, _)| label.to_lowercase().contains(&query)),
+            );
+            for (label, choice) in &matches {
+                if ui.button(label).clicked() {
+                    chosen = Some(choice.clone());
                 }
             }
             if ui.input(|i| i.key_pressed(egui::Key::Enter)) {
-                chosen = matches.first().copied();
+                chosen = matches.first().map(|(_, c)| c.clone());
             }
             if ui.input(|i| i.key_pressed(egui::Key::Escape)) || ui.button("Cancel").clicked() {
                 close = true;
             }
         });
-        if let Some(template) = chosen {
+        if let Some(choice) = chosen {
             // Wired below the selected node, as artists usually want, and placed to its right.
             let parent = editor.selected.clone().and_then(|s| editor.document().graph.node(&s).cloned()).filter(|n| !matches!(n.kind, NodeKind::Done | NodeKind::Output));
             let position = parent.as_ref().map_or([pos.x, pos.y], |p| [p.position[0] + 200.0, p.position[1] + 40.0]);
-            let node = template.node(editor, position);
-            editor.apply_or_report(Edit::AddNode { node, from: parent.map(|p| p.id) });
+            let node = match choice {
+                Choice::Template(t) => Some(t.node(editor, position)),
+                Choice::Subgraph(id) => editor.instance_node(&id, position),
+            };
+            if let Some(node) = node {
+                editor.apply_or_report(Edit::AddNode { node, from: parent.map(|p| p.id) });
+            }
         } else if !close {
             self.add_menu = Some((pos, search));
         }
     }
+}
+
+/// An entry of the add menu.
+#[derive(Clone)]
+enum Choice {
+    Template(Template),
+    Subgraph(String),
 }
 
 struct Viewer<'e> {

@@ -82,6 +82,23 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
             }
             changed
         }
+        NodeKind::Instance(inst) => {
+            let defaults: Vec<(String, f64)> = editor
+                .document()
+                .subgraph(&inst.subgraph)
+                .map(|s| s.params.iter().map(|p| (p.name.clone(), p.default)).collect())
+                .unwrap_or_default();
+            ui.weak(format!("instance of {}", inst.subgraph));
+            let mut changed = false;
+            for (name, default) in defaults {
+                let mut value = inst.params.get(&name).cloned().unwrap_or(Num::Const(default));
+                if num_editor(ui, &format!("{id}/p/{name}"), &name, &mut value, 0.01) {
+                    inst.params.insert(name, value);
+                    changed = true;
+                }
+            }
+            changed
+        }
         _ => {
             ui.weak("This node has no parameters.");
             false

@@ -270,6 +270,16 @@ impl Editor {
         true
     }
 
+    /// A new instance of the subgraph `subgraph` (its parameters at their defaults).
+    pub fn instance_node(&mut self, subgraph: &str, position: [f32; 2]) -> Option<Node> {
+        let sub = self.document.subgraph(subgraph)?;
+        let (base, name) = (sub.id.clone(), sub.name.clone());
+        let doc = self.document.clone();
+        let id = self.fresh_id(&doc, &base);
+        let kind = NodeKind::Instance(greeble_graph::InstanceNode { subgraph: base, params: Default::default() });
+        Some(Node { id, name: Some(name), position, kind })
+    }
+
     /// The instance origin of a main-graph node, for highlighting.
     pub fn origin_of(&self, id: &str) -> Option<u32> {
         let snapshot = self.snapshot.as_ref()?;

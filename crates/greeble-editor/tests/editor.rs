@@ -131,3 +131,24 @@ fn the_selected_node_maps_to_its_instances_origin() {
     assert_eq!(instances.batch(greeble::Shape::Cube).info().iter().filter(|i| i.origin == origin).count(), 12);
     assert_eq!(e.export_glb().unwrap()[0..4], *b"glTF");
 }
+
+#[test]
+fn a_subgraph_instance_can_be_added_and_its_parameters_set() {
+    let tower = EXAMPLES.iter().find(|(n, _)| *n == "greebled-tower.json").unwrap().1;
+    let mut e = Editor::new(Document::from_json(tower).unwrap());
+    e.evaluate_if_stale(|| 0.0);
+    let before = count(&e);
+    let node = e.instance_node("greeble-box", [0.0, 0.0]).expect("the tower has this subgraph");
+    let id = node.id.clone();
+    e.apply(Edit::AddNode { node, from: Some("core".into()) }).unwrap();
+    e.evaluate_if_stale(|| 0.0);
+    let with_boxes = count(&e);
+    assert!(with_boxes > before, "boxes scattered on the core: {before} -> {with_boxes}");
+    // Keeping every box (amount 1) places more than the default 0.6.
+    let Some(NodeKind::Instance(mut inst)) = e.document().graph.node(&id).map(|n| n.kind.clone()) else { panic!() };
+    inst.params.insert("amount".into(), Num::Const(1.0));
+    e.apply(Edit::SetKind { id, kind: NodeKind::Instance(inst) }).unwrap();
+    e.evaluate_if_stale(|| 0.0);
+    assert!(count(&e) > with_boxes);
+    assert!(e.instance_node("no-such-subgraph", [0.0, 0.0]).is_none());
+}
