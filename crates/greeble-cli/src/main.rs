@@ -120,7 +120,10 @@ fn load(path: &Path) -> Result<Document, Failure> {
 }
 
 fn compile(path: &Path) -> Result<Compiled, Failure> {
-    let doc = load(path)?;
+    compile_document(path, &load(path)?)
+}
+
+fn compile_document(path: &Path, doc: &Document) -> Result<Compiled, Failure> {
     doc.compile().map_err(|problems| {
         let list: Vec<String> = problems.iter().map(ToString::to_string).collect();
         Failure(format!("{}: invalid document: {}", path.display(), list.join("; ")))
@@ -263,8 +266,9 @@ fn export(path: &Path, output: &Path, format: Option<Format>, layout: LayoutArg,
             _ => return Err(Failure(format!("cannot tell the format of {} from its extension; use --format glb|gltf|maya", output.display()))),
         },
     };
-    let compiled = compile(path)?;
-    let doc_name = load(path)?.name;
+    let doc = load(path)?;
+    let compiled = compile_document(path, &doc)?;
+    let doc_name = doc.name;
     let (out, _) = evaluate(&compiled);
     let names: Vec<String> = compiled.origins.iter().map(ToString::to_string).collect();
     let name = if doc_name.is_empty() { path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default() } else { doc_name };

@@ -87,6 +87,7 @@ impl App {
                 }
                 if ui.button("Export glTF (.glb)").clicked() {
                     let name = format!("{}.glb", file_stem(&self.editor.document().name));
+                    self.editor.evaluate_if_stale(now_ms);
                     self.editor.message = Some(match self.editor.export_glb() {
                         Ok(bytes) => files::save(&name, "model/gltf-binary", &bytes).unwrap_or_else(|e| e),
                         Err(e) => e,

@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use greeble::Evaluation;
 use greeble_graph::{
-    Compiled, DetailNode, Document, Node, NodeKind, Problem, RandomNode, SelectionParam, ValueList, ValuesNode, Wire,
+    DetailNode, Document, Node, NodeKind, Problem, RandomNode, SelectionParam, ValueList, ValuesNode, Wire,
 };
 
 /// One user action on the document.
@@ -35,8 +35,8 @@ pub struct Snapshot {
     pub evaluation: Arc<Evaluation>,
     /// Increments with every evaluation, so the renderer uploads once per change.
     pub generation: u64,
-    /// For each instance origin, the id of its main-graph node (None for nodes inside subgraphs).
-    pub origin_nodes: Arc<Vec<Option<String>>>,
+    /// For each instance origin, the document node that made it.
+    pub origins: Arc<Vec<greeble_graph::NodeRef>>,
     pub eval_ms: f64,
 }
 
@@ -167,6 +167,7 @@ impl Editor {
                 next.graph.wires.extend(internal);
             }
         }
+        let mut validated = None;
         if structural {
             let before: Vec<String> = self.problems.iter().filter(|p| p.is_error()).map(|p| p.to_string()).collect();
             let after = next.validate();
@@ -176,10 +177,12 @@ impl Editor {
                 }
             }
             self.structure += 1;
+            validated = Some(after);
         }
         self.document = next;
-        if structural {
-            self.refresh();
+        if let Some(problems) = validated {
+            self.problems = problems;
+            self.stale = true;
         }
         Ok(())
     }
@@ -224,12 +227,14 @@ impl Editor {
         self.document.to_json()
     }
 
-    /// The current instances as a GLB (instanced layout).
+    /// The last evaluated instances as a GLB (instanced layout).
     pub fn export_glb(&self) -> Result<Vec<u8>, String> {
-        let compiled = self.document.compile().map_err(|p| format!("the document has errors: {}", p[0]))?;
-        let out = compiled.evaluate();
-        let names: Vec<String> = compiled.origins.iter().map(ToString::to_string).collect();
-        let scene = greeble_gltf::Scene { name: &self.document.name, instances: &out.instances, origin_names: &names };
+        let snapshot = self.snapshot.as_ref().filter(|_| !self.stale).ok_or("the document changed since it was last evaluated")?;
+        if self.problems.iter().any(Problem::is_error) {
+            return Err("the document has errors; fix them before exporting".into());
+        }
+        let names: Vec<String> = snapshot.origins.iter().map(ToString::to_string).collect();
+        let scene = greeble_gltf::Scene { name: &self.document.name, instances: &snapshot.evaluation.instances, origin_names: &names };
         let mut bytes = Vec::new();
         greeble_gltf::gltf::write_glb(&scene, &Default::default(), &mut bytes).map_err(|e| e.to_string())?;
         Ok(bytes)
@@ -257,7 +262,7 @@ impl Editor {
                 self.snapshot = Some(Snapshot {
                     evaluation: Arc::new(evaluation),
                     generation: self.generation,
-                    origin_nodes: Arc::new(origin_nodes(&compiled)),
+                    origins: Arc::new(compiled.origins.clone()),
                     eval_ms,
                 });
             }
@@ -283,12 +288,8 @@ impl Editor {
     /// The instance origin of a main-graph node, for highlighting.
     pub fn origin_of(&self, id: &str) -> Option<u32> {
         let snapshot = self.snapshot.as_ref()?;
-        snapshot.origin_nodes.iter().position(|n| n.as_deref() == Some(id)).map(|o| o as u32)
+        snapshot.origins.iter().position(|n| n.subgraph.is_none() && n.node == id).map(|o| o as u32)
     }
-}
-
-fn origin_nodes(compiled: &Compiled) -> Vec<Option<String>> {
-    compiled.origins.iter().map(|n| n.subgraph.is_none().then(|| n.node.clone())).collect()
 }
 
 /// Errors that an edit may not introduce (the others, like an unconnected

@@ -193,7 +193,8 @@ impl Evaluator<'_> {
                 for k in 0..len {
                     let (mut local, normal) =
                         if random_points { self.dynamic[start + k] } else { self.cached[start + k] };
-                    let point_key = mix(node_key, k as u64);
+                    // The key is only needed for variation rolls and for the children's streams.
+                    let point_key = if varies || !children.is_empty() { mix(node_key, k as u64) } else { 0 };
                     if varies {
                         let mut rng = random::stream(self.seed, point_key);
                         // Always draw all three so that one setting never shifts another's rolls.
