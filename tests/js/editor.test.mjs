@@ -19,7 +19,7 @@ const BASE_FLAGS = ['--headless', '--no-sandbox', '--disable-background-networki
   '--disable-sync', '--no-first-run', '--disable-quic'];
 const BACKENDS = {
   webgl2: BASE_FLAGS,
-  webgpu: [...BASE_FLAGS, '--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader', '--use-webgpu-adapter=swiftshader'],
+  webgpu: [...BASE_FLAGS, '--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader', '--use-webgpu-adapter=swiftshader', '--use-angle=swiftshader'],
 };
 
 /** Counts pixels of a screenshot region that are saturated colours (orange
@@ -38,15 +38,14 @@ async function colourfulPixels(page, { x, y, width, height }) {
   return count;
 }
 
-// Known problem: on WebGPU the app starts (wgpu gets SwiftShader's adapter)
-// but no frame is ever seen. A ten-line page that only clears a WebGPU
-// canvas to red reads back 0,0,0,0 here too (headless, and headful under
-// Xvfb), so WebGPU output cannot be observed on this machine; the test runs
-// and reports as a todo until it can.
-const TODO = { webgpu: 'WebGPU output is not observable in this Chromium on SwiftShader (even a plain clear reads back empty)' };
+// What the status bar names each backend; the app must really draw with it
+// (wgpu falls back to WebGL2 silently when WebGPU has no adapter).
+// WebGPU on SwiftShader needs ANGLE on SwiftShader too (--use-angle=swiftshader):
+// without it the canvas is never composited and every frame reads back empty.
+const BACKEND_LABEL = { webgl2: 'WebGL2', webgpu: 'WebGPU' };
 
 for (const [backend, args] of Object.entries(BACKENDS)) {
-  test(`the editor loads and draws geometry (${backend})`, { skip: !url && 'GREEBLE_URL not set', todo: TODO[backend] }, async () => {
+  test(`the editor loads and draws geometry (${backend})`, { skip: !url && 'GREEBLE_URL not set' }, async () => {
     // Playwright gives every launch a fresh, empty profile.
     const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args });
     try {
@@ -69,6 +68,7 @@ for (const [backend, args] of Object.entries(BACKENDS)) {
       await page.screenshot({ path: join(artifacts, `editor-${backend}-loaded.png`) });
       writeFileSync(join(artifacts, `editor-${backend}-timing.json`), JSON.stringify({ firstFrameMs, pixels }));
       assert.ok(pixels >= 500, `geometry drawn in the viewport: ${pixels} colourful pixels`);
+      assert.ok((await status(page)).includes(BACKEND_LABEL[backend]), `drawn with ${BACKEND_LABEL[backend]}: ${await status(page)}`);
       assert.deepEqual(errors.filter((e) => !e.includes('favicon')), [], 'no errors in the console');
     } finally {
       await browser.close();
@@ -91,14 +91,14 @@ function changedShare(a, b, { x, y, width, height }) {
 
 const VIEWPORT = { x: 450, y: 32, width: 520, height: 655 };
 
-test('an artist opens an example, adds and edits a node, saves, reopens and exports (webgl2)', { skip: !url && 'GREEBLE_URL not set' }, async () => {
-  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: BACKENDS.webgl2 });
+for (const [backend, args] of Object.entries(BACKENDS)) test(`an artist opens an example, adds and edits a node, saves, reopens and exports (${backend})`, { skip: !url && 'GREEBLE_URL not set' }, async () => {
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args });
   try {
     const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, acceptDownloads: true });
     const page = await context.newPage();
     const shot = async (name) => {
       await page.waitForTimeout(600);
-      const png = await page.screenshot({ path: join(artifacts, `flow-${name}.png`) });
+      const png = await page.screenshot({ path: join(artifacts, `flow-${backend}-${name}.png`) });
       return png;
     };
     await page.goto(url);
@@ -136,7 +136,7 @@ test('an artist opens an example, adds and edits a node, saves, reopens and expo
 
     // Save: the document downloads as JSON holding the new node.
     const [download] = await Promise.all([page.waitForEvent('download'), menu(page, 'file', FILE_ITEMS.save)]);
-    const saved = join(artifacts, 'flow-saved.json');
+    const saved = join(artifacts, `flow-${backend}-saved.json`);
     await download.saveAs(saved);
     const doc = JSON.parse(readFileSync(saved, 'utf8'));
     assert.equal(doc.format, 'greeble');
@@ -152,14 +152,14 @@ test('an artist opens an example, adds and edits a node, saves, reopens and expo
 
     // Export a GLB and validate it.
     const [glb] = await Promise.all([page.waitForEvent('download'), menu(page, 'file', FILE_ITEMS.export)]);
-    const glbPath = join(artifacts, 'flow-export.glb');
+    const glbPath = join(artifacts, `flow-${backend}-export.glb`);
     await glb.saveAs(glbPath);
     const report = await validator.validateBytes(new Uint8Array(readFileSync(glbPath)));
     assert.equal(report.issues.numErrors, 0);
     assert.equal(report.issues.numWarnings, 0);
 
     // A malformed file: a clear message, and the document stays.
-    const bad = join(artifacts, 'flow-malformed.json');
+    const bad = join(artifacts, `flow-${backend}-malformed.json`);
     writeFileSync(bad, '{"format": "greeble", "version": 2, "nodes": [');
     const [chooser2] = await Promise.all([page.waitForEvent('filechooser'), menu(page, 'file', FILE_ITEMS.open)]);
     await chooser2.setFiles(bad);

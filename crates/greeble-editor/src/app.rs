@@ -23,17 +23,20 @@ pub struct App {
     /// Native only: the path typed into the Open dialog.
     open_path: Option<String>,
     has_renderer: bool,
+    /// The graphics API the viewport draws with ("WebGPU", "WebGL2", "Vulkan", …).
+    backend: &'static str,
 }
 
 impl App {
     pub fn new(cc: &eframe::CreationContext<'_>) -> App {
-        let has_renderer = match cc.wgpu_render_state.as_ref() {
+        let (has_renderer, backend) = match cc.wgpu_render_state.as_ref() {
             Some(render_state) => {
                 viewport::install(render_state);
-                true
+                (true, backend_name(render_state.adapter.get_info().backend))
             }
-            None => false,
+            None => (false, "no GPU"),
         };
+        log::info!("drawing with {backend}");
         cc.egui_ctx.set_theme(egui::Theme::Dark);
         App {
             editor: Editor::new(crate::examples::startup()),
@@ -46,6 +49,7 @@ impl App {
             frame_ms: 0.0,
             open_path: None,
             has_renderer,
+            backend,
         }
     }
 
@@ -123,6 +127,7 @@ impl App {
         }
         let errors = self.editor.problems().iter().filter(|p| p.is_error()).count();
         parts.push(format!("{errors} errors, {} warnings", self.editor.problems().len() - errors));
+        parts.push(self.backend.to_owned());
         if let Some(m) = &self.editor.message {
             parts.push(m.clone());
         }
@@ -168,11 +173,26 @@ impl App {
             let warnings = self.editor.problems().len() - errors;
             ui.separator();
             ui.label(format!("{errors} errors, {warnings} warnings"));
+            ui.separator();
+            ui.label(self.backend);
             if let Some(message) = &self.editor.message {
                 ui.separator();
                 ui.label(message);
             }
         });
+    }
+}
+
+/// How the status bar names a wgpu backend.
+fn backend_name(backend: wgpu::Backend) -> &'static str {
+    match backend {
+        wgpu::Backend::BrowserWebGpu => "WebGPU",
+        wgpu::Backend::Gl if cfg!(target_arch = "wasm32") => "WebGL2",
+        wgpu::Backend::Gl => "OpenGL",
+        wgpu::Backend::Vulkan => "Vulkan",
+        wgpu::Backend::Metal => "Metal",
+        wgpu::Backend::Dx12 => "Direct3D 12",
+        wgpu::Backend::Noop => "no GPU",
     }
 }
 
