@@ -148,6 +148,47 @@ pub enum NodeKind {
 }
 
 impl NodeKind {
+    /// Every number parameter of the node with a label that names it
+    /// (`scale`, `scale.x`, `selection.n`, `value 2`, `weight 1`, `param length`),
+    /// for exposing, substituting and renaming.
+    pub fn numbers_mut(&mut self) -> Vec<(String, &mut Num)> {
+        fn vec3<'a>(name: &str, v: &'a mut Vec3Param, out: &mut Vec<(String, &'a mut Num)>) {
+            match v {
+                Vec3Param::Uniform(n) => out.push((name.to_owned(), n)),
+                Vec3Param::PerAxis(axes) => {
+                    for (axis, n) in ["x", "y", "z"].into_iter().zip(axes.iter_mut()) {
+                        out.push((format!("{name}.{axis}"), n));
+                    }
+                }
+            }
+        }
+        let mut out = Vec::new();
+        match self {
+            NodeKind::Detail(d) => {
+                match &mut d.selection {
+                    SelectionParam::CylinderLoop { n, h } => out.extend([("selection.n".into(), n), ("selection.h".into(), h)]),
+                    SelectionParam::SphereLoop { n, p } => out.extend([("selection.n".into(), n), ("selection.p".into(), p)]),
+                    SelectionParam::Grid { n, m, .. } => out.extend([("selection.n".into(), n), ("selection.m".into(), m)]),
+                    SelectionParam::Row { n, .. } | SelectionParam::Scatter { n } => out.push(("selection.n".into(), n)),
+                    _ => {}
+                }
+                vec3("scale", &mut d.scale, &mut out);
+                vec3("size", &mut d.size, &mut out);
+                vec3("up", &mut d.up, &mut out);
+                let v = &mut d.variation;
+                out.extend([("keep".into(), &mut v.keep), ("scale jitter".into(), &mut v.scale_jitter), ("spin jitter".into(), &mut v.spin_jitter)]);
+            }
+            NodeKind::Values(v) => match &mut v.values {
+                ValueList::List(list) => out.extend(list.iter_mut().enumerate().map(|(i, n)| (format!("value {}", i + 1), n))),
+                ValueList::Range(r) => out.extend([("from".into(), &mut r.from), ("to".into(), &mut r.to), ("count".into(), &mut r.count)]),
+            },
+            NodeKind::Random(r) => out.extend(r.weights.iter_mut().enumerate().map(|(i, n)| (format!("weight {}", i + 1), n))),
+            NodeKind::Instance(i) => out.extend(i.params.iter_mut().map(|(name, n)| (format!("param {name}"), n))),
+            NodeKind::Root | NodeKind::Done | NodeKind::Input | NodeKind::Output => {}
+        }
+        out
+    }
+
     /// The `"kind"` name in JSON.
     pub fn name(&self) -> &'static str {
         match self {

@@ -86,6 +86,25 @@ impl Num {
         }
     }
 
+    /// This parameter with every read of the variable `name` replaced by
+    /// `replacement` (an expression's text, put in parentheses). A parameter
+    /// that was only `name` becomes the replacement itself (a constant stays a
+    /// constant).
+    pub fn substitute(&self, name: &str, replacement: &Num) -> Result<Num, String> {
+        let Num::Expr(e) = self else { return Ok(self.clone()) };
+        if !e.variables().iter().any(|v| v == name) {
+            return Ok(self.clone());
+        }
+        if e.text() == name {
+            return Ok(replacement.clone());
+        }
+        let with = match replacement {
+            Num::Const(v) => format!("({v})"),
+            Num::Expr(r) => format!("({})", r.text()),
+        };
+        Expr::parse(&replace_identifier(e.text(), name, &with)).map(Num::Expr)
+    }
+
     /// The value, with `lookup` resolving variables.
     pub fn eval(&self, lookup: impl Fn(&str) -> Option<f64>) -> Result<f64, String> {
         match self {
@@ -169,4 +188,22 @@ impl<'de> Deserialize<'de> for Vec3Param {
             Num::deserialize(value).map(Vec3Param::Uniform).map_err(serde::de::Error::custom)
         }
     }
+}
+
+/// `text` with each whole identifier `name` replaced by `with` (a name inside
+/// a longer identifier, `h` in `height`, is left alone).
+pub fn replace_identifier(text: &str, name: &str, with: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(start) = rest.find(|c: char| c.is_ascii_alphabetic() || c == '_') {
+        out.push_str(&rest[..start]);
+        let word_len = rest[start..].find(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).unwrap_or(rest.len() - start);
+        let word = &rest[start..start + word_len];
+        // A digit run before it makes it part of a number (`1e5`): keep as is.
+        let in_number = out.chars().last().is_some_and(|c| c.is_ascii_digit() || c == '.');
+        out.push_str(if word == name && !in_number { with } else { word });
+        rest = &rest[start + word_len..];
+    }
+    out.push_str(rest);
+    out
 }

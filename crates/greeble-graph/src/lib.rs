@@ -30,6 +30,7 @@ pub mod document;
 pub mod expr;
 pub mod migrate;
 pub mod problem;
+pub mod refactor;
 pub mod selection;
 pub mod validate;
 

@@ -1,0 +1,461 @@
+//! Changes to a document's structure that keep what it means: grouping
+//! nodes into a subgraph and ungrouping an instance back into nodes, the
+//! exposed parameters of a subgraph (rename, remove, reorder), importing
+//! another document's subgraphs, and fragments (nodes with their internal
+//! wires, as copied to the clipboard).
+//!
+//! Every function takes the document by reference and returns a new one or
+//! a reason it cannot; the caller's document is never left half-changed.
+//!
+//! Grouping and ungrouping keep every placement where the nodes involve no
+//! randomness. Random streams are keyed per subgraph instance (so that two
+//! instances of one subgraph differ, docs/semantics.md), so seeded
+//! variation and random picks inside a group are drawn anew.
+
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+
+use serde_json::Value;
+
+use crate::document::{Document, Graph, InstanceNode, Node, NodeKind, ParamDef, Subgraph, Wire};
+use crate::expr::{Expr, Num};
+use crate::validate::{is_identifier, read_names};
+
+/// A number parameter of a node to expose when grouping: the node's id, the
+/// parameter's label (from [`NodeKind::numbers_mut`]) and the name the
+/// subgraph's parameter gets.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Exposed {
+    pub node: String,
+    pub label: String,
+    pub name: String,
+}
+
+/// What [`group`] made.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grouped {
+    pub document: Document,
+    pub subgraph: String,
+    /// The instance node that replaced the nodes in the main graph.
+    pub instance: String,
+}
+
+/// The `"format"` of a fragment's JSON.
+pub const FRAGMENT_FORMAT: &str = "greeble-fragment";
+
+/// Replaces the main-graph nodes `ids` by an instance of a new subgraph
+/// named `name` holding them. The wire that entered the selection becomes
+/// the subgraph's input, the wires that left it its output; values read from
+/// outside become parameters passed by the instance, and each of `exposed`
+/// becomes a parameter with the node's current value as its default.
+pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) -> Result<Grouped, String> {
+    let graph = &doc.graph;
+    let inside: BTreeSet<&str> = ids.iter().map(String::as_str).collect();
+    if inside.is_empty() {
+        return Err("select the nodes to group first".into());
+    }
+    for id in &inside {
+        match graph.node(id).map(|n| &n.kind) {
+            None => return Err(format!("no node `{id}` in the graph")),
+            Some(NodeKind::Root) => return Err(format!("`{id}` is the root; it cannot go into a subgraph")),
+            _ => {}
+        }
+    }
+    let is_in = |id: &str| inside.contains(id);
+    let entering: Vec<&Wire> = graph.wires.iter().filter(|w| !is_in(&w.from) && is_in(&w.to)).collect();
+    let leaving: Vec<&Wire> = graph.wires.iter().filter(|w| is_in(&w.from) && !is_in(&w.to)).collect();
+    let parents: BTreeSet<&str> = entering.iter().map(|w| w.from.as_str()).collect();
+    if parents.len() > 1 {
+        let list: Vec<&str> = parents.into_iter().collect();
+        return Err(format!("the selection hangs below several nodes ({}); a subgraph has one input, so group nodes below one node", list.join(", ")));
+    }
+    if let Some(parent) = parents.first()
+        && entering.len() > 1
+        && matches!(graph.node(parent).map(|n| &n.kind), Some(NodeKind::Random(_)))
+    {
+        return Err(format!("`{parent}` picks at random among several of the selected nodes; grouping them would make one choice of them"));
+    }
+    // Every node that wires out of the selection must wire to the same nodes,
+    // since an instance grafts all it is wired to at each of its outputs.
+    let mut exits: BTreeMap<&str, Vec<&str>> = BTreeMap::new();
+    for w in &leaving {
+        exits.entry(w.from.as_str()).or_default().push(w.to.as_str());
+    }
+    let targets: Vec<&str> = exits.values().next().cloned().unwrap_or_default();
+    if let Some((from, other)) = exits.iter().find(|(_, t)| **t != targets) {
+        return Err(format!(
+            "`{from}` wires out of the selection to {} but others to {}; a subgraph's outputs all continue the same way",
+            other.join(", "),
+            targets.join(", ")
+        ));
+    }
+
+    let subgraph_id = fresh(&slug(name, "group"), |id| doc.subgraph(id).is_some());
+    let mut inner: Vec<Node> = graph.nodes.iter().filter(|n| is_in(&n.id)).cloned().collect();
+    let taken = |id: &str| inside.contains(id);
+    let input_id = fresh("in", taken);
+    let output_id = fresh("out", |id| taken(id) || id == input_id);
+    let (min_x, max_x, mean_y) = extent(&inner);
+    let mut params = Vec::new();
+    let mut instance_params = BTreeMap::new();
+    for e in exposed {
+        if !is_identifier(&e.name) {
+            return Err(format!("`{}` cannot name a parameter: use letters, digits and _", e.name));
+        }
+        if params.iter().any(|p: &ParamDef| p.name == e.name) {
+            return Err(format!("two parameters are named `{}`", e.name));
+        }
+        let node = inner.iter_mut().find(|n| n.id == e.node).ok_or_else(|| format!("`{}` is not among the grouped nodes", e.node))?;
+        let mut numbers = node.kind.numbers_mut();
+        let (_, num) = numbers.iter_mut().find(|(l, _)| *l == e.label).ok_or_else(|| format!("`{}` has no parameter `{}`", e.node, e.label))?;
+        let Some(default) = num.as_const() else {
+            return Err(format!("`{}` of `{}` is an expression; only a number can become a parameter", e.label, e.node));
+        };
+        **num = Num::Expr(Expr::parse(&e.name)?);
+        params.push(ParamDef { name: e.name.clone(), default });
+    }
+    // Values flowing in from outside are passed through parameters of the same name.
+    let defined: BTreeSet<&str> = inner.iter().filter_map(|n| if let NodeKind::Values(v) = &n.kind { Some(v.variable.as_str()) } else { None }).collect();
+    let outer_reads: BTreeSet<String> =
+        graph.nodes.iter().filter(|n| is_in(&n.id)).flat_map(|n| read_names(&n.kind)).filter(|v| !defined.contains(v)).map(str::to_owned).collect();
+    for read in outer_reads {
+        if params.iter().any(|p| p.name == read) {
+            return Err(format!("`{read}` is read inside the selection and also chosen as a parameter name"));
+        }
+        params.push(ParamDef { name: read.clone(), default: 0.0 });
+        instance_params.insert(read.clone(), Num::Expr(Expr::parse(&read)?));
+    }
+
+    inner.insert(0, Node { id: input_id.clone(), name: None, position: [min_x - 200.0, mean_y], kind: NodeKind::Input });
+    let mut inner_wires: Vec<Wire> = entering.iter().map(|w| Wire::new(&input_id, &w.to)).collect();
+    inner_wires.extend(graph.wires.iter().filter(|w| is_in(&w.from) && is_in(&w.to)).cloned());
+    if !exits.is_empty() {
+        inner.push(Node { id: output_id.clone(), name: None, position: [max_x + 200.0, mean_y], kind: NodeKind::Output });
+        inner_wires.extend(exits.keys().map(|from| Wire::new(from, &output_id)));
+    }
+
+    let mut next = doc.clone();
+    let instance_id = fresh(&subgraph_id, |id| graph.node(id).is_some_and(|n| !is_in(&n.id)));
+    let position = [(min_x + max_x) / 2.0, mean_y];
+    let instance = Node {
+        id: instance_id.clone(),
+        name: Some(name.to_owned()),
+        position,
+        kind: NodeKind::Instance(InstanceNode { subgraph: subgraph_id.clone(), params: instance_params }),
+    };
+    let first_index = graph.nodes.iter().position(|n| is_in(&n.id)).expect("checked: not empty");
+    next.graph.nodes.retain(|n| !is_in(&n.id));
+    next.graph.nodes.insert(first_index.min(next.graph.nodes.len()), instance);
+    let mut wires = Vec::new();
+    let mut entered = false;
+    for w in &graph.wires {
+        match (is_in(&w.from), is_in(&w.to)) {
+            (false, false) => wires.push(w.clone()),
+            (false, true) if !entered => {
+                entered = true;
+                wires.push(Wire::new(&w.from, &instance_id));
+            }
+            _ => {}
+        }
+    }
+    wires.extend(targets.iter().map(|to| Wire::new(&instance_id, to)));
+    next.graph.wires = wires;
+    next.subgraphs.push(Subgraph { id: subgraph_id.clone(), name: name.to_owned(), params, graph: Graph { nodes: inner, wires: inner_wires } });
+    let before: BTreeSet<String> = doc.validate().iter().filter(|p| p.is_error()).map(|p| p.message.clone()).collect();
+    if let Some(new_error) = next.validate().into_iter().find(|p| p.is_error() && !before.contains(&p.message)) {
+        return Err(format!("grouping would break the document: {new_error}"));
+    }
+    Ok(Grouped { document: next, subgraph: subgraph_id, instance: instance_id })
+}
+
+/// Replaces the main-graph instance node `id` by a copy of its subgraph's
+/// nodes, with the instance's parameter values written into them. The
+/// subgraph stays in the library while anything else still instances it.
+pub fn ungroup(doc: &Document, id: &str) -> Result<Document, String> {
+    let graph = &doc.graph;
+    let Some(Node { kind: NodeKind::Instance(inst), position, .. }) = graph.node(id) else {
+        return Err(format!("`{id}` is not a subgraph instance"));
+    };
+    let sub = doc.subgraph(&inst.subgraph).ok_or_else(|| format!("`{id}` instances `{}`, which does not exist", inst.subgraph))?;
+    let input = sub.graph.nodes.iter().find(|n| matches!(n.kind, NodeKind::Input)).ok_or_else(|| format!("subgraph `{}` has no input", sub.id))?;
+    let shadowed = sub.graph.nodes.iter().find_map(|n| match &n.kind {
+        NodeKind::Values(v) if sub.params.iter().any(|p| p.name == v.variable) => Some(v.variable.clone()),
+        _ => None,
+    });
+    if let Some(name) = shadowed {
+        return Err(format!("inside `{}`, a values node redefines the parameter `{name}`; rename one of them first", sub.name));
+    }
+    let values: Vec<(String, Num)> = sub.params.iter().map(|p| (p.name.clone(), inst.params.get(&p.name).cloned().unwrap_or(Num::Const(p.default)))).collect();
+    let offset = [position[0] - input.position[0], position[1] - input.position[1]];
+    let mut renamed: HashMap<&str, String> = HashMap::new();
+    let mut taken: BTreeSet<String> = graph.nodes.iter().map(|n| n.id.clone()).filter(|n| n != id).collect();
+    let mut inlined = Vec::new();
+    for node in &sub.graph.nodes {
+        if matches!(node.kind, NodeKind::Input | NodeKind::Output) {
+            continue;
+        }
+        let new_id = fresh(&node.id, |c| taken.contains(c));
+        taken.insert(new_id.clone());
+        renamed.insert(&node.id, new_id.clone());
+        let mut copy = node.clone();
+        copy.id = new_id;
+        copy.position = [node.position[0] + offset[0], node.position[1] + offset[1]];
+        for (_, num) in copy.kind.numbers_mut() {
+            for (name, value) in &values {
+                *num = num.substitute(name, value)?;
+            }
+        }
+        inlined.push(copy);
+    }
+    let kind_of = |n: &str| sub.graph.node(n).map(|n| &n.kind);
+    let continuation: Vec<&str> = graph.children(id).collect();
+    let mut inner_wires = Vec::new();
+    for w in &sub.graph.wires {
+        match (kind_of(&w.from), kind_of(&w.to)) {
+            (Some(NodeKind::Input), _) => {}
+            (_, Some(NodeKind::Output)) => inner_wires.extend(continuation.iter().map(|to| Wire::new(&renamed[w.from.as_str()], to))),
+            _ => inner_wires.push(Wire::new(&renamed[w.from.as_str()], &renamed[w.to.as_str()])),
+        }
+    }
+    let entries: Vec<String> = sub.graph.children(&input.id).filter_map(|c| renamed.get(c).cloned()).collect();
+
+    let mut next = doc.clone();
+    let index = graph.nodes.iter().position(|n| n.id == id).expect("found above");
+    next.graph.nodes.splice(index..index + 1, inlined);
+    let mut wires = Vec::new();
+    for w in &graph.wires {
+        if w.to == id {
+            wires.extend(entries.iter().map(|e| Wire::new(&w.from, e)));
+        } else if w.from != id {
+            wires.push(w.clone());
+        }
+    }
+    wires.extend(inner_wires);
+    next.graph.wires = wires;
+    let sub_id = sub.id.clone();
+    if !instanced_anywhere(&next, &sub_id) {
+        next.subgraphs.retain(|s| s.id != sub_id);
+    }
+    Ok(next)
+}
+
+/// Whether any graph of `doc` still has an instance of `subgraph`.
+pub fn instanced_anywhere(doc: &Document, subgraph: &str) -> bool {
+    std::iter::once(&doc.graph)
+        .chain(doc.subgraphs.iter().map(|s| &s.graph))
+        .flat_map(|g| &g.nodes)
+        .any(|n| matches!(&n.kind, NodeKind::Instance(i) if i.subgraph == subgraph))
+}
+
+/// Renames the parameter `from` of `subgraph` to `to`: inside it, every
+/// expression that reads it, and in every instance, the value passed, so
+/// instances stay wired as they were.
+pub fn rename_param(doc: &Document, subgraph: &str, from: &str, to: &str) -> Result<Document, String> {
+    if !is_identifier(to) {
+        return Err(format!("`{to}` cannot name a parameter: use letters, digits and _"));
+    }
+    let mut next = doc.clone();
+    let sub = next.subgraphs.iter_mut().find(|s| s.id == subgraph).ok_or_else(|| format!("no subgraph `{subgraph}`"))?;
+    if sub.params.iter().any(|p| p.name == to) {
+        return Err(format!("`{}` already has a parameter `{to}`", sub.name));
+    }
+    if sub.graph.nodes.iter().any(|n| matches!(&n.kind, NodeKind::Values(v) if v.variable == to)) {
+        return Err(format!("inside `{}`, a values node already defines `{to}`", sub.name));
+    }
+    let param = sub.params.iter_mut().find(|p| p.name == from).ok_or_else(|| format!("`{}` has no parameter `{from}`", sub.name))?;
+    param.name = to.to_owned();
+    let replacement = Num::Expr(Expr::parse(to)?);
+    for node in &mut sub.graph.nodes {
+        for (_, num) in node.kind.numbers_mut() {
+            *num = num.substitute(from, &replacement)?;
+        }
+    }
+    for_each_instance(&mut next, subgraph, |inst| {
+        if let Some(value) = inst.params.remove(from) {
+            inst.params.insert(to.to_owned(), value);
+        }
+    });
+    Ok(next)
+}
+
+/// Removes the parameter `name` of `subgraph`; inside, its default takes its place.
+pub fn remove_param(doc: &Document, subgraph: &str, name: &str) -> Result<Document, String> {
+    let mut next = doc.clone();
+    let sub = next.subgraphs.iter_mut().find(|s| s.id == subgraph).ok_or_else(|| format!("no subgraph `{subgraph}`"))?;
+    let index = sub.params.iter().position(|p| p.name == name).ok_or_else(|| format!("`{}` has no parameter `{name}`", sub.name))?;
+    let default = Num::Const(sub.params.remove(index).default);
+    for node in &mut sub.graph.nodes {
+        for (_, num) in node.kind.numbers_mut() {
+            *num = num.substitute(name, &default)?;
+        }
+    }
+    for_each_instance(&mut next, subgraph, |inst| {
+        inst.params.remove(name);
+    });
+    Ok(next)
+}
+
+/// Moves the parameter `name` of `subgraph` one place up (`-1`) or down (`1`).
+pub fn move_param(doc: &Document, subgraph: &str, name: &str, by: isize) -> Result<Document, String> {
+    let mut next = doc.clone();
+    let sub = next.subgraphs.iter_mut().find(|s| s.id == subgraph).ok_or_else(|| format!("no subgraph `{subgraph}`"))?;
+    let index = sub.params.iter().position(|p| p.name == name).ok_or_else(|| format!("`{}` has no parameter `{name}`", sub.name))?;
+    let target = index as isize + by;
+    if target < 0 || target as usize >= sub.params.len() {
+        return Ok(next);
+    }
+    sub.params.swap(index, target as usize);
+    Ok(next)
+}
+
+fn for_each_instance(doc: &mut Document, subgraph: &str, mut f: impl FnMut(&mut InstanceNode)) {
+    let graphs = std::iter::once(&mut doc.graph).chain(doc.subgraphs.iter_mut().map(|s| &mut s.graph));
+    for graph in graphs {
+        for node in &mut graph.nodes {
+            if let NodeKind::Instance(inst) = &mut node.kind
+                && inst.subgraph == subgraph
+            {
+                f(inst);
+            }
+        }
+    }
+}
+
+/// Adds the subgraphs of `library` to `doc`. A subgraph identical to one
+/// already there is not added twice; one whose id is taken gets a fresh id
+/// (and the instances among the imported subgraphs follow). Returns the new
+/// document and, for each imported subgraph, its id in it.
+pub fn import_subgraphs(doc: &Document, library: &[Subgraph]) -> (Document, Vec<String>) {
+    let mut next = doc.clone();
+    let mut ids: HashMap<String, String> = HashMap::new();
+    let mut added = Vec::new();
+    for sub in library {
+        if let Some(same) = next.subgraphs.iter().find(|s| s.name == sub.name && s.params == sub.params && s.graph == sub.graph) {
+            ids.insert(sub.id.clone(), same.id.clone());
+            continue;
+        }
+        let id = fresh(&sub.id, |c| next.subgraphs.iter().any(|s| s.id == c) || ids.values().any(|v| v == c));
+        ids.insert(sub.id.clone(), id.clone());
+        let mut copy = sub.clone();
+        copy.id = id.clone();
+        next.subgraphs.push(copy);
+        added.push(id);
+    }
+    for sub in next.subgraphs.iter_mut().filter(|s| added.contains(&s.id)) {
+        for node in &mut sub.graph.nodes {
+            if let NodeKind::Instance(inst) = &mut node.kind
+                && let Some(id) = ids.get(&inst.subgraph)
+            {
+                inst.subgraph = id.clone();
+            }
+        }
+    }
+    let all: Vec<String> = library.iter().map(|s| ids[&s.id].clone()).collect();
+    (next, all)
+}
+
+/// The nodes `ids` of `graph`, the wires among them and the subgraphs they
+/// instance (and those instance, in turn) as fragment JSON, for the
+/// clipboard. Root, input and output nodes are left out: a graph has only one.
+pub fn copy_fragment(doc: &Document, graph: &Graph, ids: &[String]) -> Option<String> {
+    let nodes: Vec<Node> =
+        graph.nodes.iter().filter(|n| ids.contains(&n.id) && !matches!(n.kind, NodeKind::Root | NodeKind::Input | NodeKind::Output)).cloned().collect();
+    if nodes.is_empty() {
+        return None;
+    }
+    let copied: BTreeSet<&str> = nodes.iter().map(|n| n.id.as_str()).collect();
+    let wires = graph.wires.iter().filter(|w| copied.contains(w.from.as_str()) && copied.contains(w.to.as_str())).cloned().collect();
+    let mut needed: Vec<String> = Vec::new();
+    let mut queue: Vec<&Node> = nodes.iter().collect();
+    while let Some(node) = queue.pop() {
+        if let NodeKind::Instance(inst) = &node.kind
+            && !needed.contains(&inst.subgraph)
+            && let Some(sub) = doc.subgraph(&inst.subgraph)
+        {
+            needed.push(sub.id.clone());
+            queue.extend(&sub.graph.nodes);
+        }
+    }
+    let subgraphs = doc.subgraphs.iter().filter(|s| needed.contains(&s.id)).cloned().collect();
+    let fragment = Document { name: doc.name.clone(), settings: doc.settings.clone(), graph: Graph { nodes, wires }, subgraphs };
+    let mut value = fragment.to_value();
+    if let Value::Object(map) = &mut value {
+        map.insert("format".into(), FRAGMENT_FORMAT.into());
+        map.remove("settings");
+    }
+    Some(serde_json::to_string_pretty(&value).expect("fragments serialise"))
+}
+
+/// Reads fragment JSON (from [`copy_fragment`]); the error says why the text is not one.
+pub fn read_fragment(text: &str) -> Result<Document, String> {
+    let mut value: Value = serde_json::from_str(text.trim()).map_err(|_| "the clipboard does not hold Greeble nodes (it is not JSON)".to_owned())?;
+    let Some(map) = value.as_object_mut().filter(|m| m.get("format").and_then(Value::as_str) == Some(FRAGMENT_FORMAT)) else {
+        return Err("the clipboard does not hold Greeble nodes (no \"format\": \"greeble-fragment\")".into());
+    };
+    map.insert("format".into(), crate::document::FORMAT_NAME.into());
+    Document::from_json(&value.to_string()).map_err(|e| format!("the copied nodes cannot be read: {e}"))
+}
+
+/// Adds the nodes of `fragment` to `graph` (the main graph, or the subgraph
+/// `scope`), moved by `offset`, with ids made unique and the subgraphs they
+/// need imported. Returns the new document and the ids of the pasted nodes.
+pub fn paste_fragment(doc: &Document, scope: Option<&str>, fragment: &Document, offset: [f32; 2]) -> Result<(Document, Vec<String>), String> {
+    let (mut next, imported) = import_subgraphs(doc, &fragment.subgraphs);
+    let sub_ids: HashMap<&str, &String> = fragment.subgraphs.iter().map(|s| s.id.as_str()).zip(imported.iter()).collect();
+    let graph = match scope {
+        None => &mut next.graph,
+        Some(s) => &mut next.subgraphs.iter_mut().find(|g| g.id == s).ok_or_else(|| format!("no subgraph `{s}`"))?.graph,
+    };
+    let mut renamed = HashMap::new();
+    let mut pasted = Vec::new();
+    for node in &fragment.graph.nodes {
+        if matches!(node.kind, NodeKind::Root | NodeKind::Input | NodeKind::Output) {
+            continue;
+        }
+        let id = fresh(&node.id, |c| graph.node(c).is_some());
+        let mut copy = node.clone();
+        copy.id = id.clone();
+        copy.position = [node.position[0] + offset[0], node.position[1] + offset[1]];
+        if let NodeKind::Instance(inst) = &mut copy.kind
+            && let Some(new) = sub_ids.get(inst.subgraph.as_str())
+        {
+            inst.subgraph = (*new).clone();
+        }
+        renamed.insert(node.id.clone(), id.clone());
+        graph.nodes.push(copy);
+        pasted.push(id);
+    }
+    if pasted.is_empty() {
+        return Err("the copied fragment holds no nodes to paste".into());
+    }
+    for w in &fragment.graph.wires {
+        if let (Some(from), Some(to)) = (renamed.get(&w.from), renamed.get(&w.to)) {
+            graph.wires.push(Wire::new(from, to));
+        }
+    }
+    Ok((next, pasted))
+}
+
+/// `base` if `taken` says it is free, else `base-2`, `base-3`, …
+fn fresh(base: &str, taken: impl Fn(&str) -> bool) -> String {
+    if !taken(base) {
+        return base.to_owned();
+    }
+    let stem = base.trim_end_matches(|c: char| c.is_ascii_digit()).trim_end_matches('-');
+    let stem = if stem.is_empty() { "node" } else { stem };
+    (2..).map(|i| format!("{stem}-{i}")).find(|c| !taken(c)).expect("some id is free")
+}
+
+/// An id made from a name: lower case, letters, digits and dashes.
+fn slug(name: &str, fallback: &str) -> String {
+    let s: String = name.trim().chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '-' }).collect();
+    let s = s.split('-').filter(|p| !p.is_empty()).collect::<Vec<_>>().join("-");
+    if s.is_empty() { fallback.to_owned() } else { s }
+}
+
+/// The leftmost and rightmost x and the mean y of some nodes.
+fn extent(nodes: &[Node]) -> (f32, f32, f32) {
+    let min_x = nodes.iter().map(|n| n.position[0]).fold(f32::INFINITY, f32::min);
+    let max_x = nodes.iter().map(|n| n.position[0]).fold(f32::NEG_INFINITY, f32::max);
+    let mean_y = nodes.iter().map(|n| n.position[1]).sum::<f32>() / nodes.len().max(1) as f32;
+    (min_x, max_x, mean_y)
+}

@@ -1,0 +1,136 @@
+//! Grouping, ungrouping, parameters, import and fragments keep what a
+//! document means: the placements before and after are compared exactly.
+
+use greeble_graph::refactor::{self, Exposed};
+use greeble_graph::{Document, NodeKind, Num};
+
+fn example(name: &str) -> Document {
+    let path = format!("{}/../../assets/examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    Document::from_json(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// Every placement (shape and matrix) in canonical order.
+fn placements(doc: &Document) -> Vec<(greeble::Shape, [f32; 16])> {
+    let compiled = doc.compile().unwrap_or_else(|e| panic!("{e:?}"));
+    compiled.evaluate().instances.iter_canonical().map(|p| (p.shape, p.transform.to_cols_array())).collect()
+}
+
+fn ids(list: &[&str]) -> Vec<String> {
+    list.iter().map(|s| s.to_string()).collect()
+}
+
+#[test]
+fn grouping_keeps_every_placement_and_passes_outer_values_in() {
+    let doc = example("paper-fig3");
+    // cube-segment reads `height` from the values node outside the group.
+    let grouped = refactor::group(&doc, &ids(&["cube-segment"]), "Segment ring", &[]).unwrap();
+    let sub = grouped.document.subgraph(&grouped.subgraph).unwrap();
+    assert_eq!(sub.params.len(), 1);
+    assert_eq!(sub.params[0].name, "height");
+    assert!(grouped.document.graph.node("cube-segment").is_none());
+    assert_eq!(placements(&grouped.document), placements(&doc));
+
+    // Two nodes with an exposed parameter: the default is the value it had.
+    let grouped = refactor::group(&doc, &ids(&["segment", "cube-segment"]), "Banded", &[Exposed {
+        node: "cube-segment".into(),
+        label: "scale".into(),
+        name: "size".into(),
+    }])
+    .unwrap();
+    let sub = grouped.document.subgraph("banded").unwrap();
+    assert_eq!(sub.params, vec![greeble_graph::ParamDef { name: "size".into(), default: 0.2 }]);
+    assert_eq!(placements(&grouped.document), placements(&doc));
+    assert_eq!(grouped.document.graph.wires.iter().filter(|w| w.to == grouped.instance).count(), 1);
+
+    // Ungroup restores the nodes, the placements, and drops the unused subgraph.
+    let back = refactor::ungroup(&grouped.document, &grouped.instance).unwrap();
+    assert!(back.subgraphs.is_empty());
+    assert_eq!(placements(&back), placements(&doc));
+    let NodeKind::Detail(d) = &back.graph.node("cube-segment").unwrap().kind else { panic!() };
+    assert_eq!(d.scale, greeble_graph::Vec3Param::Uniform(Num::Const(0.2)), "the parameter's value is written back");
+}
+
+#[test]
+fn grouping_a_middle_part_keeps_what_follows() {
+    let doc = example("greebled-tower");
+    // deck is wired to posts (which has caps below) and to antenna: group deck+posts, caps follow the output.
+    let result = refactor::group(&doc, &ids(&["posts"]), "Posts", &[]).unwrap();
+    assert!(result.document.graph.wires.iter().any(|w| w.from == result.instance && w.to == "caps"));
+    assert_eq!(placements(&result.document).len(), placements(&doc).len());
+    let back = refactor::ungroup(&result.document, &result.instance).unwrap();
+    assert_eq!(placements(&back).len(), placements(&doc).len());
+}
+
+#[test]
+fn grouping_refuses_what_a_subgraph_cannot_hold() {
+    let doc = example("greebled-tower");
+    let err = refactor::group(&doc, &ids(&["root"]), "x", &[]).unwrap_err();
+    assert!(err.contains("root"), "{err}");
+    // panels hangs below levels, deck below core: two inputs.
+    let err = refactor::group(&doc, &ids(&["panels", "deck"]), "x", &[]).unwrap_err();
+    assert!(err.contains("several nodes"), "{err}");
+    let err = refactor::group(&doc, &ids(&["nothing"]), "x", &[]).unwrap_err();
+    assert!(err.contains("nothing"), "{err}");
+    let err = refactor::group(&example("paper-fig3"), &ids(&["cube-segment"]), "x", &[Exposed {
+        node: "cube-segment".into(),
+        label: "selection.h".into(),
+        name: "hh".into(),
+    }])
+    .unwrap_err();
+    assert!(err.contains("expression"), "{err}");
+}
+
+#[test]
+fn renaming_a_parameter_keeps_instances_wired() {
+    let doc = example("greebled-tower");
+    let before = placements(&doc);
+    let renamed = refactor::rename_param(&doc, "antenna", "taper", "narrowing").unwrap();
+    let sub = renamed.subgraph("antenna").unwrap();
+    assert_eq!(sub.params[0].name, "narrowing");
+    assert!(renamed.validate().iter().all(|p| !p.is_error()), "{:?}", renamed.validate());
+    assert_eq!(placements(&renamed), before);
+    assert!(refactor::rename_param(&doc, "antenna", "taper", "2x").is_err());
+    // Removing it puts the default in its place: the same placements when instances used the default.
+    let removed = refactor::remove_param(&doc, "greeble-box", "amount").unwrap();
+    assert!(removed.subgraph("greeble-box").unwrap().params.is_empty());
+    assert!(removed.validate().iter().all(|p| !p.is_error()), "{:?}", removed.validate());
+}
+
+#[test]
+fn importing_keeps_ids_unique() {
+    let doc = example("greebled-tower");
+    let (once, ids) = refactor::import_subgraphs(&example("paper-fig3"), &doc.subgraphs);
+    assert_eq!(ids, vec!["greeble-box".to_string(), "antenna".to_string()]);
+    // Importing the same library again adds nothing; a different subgraph under a taken id is renamed.
+    let (twice, _) = refactor::import_subgraphs(&once, &doc.subgraphs);
+    assert_eq!(twice.subgraphs.len(), 2);
+    let mut changed = doc.subgraphs[1].clone();
+    changed.params[0].default = 0.5;
+    let (three, ids) = refactor::import_subgraphs(&twice, &[changed]);
+    assert_eq!(ids, vec!["antenna-2".to_string()]);
+    // The recursive antenna instances itself: the copy instances the copy.
+    let copy = three.subgraph("antenna-2").unwrap();
+    assert!(copy.graph.nodes.iter().any(|n| matches!(&n.kind, NodeKind::Instance(i) if i.subgraph == "antenna-2")));
+}
+
+#[test]
+fn fragments_round_trip_with_fresh_ids() {
+    let doc = example("greebled-tower");
+    let text = refactor::copy_fragment(&doc, &doc.graph, &ids(&["panels", "greebles", "root"])).unwrap();
+    let fragment = refactor::read_fragment(&text).unwrap();
+    assert_eq!(fragment.graph.nodes.len(), 2, "the root is not copied");
+    assert_eq!(fragment.graph.wires.len(), 1);
+    assert_eq!(fragment.subgraphs.len(), 1, "the instanced subgraph travels along");
+    let (pasted, new_ids) = refactor::paste_fragment(&doc, None, &fragment, [40.0, 40.0]).unwrap();
+    assert_eq!(new_ids, ids(&["panels-2", "greebles-2"]));
+    assert_eq!(pasted.subgraphs.len(), doc.subgraphs.len(), "an identical subgraph is not duplicated");
+    assert!(pasted.graph.wires.iter().any(|w| w.from == "panels-2" && w.to == "greebles-2"));
+    for bad in ["hello", "{}", r#"{"format": "greeble", "version": 2}"#, r#"{"format": "greeble-fragment", "version": 99, "nodes": []}"#] {
+        assert!(refactor::read_fragment(bad).is_err(), "{bad}");
+    }
+}
+
+#[test]
+fn substitution_replaces_whole_names_only() {
+    assert_eq!(greeble_graph::expr::replace_identifier("h + height * 2e1 + h2*h", "h", "(0.5)"), "(0.5) + height * 2e1 + h2*(0.5)");
+}
