@@ -55,7 +55,7 @@ impl App {
 
     /// Opens a document from bytes; on failure the current one stays and a message says why.
     fn open(&mut self, name: &str, bytes: &[u8]) {
-        let result = std::str::from_utf8(bytes).map_err(|_| "the file is not UTF-8 text".to_owned()).and_then(|text| self.editor.open_json(text));
+        let result = std::str::from_utf8(bytes).map_err(|_| "the file is not UTF-8 text".to_owned()).and_then(|text| self.editor.open_json(text, &format!("open {name}")));
         match result {
             Ok(()) => {
                 self.editor.message = Some(format!("opened {name}"));
@@ -72,7 +72,7 @@ impl App {
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
                 if ui.button("New").clicked() {
-                    let _ = self.editor.open_json(&greeble_graph::Document::new("Untitled").to_json());
+                    self.editor.replace(greeble_graph::Document::new("Untitled"), "new document");
                     ui.close();
                 }
                 if ui.button("Open…").clicked() {

@@ -41,14 +41,14 @@ impl GraphView {
     }
 
     fn rebuild(&mut self, editor: &Editor) {
-        let doc = editor.document();
+        let graph = editor.graph();
         self.snarl = Snarl::new();
         self.ids.clear();
-        for node in &doc.graph.nodes {
+        for node in &graph.nodes {
             let id = self.snarl.insert_node(Pos2::new(node.position[0], node.position[1]), node.id.clone());
             self.ids.insert(node.id.clone(), id);
         }
-        for w in &doc.graph.wires {
+        for w in &graph.wires {
             if let (Some(&from), Some(&to)) = (self.ids.get(&w.from), self.ids.get(&w.to)) {
                 self.snarl.connect(OutPinId { node: from, output: 0 }, InPinId { node: to, input: 0 });
             }
@@ -69,7 +69,7 @@ impl GraphView {
         // Node positions live in the document too (what is saved is what is seen).
         let mut moves = Vec::new();
         for (pos, doc_id) in self.snarl.nodes_pos_ids().map(|(_, p, d)| (p, d.clone())) {
-            if let Some(node) = editor.document().graph.node(&doc_id)
+            if let Some(node) = editor.graph().node(&doc_id)
                 && (node.position[0] - pos.x).abs() + (node.position[1] - pos.y).abs() > 0.01
             {
                 moves.push(Edit::MoveNode { id: doc_id, position: [pos.x, pos.y] });
@@ -150,7 +150,7 @@ impl GraphView {
         });
         if let Some(choice) = chosen {
             // Wired below the selected node, as artists usually want, and placed to its right.
-            let parent = editor.selected.clone().and_then(|s| editor.document().graph.node(&s).cloned()).filter(|n| !matches!(n.kind, NodeKind::Done | NodeKind::Output));
+            let parent = editor.selected.clone().and_then(|s| editor.graph().node(&s).cloned()).filter(|n| !matches!(n.kind, NodeKind::Done | NodeKind::Output));
             let position = parent.as_ref().map_or([pos.x, pos.y], |p| [p.position[0] + 200.0, p.position[1] + 40.0]);
             let node = match choice {
                 Choice::Template(t) => Some(t.node(editor, position)),
@@ -185,18 +185,18 @@ const VALUE_FLOW: Color32 = Color32::from_rgb(230, 190, 90);
 
 impl SnarlViewer<String> for Viewer<'_> {
     fn title(&mut self, node: &String) -> String {
-        self.editor.document().graph.node(node).map_or_else(|| node.clone(), |n| n.label().to_owned())
+        self.editor.graph().node(node).map_or_else(|| node.clone(), |n| n.label().to_owned())
     }
 
     fn inputs(&mut self, node: &String) -> usize {
-        match self.editor.document().graph.node(node).map(|n| &n.kind) {
+        match self.editor.graph().node(node).map(|n| &n.kind) {
             Some(NodeKind::Root | NodeKind::Input) | None => 0,
             _ => 1,
         }
     }
 
     fn outputs(&mut self, node: &String) -> usize {
-        match self.editor.document().graph.node(node).map(|n| &n.kind) {
+        match self.editor.graph().node(node).map(|n| &n.kind) {
             Some(NodeKind::Done | NodeKind::Output) | None => 0,
             _ => 1,
         }
@@ -209,7 +209,7 @@ impl SnarlViewer<String> for Viewer<'_> {
 
     fn show_output(&mut self, pin: &OutPin, ui: &mut Ui, snarl: &mut Snarl<String>) -> impl egui_snarl::ui::SnarlPin + 'static {
         let id = &snarl[pin.id.node];
-        let values = matches!(self.editor.document().graph.node(id).map(|n| &n.kind), Some(NodeKind::Values(_)));
+        let values = matches!(self.editor.graph().node(id).map(|n| &n.kind), Some(NodeKind::Values(_)));
         ui.label(if values { "each value" } else { "below" });
         PinInfo::circle().with_fill(if values { VALUE_FLOW } else { FLOW })
     }
@@ -220,7 +220,7 @@ impl SnarlViewer<String> for Viewer<'_> {
 
     fn show_body(&mut self, node: NodeId, _inputs: &[InPin], _outputs: &[OutPin], ui: &mut Ui, snarl: &mut Snarl<String>) {
         let id = snarl[node].clone();
-        let Some(text) = self.editor.document().graph.node(&id).map(|n| summary(&n.kind)) else { return };
+        let Some(text) = self.editor.graph().node(&id).map(|n| summary(&n.kind)) else { return };
         let problems: Vec<greeble_graph::Problem> = self.editor.problems_of(&id).cloned().collect();
         ui.vertical(|ui| {
             ui.label(egui::RichText::new(text).small());

@@ -10,6 +10,7 @@ pub mod app;
 pub mod examples;
 pub mod files;
 pub mod graph_view;
+pub mod history;
 pub mod properties;
 pub mod state;
 pub mod viewport;

@@ -15,7 +15,7 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
         ui.weak("Select a node to edit it.");
         return;
     };
-    let Some(node) = editor.document().graph.node(&id).cloned() else {
+    let Some(node) = editor.graph().node(&id).cloned() else {
         editor.selected = None;
         return;
     };
@@ -72,7 +72,7 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
             changed
         }
         NodeKind::Random(r) => {
-            let outgoing = editor.document().graph.children(&id).count();
+            let outgoing = editor.graph().children(&id).count();
             while r.weights.len() < outgoing {
                 r.weights.push(Num::Const(1.0));
             }

@@ -1,15 +1,20 @@
 //! The editor's state and every edit an artist can make, without any UI, so
 //! that the logic is tested natively. The document of `greeble-graph` is the
 //! one source of truth: the node-graph widget and the viewport are views of
-//! it, and every change goes through [`Editor::apply`], which is also where
-//! undo will hook in (one [`Edit`] per user action).
+//! it, and every change goes through [`Editor::apply`], which records it in
+//! the undo history (one [`Edit`] per user action; a drag merges into one).
+//! The artist edits one graph at a time: the main graph, or a subgraph
+//! opened in place (the editor's scope).
 
 use std::sync::Arc;
 
 use greeble::Evaluation;
+use greeble_graph::refactor::{self, Exposed};
 use greeble_graph::{
-    DetailNode, Document, Node, NodeKind, Problem, RandomNode, SelectionParam, ValueList, ValuesNode, Wire,
+    DetailNode, Document, Graph, Node, NodeKind, Problem, RandomNode, SelectionParam, Settings, ValueList, ValuesNode, Wire,
 };
+
+use crate::history::History;
 
 /// One user action on the document.
 #[derive(Clone, Debug, PartialEq)]
@@ -27,6 +32,71 @@ pub enum Edit {
     SetName { id: String, name: Option<String> },
     /// Copies nodes (and the wires among them) with fresh ids, offset.
     Duplicate { ids: Vec<String>, offset: [f32; 2] },
+    /// Changes the evaluation settings (seed, depth limit, minimum size, budget).
+    SetSettings(Settings),
+    /// Replaces the whole document (New, Open, an example, a share link).
+    Replace { document: Box<Document>, label: String },
+    /// Groups main-graph nodes into a new subgraph and an instance of it.
+    Group { ids: Vec<String>, name: String, exposed: Vec<Exposed> },
+    /// Replaces a main-graph instance by its subgraph's nodes.
+    Ungroup(String),
+    /// Adds the nodes of clipboard fragment JSON to the current graph.
+    Paste { text: String, offset: [f32; 2] },
+    /// Adds another document's subgraphs to the library.
+    Import(Box<Document>),
+    RenameSubgraph { id: String, name: String },
+    /// Removes a subgraph that nothing instances.
+    DeleteSubgraph(String),
+    RenameParam { subgraph: String, from: String, to: String },
+    SetParamDefault { subgraph: String, name: String, default: f64 },
+    AddParam { subgraph: String, name: String, default: f64 },
+    RemoveParam { subgraph: String, name: String },
+    /// Moves a parameter one place up (-1) or down (1).
+    MoveParam { subgraph: String, name: String, by: isize },
+}
+
+impl Edit {
+    /// What the step is called in the Edit menu ("Undo move").
+    fn label(&self) -> String {
+        match self {
+            Edit::AddNode { node, .. } => format!("add {}", node.label()),
+            Edit::RemoveNodes(ids) if ids.len() == 1 => format!("delete {}", ids[0]),
+            Edit::RemoveNodes(ids) => format!("delete {} nodes", ids.len()),
+            Edit::Connect { from, to } => format!("wire {from} to {to}"),
+            Edit::Disconnect { from, to } => format!("unwire {from} from {to}"),
+            Edit::MoveNode { .. } => "move".into(),
+            Edit::SetKind { id, .. } => format!("edit {id}"),
+            Edit::SetName { id, .. } => format!("rename {id}"),
+            Edit::Duplicate { .. } => "duplicate".into(),
+            Edit::SetSettings(_) => "settings".into(),
+            Edit::Replace { label, .. } => label.clone(),
+            Edit::Group { name, .. } => format!("group into {name}"),
+            Edit::Ungroup(id) => format!("ungroup {id}"),
+            Edit::Paste { .. } => "paste".into(),
+            Edit::Import(_) => "import subgraphs".into(),
+            Edit::RenameSubgraph { .. } => "rename subgraph".into(),
+            Edit::DeleteSubgraph(id) => format!("delete subgraph {id}"),
+            Edit::RenameParam { to, .. } => format!("rename parameter to {to}"),
+            Edit::SetParamDefault { name, .. } => format!("default of {name}"),
+            Edit::AddParam { name, .. } => format!("add parameter {name}"),
+            Edit::RemoveParam { name, .. } => format!("remove parameter {name}"),
+            Edit::MoveParam { name, .. } => format!("move parameter {name}"),
+        }
+    }
+
+    /// Edits of one gesture (dragging a value, typing in a field, moving
+    /// nodes) share a key and merge into one undo step.
+    fn merge_key(&self) -> Option<String> {
+        match self {
+            Edit::MoveNode { .. } => Some("move".into()),
+            Edit::SetKind { id, .. } => Some(format!("kind {id}")),
+            Edit::SetName { id, .. } => Some(format!("name {id}")),
+            Edit::SetSettings(_) => Some("settings".into()),
+            Edit::SetParamDefault { subgraph, name, .. } => Some(format!("default {subgraph} {name}")),
+            Edit::RenameSubgraph { id, .. } => Some(format!("subgraph name {id}")),
+            _ => None,
+        }
+    }
 }
 
 /// What the viewport needs from the last evaluation.
@@ -55,6 +125,11 @@ pub struct Editor {
     /// A message for the artist (errors of refused edits or files).
     pub message: Option<String>,
     next_id: u64,
+    history: History,
+    /// The subgraph being edited in place, or `None` for the main graph.
+    scope: Option<String>,
+    /// Bumped on every change of the document (autosave watches it).
+    revision: u64,
 }
 
 impl Editor {
@@ -69,6 +144,9 @@ impl Editor {
             selected: None,
             message: None,
             next_id: 1,
+            history: History::default(),
+            scope: None,
+            revision: 0,
         };
         editor.refresh();
         editor
@@ -80,9 +158,65 @@ impl Editor {
     pub fn problems(&self) -> &[Problem] {
         &self.problems
     }
-    /// The problems that concern one main-graph node.
+    /// The problems that concern one node of the graph being edited.
     pub fn problems_of<'a>(&'a self, id: &'a str) -> impl Iterator<Item = &'a Problem> + 'a {
-        self.problems.iter().filter(move |p| p.node.as_ref().is_some_and(|n| n.subgraph.is_none() && n.node == id))
+        self.problems.iter().filter(move |p| p.node.as_ref().is_some_and(|n| n.subgraph == self.scope && n.node == id))
+    }
+    /// The graph being edited: the main graph, or the subgraph opened in place.
+    pub fn graph(&self) -> &Graph {
+        self.scope.as_deref().and_then(|s| self.document.subgraph(s)).map_or(&self.document.graph, |s| &s.graph)
+    }
+    /// The subgraph being edited in place (`None`: the main graph).
+    pub fn scope(&self) -> Option<&str> {
+        self.scope.as_deref()
+    }
+    /// Opens a subgraph to edit it in place (`None`: back to the main graph).
+    pub fn enter(&mut self, scope: Option<String>) {
+        let scope = scope.filter(|s| self.document.subgraph(s).is_some());
+        if scope != self.scope {
+            self.scope = scope;
+            self.selected = None;
+            self.structure += 1;
+        }
+    }
+    /// Changes with every change of the document.
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+    pub fn history(&self) -> &History {
+        &self.history
+    }
+    /// Ends the current gesture: the next edit is a new undo step.
+    pub fn seal_history(&mut self) {
+        self.history.seal();
+    }
+
+    /// Undoes the last step; returns whether there was one.
+    pub fn undo(&mut self) -> bool {
+        let Some(label) = self.history.undo(&mut self.document) else { return false };
+        self.message = Some(format!("undid {label}"));
+        self.after_history_step();
+        true
+    }
+
+    /// Redoes the last undone step; returns whether there was one.
+    pub fn redo(&mut self) -> bool {
+        let Some(label) = self.history.redo(&mut self.document) else { return false };
+        self.message = Some(format!("redid {label}"));
+        self.after_history_step();
+        true
+    }
+
+    fn after_history_step(&mut self) {
+        if self.scope.as_deref().is_some_and(|s| self.document.subgraph(s).is_none()) {
+            self.scope = None;
+        }
+        if self.selected.as_deref().is_some_and(|id| self.graph().node(id).is_none()) {
+            self.selected = None;
+        }
+        self.structure += 1;
+        self.revision += 1;
+        self.refresh();
     }
     pub fn snapshot(&self) -> Option<&Snapshot> {
         self.snapshot.as_ref()
@@ -100,71 +234,130 @@ impl Editor {
     /// reason, and the document stays as it was.
     pub fn apply(&mut self, edit: Edit) -> Result<(), String> {
         let mut next = self.document.clone();
-        let structural = !matches!(edit, Edit::MoveNode { .. } | Edit::SetName { .. });
+        let structural = !matches!(edit, Edit::MoveNode { .. } | Edit::SetName { .. } | Edit::RenameSubgraph { .. });
+        let (label, merge) = (edit.label(), edit.merge_key());
+        // An opened document is taken as it is: its problems are shown, not refused.
+        let checked = !matches!(edit, Edit::Replace { .. });
+        let scope = self.scope.clone();
+        let main_only = || if scope.is_some() { Err("open the main graph to do this (it works on the main graph's nodes)".to_owned()) } else { Ok(()) };
         match edit {
             Edit::AddNode { node, from } => {
-                if next.graph.node(&node.id).is_some() {
+                let graph = graph_mut(&mut next, &scope);
+                if graph.node(&node.id).is_some() {
                     return Err(format!("a node with id `{}` already exists", node.id));
                 }
                 let id = node.id.clone();
-                next.graph.nodes.push(node);
+                graph.nodes.push(node);
                 if let Some(from) = from {
-                    next.graph.wires.push(Wire::new(&from, &id));
+                    graph.wires.push(Wire::new(&from, &id));
                 }
                 self.selected = Some(id);
             }
             Edit::RemoveNodes(ids) => {
-                if let Some(root) = ids.iter().find(|id| matches!(next.graph.node(id).map(|n| &n.kind), Some(NodeKind::Root))) {
-                    return Err(format!("`{root}` is the root; every document keeps it"));
+                let graph = graph_mut(&mut next, &scope);
+                if let Some(entry) = ids.iter().find(|id| matches!(graph.node(id).map(|n| &n.kind), Some(NodeKind::Root | NodeKind::Input))) {
+                    return Err(format!("`{entry}` is where this graph starts; it stays"));
                 }
-                next.graph.nodes.retain(|n| !ids.contains(&n.id));
-                next.graph.wires.retain(|w| !ids.contains(&w.from) && !ids.contains(&w.to));
+                graph.nodes.retain(|n| !ids.contains(&n.id));
+                graph.wires.retain(|w| !ids.contains(&w.from) && !ids.contains(&w.to));
                 if self.selected.as_ref().is_some_and(|s| ids.contains(s)) {
                     self.selected = None;
                 }
             }
             Edit::Connect { from, to } => {
-                if next.graph.wires.iter().any(|w| w.from == from && w.to == to) {
+                let graph = graph_mut(&mut next, &scope);
+                if graph.wires.iter().any(|w| w.from == from && w.to == to) {
                     return Err(format!("`{from}` is already wired to `{to}`"));
                 }
-                next.graph.wires.push(Wire::new(&from, &to));
+                graph.wires.push(Wire::new(&from, &to));
             }
-            Edit::Disconnect { from, to } => next.graph.wires.retain(|w| !(w.from == from && w.to == to)),
+            Edit::Disconnect { from, to } => graph_mut(&mut next, &scope).wires.retain(|w| !(w.from == from && w.to == to)),
             Edit::MoveNode { id, position } => {
-                if let Some(n) = next.graph.nodes.iter_mut().find(|n| n.id == id) {
+                if let Some(n) = graph_mut(&mut next, &scope).nodes.iter_mut().find(|n| n.id == id) {
                     n.position = position;
                 }
             }
-            Edit::SetKind { id, kind } => match next.graph.nodes.iter_mut().find(|n| n.id == id) {
+            Edit::SetKind { id, kind } => match graph_mut(&mut next, &scope).nodes.iter_mut().find(|n| n.id == id) {
                 Some(n) => n.kind = kind,
                 None => return Err(format!("no node `{id}`")),
             },
             Edit::SetName { id, name } => {
-                if let Some(n) = next.graph.nodes.iter_mut().find(|n| n.id == id) {
+                if let Some(n) = graph_mut(&mut next, &scope).nodes.iter_mut().find(|n| n.id == id) {
                     n.name = name.filter(|s| !s.trim().is_empty());
                 }
             }
             Edit::Duplicate { ids, offset } => {
+                let source = self.graph().clone();
                 let mut renamed = std::collections::HashMap::new();
+                let mut copies = Vec::new();
                 for id in &ids {
-                    let Some(original) = self.document.graph.node(id).cloned() else { continue };
-                    if matches!(original.kind, NodeKind::Root) {
+                    let Some(original) = source.node(id) else { continue };
+                    if matches!(original.kind, NodeKind::Root | NodeKind::Input) {
                         continue;
                     }
                     let mut copy = original.clone();
                     copy.id = self.fresh_id(&next, &original.id);
                     copy.position = [copy.position[0] + offset[0], copy.position[1] + offset[1]];
                     renamed.insert(id.clone(), copy.id.clone());
-                    next.graph.nodes.push(copy);
+                    copies.push(copy);
                 }
-                let internal: Vec<Wire> = self
-                    .document
-                    .graph
-                    .wires
-                    .iter()
-                    .filter_map(|w| Some(Wire::new(renamed.get(&w.from)?, renamed.get(&w.to)?)))
-                    .collect();
-                next.graph.wires.extend(internal);
+                let graph = graph_mut(&mut next, &scope);
+                graph.nodes.extend(copies);
+                graph.wires.extend(source.wires.iter().filter_map(|w| Some(Wire::new(renamed.get(&w.from)?, renamed.get(&w.to)?))));
+            }
+            Edit::SetSettings(settings) => next.settings = settings,
+            Edit::Replace { document, .. } => {
+                next = *document;
+                self.selected = None;
+                self.scope = None;
+            }
+            Edit::Group { ids, name, exposed } => {
+                main_only()?;
+                let grouped = refactor::group(&next, &ids, &name, &exposed)?;
+                next = grouped.document;
+                self.selected = Some(grouped.instance);
+            }
+            Edit::Ungroup(id) => {
+                main_only()?;
+                next = refactor::ungroup(&next, &id)?;
+                self.selected = None;
+            }
+            Edit::Paste { text, offset } => {
+                let fragment = refactor::read_fragment(&text)?;
+                let (pasted, ids) = refactor::paste_fragment(&next, scope.as_deref(), &fragment, offset)?;
+                next = pasted;
+                self.selected = ids.first().cloned();
+            }
+            Edit::Import(library) => {
+                if library.subgraphs.is_empty() {
+                    return Err(format!("`{}` has no subgraphs to import", library.name));
+                }
+                next = refactor::import_subgraphs(&next, &library.subgraphs).0;
+            }
+            Edit::RenameSubgraph { id, name } => match next.subgraphs.iter_mut().find(|s| s.id == id) {
+                Some(s) if !name.trim().is_empty() => s.name = name,
+                Some(_) => return Err("a subgraph needs a name".into()),
+                None => return Err(format!("no subgraph `{id}`")),
+            },
+            Edit::DeleteSubgraph(id) => {
+                if refactor::instanced_anywhere(&next, &id) {
+                    return Err(format!("`{id}` is still instanced; delete or ungroup its instances first"));
+                }
+                next.subgraphs.retain(|s| s.id != id);
+            }
+            Edit::RenameParam { subgraph, from, to } => next = refactor::rename_param(&next, &subgraph, &from, &to)?,
+            Edit::RemoveParam { subgraph, name } => next = refactor::remove_param(&next, &subgraph, &name)?,
+            Edit::MoveParam { subgraph, name, by } => next = refactor::move_param(&next, &subgraph, &name, by)?,
+            Edit::SetParamDefault { subgraph, name, default } => {
+                let param = next.subgraphs.iter_mut().find(|s| s.id == subgraph).and_then(|s| s.params.iter_mut().find(|p| p.name == name));
+                param.ok_or_else(|| format!("no parameter `{name}` in `{subgraph}`"))?.default = default;
+            }
+            Edit::AddParam { subgraph, name, default } => {
+                let sub = next.subgraphs.iter_mut().find(|s| s.id == subgraph).ok_or_else(|| format!("no subgraph `{subgraph}`"))?;
+                if !greeble_graph::validate::is_identifier(&name) || sub.params.iter().any(|p| p.name == name) {
+                    return Err(format!("`{name}` cannot name a new parameter (taken, or not letters, digits and _)"));
+                }
+                sub.params.push(greeble_graph::ParamDef { name, default });
             }
         }
         let mut validated = None;
@@ -172,14 +365,19 @@ impl Editor {
             let before: Vec<String> = self.problems.iter().filter(|p| p.is_error()).map(|p| p.to_string()).collect();
             let after = next.validate();
             if let Some(new_error) = after.iter().filter(|p| p.is_error()).find(|p| !before.contains(&p.to_string())) {
-                if refuses(new_error) {
+                if checked && refuses(new_error) {
                     return Err(format!("refused: {}", new_error.message));
                 }
             }
             self.structure += 1;
             validated = Some(after);
         }
+        self.history.record(&self.document, &next, &label, merge);
         self.document = next;
+        self.revision += 1;
+        if self.scope.as_deref().is_some_and(|s| self.document.subgraph(s).is_none()) {
+            self.scope = None;
+        }
         if let Some(problems) = validated {
             self.problems = problems;
             self.stale = true;
@@ -199,28 +397,32 @@ impl Editor {
         }
     }
 
-    /// An id not used in `doc`, based on `base`.
+    /// An id not used in the graph being edited of `doc`, based on `base`.
     pub fn fresh_id(&mut self, doc: &Document, base: &str) -> String {
         let stem = base.trim_end_matches(|c: char| c.is_ascii_digit() || c == '-');
         let stem = if stem.is_empty() { "node" } else { stem };
+        let graph = self.scope.as_deref().and_then(|s| doc.subgraph(s)).map_or(&doc.graph, |s| &s.graph);
         loop {
             let id = format!("{stem}-{}", self.next_id);
             self.next_id += 1;
-            if doc.graph.node(&id).is_none() {
+            if graph.node(&id).is_none() {
                 return id;
             }
         }
     }
 
-    /// Replaces the document with one read from JSON. On any error the
-    /// current document stays exactly as it was and the error is returned.
-    pub fn open_json(&mut self, text: &str) -> Result<(), String> {
+    /// Replaces the document with one read from JSON, as one undoable step
+    /// (`label` names it). On any error the current document stays exactly as
+    /// it was and the error is returned.
+    pub fn open_json(&mut self, text: &str, label: &str) -> Result<(), String> {
         let document = Document::from_json(text).map_err(|e| e.to_string())?;
-        self.document = document;
-        self.selected = None;
-        self.structure += 1;
-        self.refresh();
+        self.replace(document, label);
         Ok(())
+    }
+
+    /// Replaces the document (undoably) and re-validates it.
+    pub fn replace(&mut self, document: Document, label: &str) {
+        self.apply(Edit::Replace { document: Box::new(document), label: label.to_owned() }).expect("replacing is never refused");
     }
 
     pub fn save_json(&self) -> String {
@@ -285,10 +487,18 @@ impl Editor {
         Some(Node { id, name: Some(name), position, kind })
     }
 
-    /// The instance origin of a main-graph node, for highlighting.
+    /// The instance origin of a node of the graph being edited, for highlighting.
     pub fn origin_of(&self, id: &str) -> Option<u32> {
         let snapshot = self.snapshot.as_ref()?;
-        snapshot.origins.iter().position(|n| n.subgraph.is_none() && n.node == id).map(|o| o as u32)
+        snapshot.origins.iter().position(|n| n.subgraph == self.scope && n.node == id).map(|o| o as u32)
+    }
+}
+
+/// The graph `scope` names in `doc` (the main graph for `None`, or when the subgraph is gone).
+fn graph_mut<'d>(doc: &'d mut Document, scope: &Option<String>) -> &'d mut Graph {
+    match scope.as_deref().and_then(|s| doc.subgraphs.iter().position(|g| g.id == s)) {
+        Some(i) => &mut doc.subgraphs[i].graph,
+        None => &mut doc.graph,
     }
 }
 

@@ -102,12 +102,12 @@ fn malformed_or_newer_files_leave_the_document_alone() {
     let mut e = editor();
     let before = e.save_json();
     for bad in ["{ not json", r#"{"format": "greeble", "version": 99, "nodes": []}"#, r#"{"format": "other"}"#] {
-        let err = e.open_json(bad).unwrap_err();
+        let err = e.open_json(bad, "open").unwrap_err();
         assert!(!err.is_empty());
         assert_eq!(e.save_json(), before);
     }
-    assert!(e.open_json(r#"{"format": "greeble", "version": 99, "nodes": []}"#).unwrap_err().contains("newer"));
-    e.open_json(EXAMPLES[0].1).unwrap();
+    assert!(e.open_json(r#"{"format": "greeble", "version": 99, "nodes": []}"#, "open").unwrap_err().contains("newer"));
+    e.open_json(EXAMPLES[0].1, "open").unwrap();
     e.evaluate_if_stale(|| 0.0);
     assert!(count(&e) > 100);
 }
