@@ -32,6 +32,7 @@ pub mod migrate;
 pub mod problem;
 pub mod refactor;
 pub mod selection;
+pub mod share;
 pub mod validate;
 
 pub use compile::Compiled;

@@ -134,3 +134,30 @@ fn fragments_round_trip_with_fresh_ids() {
 fn substitution_replaces_whole_names_only() {
     assert_eq!(greeble_graph::expr::replace_identifier("h + height * 2e1 + h2*h", "h", "(0.5)"), "(0.5) + height * 2e1 + h2*(0.5)");
 }
+
+#[test]
+fn share_links_round_trip_and_refuse_damage() {
+    use greeble_graph::share;
+    let doc = example("greebled-tower");
+    let link = share::encode(&doc).unwrap();
+    assert!(link.starts_with("g1."));
+    assert!(link.len() < doc.to_json().len() / 2, "compressed: {} chars for {} bytes", link.len(), doc.to_json().len());
+    assert!(link.bytes().all(|b| b.is_ascii_alphanumeric() || b"-_.".contains(&b)), "URL-safe");
+    assert_eq!(share::decode(&format!("#{link}")).unwrap(), doc);
+    let truncated = &link[..link.len() * 2 / 3];
+    assert!(share::decode(truncated).unwrap_err().contains("damaged"));
+    assert!(share::decode("g1.$$$").unwrap_err().contains("damaged"));
+    assert!(share::decode("hello").unwrap_err().contains("does not hold"));
+    assert!(share::decode("g7.AAAA").unwrap_err().contains("newer Greeble"));
+    assert!(share::decode(&"A".repeat(share::MAX_LINK_CHARS + 1)).unwrap_err().contains("too long"));
+    // A small link that would inflate past the limit.
+    let bomb = miniz_oxide::deflate::compress_to_vec(&vec![b' '; share::MAX_DOCUMENT_BYTES + 10], 9);
+    use base64::Engine;
+    let bomb = format!("g1.{}", base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(bomb));
+    assert!(bomb.len() < share::MAX_LINK_CHARS);
+    assert!(share::decode(&bomb).unwrap_err().contains("larger than"));
+    // A document of a newer format version inside a well-formed link.
+    let newer = miniz_oxide::deflate::compress_to_vec(br#"{"format": "greeble", "version": 99, "nodes": []}"#, 9);
+    let newer = format!("g1.{}", base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(newer));
+    assert!(share::decode(&newer).unwrap_err().contains("newer"));
+}
