@@ -1,14 +1,33 @@
 //! The eframe app: menus, the node editor and the viewport side by side, the
-//! properties and problems panel, and the status bar.
+//! properties, library and problems panel, and the status bar; the
+//! shortcuts (undo, redo, copy, paste, group), the group dialog, share
+//! links and autosave (in the browser).
 
 use eframe::egui::{self, Ui};
+
+use eframe::egui::{Key, KeyboardShortcut, Modifiers};
+use greeble_graph::refactor::{self, Exposed};
 
 use crate::examples::EXAMPLES;
 use crate::files::{self, Inbox, now_ms};
 use crate::graph_view::GraphView;
-use crate::properties;
-use crate::state::Editor;
+use crate::state::{Edit, Editor};
 use crate::viewport::{self, Viewport};
+use crate::{library, properties};
+
+const UNDO: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
+const REDO: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::Z);
+const REDO_Y: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::Y);
+const GROUP: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::G);
+const UNGROUP: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::G);
+
+/// The group dialog: the nodes to group, the subgraph's name, and which of
+/// their number parameters become exposed parameters (and under what name).
+struct GroupDialog {
+    ids: Vec<String>,
+    name: String,
+    choices: Vec<(Exposed, bool)>,
+}
 
 pub struct App {
     editor: Editor,
@@ -25,6 +44,23 @@ pub struct App {
     has_renderer: bool,
     /// The graphics API the viewport draws with ("WebGPU", "WebGL2", "Vulkan", …).
     backend: &'static str,
+    /// Libraries picked through File > Import subgraphs.
+    imports: Inbox,
+    group_dialog: Option<GroupDialog>,
+    /// A notice across the top (what autosave restored) until dismissed.
+    banner: Option<String>,
+    /// The node name under the pointer in the viewport.
+    hover: Option<String>,
+    #[cfg(target_arch = "wasm32")]
+    browser: Browser,
+}
+
+/// Autosave and share links, in the browser.
+#[cfg(target_arch = "wasm32")]
+struct Browser {
+    autosave: crate::autosave::Autosave,
+    store: crate::web::LocalStore,
+    fragments: crate::web::FragmentInbox,
 }
 
 impl App {
@@ -38,8 +74,23 @@ impl App {
         };
         log::info!("drawing with {backend}");
         cc.egui_ctx.set_theme(egui::Theme::Dark);
-        App {
-            editor: Editor::new(crate::examples::startup()),
+        #[allow(unused_mut)]
+        let (mut document, mut banner) = (crate::examples::startup(), None);
+        #[cfg(target_arch = "wasm32")]
+        let browser = {
+            let store = crate::web::LocalStore::new();
+            let autosave = crate::autosave::Autosave::new(&crate::web::tab_id());
+            if let Some(restored) = autosave.restore(&store) {
+                let age_s = ((js_sys::Date::now() - restored.saved_at_ms) / 1000.0).max(0.0);
+                let whence = if restored.own { "this tab's autosave" } else { "the last autosave" };
+                banner = Some(format!("Restored \"{}\" from {whence} ({} ago).", restored.document.name, age(age_s)));
+                document = restored.document;
+            }
+            Browser { autosave, store, fragments: crate::web::FragmentInbox::listen(&cc.egui_ctx) }
+        };
+        #[allow(unused_mut)]
+        let mut app = App {
+            editor: Editor::new(document),
             graph: GraphView::default(),
             viewport: Viewport::default(),
             inbox: Inbox::default(),
@@ -50,7 +101,210 @@ impl App {
             open_path: None,
             has_renderer,
             backend,
+            imports: Inbox::default(),
+            group_dialog: None,
+            banner,
+            hover: None,
+            #[cfg(target_arch = "wasm32")]
+            browser,
+        };
+        #[cfg(target_arch = "wasm32")]
+        {
+            let revision = app.editor.revision();
+            app.browser.autosave.mark_written(revision);
+            if let Some(fragment) = crate::web::take_fragment() {
+                app.open_link(&fragment);
+            }
         }
+        app
+    }
+
+    /// Opens a share link's document as a new, undoable step; a bad link changes nothing.
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    fn open_link(&mut self, fragment: &str) {
+        match greeble_graph::share::decode(fragment) {
+            Ok(document) => {
+                let name = document.name.clone();
+                self.editor.replace(document, "open share link");
+                self.editor.message = Some(format!("opened the shared document \"{name}\" (Ctrl+Z goes back)"));
+                self.viewport.frame_next = true;
+            }
+            Err(e) => {
+                log::error!("cannot open the share link: {e}");
+                self.editor.message = Some(format!("Cannot open this link: {e}. Your document is unchanged."));
+            }
+        }
+    }
+
+    /// Puts a link holding the document on the clipboard.
+    fn copy_share_link(&mut self, ctx: &egui::Context) {
+        self.editor.message = Some(match greeble_graph::share::encode(self.editor.document()) {
+            Ok(fragment) => {
+                #[cfg(target_arch = "wasm32")]
+                let url = format!("{}#{fragment}", crate::web::page_url());
+                #[cfg(not(target_arch = "wasm32"))]
+                let url = format!("http://127.0.0.1:8080/#{fragment}");
+                ctx.copy_text(url.clone());
+                format!("share link copied ({} characters)", url.len())
+            }
+            Err(e) => e,
+        });
+    }
+
+    /// The nodes to act on: the canvas's selection, else the selected node.
+    fn selection(&self, ctx: &egui::Context) -> Vec<String> {
+        let selected = self.graph.selected(ctx);
+        if selected.is_empty() { self.editor.selected.iter().cloned().collect() } else { selected }
+    }
+
+    fn open_group_dialog(&mut self, ctx: &egui::Context) {
+        let ids = self.selection(ctx);
+        if ids.is_empty() {
+            self.editor.message = Some("select the nodes to group first".into());
+            return;
+        }
+        let mut choices = Vec::new();
+        for id in &ids {
+            let Some(mut node) = self.editor.graph().node(id).cloned() else { continue };
+            for (label, num) in node.kind.numbers_mut() {
+                if num.as_const().is_some() {
+                    let name = format!("{}_{}", id, label).chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+                    choices.push((Exposed { node: id.clone(), label, name }, false));
+                }
+            }
+        }
+        self.group_dialog = Some(GroupDialog { ids, name: "Group".into(), choices });
+    }
+
+    fn group_dialog(&mut self, ctx: &egui::Context) {
+        let Some(dialog) = &mut self.group_dialog else { return };
+        let (mut confirm, mut cancel) = (false, false);
+        egui::Window::new("Group into a subgraph").collapsible(false).resizable(false).show(ctx, |ui| {
+            ui.label(format!("{} node(s): {}", dialog.ids.len(), dialog.ids.join(", ")));
+            ui.horizontal(|ui| {
+                ui.label("name");
+                ui.text_edit_singleline(&mut dialog.name);
+            });
+            ui.label("Expose as parameters (their values become the defaults):");
+            egui::ScrollArea::vertical().max_height(220.0).show(ui, |ui| {
+                for (exposed, checked) in &mut dialog.choices {
+                    ui.horizontal(|ui| {
+                        ui.checkbox(checked, format!("{} {}", exposed.node, exposed.label));
+                        if *checked {
+                            ui.text_edit_singleline(&mut exposed.name);
+                        }
+                    });
+                }
+            });
+            ui.horizontal(|ui| {
+                confirm = ui.button("Group").clicked();
+                cancel = ui.button("Cancel").clicked();
+            });
+            confirm |= ui.input(|i| i.key_pressed(Key::Enter));
+            cancel |= ui.input(|i| i.key_pressed(Key::Escape));
+        });
+        if confirm {
+            let exposed = dialog.choices.iter().filter(|(_, c)| *c).map(|(e, _)| e.clone()).collect();
+            let edit = Edit::Group { ids: dialog.ids.clone(), name: dialog.name.clone(), exposed };
+            if self.editor.apply_or_report(edit) {
+                self.editor.message = Some(format!("grouped into \"{}\" (in the library)", dialog.name));
+                self.group_dialog = None;
+            }
+        } else if cancel {
+            self.group_dialog = None;
+        }
+    }
+
+    /// Shortcuts and clipboard events that act on the document. Text fields
+    /// keep their own (a focused field gets Ctrl+Z and paste).
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        if ctx.memory(|m| m.focused().is_some()) || self.group_dialog.is_some() {
+            return;
+        }
+        let (redo, undo) = ctx.input_mut(|i| (i.consume_shortcut(&REDO) || i.consume_shortcut(&REDO_Y), i.consume_shortcut(&UNDO)));
+        if redo && !self.editor.redo() {
+            self.editor.message = Some("nothing to redo".into());
+        } else if undo && !self.editor.undo() {
+            self.editor.message = Some("nothing to undo".into());
+        }
+        let (ungroup, group) = ctx.input_mut(|i| (i.consume_shortcut(&UNGROUP), i.consume_shortcut(&GROUP)));
+        if ungroup {
+            if let Some(id) = self.editor.selected.clone() {
+                self.editor.apply_or_report(Edit::Ungroup(id));
+            }
+        } else if group {
+            self.open_group_dialog(ctx);
+        }
+        let events = ctx.input(|i| i.events.clone());
+        for event in events {
+            match event {
+                egui::Event::Copy | egui::Event::Cut => self.copy_nodes(ctx, matches!(event, egui::Event::Cut)),
+                egui::Event::Paste(text) => {
+                    if self.editor.apply_or_report(Edit::Paste { text, offset: [60.0, 60.0] }) {
+                        self.editor.message = Some("pasted".into());
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+
+    /// Puts the selected nodes (with their wires and subgraphs) on the system clipboard as JSON.
+    fn copy_nodes(&mut self, ctx: &egui::Context, cut: bool) {
+        let ids = self.selection(ctx);
+        match refactor::copy_fragment(self.editor.document(), self.editor.graph(), &ids) {
+            Some(text) => {
+                ctx.copy_text(text);
+                self.editor.message = Some(format!("copied {} node(s)", ids.len()));
+                if cut {
+                    self.editor.apply_or_report(Edit::RemoveNodes(ids));
+                }
+            }
+            None => self.editor.message = Some("select nodes to copy first".into()),
+        }
+    }
+
+    /// The chain of nodes from the graph's start down to `node` (first parents).
+    fn path_to(&self, graph: &greeble_graph::Graph, node: &str) -> String {
+        let mut path = vec![node.to_owned()];
+        let mut at = node.to_owned();
+        loop {
+            let Some(parent) = graph.parents(&at).next().map(str::to_owned) else { break };
+            if path.contains(&parent) || path.len() > 64 {
+                break;
+            }
+            path.push(parent.clone());
+            at = parent;
+        }
+        path.reverse();
+        path.join(" › ")
+    }
+
+    /// Selects the node that made a picked instance (opening its subgraph when it is inside one).
+    fn select_origin(&mut self, origin: Option<u32>) {
+        let Some(node) = origin.and_then(|o| self.editor.snapshot()?.origins.get(o as usize).cloned()) else {
+            self.editor.selected = None;
+            return;
+        };
+        self.editor.enter(node.subgraph.clone());
+        let graph = self.editor.graph().clone();
+        self.editor.selected = Some(node.node.clone());
+        self.graph.frame_node = Some(node.node.clone());
+        self.editor.message = Some(format!("picked {}", self.path_to(&graph, &node.node)));
+    }
+
+    fn origin_name(&self, origin: u32) -> Option<String> {
+        let node = self.editor.snapshot()?.origins.get(origin as usize)?.clone();
+        let doc = self.editor.document();
+        let graph = match &node.subgraph {
+            Some(s) => &doc.subgraph(s)?.graph,
+            None => &doc.graph,
+        };
+        let label = graph.node(&node.node).map_or(node.node.clone(), |n| n.label().to_owned());
+        Some(match &node.subgraph {
+            Some(s) => format!("{label} (in {s})"),
+            None => label,
+        })
     }
 
     /// Opens a document from bytes; on failure the current one stays and a message says why.
@@ -73,6 +327,7 @@ impl App {
             ui.menu_button("File", |ui| {
                 if ui.button("New").clicked() {
                     self.editor.replace(greeble_graph::Document::new("Untitled"), "new document");
+                    self.viewport.frame_next = true;
                     ui.close();
                 }
                 if ui.button("Open…").clicked() {
@@ -98,6 +353,16 @@ impl App {
                     });
                     ui.close();
                 }
+                ui.separator();
+                if ui.button("Import subgraphs…").on_hover_text("add another Greeble file's subgraphs to the library").clicked() {
+                    #[cfg(target_arch = "wasm32")]
+                    files::pick(&self.imports, ui.ctx());
+                    ui.close();
+                }
+                if ui.button("Copy share link").clicked() {
+                    self.copy_share_link(ui.ctx());
+                    ui.close();
+                }
             });
             ui.menu_button("Examples", |ui| {
                 for (name, text) in EXAMPLES {
@@ -105,6 +370,35 @@ impl App {
                         self.open(name, text.as_bytes());
                         ui.close();
                     }
+                }
+            });
+            ui.menu_button("Edit", |ui| {
+                let undo = self.editor.history().undo_label().map(|l| format!("Undo {l}"));
+                if ui.add_enabled(undo.is_some(), egui::Button::new(undo.unwrap_or("Undo".into())).shortcut_text("Ctrl+Z")).clicked() {
+                    self.editor.undo();
+                    ui.close();
+                }
+                let redo = self.editor.history().redo_label().map(|l| format!("Redo {l}"));
+                if ui.add_enabled(redo.is_some(), egui::Button::new(redo.unwrap_or("Redo".into())).shortcut_text("Ctrl+Shift+Z")).clicked() {
+                    self.editor.redo();
+                    ui.close();
+                }
+                ui.separator();
+                if ui.add(egui::Button::new("Copy nodes").shortcut_text("Ctrl+C")).clicked() {
+                    self.copy_nodes(ui.ctx(), false);
+                    ui.close();
+                }
+                ui.add_enabled(false, egui::Button::new("Paste nodes").shortcut_text("Ctrl+V"));
+                ui.separator();
+                if ui.add(egui::Button::new("Group into subgraph…").shortcut_text("Ctrl+G")).clicked() {
+                    self.open_group_dialog(ui.ctx());
+                    ui.close();
+                }
+                if ui.add(egui::Button::new("Ungroup").shortcut_text("Ctrl+Shift+G")).clicked() {
+                    if let Some(id) = self.editor.selected.clone() {
+                        self.editor.apply_or_report(Edit::Ungroup(id));
+                    }
+                    ui.close();
                 }
             });
             ui.separator();
@@ -124,6 +418,16 @@ impl App {
             if s.evaluation.report.truncated {
                 parts.push("truncated".into());
             }
+        }
+        parts.push(format!("{} undo steps", self.editor.history().len()));
+        if let Some(scope) = self.editor.scope() {
+            parts.push(format!("editing {scope}"));
+        }
+        if let Some(banner) = &self.banner {
+            parts.push(banner.clone());
+        }
+        if let Some(hover) = &self.hover {
+            parts.push(format!("over {hover}"));
         }
         let errors = self.editor.problems().iter().filter(|p| p.is_error()).count();
         parts.push(format!("{errors} errors, {} warnings", self.editor.problems().len() - errors));
@@ -148,15 +452,28 @@ impl App {
             }
         }
         ui.horizontal(|ui| {
-            match self.editor.snapshot() {
+            match self.editor.snapshot().cloned() {
                 Some(s) => {
                     let report = &s.evaluation.report;
                     ui.label(format!("{} instances", report.instances));
                     ui.separator();
                     ui.label(format!("eval {:.1} ms", s.eval_ms));
+                    let settings = self.editor.document().settings.clone();
                     if report.truncated {
                         ui.separator();
-                        ui.colored_label(egui::Color32::from_rgb(240, 170, 60), format!("⚠ truncated at the budget of {} instances", self.editor.document().settings.budget));
+                        ui.colored_label(egui::Color32::from_rgb(240, 170, 60), format!("⚠ truncated: {} instances, the budget", report.instances));
+                        let raised = settings.budget.saturating_mul(2).min(MAX_BUDGET);
+                        if raised > settings.budget && ui.button(format!("raise the budget to {raised}")).clicked() {
+                            self.editor.apply_or_report(Edit::SetSettings(greeble_graph::Settings { budget: raised, ..settings.clone() }));
+                        }
+                    }
+                    if report.depth_limited {
+                        ui.separator();
+                        ui.colored_label(egui::Color32::from_rgb(240, 170, 60), format!("⚠ stopped at the depth limit {}", settings.max_depth));
+                        let raised = (settings.max_depth * 2).min(greeble::eval::MAX_DEPTH_LIMIT);
+                        if raised > settings.max_depth && ui.button(format!("raise the depth limit to {raised}")).clicked() {
+                            self.editor.apply_or_report(Edit::SetSettings(greeble_graph::Settings { max_depth: raised, ..settings }));
+                        }
                     }
                 }
                 None => {
@@ -196,6 +513,20 @@ fn backend_name(backend: wgpu::Backend) -> &'static str {
     }
 }
 
+/// The largest budget the status bar offers (each instance costs 64 bytes
+/// and more on the GPU; past this a browser tab runs out of memory).
+const MAX_BUDGET: u64 = 32_000_000;
+
+/// A duration for people: "5 s", "3 min", "2 h".
+#[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+fn age(seconds: f64) -> String {
+    match seconds {
+        s if s < 90.0 => format!("{s:.0} s"),
+        s if s < 5400.0 => format!("{:.0} min", s / 60.0),
+        s => format!("{:.0} h", s / 3600.0),
+    }
+}
+
 fn file_stem(name: &str) -> String {
     let stem: String = name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' { c.to_ascii_lowercase() } else { '-' }).collect();
     if stem.trim_matches('-').is_empty() { "greeble".into() } else { stem }
@@ -228,16 +559,44 @@ impl eframe::App for App {
         for (name, bytes) in self.inbox.take() {
             self.open(&name, &bytes);
         }
+        for (name, bytes) in self.imports.take() {
+            let library = std::str::from_utf8(bytes.as_slice()).map_err(|_| "not UTF-8 text".to_owned()).and_then(|t| greeble_graph::Document::from_json(t).map_err(|e| e.to_string()));
+            match library {
+                Ok(library) => {
+                    if self.editor.apply_or_report(Edit::Import(Box::new(library))) {
+                        self.editor.message = Some(format!("imported the subgraphs of {name}"));
+                    }
+                }
+                Err(e) => self.editor.message = Some(format!("Cannot import {name}: {e}. Your document is unchanged.")),
+            }
+        }
+        #[cfg(target_arch = "wasm32")]
+        if let Some(fragment) = self.browser.fragments.take() {
+            self.open_link(&fragment);
+        }
+        self.shortcuts(ui.ctx());
         // Edits since the last frame are evaluated once, here (coalesced).
         let structure_before = self.editor.structure_version();
         if self.editor.evaluate_if_stale(now_ms) && self.edit_at.is_none() {
             self.edit_at = Some(now);
         }
         egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
+        if let Some(banner) = self.banner.clone() {
+            egui::Panel::top("banner").show(ui, |ui| {
+                ui.horizontal(|ui| {
+                    ui.label(egui::RichText::new(banner).color(egui::Color32::from_rgb(140, 200, 255)));
+                    if ui.small_button("✕").clicked() {
+                        self.banner = None;
+                    }
+                });
+            });
+        }
         egui::Panel::bottom("status").show(ui, |ui| self.status(ui));
         egui::Panel::right("properties").default_size(300.0).show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
                 properties::show(ui, &mut self.editor);
+                ui.separator();
+                egui::CollapsingHeader::new(egui::RichText::new("Library").strong()).default_open(true).show(ui, |ui| library::show(ui, &mut self.editor));
                 ui.separator();
                 ui.strong("Problems");
                 let problems: Vec<_> = self.editor.problems().to_vec();
@@ -246,15 +605,27 @@ impl eframe::App for App {
                 }
                 for p in problems {
                     let colour = if p.is_error() { egui::Color32::from_rgb(230, 90, 80) } else { egui::Color32::from_rgb(230, 180, 70) };
-                    if ui.add(egui::Label::new(egui::RichText::new(p.to_string()).color(colour)).sense(egui::Sense::click())).clicked()
-                        && let Some(node) = p.node.filter(|n| n.subgraph.is_none())
+                    if ui.add(egui::Label::new(egui::RichText::new(p.to_string()).color(colour)).sense(egui::Sense::click())).on_hover_text("select and frame the node").clicked()
+                        && let Some(node) = p.node
                     {
-                        self.editor.selected = Some(node.node);
+                        self.editor.enter(node.subgraph.clone());
+                        self.editor.selected = Some(node.node.clone());
+                        self.graph.frame_node = Some(node.node);
                     }
                 }
             });
         });
         egui::Panel::left("graph").default_size(ui.available_width() * 0.45).resizable(true).show(ui, |ui| {
+            if let Some(scope) = self.editor.scope().map(str::to_owned) {
+                // The breadcrumb back from a subgraph opened in place.
+                ui.horizontal(|ui| {
+                    if ui.link("Main graph").clicked() {
+                        self.editor.enter(None);
+                    }
+                    let name = self.editor.document().subgraph(&scope).map_or(scope.clone(), |s| s.name.clone());
+                    ui.label(format!("› {name} (subgraph: every instance changes)"));
+                });
+            }
             self.graph.show(ui, &mut self.editor);
         });
         egui::CentralPanel::default().show(ui, |ui| {
@@ -264,7 +635,14 @@ impl eframe::App for App {
             }
             self.viewport.style.highlight = self.editor.selected.as_deref().and_then(|id| self.editor.origin_of(id));
             let snapshot = self.editor.snapshot().map(|s| (s.evaluation.clone(), s.generation));
-            self.viewport.show(ui, snapshot.as_ref().map(|(e, g)| (e, *g)));
+            let picks = self.viewport.show(ui, snapshot.as_ref().map(|(e, g)| (e, *g)));
+            if let Some(origin) = picks.clicked {
+                self.select_origin(origin);
+            }
+            self.hover = picks.hovered.and_then(|o| self.origin_name(o));
+            if let Some(name) = &self.hover {
+                egui::Tooltip::always_open(ui.ctx().clone(), ui.layer_id(), egui::Id::new("pick-hover"), egui::PopupAnchor::Pointer).show(|ui| ui.label(name));
+            }
         });
         if let Some(path) = &mut self.open_path {
             let mut open = None;
@@ -287,6 +665,23 @@ impl eframe::App for App {
                 self.open_path = None;
             } else if cancel {
                 self.open_path = None;
+            }
+        }
+        self.group_dialog(ui.ctx());
+        // A gesture (drag, typing in a field) ends when the pointer is up and
+        // no field has focus: the next edit is a new undo step.
+        if !ui.input(|i| i.pointer.any_down()) && ui.ctx().memory(|m| m.focused().is_none()) {
+            self.editor.seal_history();
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            let Browser { autosave, store, .. } = &mut self.browser;
+            let editor = &self.editor;
+            if let Err(e) = autosave.tick(store, editor.revision(), now_ms(), || editor.save_json()) {
+                self.editor.message = Some(e);
+            }
+            if autosave.is_pending(self.editor.revision()) {
+                ui.ctx().request_repaint_after(std::time::Duration::from_millis(crate::autosave::DEBOUNCE_MS as u64 + 50));
             }
         }
         // An edit this frame shows up next frame: keep painting until it has.

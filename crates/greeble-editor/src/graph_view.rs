@@ -24,13 +24,26 @@ pub struct GraphView {
     /// Where the add menu was opened (graph coordinates), and its search text.
     add_menu: Option<(Pos2, String)>,
     last_selection: Vec<String>,
+    /// A node to bring to the middle of the canvas next frame (a problem or a pick).
+    pub frame_node: Option<String>,
+    /// Fit every node into the canvas next frame (Home).
+    pub frame_all: bool,
 }
 
 impl Default for GraphView {
     fn default() -> Self {
         let mut style = SnarlStyle::new();
         style.collapsible = Some(false);
-        GraphView { snarl: Snarl::new(), ids: HashMap::new(), built_for: None, style, add_menu: None, last_selection: Vec::new() }
+        GraphView {
+            snarl: Snarl::new(),
+            ids: HashMap::new(),
+            built_for: None,
+            style,
+            add_menu: None,
+            last_selection: Vec::new(),
+            frame_node: None,
+            frame_all: false,
+        }
     }
 }
 
@@ -60,7 +73,8 @@ impl GraphView {
         if self.built_for != Some(editor.structure_version()) {
             self.rebuild(editor);
         }
-        let mut viewer = Viewer { editor, edits: Vec::new(), open_menu: None, clicked: None };
+        let frame = self.frame_target(editor, ui.available_rect_before_wrap());
+        let mut viewer = Viewer { editor, edits: Vec::new(), open_menu: None, clicked: None, frame };
         let response = SnarlWidget::new().id(Id::new(GRAPH_ID)).style(self.style).show(&mut self.snarl, &mut viewer, ui);
         let Viewer { edits, open_menu, clicked, .. } = viewer;
         if let Some(id) = clicked {
@@ -93,13 +107,15 @@ impl GraphView {
         }
         // Keyboard: Shift+A or Space opens the add menu; X or Delete deletes; Shift+D duplicates.
         if response.hovered() || response.has_focus() {
-            let (add, delete, duplicate) = ui.input(|i| {
+            let (add, delete, duplicate, home) = ui.input(|i| {
                 (
                     i.key_pressed(egui::Key::Space) || (i.modifiers.shift && i.key_pressed(egui::Key::A)),
                     i.key_pressed(egui::Key::Delete) || (!i.modifiers.any() && i.key_pressed(egui::Key::X)),
                     i.modifiers.shift && i.key_pressed(egui::Key::D),
+                    i.key_pressed(egui::Key::Home),
                 )
             });
+            self.frame_all |= home;
             let selected = self.selected(ui.ctx());
             if add {
                 let pointer = ui.input(|i| i.pointer.hover_pos()).unwrap_or(response.rect.center());
@@ -113,6 +129,27 @@ impl GraphView {
             }
         }
         self.show_add_menu(ui, editor);
+    }
+
+    /// Where to move the view this frame: (graph-space rect to show, the
+    /// canvas's screen rect, a fixed zoom or `None` to fit).
+    fn frame_target(&mut self, editor: &Editor, screen: egui::Rect) -> Option<(egui::Rect, egui::Rect, Option<f32>)> {
+        /// About the size of a node in graph space.
+        const NODE: egui::Vec2 = egui::vec2(160.0, 80.0);
+        if let Some(id) = self.frame_node.take() {
+            let node = editor.graph().node(&id)?;
+            let at = Pos2::new(node.position[0], node.position[1]) + NODE / 2.0;
+            return Some((egui::Rect::from_center_size(at, NODE), screen, Some(1.0)));
+        }
+        if std::mem::take(&mut self.frame_all) {
+            let mut bounds = egui::Rect::NOTHING;
+            for n in &editor.graph().nodes {
+                let at = Pos2::new(n.position[0], n.position[1]);
+                bounds = bounds.union(egui::Rect::from_min_size(at, NODE));
+            }
+            return bounds.is_positive().then_some((bounds.expand(40.0), screen, None));
+        }
+        None
     }
 
     /// The searchable add menu.
@@ -178,12 +215,23 @@ struct Viewer<'e> {
     open_menu: Option<Pos2>,
     /// The node the artist clicked this frame (snarl itself selects only on Shift+click).
     clicked: Option<String>,
+    frame: Option<(egui::Rect, egui::Rect, Option<f32>)>,
 }
 
 const FLOW: Color32 = Color32::from_rgb(120, 170, 230);
 const VALUE_FLOW: Color32 = Color32::from_rgb(230, 190, 90);
 
 impl SnarlViewer<String> for Viewer<'_> {
+    fn current_transform(&mut self, to_global: &mut egui::emath::TSTransform, _snarl: &mut Snarl<String>) {
+        // `to_global` maps graph space to the screen: put the target's centre
+        // at the canvas's centre, at a zoom that fits it (or the fixed one).
+        if let Some((target, screen, zoom)) = self.frame.take() {
+            let fit = (screen.width() / target.width()).min(screen.height() / target.height());
+            let scaling = zoom.unwrap_or(fit).clamp(0.2, 2.0);
+            *to_global = egui::emath::TSTransform::new(screen.center().to_vec2() - scaling * target.center().to_vec2(), scaling);
+        }
+    }
+
     fn title(&mut self, node: &String) -> String {
         self.editor.graph().node(node).map_or_else(|| node.clone(), |n| n.label().to_owned())
     }

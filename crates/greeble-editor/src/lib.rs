@@ -7,13 +7,17 @@
 //! browser (WebGPU, or WebGL2) and natively.
 
 pub mod app;
+pub mod autosave;
 pub mod examples;
 pub mod files;
 pub mod graph_view;
 pub mod history;
+pub mod library;
 pub mod properties;
 pub mod state;
 pub mod viewport;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
 
 
 /// Browser entry point: starts the app on the canvas `greeble-canvas`.

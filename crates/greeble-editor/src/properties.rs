@@ -89,6 +89,10 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
                 .map(|s| s.params.iter().map(|p| (p.name.clone(), p.default)).collect())
                 .unwrap_or_default();
             ui.weak(format!("instance of {}", inst.subgraph));
+            let recursive = greeble_graph::refactor::recurses(editor.document(), &inst.subgraph);
+            if recursive {
+                limits_editor(ui, editor);
+            }
             let mut changed = false;
             for (name, default) in defaults {
                 let mut value = inst.params.get(&name).cloned().unwrap_or(Num::Const(default));
@@ -110,6 +114,26 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
     let problems: Vec<String> = editor.problems_of(&id).map(|p| p.to_string()).collect();
     for p in problems {
         ui.colored_label(egui::Color32::from_rgb(230, 150, 70), p);
+    }
+}
+
+/// The evaluation's depth limit and minimum size, shown on a recursive
+/// subgraph's instance (where they decide when it stops). They are the
+/// document's settings, so every recursion shares them.
+fn limits_editor(ui: &mut Ui, editor: &mut Editor) {
+    let mut settings = editor.document().settings.clone();
+    ui.label("recursion stops at (document settings):");
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        ui.label("depth limit");
+        changed |= ui.add(egui::DragValue::new(&mut settings.max_depth).range(1..=greeble::eval::MAX_DEPTH_LIMIT)).changed();
+    });
+    ui.horizontal(|ui| {
+        ui.label("minimum size");
+        changed |= ui.add(egui::DragValue::new(&mut settings.min_size).speed(0.001).range(0.0..=10.0)).changed();
+    });
+    if changed {
+        editor.apply_or_report(Edit::SetSettings(settings));
     }
 }
 

@@ -1,6 +1,7 @@
 //! The 3D viewport: greeble-render's renderer drawn inside egui through a
 //! paint callback, an orbit camera driven by mouse and touchpad, and the
-//! view options (colours, grid, frame all).
+//! view options (colours, grid, frame all), and picking: what the pointer
+//! is over or clicked (see `greeble::pick`).
 
 use std::sync::Arc;
 
@@ -73,11 +74,47 @@ impl CallbackTrait for Paint {
     }
 }
 
+/// Hovering is picked only below this many instances (a click always is).
+const HOVER_PICK_LIMIT: usize = 200_000;
+
+/// What the pointer did to the instances this frame: origins of the instances
+/// under it, when it is over one.
+#[derive(Default)]
+pub struct Picks {
+    /// A click: `Some(None)` is a click on empty space.
+    pub clicked: Option<Option<u32>>,
+    pub hovered: Option<u32>,
+}
+
 impl Viewport {
-    /// Draws the viewport filling `ui`, handling camera input.
-    pub fn show(&mut self, ui: &mut Ui, snapshot: Option<(&Arc<Evaluation>, u64)>) {
+    /// The instance under a point of the viewport's rect.
+    fn pick(&self, evaluation: &Evaluation, rect: egui::Rect, at: egui::Pos2) -> Option<u32> {
+        let bounds = evaluation.instances.bounds()?;
+        let radius = bounds.extent().length().max(1e-3);
+        let inverse = self.camera.view_projection(rect.width() / rect.height().max(1.0), radius).inverse();
+        let ndc = glam::vec2((at.x - rect.min.x) / rect.width() * 2.0 - 1.0, 1.0 - (at.y - rect.min.y) / rect.height() * 2.0);
+        let near = inverse.project_point3(ndc.extend(0.0));
+        let far = inverse.project_point3(ndc.extend(1.0));
+        evaluation.instances.pick(near, far - near).map(|hit| hit.origin)
+    }
+
+    /// Draws the viewport filling `ui`, handling camera input; says what was picked.
+    pub fn show(&mut self, ui: &mut Ui, snapshot: Option<(&Arc<Evaluation>, u64)>) -> Picks {
         let rect = ui.available_rect_before_wrap();
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+        let mut picks = Picks::default();
+        if let Some((evaluation, _)) = snapshot {
+            if response.clicked()
+                && let Some(at) = response.interact_pointer_pos()
+            {
+                picks.clicked = Some(self.pick(evaluation, rect, at));
+            } else if evaluation.instances.len() <= HOVER_PICK_LIMIT
+                && !response.dragged()
+                && let Some(at) = response.hover_pos()
+            {
+                picks.hovered = self.pick(evaluation, rect, at);
+            }
+        }
         let aspect = rect.width() / rect.height().max(1.0);
         if let Some((evaluation, generation)) = snapshot
             && self.frame_next
@@ -114,13 +151,14 @@ impl Viewport {
         let b = greeble_render::BACKGROUND;
         let srgb = egui::Rgba::from_rgb(b.r as f32, b.g as f32, b.b as f32);
         ui.painter_at(rect).rect_filled(rect, 0.0, egui::Color32::from(srgb));
-        let Some((evaluation, generation)) = snapshot else { return };
+        let Some((evaluation, generation)) = snapshot else { return picks };
         let ppp = ui.ctx().pixels_per_point();
         let size = [(rect.width() * ppp).round().max(1.0) as u32, (rect.height() * ppp).round().max(1.0) as u32];
         ui.painter_at(rect).add(egui_wgpu::Callback::new_paint_callback(
             rect,
             Paint { evaluation: evaluation.clone(), generation, camera: self.camera, style: self.style, size },
         ));
+        picks
     }
 
     /// The view options, for a toolbar.

@@ -246,6 +246,26 @@ pub fn instanced_anywhere(doc: &Document, subgraph: &str) -> bool {
         .any(|n| matches!(&n.kind, NodeKind::Instance(i) if i.subgraph == subgraph))
 }
 
+/// Whether `subgraph` instances itself, directly or through others (it recurses).
+pub fn recurses(doc: &Document, subgraph: &str) -> bool {
+    let mut seen = BTreeSet::new();
+    let mut stack = vec![subgraph];
+    while let Some(id) = stack.pop() {
+        let Some(sub) = doc.subgraph(id) else { continue };
+        for node in &sub.graph.nodes {
+            if let NodeKind::Instance(inst) = &node.kind {
+                if inst.subgraph == subgraph {
+                    return true;
+                }
+                if seen.insert(inst.subgraph.as_str()) {
+                    stack.push(&inst.subgraph);
+                }
+            }
+        }
+    }
+    false
+}
+
 /// Renames the parameter `from` of `subgraph` to `to`: inside it, every
 /// expression that reads it, and in every instance, the value passed, so
 /// instances stay wired as they were.

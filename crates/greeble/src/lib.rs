@@ -50,6 +50,7 @@ pub mod instances;
 pub mod mesh;
 pub mod palette;
 pub mod paper;
+pub mod pick;
 pub mod placement;
 pub mod program;
 pub mod random;
