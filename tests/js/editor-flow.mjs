@@ -2,9 +2,27 @@
 // canvas (egui draws everything, so a person's clicks are coordinates) and
 // how to read what the app says (its status line is mirrored into the
 // page's aria-live region #status).
+import { PNG } from 'pngjs';
+
 export const MENU = { file: [19, 11], examples: [69, 11] };
-export const FILE_ITEMS = { new: 36, open: 57, save: 78, export: 99 };
+export const FILE_ITEMS = { new: 36, open: 57, save: 78, export: 99, import: 129, share: 150 };
 export const EXAMPLE_ITEMS = { 'greebled-tower': 36, 'scifi-panel': 57, railing: 78, 'paper-fig2': 99, 'paper-fig3': 120 };
+
+/** The share of pixels that differ between two screenshots in a region. */
+export function changedShare(a, b, { x, y, width, height }) {
+  const [pa, pb] = [PNG.sync.read(a), PNG.sync.read(b)];
+  let changed = 0;
+  for (let j = y; j < y + height; j++) {
+    for (let i = x; i < x + width; i++) {
+      const k = (j * pa.width + i) * 4;
+      if (Math.abs(pa.data[k] - pb.data[k]) + Math.abs(pa.data[k + 1] - pb.data[k + 1]) + Math.abs(pa.data[k + 2] - pb.data[k + 2]) > 60) changed++;
+    }
+  }
+  return changed / (width * height);
+}
+
+/** The 3D viewport's region of the 1280x720 page. */
+export const VIEWPORT = { x: 450, y: 32, width: 520, height: 655 };
 
 export async function status(page) {
   return (await page.textContent('#status')) ?? '';

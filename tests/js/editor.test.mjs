@@ -9,7 +9,7 @@ import { join, resolve } from 'node:path';
 import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
 import validator from 'gltf-validator';
-import { EXAMPLE_ITEMS, FILE_ITEMS, menu, status, waitForStatus } from './editor-flow.mjs';
+import { EXAMPLE_ITEMS, FILE_ITEMS, menu, status, waitForStatus, changedShare, VIEWPORT } from './editor-flow.mjs';
 
 const url = process.env.GREEBLE_URL;
 const artifacts = resolve(import.meta.dirname, '../artifacts');
@@ -76,20 +76,6 @@ for (const [backend, args] of Object.entries(BACKENDS)) {
   });
 }
 
-/** The share of pixels that differ between two screenshots in a region. */
-function changedShare(a, b, { x, y, width, height }) {
-  const [pa, pb] = [PNG.sync.read(a), PNG.sync.read(b)];
-  let changed = 0;
-  for (let j = y; j < y + height; j++) {
-    for (let i = x; i < x + width; i++) {
-      const k = (j * pa.width + i) * 4;
-      if (Math.abs(pa.data[k] - pb.data[k]) + Math.abs(pa.data[k + 1] - pb.data[k + 1]) + Math.abs(pa.data[k + 2] - pb.data[k + 2]) > 60) changed++;
-    }
-  }
-  return changed / (width * height);
-}
-
-const VIEWPORT = { x: 450, y: 32, width: 520, height: 655 };
 
 for (const [backend, args] of Object.entries(BACKENDS)) test(`an artist opens an example, adds and edits a node, saves, reopens and exports (${backend})`, { skip: !url && 'GREEBLE_URL not set' }, async () => {
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args });

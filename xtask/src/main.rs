@@ -127,9 +127,10 @@ fn browser_tests() -> Result {
     let listener = std::net::TcpListener::bind(("127.0.0.1", 0)).map_err(|e| e.to_string())?;
     let url = format!("http://127.0.0.1:{}/", listener.local_addr().map_err(|e| e.to_string())?.port());
     std::thread::spawn(move || serve_on(listener, &dir));
-    eprintln!("xtask: $ node --test editor.test.mjs (tests/js, {url})");
+    eprintln!("xtask: $ node --test --test-concurrency=1 editor.test.mjs workflow.test.mjs (tests/js, {url})");
+    // One at a time: each launches Chromium on SwiftShader, which needs both cores.
     let status = Command::new("node")
-        .args(["--test", "editor.test.mjs"])
+        .args(["--test", "--test-concurrency=1", "editor.test.mjs", "workflow.test.mjs"])
         .current_dir(root().join("tests/js"))
         .env("GREEBLE_URL", &url)
         .status()

@@ -74,6 +74,8 @@ impl App {
         };
         log::info!("drawing with {backend}");
         cc.egui_ctx.set_theme(egui::Theme::Dark);
+        // Labels are not text to select: Ctrl+C copies nodes.
+        cc.egui_ctx.all_styles_mut(|style| style.interaction.selectable_labels = false);
         #[allow(unused_mut)]
         let (mut document, mut banner) = (crate::examples::startup(), None);
         #[cfg(target_arch = "wasm32")]
@@ -221,11 +223,19 @@ impl App {
         if ctx.memory(|m| m.focused().is_some()) || self.group_dialog.is_some() {
             return;
         }
-        let (redo, undo) = ctx.input_mut(|i| (i.consume_shortcut(&REDO) || i.consume_shortcut(&REDO_Y), i.consume_shortcut(&UNDO)));
-        if redo && !self.editor.redo() {
-            self.editor.message = Some("nothing to redo".into());
-        } else if undo && !self.editor.undo() {
-            self.editor.message = Some("nothing to undo".into());
+        // Count the presses: at a low frame rate several arrive in one frame.
+        let presses = |shortcuts: &[KeyboardShortcut]| {
+            ctx.input_mut(|i| shortcuts.iter().map(|s| i.count_and_consume_key(s.modifiers, s.logical_key)).sum::<usize>())
+        };
+        for _ in 0..presses(&[REDO, REDO_Y]) {
+            if !self.editor.redo() {
+                self.editor.message = Some("nothing to redo".into());
+            }
+        }
+        for _ in 0..presses(&[UNDO]) {
+            if !self.editor.undo() {
+                self.editor.message = Some("nothing to undo".into());
+            }
         }
         let (ungroup, group) = ctx.input_mut(|i| (i.consume_shortcut(&UNGROUP), i.consume_shortcut(&GROUP)));
         if ungroup {
@@ -574,7 +584,6 @@ impl eframe::App for App {
         if let Some(fragment) = self.browser.fragments.take() {
             self.open_link(&fragment);
         }
-        self.shortcuts(ui.ctx());
         // Edits since the last frame are evaluated once, here (coalesced).
         let structure_before = self.editor.structure_version();
         if self.editor.evaluate_if_stale(now_ms) && self.edit_at.is_none() {
@@ -585,7 +594,7 @@ impl eframe::App for App {
             egui::Panel::top("banner").show(ui, |ui| {
                 ui.horizontal(|ui| {
                     ui.label(egui::RichText::new(banner).color(egui::Color32::from_rgb(140, 200, 255)));
-                    if ui.small_button("✕").clicked() {
+                    if ui.small_button("dismiss").clicked() {
                         self.banner = None;
                     }
                 });
@@ -667,6 +676,8 @@ impl eframe::App for App {
                 self.open_path = None;
             }
         }
+        // After the panels, so that the document's copy wins over any widget's.
+        self.shortcuts(ui.ctx());
         self.group_dialog(ui.ctx());
         // A gesture (drag, typing in a field) ends when the pointer is up and
         // no field has focus: the next edit is a new undo step.
@@ -677,7 +688,8 @@ impl eframe::App for App {
         {
             let Browser { autosave, store, .. } = &mut self.browser;
             let editor = &self.editor;
-            if let Err(e) = autosave.tick(store, editor.revision(), now_ms(), || editor.save_json()) {
+            // Wall-clock time: slots from other tabs and sessions are compared by it.
+            if let Err(e) = autosave.tick(store, editor.revision(), js_sys::Date::now(), || editor.save_json()) {
                 self.editor.message = Some(e);
             }
             if autosave.is_pending(self.editor.revision()) {

@@ -188,7 +188,11 @@ impl GraphView {
         if let Some(choice) = chosen {
             // Wired below the selected node, as artists usually want, and placed to its right.
             let parent = editor.selected.clone().and_then(|s| editor.graph().node(&s).cloned()).filter(|n| !matches!(n.kind, NodeKind::Done | NodeKind::Output));
-            let position = parent.as_ref().map_or([pos.x, pos.y], |p| [p.position[0] + 200.0, p.position[1] + 40.0]);
+            // To the parent's right, below the children it already has.
+            let position = parent.as_ref().map_or([pos.x, pos.y], |p| {
+                let siblings = editor.graph().children(&p.id).count() as f32;
+                [p.position[0] + 200.0, p.position[1] + 40.0 + 90.0 * siblings]
+            });
             let node = match choice {
                 Choice::Template(t) => Some(t.node(editor, position)),
                 Choice::Subgraph(id) => editor.instance_node(&id, position),

@@ -61,7 +61,7 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
                     if ui.add_enabled(i + 1 < count, egui::Button::new("⏷").small()).clicked() {
                         editor.apply_or_report(Edit::MoveParam { subgraph: id.clone(), name: param.name.clone(), by: 1 });
                     }
-                    if ui.small_button("✕").on_hover_text("remove: its default takes its place").clicked() {
+                    if ui.small_button("🗑").on_hover_text("remove: its default takes its place").clicked() {
                         editor.apply_or_report(Edit::RemoveParam { subgraph: id.clone(), name: param.name.clone() });
                     }
                 });

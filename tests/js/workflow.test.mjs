@@ -1,0 +1,195 @@
+// The editor's workflow in a real browser (headless Chromium, WebGL2 on
+// SwiftShader): grouping into a subgraph, undo/redo across a drag, copy and
+// paste between pages, share links, autosave across a reload, and a
+// corrupted link. GREEBLE_URL is the served app (`cargo xtask test`).
+// Screenshots go to tests/artifacts/workflow-*.png.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdirSync, readFileSync } from 'node:fs';
+import { join, resolve } from 'node:path';
+import { chromium } from 'playwright-core';
+import { EXAMPLE_ITEMS, FILE_ITEMS, menu, status, waitForStatus, changedShare, VIEWPORT } from './editor-flow.mjs';
+
+const url = process.env.GREEBLE_URL;
+const artifacts = resolve(import.meta.dirname, '../artifacts');
+mkdirSync(artifacts, { recursive: true });
+const FLAGS = ['--headless', '--no-sandbox', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'];
+// Graph canvas: where paper-fig3's nodes are drawn (headers), and the
+// properties panel's uniform-scale drag value of a new sphere node.
+const FIG3 = { trunk: [160, 330], cubeSegment: [330, 330] };
+const SPHERE_SCALE = [1040, 161];
+
+async function newPage(context) {
+  const page = await context.newPage();
+  await page.goto(url);
+  await page.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
+  await waitForStatus(page, /instances/);
+  return page;
+}
+
+async function shot(page, name) {
+  await page.waitForTimeout(600);
+  return page.screenshot({ path: join(artifacts, `workflow-${name}.png`) });
+}
+
+async function openFig3(page) {
+  await menu(page, 'examples', EXAMPLE_ITEMS['paper-fig3']);
+  await waitForStatus(page, /^13 instances/);
+}
+
+/** Adds a node from the add menu below the selected one. */
+async function addFromMenu(page, search) {
+  await page.mouse.move(200, 500);
+  await page.keyboard.press('Space');
+  await page.waitForTimeout(400);
+  await page.keyboard.type(search);
+  await page.keyboard.press('Enter');
+}
+
+function undoSteps(text) {
+  return Number(/(\d+) undo steps/.exec(text)?.[1]);
+}
+
+test('group into a subgraph, instance it twice, undo and redo a drag', { skip: !url && 'GREEBLE_URL not set' }, async () => {
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: FLAGS });
+  try {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
+    const page = await newPage(context);
+    await openFig3(page);
+
+    // Select the cube loop and group it (Ctrl+G, then Enter in the dialog).
+    await page.mouse.click(...FIG3.cubeSegment);
+    await page.waitForTimeout(300);
+    await page.keyboard.press('Control+g');
+    await page.waitForTimeout(500);
+    await shot(page, '01-group-dialog');
+    await page.keyboard.press('Enter');
+    const grouped = await waitForStatus(page, /grouped into/);
+    assert.match(grouped, /^13 instances/, 'grouping keeps the placements');
+
+    // Two instances of the new subgraph below the cylinder: four cubes each (height 0).
+    await page.mouse.click(...FIG3.trunk);
+    await page.waitForTimeout(300);
+    await addFromMenu(page, 'subgraph');
+    await waitForStatus(page, /^17 instances/);
+    await page.mouse.click(...FIG3.trunk);
+    await page.waitForTimeout(300);
+    await addFromMenu(page, 'subgraph');
+    await waitForStatus(page, /^21 instances/);
+    await shot(page, '02-two-instances');
+
+    // A sphere below the cube loop's instance is placed nowhere (the group has no output), so
+    // undo back to fig3 and add the sphere on the cubes for the drag.
+    for (let i = 0; i < 3; i++) await page.keyboard.press('Control+z');
+    await waitForStatus(page, /^13 instances/);
+    await page.mouse.click(...FIG3.cubeSegment);
+    await page.waitForTimeout(300);
+    await addFromMenu(page, 'sphere');
+    await waitForStatus(page, /^25 instances/);
+    const before = await shot(page, '03-before-drag');
+    const stepsBefore = undoSteps(await status(page));
+
+    await page.mouse.move(...SPHERE_SCALE);
+    await page.waitForTimeout(200);
+    await page.mouse.down();
+    await page.mouse.move(SPHERE_SCALE[0] + 100, SPHERE_SCALE[1], { steps: 10 });
+    await page.mouse.up();
+    // Off the viewport, where hovering would show a tooltip naming the node under the pointer.
+    await page.mouse.move(200, 500);
+    const dragged = await shot(page, '04-dragged');
+    assert.ok(changedShare(before, dragged, VIEWPORT) > 0.002, 'the drag changes the picture');
+    assert.equal(undoSteps(await status(page)), stepsBefore + 1, 'ten drag frames are one undo step');
+
+    await page.keyboard.press('Control+z');
+    await waitForStatus(page, /undid edit/);
+    const undone = await shot(page, '05-undone');
+    assert.ok(changedShare(before, undone, VIEWPORT) < 0.0005, 'one undo puts the whole drag back');
+    await page.keyboard.press('Control+Shift+z');
+    await waitForStatus(page, /redid edit/);
+    const redone = await shot(page, '06-redone');
+    assert.ok(changedShare(dragged, redone, VIEWPORT) < 0.0005, 'redo brings the drag back');
+  } finally {
+    await browser.close();
+  }
+});
+
+test('copy and paste nodes between two pages; text that is not nodes is refused', { skip: !url && 'GREEBLE_URL not set' }, async () => {
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: FLAGS });
+  try {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, acceptDownloads: true });
+    await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: new URL(url).origin });
+    const a = await newPage(context);
+    await openFig3(a);
+    await a.mouse.click(...FIG3.cubeSegment);
+    await a.waitForTimeout(300);
+    await a.keyboard.press('Control+c');
+    await waitForStatus(a, /copied 1 node/);
+    const copied = await a.evaluate(() => navigator.clipboard.readText());
+    assert.equal(JSON.parse(copied).format, 'greeble-fragment', 'the clipboard holds document JSON');
+
+    const b = await newPage(context);
+    await openFig3(b);
+    await b.mouse.move(200, 500);
+    await b.keyboard.press('Control+v');
+    await waitForStatus(b, /pasted/);
+    await shot(b, '07-pasted');
+    const [download] = await Promise.all([b.waitForEvent('download'), menu(b, 'file', FILE_ITEMS.save)]);
+    const saved = join(artifacts, 'workflow-pasted.json');
+    await download.saveAs(saved);
+    const doc = JSON.parse(readFileSync(saved, 'utf8'));
+    assert.ok(doc.nodes.some((n) => n.id === 'cube-segment-2' && n.kind === 'detail'), 'the pasted node is in the document');
+
+    await b.evaluate(() => navigator.clipboard.writeText('shopping list: bolts, rivets'));
+    await b.keyboard.press('Control+v');
+    const refused = await waitForStatus(b, /not hold Greeble nodes/);
+    assert.match(refused, /^13 instances/);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('share links open in a fresh browser; autosave survives a reload; a corrupted link changes nothing', { skip: !url && 'GREEBLE_URL not set' }, async () => {
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: FLAGS });
+  try {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
+    await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: new URL(url).origin });
+    const page = await newPage(context);
+    await menu(page, 'examples', EXAMPLE_ITEMS['scifi-panel']);
+    await waitForStatus(page, /^129 instances/);
+    await page.mouse.click(...FIG3.cubeSegment);
+    await page.keyboard.press('Delete');
+    const edited = await waitForStatus(page, /instances/);
+    const count = /^(\d+) instances/.exec(edited)[1];
+
+    await menu(page, 'file', FILE_ITEMS.share);
+    await waitForStatus(page, /share link copied/);
+    const link = await page.evaluate(() => navigator.clipboard.readText());
+    assert.match(link, /#g1\./);
+
+    // A fresh context: no autosave, no history; the link alone carries the document.
+    const fresh = await browser.newContext({ viewport: { width: 1280, height: 720 } });
+    const other = await fresh.newPage();
+    await other.goto(link);
+    await other.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
+    const opened = await waitForStatus(other, /opened the shared document/);
+    assert.match(opened, new RegExp(`^${count} instances`), 'the same instance count as where it was shared');
+    assert.equal(new URL(other.url()).hash, '', 'the link is cleared from the address bar once opened');
+    await shot(other, '08-shared');
+
+    // Reload: the autosave brings the edited document back.
+    await page.waitForTimeout(1500);
+    await page.reload();
+    await page.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
+    const restored = await waitForStatus(page, /Restored/);
+    assert.match(restored, new RegExp(`^${count} instances`));
+    await shot(page, '09-restored');
+
+    // A damaged link: a message, and the work stays.
+    await page.goto(link.slice(0, link.length - 40) + 'XYZ');
+    const message = await waitForStatus(page, /Cannot open this link/);
+    assert.match(message, new RegExp(`^${count} instances`), 'the previous work is intact');
+    await shot(page, '10-corrupted');
+  } finally {
+    await browser.close();
+  }
+});
