@@ -51,6 +51,7 @@ pub struct App {
     banner: Option<String>,
     /// The node name under the pointer in the viewport.
     hover: Option<String>,
+    thumbnails: crate::thumbnails::Thumbnails,
     #[cfg(target_arch = "wasm32")]
     browser: Browser,
 }
@@ -107,6 +108,7 @@ impl App {
             group_dialog: None,
             banner,
             hover: None,
+            thumbnails: Default::default(),
             #[cfg(target_arch = "wasm32")]
             browser,
         };
@@ -543,7 +545,7 @@ fn file_stem(name: &str) -> String {
 }
 
 impl eframe::App for App {
-    fn ui(&mut self, ui: &mut Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut Ui, frame: &mut eframe::Frame) {
         let now = now_ms();
         self.frame_ms = now - self.last_frame_at;
         self.last_frame_at = now;
@@ -601,11 +603,12 @@ impl eframe::App for App {
             });
         }
         egui::Panel::bottom("status").show(ui, |ui| self.status(ui));
+        let thumbnails = frame.wgpu_render_state().map(|rs| self.thumbnails.update(rs, self.editor.document())).unwrap_or_default();
         egui::Panel::right("properties").default_size(300.0).show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
                 properties::show(ui, &mut self.editor);
                 ui.separator();
-                egui::CollapsingHeader::new(egui::RichText::new("Library").strong()).default_open(true).show(ui, |ui| library::show(ui, &mut self.editor));
+                egui::CollapsingHeader::new(egui::RichText::new("Library").strong()).default_open(true).show(ui, |ui| library::show(ui, &mut self.editor, &thumbnails));
                 ui.separator();
                 ui.strong("Problems");
                 let problems: Vec<_> = self.editor.problems().to_vec();

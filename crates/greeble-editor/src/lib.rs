@@ -15,6 +15,7 @@ pub mod history;
 pub mod library;
 pub mod properties;
 pub mod state;
+pub mod thumbnails;
 pub mod viewport;
 #[cfg(target_arch = "wasm32")]
 pub mod web;

@@ -1,12 +1,15 @@
-//! The library panel: the document's subgraphs, each with buttons to add an
-//! instance, open it in place and delete it, and its exposed parameters
-//! (rename, default, reorder, remove, add).
+//! The library panel: the document's subgraphs, each with its thumbnail
+//! (click it to add an instance), buttons to add an instance, open it in
+//! place and delete it, and its exposed parameters (rename, default,
+//! reorder, remove, add).
+
+use std::collections::HashMap;
 
 use eframe::egui::{self, Ui};
 
 use crate::state::{Edit, Editor};
 
-pub fn show(ui: &mut Ui, editor: &mut Editor) {
+pub fn show(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui::TextureId>) {
     let subgraphs = editor.document().subgraphs.clone();
     if subgraphs.is_empty() {
         ui.weak("No subgraphs yet: select nodes and press Ctrl+G to group them, or import a library (File).");
@@ -16,11 +19,17 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
         let id = sub.id.clone();
         ui.push_id(&id, |ui| {
             ui.horizontal(|ui| {
+                let mut add = false;
+                if let Some(&texture) = thumbnails.get(&id) {
+                    let size = egui::vec2(crate::thumbnails::SIZE as f32, crate::thumbnails::SIZE as f32) / 2.0;
+                    add |= ui.add(egui::Image::new((texture, size)).sense(egui::Sense::click())).on_hover_text("click to add an instance").clicked();
+                }
                 let mut name = sub.name.clone();
                 if ui.add(egui::TextEdit::singleline(&mut name).desired_width(110.0)).changed() {
                     editor.apply_or_report(Edit::RenameSubgraph { id: id.clone(), name });
                 }
-                if ui.button("Add").on_hover_text("place an instance below the selected node").clicked() {
+                add |= ui.button("Add").on_hover_text("place an instance below the selected node").clicked();
+                if add {
                     let parent = editor.selected.clone().filter(|s| editor.graph().node(s).is_some());
                     let position = parent.as_ref().and_then(|p| editor.graph().node(p)).map_or([0.0, 0.0], |p| [p.position[0] + 200.0, p.position[1] + 60.0]);
                     if let Some(node) = editor.instance_node(&id, position) {

@@ -164,3 +164,13 @@ fn pasting_text_that_is_not_a_fragment_is_refused() {
     e.apply(Edit::Connect { from: "trunk".into(), to: "segment-2".into() }).unwrap();
     assert_eq!(count(&mut e), 25);
 }
+
+#[test]
+fn a_thumbnail_shows_one_instance_of_its_subgraph() {
+    let e = open("greebled-tower.json");
+    let antenna = greeble_editor::thumbnails::one_instance(e.document(), "antenna").unwrap();
+    assert!(antenna.len() > 3, "the recursive antenna: {}", antenna.len());
+    let boxes = greeble_editor::thumbnails::one_instance(e.document(), "greeble-box").unwrap();
+    assert!(!boxes.is_empty());
+    assert!(greeble_editor::thumbnails::one_instance(e.document(), "missing").is_none());
+}

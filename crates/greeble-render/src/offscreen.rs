@@ -5,7 +5,7 @@
 use greeble::Instances;
 
 use crate::camera::OrbitCamera;
-use crate::renderer::{BACKGROUND, Renderer, TargetFormat, UploadStats, ViewStyle};
+use crate::renderer::{Renderer, TargetFormat, UploadStats, ViewStyle};
 
 /// Why offscreen rendering could not start.
 #[derive(Debug)]
@@ -124,27 +124,9 @@ impl Offscreen {
         let depth_view = depth.create_view(&Default::default());
         self.renderer.prepare(&self.queue, camera, [width, height], style);
         let mut encoder = self.device.create_command_encoder(&Default::default());
-        {
-            let (view, resolve_target) = match &msaa_view {
-                Some(msaa) => (msaa, Some(&resolved_view)),
-                None => (&resolved_view, None),
-            };
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("greeble offscreen"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    depth_slice: None,
-                    resolve_target,
-                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(BACKGROUND), store: wgpu::StoreOp::Store },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &depth_view,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
-                    stencil_ops: None,
-                }),
-                ..Default::default()
-            });
-            self.renderer.paint(&mut pass);
+        match &msaa_view {
+            Some(msaa) => self.renderer.paint_cleared(&mut encoder, msaa, Some(&resolved_view), &depth_view),
+            None => self.renderer.paint_cleared(&mut encoder, &resolved_view, None, &depth_view),
         }
         // Rows are copied at 256-byte strides, then packed.
         let row = width * 4;

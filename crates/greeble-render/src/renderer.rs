@@ -388,6 +388,28 @@ impl Renderer {
         }
     }
 
+    /// Records a pass of its own: clears `color` to [`BACKGROUND`] (resolving
+    /// into `resolve` when `color` is multisampled) and `depth` to far, then
+    /// paints. For drawing into textures (offscreen images, thumbnails).
+    pub fn paint_cleared(&self, encoder: &mut wgpu::CommandEncoder, color: &wgpu::TextureView, resolve: Option<&wgpu::TextureView>, depth: &wgpu::TextureView) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("greeble"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: color,
+                depth_slice: None,
+                resolve_target: resolve,
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(BACKGROUND), store: wgpu::StoreOp::Store },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: depth,
+                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                stencil_ops: None,
+            }),
+            ..Default::default()
+        });
+        self.paint(&mut pass);
+    }
+
     /// Records the draws into a pass of [`Renderer::target`]'s formats.
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
         pass.set_pipeline(&self.instance_pipeline);
