@@ -164,6 +164,7 @@ fn dist(out: &Path) -> std::result::Result<PathBuf, String> {
         .omit_default_module_path(false)
         .generate(out)
         .map_err(|e| format!("wasm-bindgen: {e}"))?;
+    optimise_wasm(&out.join("greeble_editor_bg.wasm"));
     for entry in std::fs::read_dir(root().join("web")).map_err(|e| e.to_string())? {
         let entry = entry.map_err(|e| e.to_string())?;
         std::fs::copy(entry.path(), out.join(entry.file_name())).map_err(|e| e.to_string())?;
@@ -171,6 +172,36 @@ fn dist(out: &Path) -> std::result::Result<PathBuf, String> {
     let size = std::fs::metadata(out.join("greeble_editor_bg.wasm")).map(|m| m.len()).unwrap_or(0);
     eprintln!("xtask: wrote {} ({:.1} MB of wasm)", out.display(), size as f64 / 1e6);
     Ok(out.to_path_buf())
+}
+
+/// Shrinks the module with Binaryen's wasm-opt (npm `binaryen`, pinned in
+/// xtask/wasm-opt; Debian's older binaryen breaks this module). Skipped with
+/// a note when npm is missing or `GREEBLE_WASM_OPT=0`: the module works
+/// without it. `-O1` gives the same gzipped size as `-Oz` in a quarter of the
+/// time (docs/performance.md).
+fn optimise_wasm(wasm: &Path) {
+    if std::env::var("GREEBLE_WASM_OPT").is_ok_and(|v| v == "0") {
+        eprintln!("xtask: wasm-opt skipped (GREEBLE_WASM_OPT=0)");
+        return;
+    }
+    let dir = root().join("xtask/wasm-opt");
+    let tool = dir.join("node_modules/.bin/wasm-opt");
+    if !tool.exists()
+        && let Err(e) = run_in(&dir, "npm", &["ci", "--no-audit", "--no-fund"])
+    {
+        eprintln!("xtask: wasm-opt unavailable ({e}); the module stays unoptimised");
+        return;
+    }
+    let optimised = wasm.with_extension("opt.wasm");
+    let (input, output) = (wasm.to_str().expect("UTF-8 path"), optimised.to_str().expect("UTF-8 path"));
+    match run(tool.to_str().expect("UTF-8 path"), &["-O1", "--enable-simd", "--enable-bulk-memory", "--enable-nontrapping-float-to-int", "--enable-sign-ext", "--enable-mutable-globals", "--enable-reference-types", "--enable-multivalue", input, "-o", output]) {
+        Ok(()) => {
+            if let Err(e) = std::fs::rename(&optimised, wasm) {
+                eprintln!("xtask: cannot replace the module with the optimised one: {e}");
+            }
+        }
+        Err(e) => eprintln!("xtask: wasm-opt failed ({e}); the module stays unoptimised"),
+    }
 }
 
 /// Serves `dir` on 127.0.0.1 (port from GREEBLE_PORT, default 8080) until stopped.
