@@ -28,13 +28,14 @@ export async function status(page) {
   return (await page.textContent('#status')) ?? '';
 }
 
-/** Waits until the status line matches `pattern`; returns it. */
+/** Waits until the status line matches `pattern` and no evaluation is
+ * running (the instance count is the current document's); returns it. */
 export async function waitForStatus(page, pattern, timeout = 60_000) {
   const end = Date.now() + timeout;
   let text = '';
   while (Date.now() < end) {
     text = await status(page);
-    if (pattern.test(text)) return text;
+    if (pattern.test(text) && !text.includes('| evaluating |')) return text;
     await page.waitForTimeout(200);
   }
   throw new Error(`status never matched ${pattern}: "${text}"`);

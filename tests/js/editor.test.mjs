@@ -69,6 +69,8 @@ for (const [backend, args] of Object.entries(BACKENDS)) {
       writeFileSync(join(artifacts, `editor-${backend}-timing.json`), JSON.stringify({ firstFrameMs, pixels }));
       assert.ok(pixels >= 500, `geometry drawn in the viewport: ${pixels} colourful pixels`);
       assert.ok((await status(page)).includes(BACKEND_LABEL[backend]), `drawn with ${BACKEND_LABEL[backend]}: ${await status(page)}`);
+      const timings = JSON.parse(await page.textContent('#timings'));
+      assert.equal(timings.worker, true, 'evaluation runs in the web worker, off the UI thread');
       assert.deepEqual(errors.filter((e) => !e.includes('favicon')), [], 'no errors in the console');
     } finally {
       await browser.close();

@@ -18,6 +18,9 @@ const FLAGS = ['--headless', '--no-sandbox', '--disable-background-networking', 
 // properties panel's uniform-scale drag value of a new sphere node.
 const FIG3 = { trunk: [160, 330], cubeSegment: [330, 330] };
 const SPHERE_SCALE = [1040, 161];
+// Pins (the dots on the nodes' sides) of paper-fig3's nodes, and of a sphere
+// added below the cube loop.
+const PINS = { trunkIn: [140, 343], trunkOut: [204, 343], cubeSegmentOut: [363, 343], sphereIn: [395, 360] };
 
 async function newPage(context) {
   const page = await context.newPage();
@@ -108,6 +111,14 @@ test('group into a subgraph, instance it twice, undo and redo a drag', { skip: !
     await waitForStatus(page, /redid edit/);
     const redone = await shot(page, '06-redone');
     assert.ok(changedShare(dragged, redone, VIEWPORT) < 0.0005, 'redo brings the drag back');
+
+    // Picking: hovering the cylinder names it; clicking it selects it (and says the path to it).
+    await page.mouse.move(710, 450);
+    await waitForStatus(page, /over Cylinder/);
+    await page.mouse.click(710, 450);
+    const picked = await waitForStatus(page, /picked root › trunk/);
+    assert.match(picked, /^25 instances/);
+    await shot(page, '06b-picked');
   } finally {
     await browser.close();
   }
@@ -171,7 +182,7 @@ test('share links open in a fresh browser; autosave survives a reload; a corrupt
     const other = await fresh.newPage();
     await other.goto(link);
     await other.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
-    const opened = await waitForStatus(other, /opened the shared document/);
+    const opened = await waitForStatus(other, /^\d+ instances.*opened the shared document/);
     assert.match(opened, new RegExp(`^${count} instances`), 'the same instance count as where it was shared');
     assert.equal(new URL(other.url()).hash, '', 'the link is cleared from the address bar once opened');
     await shot(other, '08-shared');
@@ -189,6 +200,52 @@ test('share links open in a fresh browser; autosave survives a reload; a corrupt
     const message = await waitForStatus(page, /Cannot open this link/);
     assert.match(message, new RegExp(`^${count} instances`), 'the previous work is intact');
     await shot(page, '10-corrupted');
+  } finally {
+    await browser.close();
+  }
+});
+
+test('wires are dragged between pins, a bad wire is refused, a box selects several nodes', { skip: !url && 'GREEBLE_URL not set' }, async () => {
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: FLAGS });
+  try {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
+    const page = await newPage(context);
+    await openFig3(page);
+    await page.mouse.click(...FIG3.cubeSegment);
+    await page.waitForTimeout(300);
+    await addFromMenu(page, 'sphere');
+    await waitForStatus(page, /^25 instances/);
+
+    // Drag from the cylinder's output pin to the sphere's input pin: a sphere on the cylinder too.
+    const drag = async (from, to) => {
+      await page.mouse.move(...from);
+      await page.waitForTimeout(200);
+      await page.mouse.down();
+      await page.mouse.move(to[0], to[1], { steps: 12 });
+      await page.waitForTimeout(200);
+      await page.mouse.up();
+    };
+    await drag(PINS.trunkOut, PINS.sphereIn);
+    await waitForStatus(page, /^26 instances/);
+    await shot(page, '11-wired');
+
+    // From the cube loop back up into the cylinder: a cycle, refused with the reason.
+    await drag(PINS.cubeSegmentOut, PINS.trunkIn);
+    const refused = await waitForStatus(page, /refused/);
+    assert.match(refused, /^26 instances/, 'the document is unchanged');
+    assert.match(refused, /cycle/);
+
+    // Shift+drag a box around the values node, the cube loop and the sphere, then delete them.
+    await page.keyboard.down('Shift');
+    await drag([212, 300], [432, 390]);
+    await page.keyboard.up('Shift');
+    await page.waitForTimeout(300);
+    await shot(page, '12-box-selected');
+    await page.mouse.move(200, 550);
+    await page.keyboard.press('Delete');
+    await waitForStatus(page, /^1 instances/);
+    await page.keyboard.press('Control+z');
+    await waitForStatus(page, /^26 instances/);
   } finally {
     await browser.close();
   }

@@ -17,10 +17,11 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("test") => test(),
         Some("bench-wasm") => bench_wasm(),
+        Some("bench-web") => bench_web(),
         Some("dist") => dist(&root().join("dist")).map(|_| ()),
         Some("serve") => dist(&root().join("dist")).and_then(|dir| serve(&dir)),
         _ => {
-            eprintln!("usage: cargo xtask <test | bench-wasm | serve | dist>");
+            eprintln!("usage: cargo xtask <test | bench-wasm | bench-web | serve | dist>");
             return ExitCode::from(2);
         }
     };
@@ -119,23 +120,43 @@ fn node_tests() -> Result {
     if status.success() { Ok(()) } else { Err(format!("the Node tests failed ({status})")) }
 }
 
-/// Builds the web editor, serves it on a free local port, and runs the
-/// browser tests against it in headless Chromium.
-fn browser_tests() -> Result {
+/// Builds the web editor into target/dist-test and serves it on a free
+/// local port (in a thread, for as long as the xtask runs); returns its URL.
+fn serve_for_tests() -> std::result::Result<String, String> {
     ensure_apt_packages(&["chromium"])?;
+    if !root().join("tests/js/node_modules").exists() {
+        run_in(&root().join("tests/js"), "npm", &["ci", "--no-audit", "--no-fund"])?;
+    }
     let dir = dist(&root().join("target/dist-test"))?;
     let listener = std::net::TcpListener::bind(("127.0.0.1", 0)).map_err(|e| e.to_string())?;
     let url = format!("http://127.0.0.1:{}/", listener.local_addr().map_err(|e| e.to_string())?.port());
     std::thread::spawn(move || serve_on(listener, &dir));
-    eprintln!("xtask: $ node --test --test-concurrency=1 editor.test.mjs workflow.test.mjs (tests/js, {url})");
-    // One at a time: each launches Chromium on SwiftShader, which needs both cores.
+    Ok(url)
+}
+
+/// Runs node in tests/js with GREEBLE_URL set.
+fn node_with_app(url: &str, args: &[&str]) -> Result {
+    eprintln!("xtask: $ node {} (tests/js, {url})", args.join(" "));
     let status = Command::new("node")
-        .args(["--test", "--test-concurrency=1", "editor.test.mjs", "workflow.test.mjs"])
+        .args(args)
         .current_dir(root().join("tests/js"))
-        .env("GREEBLE_URL", &url)
+        .env("GREEBLE_URL", url)
         .status()
         .map_err(|e| format!("cannot start node: {e}"))?;
-    if status.success() { Ok(()) } else { Err(format!("the browser tests failed ({status}); screenshots are in tests/artifacts/")) }
+    if status.success() { Ok(()) } else { Err(format!("`node {}` failed ({status}); screenshots are in tests/artifacts/", args.join(" "))) }
+}
+
+/// The browser tests: the web editor built, served and driven in headless Chromium.
+fn browser_tests() -> Result {
+    let url = serve_for_tests()?;
+    // One file at a time: each launches Chromium on SwiftShader, which needs both cores.
+    node_with_app(&url, &["--test", "--test-concurrency=1", "editor.test.mjs", "workflow.test.mjs"])
+}
+
+/// Browser timings at 10k and 100k instances (tests/js/bench-web.mjs), for docs/performance.md.
+fn bench_web() -> Result {
+    let url = serve_for_tests()?;
+    node_with_app(&url, &["bench-web.mjs"])
 }
 
 fn bench_wasm() -> Result {
@@ -153,18 +174,20 @@ fn bench_wasm() -> Result {
 fn dist(out: &Path) -> std::result::Result<PathBuf, String> {
     let cargo = cargo();
     ensure_target("wasm32-unknown-unknown")?;
-    run(&cargo, &["build", "--profile", "web", "--target", "wasm32-unknown-unknown", "-p", "greeble-editor", "--lib"])?;
-    let wasm = root().join("target/wasm32-unknown-unknown/web/greeble_editor.wasm");
+    // The app, and the evaluation worker's own module.
+    run(&cargo, &["build", "--profile", "web", "--target", "wasm32-unknown-unknown", "-p", "greeble-editor", "-p", "greeble-worker", "--lib"])?;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    eprintln!("xtask: generating JS bindings");
-    wasm_bindgen_cli_support::Bindgen::new()
-        .input_path(&wasm)
-        .web(true)
-        .map_err(|e| e.to_string())?
-        .omit_default_module_path(false)
-        .generate(out)
-        .map_err(|e| format!("wasm-bindgen: {e}"))?;
-    optimise_wasm(&out.join("greeble_editor_bg.wasm"));
+    for module in ["greeble_editor", "greeble_worker"] {
+        eprintln!("xtask: generating JS bindings for {module}");
+        wasm_bindgen_cli_support::Bindgen::new()
+            .input_path(root().join(format!("target/wasm32-unknown-unknown/web/{module}.wasm")))
+            .web(true)
+            .map_err(|e| e.to_string())?
+            .omit_default_module_path(false)
+            .generate(out)
+            .map_err(|e| format!("wasm-bindgen: {e}"))?;
+        optimise_wasm(&out.join(format!("{module}_bg.wasm")));
+    }
     for entry in std::fs::read_dir(root().join("web")).map_err(|e| e.to_string())? {
         let entry = entry.map_err(|e| e.to_string())?;
         std::fs::copy(entry.path(), out.join(entry.file_name())).map_err(|e| e.to_string())?;

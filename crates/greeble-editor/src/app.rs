@@ -52,16 +52,21 @@ pub struct App {
     /// The node name under the pointer in the viewport.
     hover: Option<String>,
     thumbnails: crate::thumbnails::Thumbnails,
+    /// Natively: the thread evaluating the last request, and where its answer arrives.
+    #[cfg(not(target_arch = "wasm32"))]
+    evaluating: Option<std::sync::mpsc::Receiver<(u64, greeble_worker::Outcome)>>,
     #[cfg(target_arch = "wasm32")]
     browser: Browser,
 }
 
-/// Autosave and share links, in the browser.
+/// Autosave, share links and the evaluation worker, in the browser.
 #[cfg(target_arch = "wasm32")]
 struct Browser {
     autosave: crate::autosave::Autosave,
     store: crate::web::LocalStore,
     fragments: crate::web::FragmentInbox,
+    /// `None` when the browser gave no worker: evaluation runs on the UI thread.
+    worker: Option<crate::web::EvalWorker>,
 }
 
 impl App {
@@ -89,7 +94,11 @@ impl App {
                 banner = Some(format!("Restored \"{}\" from {whence} ({} ago).", restored.document.name, age(age_s)));
                 document = restored.document;
             }
-            Browser { autosave, store, fragments: crate::web::FragmentInbox::listen(&cc.egui_ctx) }
+            let worker = crate::web::EvalWorker::start(&cc.egui_ctx);
+            if worker.is_none() {
+                log::warn!("no web worker: evaluating on the UI thread");
+            }
+            Browser { autosave, store, fragments: crate::web::FragmentInbox::listen(&cc.egui_ctx), worker }
         };
         #[allow(unused_mut)]
         let mut app = App {
@@ -109,6 +118,8 @@ impl App {
             banner,
             hover: None,
             thumbnails: Default::default(),
+            #[cfg(not(target_arch = "wasm32"))]
+            evaluating: None,
             #[cfg(target_arch = "wasm32")]
             browser,
         };
@@ -121,6 +132,64 @@ impl App {
             }
         }
         app
+    }
+
+    /// Takes the worker's answers and starts the next evaluation when the
+    /// document changed: in the web worker when there is one, natively in a
+    /// thread (the UI never waits for either), else here. Returns whether an
+    /// evaluation started.
+    #[cfg(not(target_arch = "wasm32"))]
+    fn evaluate(&mut self, ctx: &egui::Context) -> bool {
+        use std::sync::mpsc::TryRecvError;
+        if let Some(answers) = &self.evaluating {
+            match answers.try_recv() {
+                Ok((revision, outcome)) => self.editor.accept(revision, outcome),
+                Err(TryRecvError::Empty) => return false,
+                Err(TryRecvError::Disconnected) => self.editor.abandon_request(),
+            }
+            self.evaluating = None;
+        }
+        let Some(request) = self.editor.take_request() else { return false };
+        let (send, answers) = std::sync::mpsc::channel();
+        let ctx = ctx.clone();
+        std::thread::spawn(move || {
+            let _ = send.send((request.revision, greeble_worker::evaluate(&request.document, now_ms)));
+            ctx.request_repaint();
+        });
+        self.evaluating = Some(answers);
+        true
+    }
+
+    #[cfg(target_arch = "wasm32")]
+    fn evaluate(&mut self, _ctx: &egui::Context) -> bool {
+        if let Some(worker) = &mut self.browser.worker {
+            for (revision, bytes) in worker.take() {
+                match greeble_worker::decode(&bytes) {
+                    Ok(outcome) => self.editor.accept(revision, outcome),
+                    Err(e) => log::error!("the evaluation worker's answer cannot be read: {e}"),
+                }
+            }
+            if let Some(reason) = worker.failure() {
+                log::warn!("evaluating on the UI thread: the worker failed ({reason})");
+                self.browser.worker = None;
+                self.editor.abandon_request();
+            } else {
+                if worker.is_busy() {
+                    return false;
+                }
+                let Some(request) = self.editor.take_request() else { return false };
+                return match worker.post(request.revision, &request.document.to_json()) {
+                    Ok(()) => true,
+                    Err(e) => {
+                        log::warn!("evaluating on the UI thread: cannot post to the worker ({e})");
+                        self.browser.worker = None;
+                        self.editor.abandon_request();
+                        self.editor.evaluate_if_stale(now_ms)
+                    }
+                };
+            }
+        }
+        self.editor.evaluate_if_stale(now_ms)
     }
 
     /// Opens a share link's document as a new, undoable step; a bad link changes nothing.
@@ -358,7 +427,7 @@ impl App {
                 }
                 if ui.button("Export glTF (.glb)").clicked() {
                     let name = format!("{}.glb", file_stem(&self.editor.document().name));
-                    self.editor.evaluate_if_stale(now_ms);
+                    self.editor.evaluate_current(now_ms);
                     self.editor.message = Some(match self.editor.export_glb() {
                         Ok(bytes) => files::save(&name, "model/gltf-binary", &bytes).unwrap_or_else(|e| e),
                         Err(e) => e,
@@ -431,6 +500,9 @@ impl App {
                 parts.push("truncated".into());
             }
         }
+        if self.editor.is_stale() {
+            parts.push("evaluating".into());
+        }
         parts.push(format!("{} undo steps", self.editor.history().len()));
         if let Some(scope) = self.editor.scope() {
             parts.push(format!("editing {scope}"));
@@ -460,6 +532,18 @@ impl App {
                 {
                     status.set_text_content(Some(&text));
                     document.set_title(&format!("Greeble: {}", self.editor.document().name));
+                }
+                if let Some(timings) = document.get_element_by_id("timings") {
+                    let snapshot = self.editor.snapshot();
+                    let json = serde_json::json!({
+                        "instances": snapshot.map(|s| s.evaluation.report.instances),
+                        "generation": snapshot.map(|s| s.generation),
+                        "eval_ms": snapshot.map(|s| s.eval_ms),
+                        "edit_to_frame_ms": self.edit_to_frame_ms,
+                        "frame_ms": self.frame_ms,
+                        "worker": self.browser.worker.is_some(),
+                    });
+                    timings.set_text_content(Some(&json.to_string()));
                 }
             }
         }
@@ -491,6 +575,11 @@ impl App {
                 None => {
                     ui.label("no instances yet");
                 }
+            }
+            if self.editor.is_stale() {
+                ui.separator();
+                ui.add(egui::Spinner::new().size(12.0));
+                ui.label("evaluating");
             }
             ui.separator();
             if let Some(ms) = self.edit_to_frame_ms {
@@ -588,7 +677,7 @@ impl eframe::App for App {
         }
         // Edits since the last frame are evaluated once, here (coalesced).
         let structure_before = self.editor.structure_version();
-        if self.editor.evaluate_if_stale(now_ms) && self.edit_at.is_none() {
+        if self.evaluate(ui.ctx()) && self.edit_at.is_none() {
             self.edit_at = Some(now);
         }
         egui::Panel::top("menu").show(ui, |ui| self.menu(ui));

@@ -28,6 +28,8 @@ pub struct GraphView {
     pub frame_node: Option<String>,
     /// Fit every node into the canvas next frame (Home).
     pub frame_all: bool,
+    /// Graph space to screen, as snarl drew the last frame.
+    to_global: egui::emath::TSTransform,
 }
 
 impl Default for GraphView {
@@ -43,6 +45,7 @@ impl Default for GraphView {
             last_selection: Vec::new(),
             frame_node: None,
             frame_all: false,
+            to_global: Default::default(),
         }
     }
 }
@@ -74,9 +77,19 @@ impl GraphView {
             self.rebuild(editor);
         }
         let frame = self.frame_target(editor, ui.available_rect_before_wrap());
-        let mut viewer = Viewer { editor, edits: Vec::new(), open_menu: None, clicked: None, frame };
+        let mut viewer = Viewer { editor, edits: Vec::new(), open_menu: None, clicked: None, frame, to_global: self.to_global };
         let response = SnarlWidget::new().id(Id::new(GRAPH_ID)).style(self.style).show(&mut self.snarl, &mut viewer, ui);
-        let Viewer { edits, open_menu, clicked, .. } = viewer;
+        let Viewer { edits, open_menu, clicked, to_global, .. } = viewer;
+        self.to_global = to_global;
+        // A library thumbnail dropped here: an instance where it was dropped.
+        if let Some(drag) = response.dnd_release_payload::<crate::library::LibraryDrag>()
+            && let Some(at) = ui.input(|i| i.pointer.interact_pos())
+        {
+            let at = self.to_global.inverse() * at;
+            if let Some(node) = editor.instance_node(&drag.0, [at.x, at.y]) {
+                editor.apply_or_report(Edit::AddNode { node, from: None });
+            }
+        }
         if let Some(id) = clicked {
             editor.selected = Some(id);
         }
@@ -220,6 +233,7 @@ struct Viewer<'e> {
     /// The node the artist clicked this frame (snarl itself selects only on Shift+click).
     clicked: Option<String>,
     frame: Option<(egui::Rect, egui::Rect, Option<f32>)>,
+    to_global: egui::emath::TSTransform,
 }
 
 const FLOW: Color32 = Color32::from_rgb(120, 170, 230);
@@ -234,6 +248,7 @@ impl SnarlViewer<String> for Viewer<'_> {
             let scaling = zoom.unwrap_or(fit).clamp(0.2, 2.0);
             *to_global = egui::emath::TSTransform::new(screen.center().to_vec2() - scaling * target.center().to_vec2(), scaling);
         }
+        self.to_global = *to_global;
     }
 
     fn title(&mut self, node: &String) -> String {

@@ -1,5 +1,5 @@
 //! The library panel: the document's subgraphs, each with its thumbnail
-//! (click it to add an instance), buttons to add an instance, open it in
+//! (drag it onto the node editor, or click it, to add an instance), buttons to add an instance, open it in
 //! place and delete it, and its exposed parameters (rename, default,
 //! reorder, remove, add).
 
@@ -8,6 +8,9 @@ use std::collections::HashMap;
 use eframe::egui::{self, Ui};
 
 use crate::state::{Edit, Editor};
+
+/// What a thumbnail carries while dragged: the subgraph's id.
+pub struct LibraryDrag(pub String);
 
 pub fn show(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui::TextureId>) {
     let subgraphs = editor.document().subgraphs.clone();
@@ -22,7 +25,8 @@ pub fn show(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui:
                 let mut add = false;
                 if let Some(&texture) = thumbnails.get(&id) {
                     let size = egui::vec2(crate::thumbnails::SIZE as f32, crate::thumbnails::SIZE as f32) / 2.0;
-                    add |= ui.add(egui::Image::new((texture, size)).sense(egui::Sense::click())).on_hover_text("click to add an instance").clicked();
+                    let drag = ui.dnd_drag_source(egui::Id::new(("library-drag", &id)), LibraryDrag(id.clone()), |ui| ui.add(egui::Image::new((texture, size))));
+                    add |= drag.response.on_hover_text("drag onto the node editor, or click, to add an instance").clicked();
                 }
                 let mut name = sub.name.clone();
                 if ui.add(egui::TextEdit::singleline(&mut name).desired_width(110.0)).changed() {

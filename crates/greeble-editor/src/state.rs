@@ -108,6 +108,14 @@ pub struct Snapshot {
     /// For each instance origin, the document node that made it.
     pub origins: Arc<Vec<greeble_graph::NodeRef>>,
     pub eval_ms: f64,
+    /// The document revision it shows.
+    pub revision: u64,
+}
+
+/// A document to evaluate (elsewhere: a web worker), and the revision it is.
+pub struct Request {
+    pub revision: u64,
+    pub document: Document,
 }
 
 /// The editor's state.
@@ -130,6 +138,10 @@ pub struct Editor {
     scope: Option<String>,
     /// Bumped on every change of the document (autosave watches it).
     revision: u64,
+    /// The revision of an evaluation requested and not yet accepted.
+    in_flight: Option<u64>,
+    /// Bumped when a change needs a new evaluation (not for moving nodes).
+    eval_revision: u64,
 }
 
 impl Editor {
@@ -147,6 +159,8 @@ impl Editor {
             history: History::default(),
             scope: None,
             revision: 0,
+            in_flight: None,
+            eval_revision: 0,
         };
         editor.refresh();
         editor
@@ -221,8 +235,9 @@ impl Editor {
     pub fn snapshot(&self) -> Option<&Snapshot> {
         self.snapshot.as_ref()
     }
+    /// The document changed since its last evaluation was requested, or one is still running.
     pub fn is_stale(&self) -> bool {
-        self.stale
+        self.stale || self.in_flight.is_some()
     }
     /// Changes whenever nodes or wires are added or removed.
     pub fn structure_version(&self) -> u64 {
@@ -380,7 +395,7 @@ impl Editor {
         }
         if let Some(problems) = validated {
             self.problems = problems;
-            self.stale = true;
+            self.mark_stale();
         }
         Ok(())
     }
@@ -431,7 +446,7 @@ impl Editor {
 
     /// The last evaluated instances as a GLB (instanced layout).
     pub fn export_glb(&self) -> Result<Vec<u8>, String> {
-        let snapshot = self.snapshot.as_ref().filter(|_| !self.stale).ok_or("the document changed since it was last evaluated")?;
+        let snapshot = self.snapshot.as_ref().filter(|s| s.revision == self.eval_revision).ok_or("the document changed since it was last evaluated")?;
         if self.problems.iter().any(Problem::is_error) {
             return Err("the document has errors; fix them before exporting".into());
         }
@@ -445,36 +460,72 @@ impl Editor {
     /// Re-validates and marks the document for evaluation.
     fn refresh(&mut self) {
         self.problems = self.document.validate();
-        self.stale = true;
+        self.mark_stale();
     }
 
-    /// Evaluates the document if it changed. Returns whether it did.
+    /// Evaluates the document here and now if it changed. Returns whether it did.
     pub fn evaluate_if_stale(&mut self, now_ms: impl Fn() -> f64) -> bool {
+        let Some(request) = self.take_request() else { return false };
+        let outcome = greeble_worker::evaluate(&request.document, now_ms);
+        self.accept(request.revision, outcome);
+        true
+    }
+
+    /// Evaluates the current document here unless its evaluation is shown already (before an export).
+    pub fn evaluate_current(&mut self, now_ms: impl Fn() -> f64) {
+        if self.snapshot.as_ref().is_none_or(|s| s.revision != self.eval_revision) {
+            self.mark_stale();
+            self.evaluate_if_stale(now_ms);
+        }
+    }
+
+    fn mark_stale(&mut self) {
+        self.stale = true;
+        self.eval_revision += 1;
+    }
+
+    /// The document to evaluate, when it changed since the last request.
+    pub fn take_request(&mut self) -> Option<Request> {
         if !self.stale {
-            return false;
+            return None;
         }
         self.stale = false;
-        let start = now_ms();
-        match self.document.compile() {
-            Ok(compiled) => {
-                let evaluation = compiled.evaluate();
-                self.problems = compiled.warnings.clone();
-                let eval_ms = now_ms() - start;
-                self.generation += 1;
-                self.snapshot = Some(Snapshot {
-                    evaluation: Arc::new(evaluation),
-                    generation: self.generation,
-                    origins: Arc::new(compiled.origins.clone()),
-                    eval_ms,
-                });
-            }
-            Err(errors) => {
-                // Keep showing the last good instances; the problems say why they are old.
-                self.problems = errors;
-                self.problems.extend(self.document.validate().into_iter().filter(|p| !p.is_error()));
-            }
+        self.in_flight = Some(self.eval_revision);
+        Some(Request { revision: self.eval_revision, document: self.document.clone() })
+    }
+
+    /// Forgets a request that will never be answered (the worker died): the
+    /// document is evaluated again.
+    pub fn abandon_request(&mut self) {
+        if self.in_flight.take().is_some() {
+            self.stale = true;
         }
-        true
+    }
+
+    /// Takes the outcome of evaluating `revision`. An outcome older than the
+    /// one shown is dropped; its problems are kept only while the document
+    /// is still that revision.
+    pub fn accept(&mut self, revision: u64, outcome: greeble_worker::Outcome) {
+        if self.in_flight.is_some_and(|r| r <= revision) {
+            self.in_flight = None;
+        }
+        if self.snapshot.as_ref().is_some_and(|s| s.revision > revision) {
+            return;
+        }
+        if revision == self.eval_revision {
+            self.problems = outcome.problems;
+        }
+        // Without a result, the last good instances stay (the problems say why they are old).
+        if let Some(evaluated) = outcome.evaluated {
+            self.generation += 1;
+            self.snapshot = Some(Snapshot {
+                evaluation: Arc::new(evaluated.evaluation),
+                generation: self.generation,
+                origins: Arc::new(evaluated.origins),
+                eval_ms: evaluated.eval_ms,
+                revision,
+            });
+        }
     }
 
     /// A new instance of the subgraph `subgraph` (its parameters at their defaults).

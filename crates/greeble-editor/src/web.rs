@@ -98,3 +98,73 @@ impl FragmentInbox {
         self.0.borrow_mut().take()
     }
 }
+
+/// The evaluation worker (`worker.js`): documents go in as JSON, outcomes
+/// come back as greeble-worker messages. One request at a time; the editor
+/// asks again once the answer is in, so edits made meanwhile coalesce.
+pub struct EvalWorker {
+    worker: web_sys::Worker,
+    answers: Rc<RefCell<Vec<(u64, Vec<u8>)>>>,
+    /// Set when the worker failed (it could not load): evaluate here instead.
+    failed: Rc<RefCell<Option<String>>>,
+    busy: bool,
+}
+
+impl EvalWorker {
+    /// Starts `worker.js` next to the page; `None` when the browser cannot.
+    pub fn start(ctx: &eframe::egui::Context) -> Option<EvalWorker> {
+        let options = web_sys::WorkerOptions::new();
+        options.set_type(web_sys::WorkerType::Module);
+        let worker = web_sys::Worker::new_with_options("./worker.js", &options).ok()?;
+        let answers: Rc<RefCell<Vec<(u64, Vec<u8>)>>> = Rc::default();
+        let failed: Rc<RefCell<Option<String>>> = Rc::default();
+        let (inbox, repaint) = (answers.clone(), ctx.clone());
+        let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |event: web_sys::MessageEvent| {
+            let data = event.data();
+            let revision = js_sys::Reflect::get(&data, &"revision".into()).ok().and_then(|v| v.as_f64()).unwrap_or(0.0) as u64;
+            if let Ok(bytes) = js_sys::Reflect::get(&data, &"bytes".into()).and_then(|b| b.dyn_into::<js_sys::Uint8Array>().map_err(Into::into)) {
+                inbox.borrow_mut().push((revision, bytes.to_vec()));
+                repaint.request_repaint();
+            }
+        });
+        worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+        on_message.forget();
+        let (flag, repaint) = (failed.clone(), ctx.clone());
+        let on_error = Closure::<dyn FnMut(web_sys::Event)>::new(move |event: web_sys::Event| {
+            let message = event.dyn_ref::<web_sys::ErrorEvent>().map_or_else(|| "it could not start".to_owned(), |e| e.message());
+            *flag.borrow_mut() = Some(message);
+            repaint.request_repaint();
+        });
+        worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
+        on_error.forget();
+        Some(EvalWorker { worker, answers, failed, busy: false })
+    }
+
+    /// Why the worker cannot be used, once it failed.
+    pub fn failure(&self) -> Option<String> {
+        self.failed.borrow().clone()
+    }
+
+    pub fn is_busy(&self) -> bool {
+        self.busy
+    }
+
+    /// Sends a document to evaluate.
+    pub fn post(&mut self, revision: u64, document_json: &str) -> Result<(), String> {
+        let message = js_sys::Object::new();
+        let _ = js_sys::Reflect::set(&message, &"revision".into(), &(revision as f64).into());
+        let _ = js_sys::Reflect::set(&message, &"document".into(), &document_json.into());
+        self.worker.post_message(&message).map_err(|e| format!("{e:?}"))?;
+        self.busy = true;
+        Ok(())
+    }
+
+    /// The answers that arrived (revision, message bytes).
+    pub fn take(&mut self) -> Vec<(u64, Vec<u8>)> {
+        let answers = std::mem::take(&mut *self.answers.borrow_mut());
+        if !answers.is_empty() {
+            self.busy = false;
+        }
+        answers
+    }
+}

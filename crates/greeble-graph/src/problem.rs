@@ -2,9 +2,11 @@
 
 use std::fmt;
 
+use serde::{Deserialize, Serialize};
+
 /// A node in a document: its id, and the subgraph it belongs to (`None`
 /// for the main graph). Displayed as `id` or `subgraph/id`.
-#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 pub struct NodeRef {
     pub subgraph: Option<String>,
     pub node: String,
@@ -29,7 +31,7 @@ impl fmt::Display for NodeRef {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 pub enum Severity {
     /// The document still compiles; the result may not be what was meant.
     Warning,
@@ -38,7 +40,7 @@ pub enum Severity {
 }
 
 /// One problem: how bad, where, and what.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Problem {
     pub severity: Severity,
     /// The node concerned (`None`: the document as a whole).

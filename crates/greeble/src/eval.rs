@@ -46,7 +46,7 @@ impl Default for EvalOptions {
 }
 
 /// What an evaluation did besides making instances.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct EvalReport {
     /// How many instances were made.
     pub instances: usize,

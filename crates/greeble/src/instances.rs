@@ -54,6 +54,12 @@ impl ShapeBatch {
         self.transforms.is_empty()
     }
 
+    /// A batch from its three lists (as an evaluation made them, e.g. in
+    /// another thread or a web worker); `None` when their lengths differ.
+    pub fn from_parts(transforms: Vec<Mat4>, info: Vec<InstanceInfo>, sequence: Vec<u32>) -> Option<ShapeBatch> {
+        (transforms.len() == info.len() && info.len() == sequence.len()).then_some(ShapeBatch { transforms, info, sequence })
+    }
+
     #[inline]
     pub(crate) fn push(&mut self, transform: Mat4, info: InstanceInfo, sequence: u32) {
         self.transforms.push(transform);
@@ -119,6 +125,11 @@ pub struct Instances {
 impl Instances {
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// Instances from one batch per shape, in [`Shape::ALL`] order.
+    pub fn from_batches(batches: [ShapeBatch; Shape::COUNT]) -> Self {
+        Instances { batches }
     }
 
     /// The instances of one shape.

@@ -1,0 +1,176 @@
+//! # greeble-worker: evaluation off the UI thread
+//!
+//! The editor must not freeze while a large document evaluates, so the
+//! evaluation runs elsewhere: in the browser in a web worker (this crate is
+//! also built as its own small WebAssembly module, loaded by `web/worker.js`),
+//! natively in a thread. Both run [`evaluate`]; the result travels back as
+//! one binary message ([`encode`] / [`decode`]): a JSON header (problems,
+//! origins, report, counts) followed by each shape's matrices, infos and
+//! sequence numbers as raw little-endian bytes, so that a million instances
+//! cross as one transferable buffer without any per-number parsing.
+
+use greeble::{EvalReport, Evaluation, InstanceInfo, Instances, Shape, ShapeBatch};
+use greeble_graph::{Document, NodeRef, Problem};
+use glam::Mat4;
+use serde::{Deserialize, Serialize};
+
+/// What evaluating a document gave.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    /// Every problem of the document (errors when it does not compile, else warnings).
+    pub problems: Vec<Problem>,
+    /// The instances, when the document compiled.
+    pub evaluated: Option<Evaluated>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Evaluated {
+    pub evaluation: Evaluation,
+    /// For each instance origin, the document node that made it.
+    pub origins: Vec<NodeRef>,
+    /// Compilation and evaluation together.
+    pub eval_ms: f64,
+}
+
+/// Compiles and evaluates `document`; `now_ms` times it.
+pub fn evaluate(document: &Document, now_ms: impl Fn() -> f64) -> Outcome {
+    let start = now_ms();
+    match document.compile() {
+        Ok(compiled) => {
+            let evaluation = compiled.evaluate();
+            let eval_ms = now_ms() - start;
+            Outcome { problems: compiled.warnings.clone(), evaluated: Some(Evaluated { evaluation, origins: compiled.origins.clone(), eval_ms }) }
+        }
+        Err(mut problems) => {
+            problems.extend(document.validate().into_iter().filter(|p| !p.is_error()));
+            Outcome { problems, evaluated: None }
+        }
+    }
+}
+
+/// The message's JSON header.
+#[derive(Serialize, Deserialize)]
+struct Header {
+    problems: Vec<Problem>,
+    evaluated: Option<EvaluatedHeader>,
+}
+
+#[derive(Serialize, Deserialize)]
+struct EvaluatedHeader {
+    report: EvalReport,
+    origins: Vec<NodeRef>,
+    eval_ms: f64,
+    /// Instances per shape, in `Shape::ALL` order.
+    counts: Vec<usize>,
+}
+
+/// The outcome as one message: header length (u32 LE), header JSON, then per shape the raw lists.
+pub fn encode(outcome: &Outcome) -> Vec<u8> {
+    let header = Header {
+        problems: outcome.problems.clone(),
+        evaluated: outcome.evaluated.as_ref().map(|e| EvaluatedHeader {
+            report: e.evaluation.report,
+            origins: e.origins.clone(),
+            eval_ms: e.eval_ms,
+            counts: Shape::ALL.iter().map(|&s| e.evaluation.instances.batch(s).len()).collect(),
+        }),
+    };
+    let json = serde_json::to_vec(&header).expect("headers serialise");
+    let payload: usize = outcome.evaluated.as_ref().map_or(0, |e| e.evaluation.instances.len() * (64 + 8 + 4));
+    let mut bytes = Vec::with_capacity(4 + json.len() + payload);
+    bytes.extend_from_slice(&(json.len() as u32).to_le_bytes());
+    bytes.extend_from_slice(&json);
+    if let Some(e) = &outcome.evaluated {
+        for shape in Shape::ALL {
+            let batch = e.evaluation.instances.batch(shape);
+            bytes.extend_from_slice(batch.transform_bytes());
+            bytes.extend_from_slice(bytemuck::cast_slice(batch.info()));
+            bytes.extend_from_slice(bytemuck::cast_slice(batch.sequence()));
+        }
+    }
+    bytes
+}
+
+/// Reads a message made by [`encode`]; the error says what is wrong with it.
+pub fn decode(bytes: &[u8]) -> Result<Outcome, String> {
+    let take = |at: &mut usize, n: usize| -> Result<&[u8], String> {
+        let end = at.checked_add(n).filter(|&e| e <= bytes.len()).ok_or("the evaluation message is cut short")?;
+        let slice = &bytes[*at..end];
+        *at = end;
+        Ok(slice)
+    };
+    let mut at = 0;
+    let len = u32::from_le_bytes(take(&mut at, 4)?.try_into().expect("four bytes")) as usize;
+    let header: Header = serde_json::from_slice(take(&mut at, len)?).map_err(|e| format!("the evaluation message's header is damaged: {e}"))?;
+    let evaluated = match header.evaluated {
+        None => None,
+        Some(h) => {
+            if h.counts.len() != Shape::COUNT {
+                return Err("the evaluation message has the wrong number of shapes".into());
+            }
+            let mut batches: [ShapeBatch; Shape::COUNT] = Default::default();
+            for (batch, &count) in batches.iter_mut().zip(&h.counts) {
+                let sizes = count.checked_mul(64).ok_or("the evaluation message's counts are too large")?;
+                let transforms: Vec<Mat4> = bytemuck::pod_collect_to_vec(take(&mut at, sizes)?);
+                let info: Vec<InstanceInfo> = bytemuck::pod_collect_to_vec(take(&mut at, count * 8)?);
+                let sequence: Vec<u32> = bytemuck::pod_collect_to_vec(take(&mut at, count * 4)?);
+                *batch = ShapeBatch::from_parts(transforms, info, sequence).expect("lengths from one count");
+            }
+            let evaluation = Evaluation { instances: Instances::from_batches(batches), report: h.report };
+            Some(Evaluated { evaluation, origins: h.origins, eval_ms: h.eval_ms })
+        }
+    };
+    if at != bytes.len() {
+        return Err("the evaluation message has trailing bytes".into());
+    }
+    Ok(Outcome { problems: header.problems, evaluated })
+}
+
+/// The web worker's entry point: a document's JSON in, a message from [`encode`] out.
+#[cfg(target_arch = "wasm32")]
+#[wasm_bindgen::prelude::wasm_bindgen]
+pub fn evaluate_json(document: &str) -> Vec<u8> {
+    #[wasm_bindgen::prelude::wasm_bindgen]
+    extern "C" {
+        #[wasm_bindgen(js_namespace = performance)]
+        fn now() -> f64;
+    }
+    let outcome = match Document::from_json(document) {
+        Ok(doc) => evaluate(&doc, now),
+        Err(e) => Outcome { problems: vec![Problem::error(None, format!("the worker cannot read the document: {e}"))], evaluated: None },
+    };
+    encode(&outcome)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn example(name: &str) -> Document {
+        let path = format!("{}/../../assets/examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
+        Document::from_json(&std::fs::read_to_string(path).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn an_evaluation_crosses_the_message_unchanged() {
+        for name in ["greebled-tower", "paper-fig2", "scifi-panel"] {
+            let outcome = evaluate(&example(name), || 0.0);
+            assert!(outcome.evaluated.as_ref().is_some_and(|e| !e.evaluation.instances.is_empty()), "{name}");
+            let bytes = encode(&outcome);
+            assert_eq!(decode(&bytes).unwrap(), outcome, "{name}");
+            // A cut message is refused, never misread.
+            assert!(decode(&bytes[..bytes.len() - 3]).is_err());
+            assert!(decode(&bytes[..2]).is_err());
+        }
+    }
+
+    #[test]
+    fn problems_cross_when_nothing_compiles() {
+        let mut doc = example("paper-fig3");
+        doc.graph.wires.push(greeble_graph::Wire::new("cube-segment", "trunk"));
+        let outcome = evaluate(&doc, || 0.0);
+        assert!(outcome.evaluated.is_none());
+        assert!(outcome.problems.iter().any(Problem::is_error));
+        assert_eq!(decode(&encode(&outcome)).unwrap(), outcome);
+    }
+}

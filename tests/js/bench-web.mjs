@@ -1,0 +1,81 @@
+// Browser numbers for docs/performance.md (a benchmark, not a test: it
+// asserts nothing). For 10k and 100k cube instances it opens a grid document
+// from a share link, then edits it (a link with another stud scale, opened in
+// the same tab: evaluation, upload and the frame that shows it) and reads the
+// status bar's timings: edit to frame, and frame time while the pointer moves.
+// `cargo xtask bench-web` builds and serves the app and runs this.
+import { deflateRawSync } from 'node:zlib';
+import { mkdirSync, writeFileSync } from 'node:fs';
+import { join, resolve } from 'node:path';
+import { chromium } from 'playwright-core';
+
+const url = process.env.GREEBLE_URL;
+const artifacts = resolve(import.meta.dirname, '../artifacts');
+mkdirSync(artifacts, { recursive: true });
+const FLAGS = ['--headless', '--no-sandbox', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'];
+const BACKENDS = {
+  webgl2: FLAGS,
+  webgpu: [...FLAGS, '--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader', '--use-webgpu-adapter=swiftshader', '--use-angle=swiftshader'],
+};
+
+/** The share-link fragment of a plate with an n x n grid of cubes on top (1 + n² instances). */
+function gridLink(n, scale) {
+  const doc = {
+    format: 'greeble', version: 2, name: `grid ${n}x${n}`,
+    nodes: [
+      { id: 'root', kind: 'root', position: [0, 0] },
+      { id: 'plate', kind: 'detail', position: [200, 0], shape: 'cube', selection: { kind: 'centre' }, size: [4, 0.1, 4] },
+      { id: 'studs', kind: 'detail', position: [400, 0], shape: 'cube', selection: { kind: 'grid', face: 'up', n, m: n }, scale },
+    ],
+    wires: [{ from: 'root', to: 'plate' }, { from: 'plate', to: 'studs' }],
+  };
+  return `#g1.${deflateRawSync(Buffer.from(JSON.stringify(doc))).toString('base64url')}`;
+}
+
+const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+const timings = async (page) => JSON.parse((await page.textContent('#timings')) || '{}');
+
+/** Waits for an evaluation after `generation`, then for the frame that shows it. */
+async function nextEvaluation(page, generation) {
+  for (let i = 0; i < 600; i++) {
+    const t = await timings(page);
+    if (t.generation > generation && t.edit_to_frame_ms != null) {
+      await page.waitForTimeout(1000);
+      return timings(page);
+    }
+    await page.waitForTimeout(100);
+  }
+  throw new Error('no new evaluation');
+}
+
+const results = [];
+for (const [backend, args] of Object.entries(BACKENDS)) {
+  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args });
+  try {
+    for (const n of [100, 316]) {
+      const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+      await page.goto(url + gridLink(n, 0.5));
+      await page.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
+      let t = await nextEvaluation(page, 0);
+      const edits = [];
+      for (const scale of [0.4, 0.6, 0.3, 0.5, 0.45]) {
+        await page.evaluate((hash) => { location.hash = hash; }, gridLink(n, scale));
+        t = await nextEvaluation(page, t.generation);
+        edits.push(t.edit_to_frame_ms);
+      }
+      const frames = [];
+      for (let i = 0; i < 12; i++) {
+        await page.mouse.move(600 + (i % 2) * 40, 300);
+        await page.waitForTimeout(400);
+        frames.push((await timings(page)).frame_ms);
+      }
+      results.push({ backend, instances: t.instances, eval_ms: t.eval_ms, edit_to_frame_ms: median(edits), frame_ms: median(frames) });
+      console.log(JSON.stringify(results.at(-1)));
+      await page.screenshot({ path: join(artifacts, `bench-${backend}-${t.instances}.png`) });
+      await page.close();
+    }
+  } finally {
+    await browser.close();
+  }
+}
+writeFileSync(join(artifacts, 'bench-web.json'), JSON.stringify(results, null, 2));
