@@ -7,17 +7,11 @@
 import { deflateRawSync } from 'node:zlib';
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { chromium } from 'playwright-core';
+import { BACKENDS, launch } from './editor-flow.mjs';
 
 const url = process.env.GREEBLE_URL;
 const artifacts = resolve(import.meta.dirname, '../artifacts');
 mkdirSync(artifacts, { recursive: true });
-const FLAGS = ['--headless', '--no-sandbox', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'];
-const BACKENDS = {
-  webgl2: FLAGS,
-  webgpu: [...FLAGS, '--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader', '--use-webgpu-adapter=swiftshader', '--use-angle=swiftshader'],
-};
-
 /** The share-link fragment of a plate with an n x n grid of cubes on top (1 + n² instances). */
 function gridLink(n, scale) {
   const doc = {
@@ -49,8 +43,8 @@ async function nextEvaluation(page, generation) {
 }
 
 const results = [];
-for (const [backend, args] of Object.entries(BACKENDS)) {
-  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args });
+for (const backend of Object.keys(BACKENDS)) {
+  const browser = await launch(backend);
   try {
     for (const n of [100, 316]) {
       const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
@@ -71,11 +65,12 @@ for (const [backend, args] of Object.entries(BACKENDS)) {
       }
       results.push({ backend, instances: t.instances, eval_ms: t.eval_ms, edit_to_frame_ms: median(edits), frame_ms: median(frames) });
       console.log(JSON.stringify(results.at(-1)));
-      await page.screenshot({ path: join(artifacts, `bench-${backend}-${t.instances}.png`) });
+      writeFileSync(join(artifacts, 'bench-web.json'), JSON.stringify(results, null, 2));
+      // A frame can take seconds on SwiftShader at 100k instances.
+      await page.screenshot({ path: join(artifacts, `bench-${backend}-${t.instances}.png`), timeout: 120_000 });
       await page.close();
     }
   } finally {
     await browser.close();
   }
 }
-writeFileSync(join(artifacts, 'bench-web.json'), JSON.stringify(results, null, 2));

@@ -3,6 +3,32 @@
 // how to read what the app says (its status line is mirrored into the
 // page's aria-live region #status).
 import { PNG } from 'pngjs';
+import { chromium } from 'playwright-core';
+
+/** Chromium flags per graphics backend, both on SwiftShader. WebGPU needs
+ * ANGLE on SwiftShader too (--use-angle=swiftshader): without it the canvas
+ * is never composited and every frame reads back empty. */
+const BASE_FLAGS = ['--headless', '--no-sandbox', '--disable-background-networking', '--disable-component-update',
+  '--disable-sync', '--no-first-run', '--disable-quic'];
+export const BACKENDS = {
+  webgl2: BASE_FLAGS,
+  webgpu: [...BASE_FLAGS, '--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader', '--use-webgpu-adapter=swiftshader', '--use-angle=swiftshader'],
+};
+
+/** Debian's Chromium, headless, with a fresh profile. */
+export function launch(backend = 'webgl2') {
+  return chromium.launch({ executablePath: '/usr/bin/chromium', args: BACKENDS[backend] });
+}
+
+/** Presses the primary button at `from`, moves to `to` in steps, releases. */
+export async function drag(page, from, to, steps = 12) {
+  await page.mouse.move(...from);
+  await page.waitForTimeout(200);
+  await page.mouse.down();
+  await page.mouse.move(to[0], to[1], { steps });
+  await page.waitForTimeout(200);
+  await page.mouse.up();
+}
 
 export const MENU = { file: [19, 11], examples: [69, 11] };
 export const FILE_ITEMS = { new: 36, open: 57, save: 78, export: 99, import: 129, share: 150 };
@@ -35,7 +61,7 @@ export async function waitForStatus(page, pattern, timeout = 60_000) {
   let text = '';
   while (Date.now() < end) {
     text = await status(page);
-    if (pattern.test(text) && !text.includes('| evaluating |')) return text;
+    if (pattern.test(text) && !text.split(' | ').includes('evaluating')) return text;
     await page.waitForTimeout(200);
   }
   throw new Error(`status never matched ${pattern}: "${text}"`);

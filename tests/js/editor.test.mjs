@@ -6,21 +6,13 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
 import validator from 'gltf-validator';
-import { EXAMPLE_ITEMS, FILE_ITEMS, menu, status, waitForStatus, changedShare, VIEWPORT } from './editor-flow.mjs';
+import { BACKENDS, EXAMPLE_ITEMS, FILE_ITEMS, changedShare, drag, launch, menu, status, waitForStatus, VIEWPORT } from './editor-flow.mjs';
 
 const url = process.env.GREEBLE_URL;
 const artifacts = resolve(import.meta.dirname, '../artifacts');
 mkdirSync(artifacts, { recursive: true });
-
-const BASE_FLAGS = ['--headless', '--no-sandbox', '--disable-background-networking', '--disable-component-update',
-  '--disable-sync', '--no-first-run', '--disable-quic'];
-const BACKENDS = {
-  webgl2: BASE_FLAGS,
-  webgpu: [...BASE_FLAGS, '--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader', '--use-webgpu-adapter=swiftshader', '--use-angle=swiftshader'],
-};
 
 /** Counts pixels of a screenshot region that are saturated colours (orange
  * cubes, blue cylinders), not the dark background or the UI's greys. */
@@ -40,14 +32,12 @@ async function colourfulPixels(page, { x, y, width, height }) {
 
 // What the status bar names each backend; the app must really draw with it
 // (wgpu falls back to WebGL2 silently when WebGPU has no adapter).
-// WebGPU on SwiftShader needs ANGLE on SwiftShader too (--use-angle=swiftshader):
-// without it the canvas is never composited and every frame reads back empty.
 const BACKEND_LABEL = { webgl2: 'WebGL2', webgpu: 'WebGPU' };
 
-for (const [backend, args] of Object.entries(BACKENDS)) {
+for (const backend of Object.keys(BACKENDS)) {
   test(`the editor loads and draws geometry (${backend})`, { skip: !url && 'GREEBLE_URL not set' }, async () => {
     // Playwright gives every launch a fresh, empty profile.
-    const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args });
+    const browser = await launch(backend);
     try {
       const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
       const errors = [];
@@ -79,8 +69,8 @@ for (const [backend, args] of Object.entries(BACKENDS)) {
 }
 
 
-for (const [backend, args] of Object.entries(BACKENDS)) test(`an artist opens an example, adds and edits a node, saves, reopens and exports (${backend})`, { skip: !url && 'GREEBLE_URL not set' }, async () => {
-  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args });
+for (const backend of Object.keys(BACKENDS)) test(`an artist opens an example, adds and edits a node, saves, reopens and exports (${backend})`, { skip: !url && 'GREEBLE_URL not set' }, async () => {
+  const browser = await launch(backend);
   try {
     const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, acceptDownloads: true });
     const page = await context.newPage();
@@ -114,11 +104,7 @@ for (const [backend, args] of Object.entries(BACKENDS)) test(`an artist opens an
     assert.ok(changedShare(fig3, withSpheres, VIEWPORT) > 0.0002, 'the spheres are drawn');
 
     // Change a parameter of the new node: drag its scale in the properties panel.
-    await page.mouse.move(1040, 161);
-    await page.waitForTimeout(200);
-    await page.mouse.down();
-    await page.mouse.move(1140, 161, { steps: 10 });
-    await page.mouse.up();
+    await drag(page, [1040, 161], [1140, 161], 10);
     const edited = await shot('04-parameter');
     assert.ok(changedShare(withSpheres, edited, VIEWPORT) > 0.002, 'dragging the scale changes the picture');
 

@@ -7,13 +7,11 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { chromium } from 'playwright-core';
-import { EXAMPLE_ITEMS, FILE_ITEMS, menu, status, waitForStatus, changedShare, VIEWPORT } from './editor-flow.mjs';
+import { EXAMPLE_ITEMS, FILE_ITEMS, changedShare, drag, launch, menu, status, waitForStatus, VIEWPORT } from './editor-flow.mjs';
 
 const url = process.env.GREEBLE_URL;
 const artifacts = resolve(import.meta.dirname, '../artifacts');
 mkdirSync(artifacts, { recursive: true });
-const FLAGS = ['--headless', '--no-sandbox', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'];
 // Graph canvas: where paper-fig3's nodes are drawn (headers), and the
 // properties panel's uniform-scale drag value of a new sphere node.
 const FIG3 = { trunk: [160, 330], cubeSegment: [330, 330] };
@@ -40,6 +38,15 @@ async function openFig3(page) {
   await waitForStatus(page, /^13 instances/);
 }
 
+/** paper-fig3 with a sphere added below the cube loop (25 instances). */
+async function fig3WithSphere(page) {
+  await openFig3(page);
+  await page.mouse.click(...FIG3.cubeSegment);
+  await page.waitForTimeout(300);
+  await addFromMenu(page, 'sphere');
+  await waitForStatus(page, /^25 instances/);
+}
+
 /** Adds a node from the add menu below the selected one. */
 async function addFromMenu(page, search) {
   await page.mouse.move(200, 500);
@@ -54,7 +61,7 @@ function undoSteps(text) {
 }
 
 test('group into a subgraph, instance it twice, undo and redo a drag', { skip: !url && 'GREEBLE_URL not set' }, async () => {
-  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: FLAGS });
+  const browser = await launch();
   try {
     const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
     const page = await newPage(context);
@@ -85,18 +92,11 @@ test('group into a subgraph, instance it twice, undo and redo a drag', { skip: !
     // undo back to fig3 and add the sphere on the cubes for the drag.
     for (let i = 0; i < 3; i++) await page.keyboard.press('Control+z');
     await waitForStatus(page, /^13 instances/);
-    await page.mouse.click(...FIG3.cubeSegment);
-    await page.waitForTimeout(300);
-    await addFromMenu(page, 'sphere');
-    await waitForStatus(page, /^25 instances/);
+    await fig3WithSphere(page);
     const before = await shot(page, '03-before-drag');
     const stepsBefore = undoSteps(await status(page));
 
-    await page.mouse.move(...SPHERE_SCALE);
-    await page.waitForTimeout(200);
-    await page.mouse.down();
-    await page.mouse.move(SPHERE_SCALE[0] + 100, SPHERE_SCALE[1], { steps: 10 });
-    await page.mouse.up();
+    await drag(page, SPHERE_SCALE, [SPHERE_SCALE[0] + 100, SPHERE_SCALE[1]], 10);
     // Off the viewport, where hovering would show a tooltip naming the node under the pointer.
     await page.mouse.move(200, 500);
     const dragged = await shot(page, '04-dragged');
@@ -125,7 +125,7 @@ test('group into a subgraph, instance it twice, undo and redo a drag', { skip: !
 });
 
 test('copy and paste nodes between two pages; text that is not nodes is refused', { skip: !url && 'GREEBLE_URL not set' }, async () => {
-  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: FLAGS });
+  const browser = await launch();
   try {
     const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, acceptDownloads: true });
     await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: new URL(url).origin });
@@ -160,7 +160,7 @@ test('copy and paste nodes between two pages; text that is not nodes is refused'
 });
 
 test('share links open in a fresh browser; autosave survives a reload; a corrupted link changes nothing', { skip: !url && 'GREEBLE_URL not set' }, async () => {
-  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: FLAGS });
+  const browser = await launch();
   try {
     const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
     await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: new URL(url).origin });
@@ -191,7 +191,7 @@ test('share links open in a fresh browser; autosave survives a reload; a corrupt
     await page.waitForTimeout(1500);
     await page.reload();
     await page.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
-    const restored = await waitForStatus(page, /Restored/);
+    const restored = await waitForStatus(page, /^\d+ instances.*Restored/);
     assert.match(restored, new RegExp(`^${count} instances`));
     await shot(page, '09-restored');
 
@@ -206,38 +206,26 @@ test('share links open in a fresh browser; autosave survives a reload; a corrupt
 });
 
 test('wires are dragged between pins, a bad wire is refused, a box selects several nodes', { skip: !url && 'GREEBLE_URL not set' }, async () => {
-  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: FLAGS });
+  const browser = await launch();
   try {
     const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
     const page = await newPage(context);
-    await openFig3(page);
-    await page.mouse.click(...FIG3.cubeSegment);
-    await page.waitForTimeout(300);
-    await addFromMenu(page, 'sphere');
-    await waitForStatus(page, /^25 instances/);
+    await fig3WithSphere(page);
 
     // Drag from the cylinder's output pin to the sphere's input pin: a sphere on the cylinder too.
-    const drag = async (from, to) => {
-      await page.mouse.move(...from);
-      await page.waitForTimeout(200);
-      await page.mouse.down();
-      await page.mouse.move(to[0], to[1], { steps: 12 });
-      await page.waitForTimeout(200);
-      await page.mouse.up();
-    };
-    await drag(PINS.trunkOut, PINS.sphereIn);
+    await drag(page, PINS.trunkOut, PINS.sphereIn);
     await waitForStatus(page, /^26 instances/);
     await shot(page, '11-wired');
 
     // From the cube loop back up into the cylinder: a cycle, refused with the reason.
-    await drag(PINS.cubeSegmentOut, PINS.trunkIn);
+    await drag(page, PINS.cubeSegmentOut, PINS.trunkIn);
     const refused = await waitForStatus(page, /refused/);
     assert.match(refused, /^26 instances/, 'the document is unchanged');
     assert.match(refused, /cycle/);
 
     // Shift+drag a box around the values node, the cube loop and the sphere, then delete them.
     await page.keyboard.down('Shift');
-    await drag([212, 300], [432, 390]);
+    await drag(page, [212, 300], [432, 390]);
     await page.keyboard.up('Shift');
     await page.waitForTimeout(300);
     await shot(page, '12-box-selected');

@@ -321,7 +321,8 @@ impl App {
             match event {
                 egui::Event::Copy | egui::Event::Cut => self.copy_nodes(ctx, matches!(event, egui::Event::Cut)),
                 egui::Event::Paste(text) => {
-                    if self.editor.apply_or_report(Edit::Paste { text, offset: [60.0, 60.0] }) {
+                    let pasted = self.editor.apply_or_report(Edit::Paste { text, offset: [60.0, 60.0] });
+                    if pasted {
                         self.editor.message = Some("pasted".into());
                     }
                 }
@@ -554,22 +555,9 @@ impl App {
                     ui.label(format!("{} instances", report.instances));
                     ui.separator();
                     ui.label(format!("eval {:.1} ms", s.eval_ms));
-                    let settings = self.editor.document().settings.clone();
                     if report.truncated {
                         ui.separator();
-                        ui.colored_label(egui::Color32::from_rgb(240, 170, 60), format!("⚠ truncated: {} instances, the budget", report.instances));
-                        let raised = settings.budget.saturating_mul(2).min(MAX_BUDGET);
-                        if raised > settings.budget && ui.button(format!("raise the budget to {raised}")).clicked() {
-                            self.editor.apply_or_report(Edit::SetSettings(greeble_graph::Settings { budget: raised, ..settings.clone() }));
-                        }
-                    }
-                    if report.depth_limited {
-                        ui.separator();
-                        ui.colored_label(egui::Color32::from_rgb(240, 170, 60), format!("⚠ stopped at the depth limit {}", settings.max_depth));
-                        let raised = (settings.max_depth * 2).min(greeble::eval::MAX_DEPTH_LIMIT);
-                        if raised > settings.max_depth && ui.button(format!("raise the depth limit to {raised}")).clicked() {
-                            self.editor.apply_or_report(Edit::SetSettings(greeble_graph::Settings { max_depth: raised, ..settings }));
-                        }
+                        ui.colored_label(egui::Color32::from_rgb(240, 170, 60), "⚠ truncated (see the viewport)");
                     }
                 }
                 None => {
@@ -613,10 +601,6 @@ fn backend_name(backend: wgpu::Backend) -> &'static str {
         wgpu::Backend::Noop => "no GPU",
     }
 }
-
-/// The largest budget the status bar offers (each instance costs 64 bytes
-/// and more on the GPU; past this a browser tab runs out of memory).
-const MAX_BUDGET: u64 = 32_000_000;
 
 /// A duration for people: "5 s", "3 min", "2 h".
 #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
@@ -736,7 +720,11 @@ impl eframe::App for App {
             }
             self.viewport.style.highlight = self.editor.selected.as_deref().and_then(|id| self.editor.origin_of(id));
             let snapshot = self.editor.snapshot().map(|s| (s.evaluation.clone(), s.generation));
+            let viewport_rect = ui.available_rect_before_wrap();
             let picks = self.viewport.show(ui, snapshot.as_ref().map(|(e, g)| (e, *g)));
+            egui::Area::new(egui::Id::new("limits-notice")).fixed_pos(viewport_rect.min + egui::vec2(8.0, 8.0)).show(ui.ctx(), |ui| {
+                viewport::limits_notice(ui, &mut self.editor);
+            });
             if let Some(origin) = picks.clicked {
                 self.select_origin(origin);
             }

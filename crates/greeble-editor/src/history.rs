@@ -33,12 +33,10 @@ impl<T: Clone + PartialEq> Splice<T> {
         Some(Splice { at: prefix, before: a[prefix..a.len() - suffix].to_vec(), after: b[prefix..b.len() - suffix].to_vec() })
     }
 
-    fn redo(&self, list: &mut Vec<T>) {
-        list.splice(self.at..self.at + self.before.len(), self.after.iter().cloned());
-    }
-
-    fn undo(&self, list: &mut Vec<T>) {
-        list.splice(self.at..self.at + self.after.len(), self.before.iter().cloned());
+    /// Turns `before` into `after` (`forward`), or back.
+    fn apply(&self, list: &mut Vec<T>, forward: bool) {
+        let (from, to) = if forward { (&self.before, &self.after) } else { (&self.after, &self.before) };
+        list.splice(self.at..self.at + from.len(), to.iter().cloned());
     }
 
     fn items(&self) -> usize {
@@ -69,30 +67,21 @@ impl Change {
         (!empty).then_some(change)
     }
 
-    fn redo(&self, doc: &mut Document) {
-        if let Some((_, after)) = &self.name {
-            doc.name = after.clone();
+    /// Redoes the change on `doc` (`forward`), or undoes it.
+    fn apply(&self, doc: &mut Document, forward: bool) {
+        fn side<T: Clone>((before, after): &(T, T), forward: bool) -> T {
+            if forward { after.clone() } else { before.clone() }
         }
-        if let Some((_, after)) = &self.settings {
-            doc.settings = after.clone();
+        if let Some(name) = &self.name {
+            doc.name = side(name, forward);
         }
-        let Graph { nodes, wires } = &mut doc.graph;
-        self.nodes.iter().for_each(|s| s.redo(nodes));
-        self.wires.iter().for_each(|s| s.redo(wires));
-        self.subgraphs.iter().for_each(|s| s.redo(&mut doc.subgraphs));
-    }
-
-    fn undo(&self, doc: &mut Document) {
-        if let Some((before, _)) = &self.name {
-            doc.name = before.clone();
-        }
-        if let Some((before, _)) = &self.settings {
-            doc.settings = before.clone();
+        if let Some(settings) = &self.settings {
+            doc.settings = side(settings, forward);
         }
         let Graph { nodes, wires } = &mut doc.graph;
-        self.nodes.iter().for_each(|s| s.undo(nodes));
-        self.wires.iter().for_each(|s| s.undo(wires));
-        self.subgraphs.iter().for_each(|s| s.undo(&mut doc.subgraphs));
+        self.nodes.iter().for_each(|s| s.apply(nodes, forward));
+        self.wires.iter().for_each(|s| s.apply(wires, forward));
+        self.subgraphs.iter().for_each(|s| s.apply(&mut doc.subgraphs, forward));
     }
 
     /// Nodes, wires and subgraphs held (a subgraph counts its nodes too).
@@ -133,7 +122,7 @@ impl History {
             let last = self.done.pop().expect("checked");
             self.items -= last.change.items();
             let mut start = before.clone();
-            last.change.undo(&mut start);
+            last.change.apply(&mut start, false);
             if let Some(change) = Change::between(&start, after) {
                 self.push(Step { change, label: last.label, merge });
             }
@@ -160,7 +149,7 @@ impl History {
     /// Undoes the last step on `doc`; returns its label, or `None` when there is nothing to undo.
     pub fn undo(&mut self, doc: &mut Document) -> Option<String> {
         let step = self.done.pop()?;
-        step.change.undo(doc);
+        step.change.apply(doc, false);
         self.items -= step.change.items();
         let label = step.label.clone();
         self.undone.push(step);
@@ -171,7 +160,7 @@ impl History {
     /// Redoes the last undone step on `doc`; returns its label.
     pub fn redo(&mut self, doc: &mut Document) -> Option<String> {
         let step = self.undone.pop()?;
-        step.change.redo(doc);
+        step.change.apply(doc, true);
         let label = step.label.clone();
         self.items += step.change.items();
         self.done.push(step);
@@ -208,9 +197,9 @@ mod tests {
         let s = Splice::between(&a, &b).unwrap();
         assert_eq!((s.at, s.before.as_slice(), s.after.as_slice()), (2, &[3][..], &[9][..]));
         let mut list = a.to_vec();
-        s.redo(&mut list);
+        s.apply(&mut list, true);
         assert_eq!(list, b);
-        s.undo(&mut list);
+        s.apply(&mut list, false);
         assert_eq!(list, a);
         let appended = Splice::between(&a, &[1, 2, 3, 4, 5, 6]).unwrap();
         assert_eq!((appended.at, appended.before.len(), appended.after.as_slice()), (5, 0, &[6][..]));

@@ -379,10 +379,11 @@ impl Editor {
         if structural {
             let before: Vec<String> = self.problems.iter().filter(|p| p.is_error()).map(|p| p.to_string()).collect();
             let after = next.validate();
-            if let Some(new_error) = after.iter().filter(|p| p.is_error()).find(|p| !before.contains(&p.to_string())) {
-                if checked && refuses(new_error) {
-                    return Err(format!("refused: {}", new_error.message));
-                }
+            if let Some(new_error) = after.iter().filter(|p| p.is_error()).find(|p| !before.contains(&p.to_string()))
+                && checked
+                && refuses(new_error)
+            {
+                return Err(format!("refused: {}", new_error.message));
             }
             self.structure += 1;
             validated = Some(after);

@@ -74,6 +74,36 @@ impl CallbackTrait for Paint {
     }
 }
 
+/// The largest budget the notice offers (each instance costs 64 bytes and
+/// more on the GPU; past this a browser tab runs out of memory).
+pub const MAX_BUDGET: u64 = 32_000_000;
+
+/// Over the viewport when the budget cut the result: how many instances
+/// there are, and buttons to raise the budget or the depth limit.
+pub fn limits_notice(ui: &mut Ui, editor: &mut crate::state::Editor) {
+    let Some(report) = editor.snapshot().map(|s| s.evaluation.report) else { return };
+    if !report.truncated {
+        return;
+    }
+    let settings = editor.document().settings.clone();
+    egui::Frame::popup(ui.style()).show(ui, |ui| {
+        ui.colored_label(
+            egui::Color32::from_rgb(240, 170, 60),
+            format!("⚠ Truncated: the budget of {} instances stopped the evaluation; what is drawn is incomplete.", report.instances),
+        );
+        ui.horizontal(|ui| {
+            let budget = settings.budget.saturating_mul(2).min(MAX_BUDGET);
+            if budget > settings.budget && ui.button(format!("raise the budget to {budget}")).clicked() {
+                editor.apply_or_report(crate::state::Edit::SetSettings(greeble_graph::Settings { budget, ..settings.clone() }));
+            }
+            let depth = settings.max_depth.saturating_mul(2).min(greeble::eval::MAX_DEPTH_LIMIT);
+            if depth > settings.max_depth && ui.button(format!("raise the depth limit to {depth}")).clicked() {
+                editor.apply_or_report(crate::state::Edit::SetSettings(greeble_graph::Settings { max_depth: depth, ..settings.clone() }));
+            }
+        });
+    });
+}
+
 /// Hovering is picked only below this many instances (a click always is).
 const HOVER_PICK_LIMIT: usize = 200_000;
 

@@ -66,3 +66,20 @@ fn the_library_adds_an_instance_below_the_selected_node() {
     assert!(matches!(&added.kind, NodeKind::Instance(i) if i.subgraph == "greeble-box"), "{added:?}");
     assert!(doc.graph.wires.iter().any(|w| w.from == "core" && w.to == added.id));
 }
+
+#[test]
+fn a_truncated_result_offers_to_raise_the_budget() {
+    let mut e = editor("paper-fig3.json");
+    let mut settings = e.document().settings.clone();
+    settings.budget = 5;
+    e.apply(greeble_editor::state::Edit::SetSettings(settings)).unwrap();
+    e.evaluate_if_stale(|| 0.0);
+    assert!(e.snapshot().unwrap().evaluation.report.truncated);
+    let mut harness = Harness::builder().with_size(egui::vec2(700.0, 200.0)).build_ui_state(|ui, editor: &mut Editor| greeble_editor::viewport::limits_notice(ui, editor), e);
+    harness.run_steps(1);
+    harness.get_by_label("raise the budget to 10").click();
+    harness.run_steps(1);
+    assert_eq!(harness.state().document().settings.budget, 10);
+    harness.state_mut().evaluate_if_stale(|| 0.0);
+    assert_eq!(harness.state().snapshot().unwrap().evaluation.instances.len(), 10);
+}
