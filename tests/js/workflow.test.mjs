@@ -124,7 +124,7 @@ test('group into a subgraph, instance it twice, undo and redo a drag', { skip: !
   }
 });
 
-test('copy and paste nodes between two pages; text that is not nodes is refused', { skip: !url && 'GREEBLE_URL not set' }, async () => {
+test('copy and paste nodes between two pages, import a library; text that is not nodes is refused', { skip: !url && 'GREEBLE_URL not set' }, async () => {
   const browser = await launch();
   try {
     const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, acceptDownloads: true });
@@ -150,10 +150,22 @@ test('copy and paste nodes between two pages; text that is not nodes is refused'
     const doc = JSON.parse(readFileSync(saved, 'utf8'));
     assert.ok(doc.nodes.some((n) => n.id === 'cube-segment-2' && n.kind === 'detail'), 'the pasted node is in the document');
 
+    // Import another file's subgraphs into the library, then place one from the add menu.
+    const [chooser] = await Promise.all([b.waitForEvent('filechooser'), menu(b, 'file', FILE_ITEMS.import)]);
+    await chooser.setFiles(resolve(import.meta.dirname, '../../assets/examples/greebled-tower.json'));
+    await waitForStatus(b, /imported the subgraphs of greebled-tower.json/);
+    // This page's graph view kept another pan and zoom: select the cylinder by clicking it in the viewport.
+    await b.mouse.click(710, 450);
+    await waitForStatus(b, /picked root › trunk/);
+    await addFromMenu(b, 'greeble box');
+    const boxes = await waitForStatus(b, /^(?!13 )\d+ instances/);
+    assert.ok(Number(/^(\d+)/.exec(boxes)[1]) > 13, `boxes scattered on the cylinder: ${boxes}`);
+    await shot(b, '07b-imported');
+
     await b.evaluate(() => navigator.clipboard.writeText('shopping list: bolts, rivets'));
     await b.keyboard.press('Control+v');
     const refused = await waitForStatus(b, /not hold Greeble nodes/);
-    assert.match(refused, /^13 instances/);
+    assert.equal(refused.split(' | ')[0], boxes.split(' | ')[0], 'the document is unchanged');
   } finally {
     await browser.close();
   }

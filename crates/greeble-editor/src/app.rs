@@ -49,6 +49,8 @@ pub struct App {
     group_dialog: Option<GroupDialog>,
     /// A notice across the top (what autosave restored) until dismissed.
     banner: Option<String>,
+    /// The document revision the banner speaks of.
+    banner_revision: u64,
     /// The node name under the pointer in the viewport.
     hover: Option<String>,
     thumbnails: crate::thumbnails::Thumbnails,
@@ -116,6 +118,7 @@ impl App {
             imports: Inbox::default(),
             group_dialog: None,
             banner,
+            banner_revision: 0,
             hover: None,
             thumbnails: Default::default(),
             #[cfg(not(target_arch = "wasm32"))]
@@ -123,6 +126,7 @@ impl App {
             #[cfg(target_arch = "wasm32")]
             browser,
         };
+        app.banner_revision = app.editor.revision();
         #[cfg(target_arch = "wasm32")]
         {
             let revision = app.editor.revision();
@@ -665,13 +669,20 @@ impl eframe::App for App {
             self.edit_at = Some(now);
         }
         egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
+        // The banner floats over the top of the window (the layout does not
+        // jump), until dismissed or the first edit.
+        if self.banner.is_some() && self.editor.revision() != self.banner_revision {
+            self.banner = None;
+        }
         if let Some(banner) = self.banner.clone() {
-            egui::Panel::top("banner").show(ui, |ui| {
-                ui.horizontal(|ui| {
-                    ui.label(egui::RichText::new(banner).color(egui::Color32::from_rgb(140, 200, 255)));
-                    if ui.small_button("dismiss").clicked() {
-                        self.banner = None;
-                    }
+            egui::Area::new(egui::Id::new("banner")).anchor(egui::Align2::CENTER_TOP, egui::vec2(0.0, 30.0)).show(ui.ctx(), |ui| {
+                egui::Frame::popup(ui.style()).show(ui, |ui| {
+                    ui.horizontal(|ui| {
+                        ui.label(egui::RichText::new(banner).color(egui::Color32::from_rgb(140, 200, 255)));
+                        if ui.small_button("dismiss").clicked() {
+                            self.banner = None;
+                        }
+                    });
                 });
             });
         }
