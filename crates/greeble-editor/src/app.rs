@@ -89,8 +89,9 @@ impl App {
         #[cfg(target_arch = "wasm32")]
         let browser = {
             let store = crate::web::LocalStore::new();
-            let autosave = crate::autosave::Autosave::new(&crate::web::tab_id());
-            if let Some(restored) = autosave.restore(&store) {
+            let (previous, tab) = crate::web::tab_ids();
+            let autosave = crate::autosave::Autosave::new(&tab);
+            if let Some(restored) = crate::autosave::restore(&store, previous.as_deref()) {
                 let age_s = ((js_sys::Date::now() - restored.saved_at_ms) / 1000.0).max(0.0);
                 let whence = if restored.own { "this tab's autosave" } else { "the last autosave" };
                 banner = Some(format!("Restored \"{}\" from {whence} ({} ago).", restored.document.name, age(age_s)));
@@ -167,13 +168,14 @@ impl App {
     #[cfg(target_arch = "wasm32")]
     fn evaluate(&mut self, _ctx: &egui::Context) -> bool {
         if let Some(worker) = &mut self.browser.worker {
+            let mut unreadable = None;
             for (revision, bytes) in worker.take() {
                 match greeble_worker::decode(&bytes) {
                     Ok(outcome) => self.editor.accept(revision, outcome),
-                    Err(e) => log::error!("the evaluation worker's answer cannot be read: {e}"),
+                    Err(e) => unreadable = Some(format!("its answer cannot be read: {e}")),
                 }
             }
-            if let Some(reason) = worker.failure() {
+            if let Some(reason) = worker.failure().or(unreadable) {
                 log::warn!("evaluating on the UI thread: the worker failed ({reason})");
                 self.browser.worker = None;
                 self.editor.abandon_request();
@@ -343,7 +345,10 @@ impl App {
                 ctx.copy_text(text);
                 self.editor.message = Some(format!("copied {} node(s)", ids.len()));
                 if cut {
-                    self.editor.apply_or_report(Edit::RemoveNodes(ids));
+                    // The graph's start (root or input) is never copied, so it is not cut either.
+                    let graph = self.editor.graph();
+                    let removable = ids.into_iter().filter(|id| graph.node(id).is_some_and(|n| !matches!(n.kind, greeble_graph::NodeKind::Root | greeble_graph::NodeKind::Input))).collect();
+                    self.editor.apply_or_report(Edit::RemoveNodes(removable));
                 }
             }
             None => self.editor.message = Some("select nodes to copy first".into()),
@@ -440,8 +445,8 @@ impl App {
                     ui.close();
                 }
                 ui.separator();
+                #[cfg(target_arch = "wasm32")]
                 if ui.button("Import subgraphs…").on_hover_text("add another Greeble file's subgraphs to the library").clicked() {
-                    #[cfg(target_arch = "wasm32")]
                     files::pick(&self.imports, ui.ctx());
                     ui.close();
                 }
@@ -470,11 +475,10 @@ impl App {
                     ui.close();
                 }
                 ui.separator();
-                if ui.add(egui::Button::new("Copy nodes").shortcut_text("Ctrl+C")).clicked() {
+                if ui.add(egui::Button::new("Copy nodes").shortcut_text("Ctrl+C; paste with Ctrl+V")).clicked() {
                     self.copy_nodes(ui.ctx(), false);
                     ui.close();
                 }
-                ui.add_enabled(false, egui::Button::new("Paste nodes").shortcut_text("Ctrl+V"));
                 ui.separator();
                 if ui.add(egui::Button::new("Group into subgraph…").shortcut_text("Ctrl+G")).clicked() {
                     self.open_group_dialog(ui.ctx());
@@ -687,7 +691,10 @@ impl eframe::App for App {
             });
         }
         egui::Panel::bottom("status").show(ui, |ui| self.status(ui));
-        let thumbnails = frame.wgpu_render_state().map(|rs| self.thumbnails.update(rs, self.editor.document())).unwrap_or_default();
+        let thumbnails = frame.wgpu_render_state().map(|rs| self.thumbnails.update(rs, self.editor.document(), self.editor.revision(), now)).unwrap_or_default();
+        if self.thumbnails.pending {
+            ui.ctx().request_repaint_after(std::time::Duration::from_millis(350));
+        }
         egui::Panel::right("properties").default_size(300.0).show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
                 properties::show(ui, &mut self.editor);

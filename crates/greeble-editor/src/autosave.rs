@@ -1,10 +1,10 @@
 //! Autosave: the document is written to browser storage (debounced) after
 //! every change, and restored when the page loads.
 //!
-//! Each tab writes its own slot (`greeble.autosave.<tab>`), so two tabs never
-//! overwrite each other's work. A tab keeps its id across reloads (session
-//! storage), so a reload restores that tab's own work; a new tab restores the
-//! most recent slot of any tab and says so. Only the newest [`MAX_SLOTS`]
+//! Each page writes its own slot (`greeble.autosave.<tab>`), so two tabs never
+//! overwrite each other's work. A tab remembers its last slot across reloads
+//! (session storage), so a reload restores that tab's own work; a new tab
+//! restores the most recent slot of any tab and says so. Only the newest [`MAX_SLOTS`]
 //! slots are kept. The policy is here, behind [`Store`], so it is tested
 //! natively; `web.rs` supplies the browser's storage.
 
@@ -38,6 +38,21 @@ pub struct Restored {
     pub own: bool,
 }
 
+/// The work to restore: the slot `previous` (this tab's, before a reload),
+/// else the newest one. Slots that cannot be read (a newer Greeble's,
+/// damaged) are skipped, not deleted.
+pub fn restore(store: &dyn Store, previous: Option<&str>) -> Option<Restored> {
+    let read = |key: &str| -> Option<(f64, greeble_graph::Document)> {
+        let slot: Slot = serde_json::from_str(&store.get(key)?).ok()?;
+        Some((slot.saved_at_ms, greeble_graph::Document::from_json(&slot.document).ok()?))
+    };
+    if let Some((saved_at_ms, document)) = previous.and_then(|tab| read(&format!("{PREFIX}{tab}"))) {
+        return Some(Restored { document, saved_at_ms, own: true });
+    }
+    let newest = store.keys().into_iter().filter(|k| k.starts_with(PREFIX)).filter_map(|k| read(&k)).max_by(|a, b| a.0.total_cmp(&b.0))?;
+    Some(Restored { document: newest.1, saved_at_ms: newest.0, own: false })
+}
+
 /// The autosave of one tab.
 pub struct Autosave {
     tab: String,
@@ -53,20 +68,6 @@ impl Autosave {
 
     fn key(&self) -> String {
         format!("{PREFIX}{}", self.tab)
-    }
-
-    /// The work to restore: this tab's slot, else the newest one. Slots that
-    /// cannot be read (a newer Greeble's, damaged) are skipped, not deleted.
-    pub fn restore(&self, store: &dyn Store) -> Option<Restored> {
-        let read = |key: &str| -> Option<(f64, greeble_graph::Document)> {
-            let slot: Slot = serde_json::from_str(&store.get(key)?).ok()?;
-            Some((slot.saved_at_ms, greeble_graph::Document::from_json(&slot.document).ok()?))
-        };
-        if let Some((saved_at_ms, document)) = read(&self.key()) {
-            return Some(Restored { document, saved_at_ms, own: true });
-        }
-        let newest = store.keys().into_iter().filter(|k| k.starts_with(PREFIX)).filter_map(|k| read(&k)).max_by(|a, b| a.0.total_cmp(&b.0))?;
-        Some(Restored { document: newest.1, saved_at_ms: newest.0, own: false })
     }
 
     /// Marks `revision` as already stored (the document just restored).
@@ -98,15 +99,20 @@ impl Autosave {
             }
         }
         let slot = serde_json::to_string(&Slot { saved_at_ms: now_ms, document: document() }).expect("slots serialise");
-        self.written = Some(revision);
         self.pending_since = None;
-        store.set(&self.key(), &slot).map_err(|e| format!("autosave failed ({e}); save the document to keep it"))?;
-        self.prune(store);
+        // Storage full: drop other tabs' older slots and try once more.
+        let written = store.set(&self.key(), &slot).or_else(|_| {
+            self.prune(store, 0);
+            store.set(&self.key(), &slot)
+        });
+        written.map_err(|e| format!("autosave failed ({e}); save the document to keep it"))?;
+        self.written = Some(revision);
+        self.prune(store, MAX_SLOTS - 1);
         Ok(true)
     }
 
-    /// Keeps the newest slots only (this tab's always).
-    fn prune(&self, store: &mut dyn Store) {
+    /// Keeps the `keep` newest slots of other tabs (and this tab's).
+    fn prune(&self, store: &mut dyn Store, keep: usize) {
         let mut slots: Vec<(f64, String)> = store
             .keys()
             .into_iter()
@@ -114,7 +120,7 @@ impl Autosave {
             .map(|k| (store.get(&k).and_then(|v| serde_json::from_str::<Slot>(&v).ok()).map_or(0.0, |s| s.saved_at_ms), k))
             .collect();
         slots.sort_by(|a, b| b.0.total_cmp(&a.0));
-        for (_, key) in slots.into_iter().skip(MAX_SLOTS - 1) {
+        for (_, key) in slots.into_iter().skip(keep) {
             store.remove(&key);
         }
     }
@@ -125,13 +131,18 @@ mod tests {
     use super::*;
     use std::collections::BTreeMap;
 
+    /// Storage in memory; with a capacity, `set` fails past it (like a full localStorage).
     #[derive(Default)]
-    struct Memory(BTreeMap<String, String>);
+    struct Memory(BTreeMap<String, String>, Option<usize>);
     impl Store for Memory {
         fn get(&self, key: &str) -> Option<String> {
             self.0.get(key).cloned()
         }
         fn set(&mut self, key: &str, value: &str) -> Result<(), String> {
+            let used: usize = self.0.iter().filter(|(k, _)| *k != key).map(|(_, v)| v.len()).sum();
+            if self.1.is_some_and(|cap| used + value.len() > cap) {
+                return Err("quota exceeded".into());
+            }
             self.0.insert(key.into(), value.into());
             Ok(())
         }
@@ -156,7 +167,7 @@ mod tests {
         assert!(!a.tick(&mut store, 2, 300.0, || doc("two")).unwrap());
         assert!(a.tick(&mut store, 2, 600.0, || doc("two")).unwrap());
         assert!(!a.tick(&mut store, 2, 2000.0, || doc("two")).unwrap(), "written once");
-        let reloaded = Autosave::new("a").restore(&store).unwrap();
+        let reloaded = restore(&store, Some("a")).unwrap();
         assert!(reloaded.own);
         assert_eq!(reloaded.document.name, "two");
     }
@@ -171,8 +182,8 @@ mod tests {
         for (t, now) in [(1, 1000.0), (1, 1500.0)] {
             b.tick(&mut store, t, now, || doc("tab b")).unwrap();
         }
-        assert_eq!(Autosave::new("a").restore(&store).unwrap().document.name, "tab a", "b did not overwrite a");
-        let fresh = Autosave::new("c").restore(&store).unwrap();
+        assert_eq!(restore(&store, Some("a")).unwrap().document.name, "tab a", "b did not overwrite a");
+        let fresh = restore(&store, None).unwrap();
         assert_eq!((fresh.document.name.as_str(), fresh.own), ("tab b", false), "a new tab gets the newest work");
         // Many tabs: only the newest slots stay.
         for i in 0..20 {
@@ -182,6 +193,23 @@ mod tests {
         }
         assert_eq!(store.keys().len(), MAX_SLOTS);
         store.set("greeble.autosave.zz", "{not json").unwrap();
-        assert!(Autosave::new("zz").restore(&store).is_some(), "a damaged slot is skipped");
+        assert!(restore(&store, Some("zz")).is_some(), "a damaged slot is skipped");
+    }
+
+    #[test]
+    fn a_full_store_drops_other_tabs_slots_and_retries() {
+        let mut store = Memory::default();
+        for (i, tab) in ["old", "older"].iter().enumerate() {
+            let mut t = Autosave::new(tab);
+            t.tick(&mut store, 1, i as f64, || doc(tab)).unwrap();
+            t.tick(&mut store, 1, 1000.0 + i as f64, || doc(tab)).unwrap();
+        }
+        let one_slot = store.0.values().next().unwrap().len();
+        store.1 = Some(one_slot * 2 + one_slot / 2);
+        let mut mine = Autosave::new("mine");
+        mine.tick(&mut store, 1, 5000.0, || doc("mine")).unwrap();
+        assert!(mine.tick(&mut store, 1, 6000.0, || doc("mine")).unwrap(), "written after making room");
+        assert!(!mine.is_pending(1));
+        assert_eq!(restore(&store, Some("mine")).unwrap().document.name, "mine");
     }
 }

@@ -249,10 +249,13 @@ impl Editor {
     /// reason, and the document stays as it was.
     pub fn apply(&mut self, edit: Edit) -> Result<(), String> {
         let mut next = self.document.clone();
+        // The selection after the edit: applied only if the edit is not refused.
+        let mut selection = self.selected.clone();
         let structural = !matches!(edit, Edit::MoveNode { .. } | Edit::SetName { .. } | Edit::RenameSubgraph { .. });
         let (label, merge) = (edit.label(), edit.merge_key());
         // An opened document is taken as it is: its problems are shown, not refused.
-        let checked = !matches!(edit, Edit::Replace { .. });
+        let is_replace = matches!(edit, Edit::Replace { .. });
+        let checked = !is_replace;
         let scope = self.scope.clone();
         let main_only = || if scope.is_some() { Err("open the main graph to do this (it works on the main graph's nodes)".to_owned()) } else { Ok(()) };
         match edit {
@@ -266,7 +269,7 @@ impl Editor {
                 if let Some(from) = from {
                     graph.wires.push(Wire::new(&from, &id));
                 }
-                self.selected = Some(id);
+                selection = Some(id);
             }
             Edit::RemoveNodes(ids) => {
                 let graph = graph_mut(&mut next, &scope);
@@ -275,8 +278,8 @@ impl Editor {
                 }
                 graph.nodes.retain(|n| !ids.contains(&n.id));
                 graph.wires.retain(|w| !ids.contains(&w.from) && !ids.contains(&w.to));
-                if self.selected.as_ref().is_some_and(|s| ids.contains(s)) {
-                    self.selected = None;
+                if selection.as_ref().is_some_and(|s| ids.contains(s)) {
+                    selection = None;
                 }
             }
             Edit::Connect { from, to } => {
@@ -292,10 +295,15 @@ impl Editor {
                     n.position = position;
                 }
             }
-            Edit::SetKind { id, kind } => match graph_mut(&mut next, &scope).nodes.iter_mut().find(|n| n.id == id) {
-                Some(n) => n.kind = kind,
-                None => return Err(format!("no node `{id}`")),
-            },
+            Edit::SetKind { id, mut kind } => {
+                if let Some((label, _)) = kind.numbers_mut().into_iter().find(|(_, n)| n.as_const().is_some_and(|v| !v.is_finite())) {
+                    return Err(format!("{label} of `{id}` must be a finite number"));
+                }
+                match graph_mut(&mut next, &scope).nodes.iter_mut().find(|n| n.id == id) {
+                    Some(n) => n.kind = kind,
+                    None => return Err(format!("no node `{id}`")),
+                }
+            }
             Edit::SetName { id, name } => {
                 if let Some(n) = graph_mut(&mut next, &scope).nodes.iter_mut().find(|n| n.id == id) {
                     n.name = name.filter(|s| !s.trim().is_empty());
@@ -320,28 +328,32 @@ impl Editor {
                 graph.nodes.extend(copies);
                 graph.wires.extend(source.wires.iter().filter_map(|w| Some(Wire::new(renamed.get(&w.from)?, renamed.get(&w.to)?))));
             }
-            Edit::SetSettings(settings) => next.settings = settings,
+            Edit::SetSettings(settings) => {
+                if !settings.min_size.is_finite() {
+                    return Err("the minimum size must be a finite number".into());
+                }
+                next.settings = settings;
+            }
             Edit::Replace { document, .. } => {
                 next = *document;
-                self.selected = None;
-                self.scope = None;
+                selection = None;
             }
             Edit::Group { ids, name, exposed } => {
                 main_only()?;
                 let grouped = refactor::group(&next, &ids, &name, &exposed)?;
                 next = grouped.document;
-                self.selected = Some(grouped.instance);
+                selection = Some(grouped.instance);
             }
             Edit::Ungroup(id) => {
                 main_only()?;
                 next = refactor::ungroup(&next, &id)?;
-                self.selected = None;
+                selection = None;
             }
             Edit::Paste { text, offset } => {
                 let fragment = refactor::read_fragment(&text)?;
                 let (pasted, ids) = refactor::paste_fragment(&next, scope.as_deref(), &fragment, offset)?;
                 next = pasted;
-                self.selected = ids.first().cloned();
+                selection = ids.first().cloned();
             }
             Edit::Import(library) => {
                 if library.subgraphs.is_empty() {
@@ -363,10 +375,12 @@ impl Editor {
             Edit::RenameParam { subgraph, from, to } => next = refactor::rename_param(&next, &subgraph, &from, &to)?,
             Edit::RemoveParam { subgraph, name } => next = refactor::remove_param(&next, &subgraph, &name)?,
             Edit::MoveParam { subgraph, name, by } => next = refactor::move_param(&next, &subgraph, &name, by)?,
+            Edit::SetParamDefault { default, .. } if !default.is_finite() => return Err("a default must be a finite number".into()),
             Edit::SetParamDefault { subgraph, name, default } => {
                 let param = next.subgraphs.iter_mut().find(|s| s.id == subgraph).and_then(|s| s.params.iter_mut().find(|p| p.name == name));
                 param.ok_or_else(|| format!("no parameter `{name}` in `{subgraph}`"))?.default = default;
             }
+            Edit::AddParam { default, .. } if !default.is_finite() => return Err("a default must be a finite number".into()),
             Edit::AddParam { subgraph, name, default } => {
                 let sub = next.subgraphs.iter_mut().find(|s| s.id == subgraph).ok_or_else(|| format!("no subgraph `{subgraph}`"))?;
                 if !greeble_graph::validate::is_identifier(&name) || sub.params.iter().any(|p| p.name == name) {
@@ -387,6 +401,13 @@ impl Editor {
             }
             self.structure += 1;
             validated = Some(after);
+        }
+        self.selected = selection;
+        if is_replace {
+            self.scope = None;
+        }
+        if next == self.document {
+            return Ok(());
         }
         self.history.record(&self.document, &next, &label, merge);
         self.document = next;

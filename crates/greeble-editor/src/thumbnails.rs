@@ -3,8 +3,10 @@
 //!
 //! A subgraph's thumbnail is one instance of it, with its parameters at
 //! their defaults, on the world, framed from the viewport's default angle.
-//! Thumbnails are redrawn when the library or the settings change, one per
-//! frame, so that a large library never stalls the UI.
+//! Thumbnails are redrawn when the library or the settings change, once
+//! they have stayed unchanged for a moment (dragging a default does not
+//! redraw every frame), and one at a time, so a large library never stalls
+//! the UI.
 
 use std::collections::HashMap;
 
@@ -12,6 +14,10 @@ use eframe::egui;
 use eframe::egui_wgpu;
 use greeble_graph::{Document, InstanceNode, Node, NodeKind, Settings, Subgraph, Wire};
 use greeble_render::{OrbitCamera, Renderer, TargetFormat, ViewStyle};
+
+/// The library must stay unchanged this long before thumbnails are redrawn,
+/// and redraws are this far apart.
+const SETTLE_MS: f64 = 300.0;
 
 /// Thumbnail size in pixels.
 pub const SIZE: u32 = 96;
@@ -35,21 +41,41 @@ pub struct Thumbnails {
     thumbnails: HashMap<String, Thumbnail>,
     /// The library and settings the thumbnails were drawn for.
     drawn_for: Option<(Vec<Subgraph>, Settings)>,
+    /// The document revision last looked at, and when it changed.
+    seen: Option<(u64, f64)>,
+    last_draw_ms: f64,
+    /// Some thumbnail still waits to be drawn (the app wakes up for it).
+    pub pending: bool,
 }
 
 impl Thumbnails {
-    /// The thumbnail of each subgraph of `doc` that has one (drawing at most one per call).
-    pub fn update(&mut self, render_state: &egui_wgpu::RenderState, doc: &Document) -> HashMap<String, egui::TextureId> {
-        let library = (doc.subgraphs.clone(), doc.settings.clone());
-        if self.drawn_for.as_ref() != Some(&library) {
-            self.thumbnails.values_mut().for_each(|t| t.fresh = false);
-            self.drawn_for = Some(library);
+    /// The thumbnail of each subgraph of `doc` (at `revision`) that has one;
+    /// draws at most one, once the library has settled.
+    pub fn update(&mut self, render_state: &egui_wgpu::RenderState, doc: &Document, revision: u64, now_ms: f64) -> HashMap<String, egui::TextureId> {
+        if self.seen.is_none_or(|(r, _)| r != revision) {
+            self.seen = Some((revision, now_ms));
+            let library = (doc.subgraphs.clone(), doc.settings.clone());
+            if self.drawn_for.as_ref() != Some(&library) {
+                self.thumbnails.values_mut().for_each(|t| t.fresh = false);
+                self.drawn_for = Some(library);
+            }
         }
-        if let Some(stale) = doc.subgraphs.iter().find(|s| self.thumbnails.get(&s.id).is_none_or(|t| !t.fresh)) {
+        let settled = self.seen.is_some_and(|(_, since)| now_ms - since >= SETTLE_MS) || self.thumbnails.is_empty();
+        if settled
+            && now_ms - self.last_draw_ms >= SETTLE_MS
+            && let Some(stale) = doc.subgraphs.iter().find(|s| self.thumbnails.get(&s.id).is_none_or(|t| !t.fresh))
+        {
             let id = stale.id.clone();
             self.draw(render_state, doc, &id);
+            self.last_draw_ms = now_ms;
         }
-        self.thumbnails.retain(|id, _| doc.subgraph(id).is_some());
+        self.pending = doc.subgraphs.iter().any(|s| self.thumbnails.get(&s.id).is_none_or(|t| !t.fresh));
+        let gone: Vec<String> = self.thumbnails.keys().filter(|id| doc.subgraph(id).is_none()).cloned().collect();
+        for id in gone {
+            if let Some(t) = self.thumbnails.remove(&id) {
+                render_state.renderer.write().free_texture(&t.id);
+            }
+        }
         self.thumbnails.iter().map(|(id, t)| (id.clone(), t.id)).collect()
     }
 
@@ -63,7 +89,8 @@ impl Thumbnails {
             Thumbnail { texture, id, fresh: false }
         });
         thumbnail.fresh = true;
-        let Some(instances) = one_instance(doc, subgraph) else { return };
+        // One that does not compile shows the background only.
+        let instances = one_instance(doc, subgraph).unwrap_or_default();
         renderer.update_instances(device, queue, &instances);
         let mut camera = OrbitCamera::default();
         if let Some(bounds) = instances.bounds() {

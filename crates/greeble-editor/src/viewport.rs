@@ -74,10 +74,6 @@ impl CallbackTrait for Paint {
     }
 }
 
-/// The largest budget the notice offers (each instance costs 64 bytes and
-/// more on the GPU; past this a browser tab runs out of memory).
-pub const MAX_BUDGET: u64 = 32_000_000;
-
 /// Over the viewport when the budget cut the result: how many instances
 /// there are, and buttons to raise the budget or the depth limit.
 pub fn limits_notice(ui: &mut Ui, editor: &mut crate::state::Editor) {
@@ -92,7 +88,7 @@ pub fn limits_notice(ui: &mut Ui, editor: &mut crate::state::Editor) {
             format!("⚠ Truncated: the budget of {} instances stopped the evaluation; what is drawn is incomplete.", report.instances),
         );
         ui.horizontal(|ui| {
-            let budget = settings.budget.saturating_mul(2).min(MAX_BUDGET);
+            let budget = settings.budget.saturating_mul(2).min(greeble_graph::MAX_BUDGET);
             if budget > settings.budget && ui.button(format!("raise the budget to {budget}")).clicked() {
                 editor.apply_or_report(crate::state::Edit::SetSettings(greeble_graph::Settings { budget, ..settings.clone() }));
             }
@@ -123,9 +119,11 @@ impl Viewport {
         let radius = bounds.extent().length().max(1e-3);
         let inverse = self.camera.view_projection(rect.width() / rect.height().max(1.0), radius).inverse();
         let ndc = glam::vec2((at.x - rect.min.x) / rect.width() * 2.0 - 1.0, 1.0 - (at.y - rect.min.y) / rect.height() * 2.0);
-        let near = inverse.project_point3(ndc.extend(0.0));
+        // From the eye, not the near plane: the renderer's near plane depends on
+        // its own scene radius, and nothing in front of the eye is hidden anyway.
+        let eye = self.camera.eye();
         let far = inverse.project_point3(ndc.extend(1.0));
-        evaluation.instances.pick(near, far - near).map(|hit| hit.origin)
+        evaluation.instances.pick(eye, far - eye).map(|hit| hit.origin)
     }
 
     /// Draws the viewport filling `ui`, handling camera input; says what was picked.

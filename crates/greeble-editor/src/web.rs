@@ -39,17 +39,18 @@ impl Store for LocalStore {
     }
 }
 
-/// This tab's id: kept in session storage, which survives reloads but not a new tab.
-pub fn tab_id() -> String {
+/// The autosave slot this page restores (the one its tab wrote before a
+/// reload, kept in session storage), and a fresh one it writes from now on.
+/// A fresh id per page load means a duplicated tab, which copies session
+/// storage, never writes into the same slot as its original.
+pub fn tab_ids() -> (Option<String>, String) {
     let session = web_sys::window().and_then(|w| w.session_storage().ok().flatten());
-    if let Some(id) = session.as_ref().and_then(|s| s.get_item("greeble.tab").ok().flatten()) {
-        return id;
-    }
+    let previous = session.as_ref().and_then(|s| s.get_item("greeble.tab").ok().flatten());
     let id = format!("{:x}{:x}", js_sys::Date::now() as u64, (js_sys::Math::random() * 1e12) as u64);
     if let Some(s) = session {
         let _ = s.set_item("greeble.tab", &id);
     }
-    id
+    (previous, id)
 }
 
 /// The page's URL without its fragment, to put a share link's fragment on.
@@ -118,14 +119,18 @@ impl EvalWorker {
         let worker = web_sys::Worker::new_with_options("./worker.js", &options).ok()?;
         let answers: Rc<RefCell<Vec<(u64, Vec<u8>)>>> = Rc::default();
         let failed: Rc<RefCell<Option<String>>> = Rc::default();
-        let (inbox, repaint) = (answers.clone(), ctx.clone());
+        let (inbox, failure, repaint) = (answers.clone(), failed.clone(), ctx.clone());
         let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |event: web_sys::MessageEvent| {
             let data = event.data();
             let revision = js_sys::Reflect::get(&data, &"revision".into()).ok().and_then(|v| v.as_f64()).unwrap_or(0.0) as u64;
-            if let Ok(bytes) = js_sys::Reflect::get(&data, &"bytes".into()).and_then(|b| b.dyn_into::<js_sys::Uint8Array>().map_err(Into::into)) {
-                inbox.borrow_mut().push((revision, bytes.to_vec()));
-                repaint.request_repaint();
+            match js_sys::Reflect::get(&data, &"bytes".into()).ok().and_then(|b| b.dyn_into::<js_sys::Uint8Array>().ok()) {
+                Some(bytes) => inbox.borrow_mut().push((revision, bytes.to_vec())),
+                None => {
+                    let error = js_sys::Reflect::get(&data, &"error".into()).ok().and_then(|e| e.as_string());
+                    *failure.borrow_mut() = Some(error.unwrap_or_else(|| "it answered without a result".into()));
+                }
             }
+            repaint.request_repaint();
         });
         worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
         on_message.forget();

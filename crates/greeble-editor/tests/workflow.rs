@@ -174,3 +174,29 @@ fn a_thumbnail_shows_one_instance_of_its_subgraph() {
     assert!(!boxes.is_empty());
     assert!(greeble_editor::thumbnails::one_instance(e.document(), "missing").is_none());
 }
+
+#[test]
+fn refused_and_empty_edits_leave_selection_and_redo_alone() {
+    let mut e = open("paper-fig3.json");
+    set_scale(&mut e, "cube-segment", 0.5);
+    e.seal_history();
+    e.undo();
+    e.selected = Some("trunk".into());
+    // A wire into the root is refused: the selection stays, and redo is still there.
+    let node = Template::Done.node(&mut e, [0.0, 0.0]);
+    let done = node.id.clone();
+    e.apply(Edit::AddNode { node, from: Some("cube-segment".into()) }).unwrap();
+    e.undo();
+    e.selected = Some("trunk".into());
+    assert!(e.apply(Edit::Connect { from: "cube-segment".into(), to: "root".into() }).is_err());
+    assert_eq!(e.selected.as_deref(), Some("trunk"));
+    // Removing a wire that is not there changes nothing and keeps redo.
+    e.apply(Edit::Disconnect { from: "trunk".into(), to: "nowhere".into() }).unwrap();
+    assert!(e.redo(), "redo survived a no-op edit");
+    assert!(e.graph().node(&done).is_some());
+    // Non-finite numbers are refused (they could not be saved as JSON).
+    let Some(NodeKind::Detail(mut d)) = e.graph().node("trunk").map(|n| n.kind.clone()) else { panic!() };
+    d.scale = Vec3Param::Uniform(Num::Const(f64::INFINITY));
+    assert!(e.apply(Edit::SetKind { id: "trunk".into(), kind: NodeKind::Detail(d) }).unwrap_err().contains("finite"));
+    assert!(e.apply(Edit::SetParamDefault { subgraph: "x".into(), name: "y".into(), default: f64::NAN }).is_err());
+}

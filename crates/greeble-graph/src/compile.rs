@@ -88,7 +88,8 @@ impl Document {
             seed: s.seed,
             max_depth: s.max_depth,
             min_size: s.min_size as f32,
-            budget: usize::try_from(s.budget).unwrap_or(usize::MAX),
+            // A document (a file, a share link) cannot ask for more than MAX_BUDGET.
+            budget: usize::try_from(s.budget.min(crate::document::MAX_BUDGET)).unwrap_or(usize::MAX),
         };
         Ok(Compiled { program, options, origins, warnings: problems })
     }

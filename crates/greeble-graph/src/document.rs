@@ -32,6 +32,11 @@ pub struct Document {
     pub subgraphs: Vec<Subgraph>,
 }
 
+/// The largest budget a document may set: each instance costs 76 bytes in
+/// memory and more on the GPU, and past this a browser tab runs out of memory.
+/// A larger budget is capped (with a warning).
+pub const MAX_BUDGET: u64 = 32_000_000;
+
 /// Evaluation settings stored with the document.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]

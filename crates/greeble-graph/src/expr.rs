@@ -98,8 +98,11 @@ impl Num {
         if e.text() == name {
             return Ok(replacement.clone());
         }
+        // Parentheses only where precedence could change the meaning.
         let with = match replacement {
+            Num::Const(v) if *v >= 0.0 => format!("{v}"),
             Num::Const(v) => format!("({v})"),
+            Num::Expr(r) if crate::validate::is_identifier(r.text()) => r.text().to_owned(),
             Num::Expr(r) => format!("({})", r.text()),
         };
         Expr::parse(&replace_identifier(e.text(), name, &with)).map(Num::Expr)

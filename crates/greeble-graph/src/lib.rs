@@ -37,7 +37,7 @@ pub mod validate;
 
 pub use compile::Compiled;
 pub use document::{
-    DetailNode, Document, FORMAT_NAME, FORMAT_VERSION, Graph, InstanceNode, LoadError, Node, NodeKind, ParamDef,
+    DetailNode, Document, FORMAT_NAME, FORMAT_VERSION, Graph, MAX_BUDGET, InstanceNode, LoadError, Node, NodeKind, ParamDef,
     RandomNode, SelectionParam, Settings, Subgraph, ValueList, ValueRange, ValuesNode, VariationParam, Wire,
 };
 pub use expr::{Expr, Num, Vec3Param};

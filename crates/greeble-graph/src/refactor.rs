@@ -81,6 +81,9 @@ pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) ->
         exits.entry(w.from.as_str()).or_default().push(w.to.as_str());
     }
     let targets: Vec<&str> = exits.values().next().cloned().unwrap_or_default();
+    if let Some(random) = exits.keys().find(|from| targets.len() > 1 && matches!(graph.node(from).map(|n| &n.kind), Some(NodeKind::Random(_)))) {
+        return Err(format!("`{random}` picks at random among nodes outside the selection; inside a subgraph it would place all of them"));
+    }
     if let Some((from, other)) = exits.iter().find(|(_, t)| **t != targets) {
         return Err(format!(
             "`{from}` wires out of the selection to {} but others to {}; a subgraph's outputs all continue the same way",
@@ -184,7 +187,22 @@ pub fn ungroup(doc: &Document, id: &str) -> Result<Document, String> {
     if let Some(name) = shadowed {
         return Err(format!("inside `{}`, a values node redefines the parameter `{name}`; rename one of them first", sub.name));
     }
+    if sub.graph.nodes.iter().filter(|n| matches!(n.kind, NodeKind::Input)).count() != 1 {
+        return Err(format!("subgraph `{}` needs exactly one input to be ungrouped", sub.name));
+    }
+    let parent_random = graph.parents(id).any(|p| matches!(graph.node(p).map(|n| &n.kind), Some(NodeKind::Random(_))));
+    if parent_random && sub.graph.children(&input.id).count() > 1 {
+        return Err(format!("`{id}` is one choice of a random pick; its nodes would become several choices"));
+    }
+    let continues = graph.children(id).count() > 1;
+    if continues && sub.graph.wires.iter().any(|w| kind_is_output(sub, &w.to) && matches!(sub.graph.node(&w.from).map(|n| &n.kind), Some(NodeKind::Random(_)))) {
+        return Err(format!("inside `{}`, a random pick leads to the output; ungrouped, it would pick among what follows", sub.name));
+    }
+    // Parameters are first renamed to placeholders, then replaced, so that a
+    // value reading another parameter's name is not substituted twice.
     let values: Vec<(String, Num)> = sub.params.iter().map(|p| (p.name.clone(), inst.params.get(&p.name).cloned().unwrap_or(Num::Const(p.default)))).collect();
+    let placeholders: Vec<(String, Num)> =
+        values.iter().enumerate().map(|(i, (name, _))| Ok((name.clone(), Num::Expr(Expr::parse(&format!("greeble_param_{i}"))?)))).collect::<Result<_, String>>()?;
     let offset = [position[0] - input.position[0], position[1] - input.position[1]];
     let mut renamed: HashMap<&str, String> = HashMap::new();
     let mut taken: BTreeSet<String> = graph.nodes.iter().map(|n| n.id.clone()).filter(|n| n != id).collect();
@@ -200,8 +218,11 @@ pub fn ungroup(doc: &Document, id: &str) -> Result<Document, String> {
         copy.id = new_id;
         copy.position = [node.position[0] + offset[0], node.position[1] + offset[1]];
         for (_, num) in copy.kind.numbers_mut() {
-            for (name, value) in &values {
-                *num = num.substitute(name, value)?;
+            for (name, placeholder) in &placeholders {
+                *num = num.substitute(name, placeholder)?;
+            }
+            for (i, (_, value)) in values.iter().enumerate() {
+                *num = num.substitute(&format!("greeble_param_{i}"), value)?;
             }
         }
         inlined.push(copy);
@@ -209,11 +230,15 @@ pub fn ungroup(doc: &Document, id: &str) -> Result<Document, String> {
     let kind_of = |n: &str| sub.graph.node(n).map(|n| &n.kind);
     let continuation: Vec<&str> = graph.children(id).collect();
     let mut inner_wires = Vec::new();
+    let renamed_of = |id: &str| renamed.get(id).cloned().ok_or_else(|| format!("subgraph `{}` has a wire to or from `{id}`, which it does not hold", sub.name));
     for w in &sub.graph.wires {
         match (kind_of(&w.from), kind_of(&w.to)) {
             (Some(NodeKind::Input), _) => {}
-            (_, Some(NodeKind::Output)) => inner_wires.extend(continuation.iter().map(|to| Wire::new(&renamed[w.from.as_str()], to))),
-            _ => inner_wires.push(Wire::new(&renamed[w.from.as_str()], &renamed[w.to.as_str()])),
+            (_, Some(NodeKind::Output)) => {
+                let from = renamed_of(&w.from)?;
+                inner_wires.extend(continuation.iter().map(|to| Wire::new(&from, to)));
+            }
+            _ => inner_wires.push(Wire::new(&renamed_of(&w.from)?, &renamed_of(&w.to)?)),
         }
     }
     let entries: Vec<String> = sub.graph.children(&input.id).filter_map(|c| renamed.get(c).cloned()).collect();
@@ -236,6 +261,10 @@ pub fn ungroup(doc: &Document, id: &str) -> Result<Document, String> {
         next.subgraphs.retain(|s| s.id != sub_id);
     }
     Ok(next)
+}
+
+fn kind_is_output(sub: &Subgraph, id: &str) -> bool {
+    matches!(sub.graph.node(id).map(|n| &n.kind), Some(NodeKind::Output))
 }
 
 /// Whether any graph of `doc` still has an instance of `subgraph`.
@@ -407,6 +436,9 @@ pub fn copy_fragment(doc: &Document, graph: &Graph, ids: &[String]) -> Option<St
 
 /// Reads fragment JSON (from [`copy_fragment`]); the error says why the text is not one.
 pub fn read_fragment(text: &str) -> Result<Document, String> {
+    if text.len() > crate::share::MAX_DOCUMENT_BYTES {
+        return Err(format!("the clipboard holds {} MB of text, more than copied nodes can be", text.len() / (1024 * 1024)));
+    }
     let mut value: Value = serde_json::from_str(text.trim()).map_err(|_| "the clipboard does not hold Greeble nodes (it is not JSON)".to_owned())?;
     let Some(map) = value.as_object_mut().filter(|m| m.get("format").and_then(Value::as_str) == Some(FRAGMENT_FORMAT)) else {
         return Err("the clipboard does not hold Greeble nodes (no \"format\": \"greeble-fragment\")".into());

@@ -53,6 +53,9 @@ fn check_settings(doc: &Document, problems: &mut Vec<Problem>) {
     if !(s.min_size.is_finite() && s.min_size >= 0.0) {
         problems.push(Problem::error(None, format!("settings: min_size {} is not a finite number >= 0", s.min_size)));
     }
+    if s.budget > crate::document::MAX_BUDGET {
+        problems.push(Problem::warning(None, format!("settings: the budget {} is capped at {}", s.budget, crate::document::MAX_BUDGET)));
+    }
     if s.budget == 0 {
         problems.push(Problem::warning(None, "settings: the budget is 0, so nothing is placed".into()));
     }

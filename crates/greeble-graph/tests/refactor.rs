@@ -161,3 +161,46 @@ fn share_links_round_trip_and_refuse_damage() {
     let newer = format!("g1.{}", base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(newer));
     assert!(share::decode(&newer).unwrap_err().contains("newer"));
 }
+
+#[test]
+fn ungrouping_a_broken_or_random_subgraph_is_refused_not_a_panic() {
+    let doc = example("greebled-tower");
+    // A wire inside the subgraph to a node it does not hold (a hand-edited file or a link).
+    let mut broken = doc.clone();
+    broken.subgraphs[0].graph.wires.push(greeble_graph::Wire::new("ghost", "boxes"));
+    broken.subgraphs[0].graph.wires.push(greeble_graph::Wire::new("knobs", "in"));
+    let instance = broken.graph.nodes.iter().find(|n| matches!(&n.kind, NodeKind::Instance(i) if i.subgraph == "greeble-box")).unwrap().id.clone();
+    let err = refactor::ungroup(&broken, &instance).unwrap_err();
+    assert!(err.contains("does not hold"), "{err}");
+
+    // A random pick that leaves the selection towards two nodes.
+    let text = r#"{"format": "greeble", "version": 2, "nodes": [
+        {"id": "root", "kind": "root"},
+        {"id": "base", "kind": "detail", "shape": "cube", "selection": {"kind": "centre"}},
+        {"id": "pick", "kind": "random"},
+        {"id": "a", "kind": "detail", "shape": "cube", "selection": {"kind": "face_up"}},
+        {"id": "b", "kind": "detail", "shape": "sphere", "selection": {"kind": "face_up"}}],
+      "wires": [{"from": "root", "to": "base"}, {"from": "base", "to": "pick"}, {"from": "pick", "to": "a"}, {"from": "pick", "to": "b"}]}"#;
+    let doc = Document::from_json(text).unwrap();
+    let err = refactor::group(&doc, &ids(&["pick"]), "Pick", &[]).unwrap_err();
+    assert!(err.contains("random"), "{err}");
+}
+
+#[test]
+fn ungrouping_substitutes_every_parameter_at_once() {
+    // size = "h" (an outer value) and h = 0.5: the body's `size` must read the outer h, not 0.5.
+    let text = r#"{"format": "greeble", "version": 2, "nodes": [
+        {"id": "root", "kind": "root"},
+        {"id": "h", "kind": "values", "variable": "h", "values": [0.25]},
+        {"id": "use", "kind": "instance", "subgraph": "s", "params": {"size": "h", "h": 0.5}}],
+      "wires": [{"from": "root", "to": "h"}, {"from": "h", "to": "use"}],
+      "subgraphs": [{"id": "s", "name": "S", "params": [{"name": "size", "default": 1}, {"name": "h", "default": 0}],
+        "nodes": [{"id": "in", "kind": "input"}, {"id": "box", "kind": "detail", "shape": "cube", "selection": {"kind": "centre"}, "scale": "size + h"}],
+        "wires": [{"from": "in", "to": "box"}]}]}"#;
+    let doc = Document::from_json(text).unwrap();
+    let back = refactor::ungroup(&doc, "use").unwrap();
+    let NodeKind::Detail(d) = &back.graph.node("box").unwrap().kind else { panic!() };
+    let greeble_graph::Vec3Param::Uniform(Num::Expr(e)) = &d.scale else { panic!("{:?}", d.scale) };
+    assert_eq!(e.text(), "h + 0.5");
+    assert_eq!(placements(&back), placements(&doc));
+}
