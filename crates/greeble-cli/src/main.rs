@@ -1,5 +1,5 @@
-//! The `greeble` command: check, measure and list Greeble documents for
-//! pipelines and tests. Every failure is one line on stderr and a non-zero
+//! The `greeble` command: check, measure, list, export, render and share
+//! Greeble documents for pipelines and tests. Every failure is one line on stderr and a non-zero
 //! exit; nothing here panics on user data.
 
 use std::io::{BufWriter, Write};
@@ -21,6 +21,14 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Print a share link that opens the document in the web editor (the
+    /// document is in the link's fragment, no server involved).
+    Link {
+        file: PathBuf,
+        /// Where the editor is served.
+        #[arg(long, default_value = "http://127.0.0.1:8080/")]
+        base: String,
+    },
     /// Validate a document: exit 0 (printing warnings) or 1 (printing every error).
     Check { file: PathBuf },
     /// Instance counts per shape and depth, bounds, truncation and timing.
@@ -99,6 +107,7 @@ fn main() -> ExitCode {
     }));
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Link { file, base } => link(&file, &base),
         Command::Check { file } => check(&file),
         Command::Stats { file, json } => stats(&file, json),
         Command::Placements { file, json } => placements(&file, json),
@@ -128,6 +137,12 @@ fn compile_document(path: &Path, doc: &Document) -> Result<Compiled, Failure> {
         let list: Vec<String> = problems.iter().map(ToString::to_string).collect();
         Failure(format!("{}: invalid document: {}", path.display(), list.join("; ")))
     })
+}
+
+fn link(path: &Path, base: &str) -> Result<ExitCode, Failure> {
+    let fragment = greeble_graph::share::encode(&load(path)?).map_err(|e| Failure(format!("{}: {e}", path.display())))?;
+    println!("{}#{fragment}", base.split('#').next().unwrap_or(base));
+    Ok(ExitCode::SUCCESS)
 }
 
 fn check(path: &Path) -> Result<ExitCode, Failure> {

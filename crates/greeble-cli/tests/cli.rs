@@ -198,3 +198,17 @@ fn render_writes_a_png_or_says_there_is_no_adapter() {
     let bad = greeble(&["render", src.to_str().unwrap(), "-o", none.to_str().unwrap(), "--camera", "1,2"]);
     assert_eq!(bad.status.code(), Some(2), "clap reports a malformed --camera");
 }
+
+#[test]
+fn link_prints_a_share_link_that_holds_the_document() {
+    let out = greeble(&["link", example("greebled-tower.json").to_str().unwrap(), "--base", "https://greeble.example/app/"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let url = stdout(&out).trim().to_owned();
+    let fragment = url.strip_prefix("https://greeble.example/app/#").expect("the base, then the fragment");
+    let doc = greeble_graph::share::decode(fragment).unwrap();
+    let original = Document::from_json(&std::fs::read_to_string(example("greebled-tower.json")).unwrap()).unwrap();
+    assert_eq!(doc, original);
+    let missing = greeble(&["link", "no-such-file.json"]);
+    assert!(!missing.status.success());
+    assert!(stderr(&missing).contains("no-such-file.json"));
+}

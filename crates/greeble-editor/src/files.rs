@@ -5,15 +5,18 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-/// Files that arrived since the last frame, as (name, contents).
+/// Files as (name, contents).
+type Files = Vec<(String, Vec<u8>)>;
+
+/// Files that arrived since the last frame.
 #[derive(Clone, Default)]
-pub struct Inbox(Rc<RefCell<Vec<(String, Vec<u8>)>>>);
+pub struct Inbox(Rc<RefCell<Files>>);
 
 impl Inbox {
     pub fn push(&self, name: String, bytes: Vec<u8>) {
         self.0.borrow_mut().push((name, bytes));
     }
-    pub fn take(&self) -> Vec<(String, Vec<u8>)> {
+    pub fn take(&self) -> Files {
         std::mem::take(&mut self.0.borrow_mut())
     }
 }

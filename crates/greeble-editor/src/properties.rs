@@ -39,9 +39,9 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
             changed |= vec3_editor(ui, &format!("{id}/size"), "size", &mut d.size);
             changed |= vec3_editor(ui, &format!("{id}/up"), "up", &mut d.up);
             ui.collapsing("variation (seeded)", |ui| {
-                changed |= num_editor(ui, &format!("{id}/keep"), "keep", &mut d.variation.keep, 0.01);
-                changed |= num_editor(ui, &format!("{id}/sj"), "scale jitter", &mut d.variation.scale_jitter, 0.01);
-                changed |= num_editor(ui, &format!("{id}/spin"), "spin jitter", &mut d.variation.spin_jitter, 0.01);
+                changed |= num_slider(ui, &format!("{id}/keep"), "keep", &mut d.variation.keep, 0.0..=1.0);
+                changed |= num_slider(ui, &format!("{id}/sj"), "scale jitter", &mut d.variation.scale_jitter, 0.0..=0.99);
+                changed |= num_slider(ui, &format!("{id}/spin"), "spin jitter", &mut d.variation.spin_jitter, 0.0..=std::f64::consts::PI);
             });
             changed
         }
@@ -223,13 +223,32 @@ fn vec3_editor(ui: &mut Ui, key: &str, label: &str, v: &mut Vec3Param) -> bool {
 
 /// A number: a drag value, or (after clicking ƒ) a typed expression.
 fn num_editor(ui: &mut Ui, key: &str, label: &str, n: &mut Num, speed: f64) -> bool {
+    number(ui, key, label, n, Widget::Drag(speed))
+}
+
+/// A number between bounds (a share, an angle): a slider, or an expression.
+fn num_slider(ui: &mut Ui, key: &str, label: &str, n: &mut Num, range: std::ops::RangeInclusive<f64>) -> bool {
+    number(ui, key, label, n, Widget::Slider(range))
+}
+
+/// How a constant is edited.
+enum Widget {
+    Drag(f64),
+    Slider(std::ops::RangeInclusive<f64>),
+}
+
+fn number(ui: &mut Ui, key: &str, label: &str, n: &mut Num, widget: Widget) -> bool {
     let mut replacement = None;
     let mut changed = false;
     ui.horizontal(|ui| {
         ui.label(label);
         match n {
             Num::Const(v) => {
-                changed |= ui.add(egui::DragValue::new(v).speed(speed)).changed();
+                changed |= match widget {
+                    Widget::Drag(speed) => ui.add(egui::DragValue::new(v).speed(speed)),
+                    Widget::Slider(range) => ui.add(egui::Slider::new(v, range)),
+                }
+                .changed();
                 if ui.small_button("ƒ").on_hover_text("type an expression (e.g. 0.2 * h)").clicked() {
                     replacement = Expr::parse(&format!("{v}")).ok().map(Num::Expr);
                 }

@@ -178,7 +178,7 @@ impl Editor {
     }
     /// The graph being edited: the main graph, or the subgraph opened in place.
     pub fn graph(&self) -> &Graph {
-        self.scope.as_deref().and_then(|s| self.document.subgraph(s)).map_or(&self.document.graph, |s| &s.graph)
+        self.document.graph_of(self.scope.as_deref()).unwrap_or(&self.document.graph)
     }
     /// The subgraph being edited in place (`None`: the main graph).
     pub fn scope(&self) -> Option<&str> {
@@ -260,7 +260,7 @@ impl Editor {
         let main_only = || if scope.is_some() { Err("open the main graph to do this (it works on the main graph's nodes)".to_owned()) } else { Ok(()) };
         match edit {
             Edit::AddNode { node, from } => {
-                let graph = graph_mut(&mut next, &scope);
+                let graph = scoped(&mut next, &scope)?;
                 if graph.node(&node.id).is_some() {
                     return Err(format!("a node with id `{}` already exists", node.id));
                 }
@@ -272,7 +272,7 @@ impl Editor {
                 selection = Some(id);
             }
             Edit::RemoveNodes(ids) => {
-                let graph = graph_mut(&mut next, &scope);
+                let graph = scoped(&mut next, &scope)?;
                 if let Some(entry) = ids.iter().find(|id| matches!(graph.node(id).map(|n| &n.kind), Some(NodeKind::Root | NodeKind::Input))) {
                     return Err(format!("`{entry}` is where this graph starts; it stays"));
                 }
@@ -283,15 +283,15 @@ impl Editor {
                 }
             }
             Edit::Connect { from, to } => {
-                let graph = graph_mut(&mut next, &scope);
+                let graph = scoped(&mut next, &scope)?;
                 if graph.wires.iter().any(|w| w.from == from && w.to == to) {
                     return Err(format!("`{from}` is already wired to `{to}`"));
                 }
                 graph.wires.push(Wire::new(&from, &to));
             }
-            Edit::Disconnect { from, to } => graph_mut(&mut next, &scope).wires.retain(|w| !(w.from == from && w.to == to)),
+            Edit::Disconnect { from, to } => scoped(&mut next, &scope)?.wires.retain(|w| !(w.from == from && w.to == to)),
             Edit::MoveNode { id, position } => {
-                if let Some(n) = graph_mut(&mut next, &scope).nodes.iter_mut().find(|n| n.id == id) {
+                if let Some(n) = scoped(&mut next, &scope)?.nodes.iter_mut().find(|n| n.id == id) {
                     n.position = position;
                 }
             }
@@ -299,13 +299,13 @@ impl Editor {
                 if let Some((label, _)) = kind.numbers_mut().into_iter().find(|(_, n)| n.as_const().is_some_and(|v| !v.is_finite())) {
                     return Err(format!("{label} of `{id}` must be a finite number"));
                 }
-                match graph_mut(&mut next, &scope).nodes.iter_mut().find(|n| n.id == id) {
+                match scoped(&mut next, &scope)?.nodes.iter_mut().find(|n| n.id == id) {
                     Some(n) => n.kind = kind,
                     None => return Err(format!("no node `{id}`")),
                 }
             }
             Edit::SetName { id, name } => {
-                if let Some(n) = graph_mut(&mut next, &scope).nodes.iter_mut().find(|n| n.id == id) {
+                if let Some(n) = scoped(&mut next, &scope)?.nodes.iter_mut().find(|n| n.id == id) {
                     n.name = name.filter(|s| !s.trim().is_empty());
                 }
             }
@@ -319,12 +319,12 @@ impl Editor {
                         continue;
                     }
                     let mut copy = original.clone();
-                    copy.id = self.fresh_id(&next, &original.id);
+                    copy.id = counted_id(&mut self.next_id, scoped(&mut next, &scope)?, &original.id);
                     copy.position = [copy.position[0] + offset[0], copy.position[1] + offset[1]];
                     renamed.insert(id.clone(), copy.id.clone());
                     copies.push(copy);
                 }
-                let graph = graph_mut(&mut next, &scope);
+                let graph = scoped(&mut next, &scope)?;
                 graph.nodes.extend(copies);
                 graph.wires.extend(source.wires.iter().filter_map(|w| Some(Wire::new(renamed.get(&w.from)?, renamed.get(&w.to)?))));
             }
@@ -434,18 +434,10 @@ impl Editor {
         }
     }
 
-    /// An id not used in the graph being edited of `doc`, based on `base`.
-    pub fn fresh_id(&mut self, doc: &Document, base: &str) -> String {
-        let stem = base.trim_end_matches(|c: char| c.is_ascii_digit() || c == '-');
-        let stem = if stem.is_empty() { "node" } else { stem };
-        let graph = self.scope.as_deref().and_then(|s| doc.subgraph(s)).map_or(&doc.graph, |s| &s.graph);
-        loop {
-            let id = format!("{stem}-{}", self.next_id);
-            self.next_id += 1;
-            if graph.node(&id).is_none() {
-                return id;
-            }
-        }
+    /// A new node id for the graph being edited, based on `base` (`cube-7`).
+    pub fn new_id(&mut self, base: &str) -> String {
+        let graph = self.document.graph_of(self.scope.as_deref()).unwrap_or(&self.document.graph);
+        counted_id(&mut self.next_id, graph, base)
     }
 
     /// Replaces the document with one read from JSON, as one undoable step
@@ -554,8 +546,7 @@ impl Editor {
     pub fn instance_node(&mut self, subgraph: &str, position: [f32; 2]) -> Option<Node> {
         let sub = self.document.subgraph(subgraph)?;
         let (base, name) = (sub.id.clone(), sub.name.clone());
-        let doc = self.document.clone();
-        let id = self.fresh_id(&doc, &base);
+        let id = self.new_id(&base);
         let kind = NodeKind::Instance(greeble_graph::InstanceNode { subgraph: base, params: Default::default() });
         Some(Node { id, name: Some(name), position, kind })
     }
@@ -567,12 +558,25 @@ impl Editor {
     }
 }
 
-/// The graph `scope` names in `doc` (the main graph for `None`, or when the subgraph is gone).
-fn graph_mut<'d>(doc: &'d mut Document, scope: &Option<String>) -> &'d mut Graph {
-    match scope.as_deref().and_then(|s| doc.subgraphs.iter().position(|g| g.id == s)) {
-        Some(i) => &mut doc.subgraphs[i].graph,
-        None => &mut doc.graph,
+/// `stem-N` with N from the editor's counter (ids of new nodes never repeat
+/// within a session, so an undone node's id is not reused by the next one),
+/// skipping ids `graph` already has.
+fn counted_id(next_id: &mut u64, graph: &Graph, base: &str) -> String {
+    let stem = base.trim_end_matches(|c: char| c.is_ascii_digit() || c == '-');
+    let stem = if stem.is_empty() { "node" } else { stem };
+    loop {
+        let id = format!("{stem}-{next_id}");
+        *next_id += 1;
+        if graph.node(&id).is_none() {
+            return id;
+        }
     }
+}
+
+/// The graph `scope` names in `next` (the editor keeps its scope valid, so
+/// the error is for the impossible case, not a panic).
+fn scoped<'d>(next: &'d mut Document, scope: &Option<String>) -> Result<&'d mut Graph, String> {
+    next.graph_of_mut(scope.as_deref()).ok_or_else(|| "the subgraph being edited no longer exists".to_owned())
 }
 
 /// Errors that an edit may not introduce (the others, like an unconnected
@@ -625,8 +629,7 @@ impl Template {
             Template::Random => ("random", NodeKind::Random(RandomNode::default())),
             Template::Done => ("done", NodeKind::Done),
         };
-        let doc = editor.document.clone();
-        let id = editor.fresh_id(&doc, base);
+        let id = editor.new_id(base);
         Node { id, name: None, position, kind }
     }
 }

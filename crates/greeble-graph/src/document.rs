@@ -391,6 +391,23 @@ impl Document {
         self.subgraphs.iter().find(|s| s.id == id)
     }
 
+    /// The main graph (`scope` `None`) or the graph of the subgraph `scope`;
+    /// `None` when there is no such subgraph.
+    pub fn graph_of(&self, scope: Option<&str>) -> Option<&Graph> {
+        match scope {
+            None => Some(&self.graph),
+            Some(id) => self.subgraph(id).map(|s| &s.graph),
+        }
+    }
+
+    /// [`Document::graph_of`], to change it.
+    pub fn graph_of_mut(&mut self, scope: Option<&str>) -> Option<&mut Graph> {
+        match scope {
+            None => Some(&mut self.graph),
+            Some(id) => self.subgraphs.iter_mut().find(|s| s.id == id).map(|s| &mut s.graph),
+        }
+    }
+
     /// Reads a document, migrating older versions.
     pub fn from_json(text: &str) -> Result<Document, LoadError> {
         let value: Value = serde_json::from_str(text).map_err(|e| LoadError::Syntax(e.to_string()))?;

@@ -453,10 +453,7 @@ pub fn read_fragment(text: &str) -> Result<Document, String> {
 pub fn paste_fragment(doc: &Document, scope: Option<&str>, fragment: &Document, offset: [f32; 2]) -> Result<(Document, Vec<String>), String> {
     let (mut next, imported) = import_subgraphs(doc, &fragment.subgraphs);
     let sub_ids: HashMap<&str, &String> = fragment.subgraphs.iter().map(|s| s.id.as_str()).zip(imported.iter()).collect();
-    let graph = match scope {
-        None => &mut next.graph,
-        Some(s) => &mut next.subgraphs.iter_mut().find(|g| g.id == s).ok_or_else(|| format!("no subgraph `{s}`"))?.graph,
-    };
+    let graph = next.graph_of_mut(scope).ok_or_else(|| format!("no subgraph `{}`", scope.unwrap_or_default()))?;
     let mut renamed = HashMap::new();
     let mut pasted = Vec::new();
     for node in &fragment.graph.nodes {
