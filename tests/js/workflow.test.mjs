@@ -18,6 +18,8 @@ const FIG3 = { trunk: [160, 330], cubeSegment: [330, 330] };
 const SPHERE_SCALE = [1040, 161];
 // Pins (the dots on the nodes' sides) of paper-fig3's nodes, and of a sphere
 // added below the cube loop.
+// The first subgraph's thumbnail in the library panel (nothing selected).
+const LIBRARY_FIRST_THUMBNAIL = [1024, 97];
 const PINS = { trunkIn: [140, 343], trunkOut: [204, 343], cubeSegmentOut: [363, 343], sphereIn: [395, 360] };
 
 async function newPage(context) {
@@ -246,6 +248,24 @@ test('wires are dragged between pins, a bad wire is refused, a box selects sever
     await waitForStatus(page, /^1 instances/);
     await page.keyboard.press('Control+z');
     await waitForStatus(page, /^26 instances/);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a library thumbnail dragged onto the node editor adds an instance', { skip: !url && 'GREEBLE_URL not set' }, async () => {
+  const browser = await launch();
+  try {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
+    const page = await newPage(context);
+    // The greebled tower opens first; its library's first thumbnail is the greeble box.
+    await waitForStatus(page, /^618 instances \| 0 undo steps/);
+    await page.waitForTimeout(1500);
+    await shot(page, '13-library');
+    await drag(page, LIBRARY_FIRST_THUMBNAIL, [200, 600], 20);
+    const added = await waitForStatus(page, /1 undo steps/);
+    assert.match(added, /0 errors, 1 warnings/, 'the new instance is not wired yet, and says so');
+    await shot(page, '14-dropped');
   } finally {
     await browser.close();
   }
