@@ -22,6 +22,23 @@ const SPHERE_SCALE = [1040, 161];
 const LIBRARY_FIRST_THUMBNAIL = [1024, 97];
 const PINS = { trunkIn: [140, 343], trunkOut: [204, 343], cubeSegmentOut: [363, 343], sphereIn: [395, 360] };
 
+const PAGE_SIZE = { width: 1280, height: 720 };
+
+/** A test with its own Chromium (WebGL2) and a 1280x720 context that may
+ * download files and use the clipboard; the browser closes whatever happens. */
+function browserTest(name, body) {
+  test(name, { skip: !url && 'GREEBLE_URL not set' }, async () => {
+    const browser = await launch();
+    try {
+      const context = await browser.newContext({ viewport: PAGE_SIZE, acceptDownloads: true });
+      await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: new URL(url).origin });
+      await body({ browser, context });
+    } finally {
+      await browser.close();
+    }
+  });
+}
+
 async function newPage(context) {
   const page = await context.newPage();
   await page.goto(url);
@@ -62,211 +79,179 @@ function undoSteps(text) {
   return Number(/(\d+) undo steps/.exec(text)?.[1]);
 }
 
-test('group into a subgraph, instance it twice, undo and redo a drag', { skip: !url && 'GREEBLE_URL not set' }, async () => {
-  const browser = await launch();
-  try {
-    const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
-    const page = await newPage(context);
-    await openFig3(page);
+browserTest('group into a subgraph, instance it twice, undo and redo a drag', async ({ context }) => {
+  const page = await newPage(context);
+  await openFig3(page);
 
-    // Select the cube loop and group it (Ctrl+G, then Enter in the dialog).
-    await page.mouse.click(...FIG3.cubeSegment);
-    await page.waitForTimeout(300);
-    await page.keyboard.press('Control+g');
-    await page.waitForTimeout(500);
-    await shot(page, '01-group-dialog');
-    await page.keyboard.press('Enter');
-    const grouped = await waitForStatus(page, /grouped into/);
-    assert.match(grouped, /^13 instances/, 'grouping keeps the placements');
+  // Select the cube loop and group it (Ctrl+G, then Enter in the dialog).
+  await page.mouse.click(...FIG3.cubeSegment);
+  await page.waitForTimeout(300);
+  await page.keyboard.press('Control+g');
+  await page.waitForTimeout(500);
+  await shot(page, '01-group-dialog');
+  await page.keyboard.press('Enter');
+  const grouped = await waitForStatus(page, /grouped into/);
+  assert.match(grouped, /^13 instances/, 'grouping keeps the placements');
 
-    // Two instances of the new subgraph below the cylinder: four cubes each (height 0).
-    await page.mouse.click(...FIG3.trunk);
-    await page.waitForTimeout(300);
-    await addFromMenu(page, 'subgraph');
-    await waitForStatus(page, /^17 instances/);
-    await page.mouse.click(...FIG3.trunk);
-    await page.waitForTimeout(300);
-    await addFromMenu(page, 'subgraph');
-    await waitForStatus(page, /^21 instances/);
-    await shot(page, '02-two-instances');
+  // Two instances of the new subgraph below the cylinder: four cubes each (height 0).
+  await page.mouse.click(...FIG3.trunk);
+  await page.waitForTimeout(300);
+  await addFromMenu(page, 'subgraph');
+  await waitForStatus(page, /^17 instances/);
+  await page.mouse.click(...FIG3.trunk);
+  await page.waitForTimeout(300);
+  await addFromMenu(page, 'subgraph');
+  await waitForStatus(page, /^21 instances/);
+  await shot(page, '02-two-instances');
 
-    // A sphere below the cube loop's instance is placed nowhere (the group has no output), so
-    // undo back to fig3 and add the sphere on the cubes for the drag.
-    for (let i = 0; i < 3; i++) await page.keyboard.press('Control+z');
-    await waitForStatus(page, /^13 instances/);
-    await fig3WithSphere(page);
-    const before = await shot(page, '03-before-drag');
-    const stepsBefore = undoSteps(await status(page));
+  // A sphere below the cube loop's instance is placed nowhere (the group has no output), so
+  // undo back to fig3 and add the sphere on the cubes for the drag.
+  for (let i = 0; i < 3; i++) await page.keyboard.press('Control+z');
+  await waitForStatus(page, /^13 instances/);
+  await fig3WithSphere(page);
+  const before = await shot(page, '03-before-drag');
+  const stepsBefore = undoSteps(await status(page));
 
-    await drag(page, SPHERE_SCALE, [SPHERE_SCALE[0] + 100, SPHERE_SCALE[1]], 10);
-    // Off the viewport, where hovering would show a tooltip naming the node under the pointer.
-    await page.mouse.move(200, 500);
-    const dragged = await shot(page, '04-dragged');
-    assert.ok(changedShare(before, dragged, VIEWPORT) > 0.002, 'the drag changes the picture');
-    assert.equal(undoSteps(await status(page)), stepsBefore + 1, 'ten drag frames are one undo step');
+  await drag(page, SPHERE_SCALE, [SPHERE_SCALE[0] + 100, SPHERE_SCALE[1]], 10);
+  // Off the viewport, where hovering would show a tooltip naming the node under the pointer.
+  await page.mouse.move(200, 500);
+  const dragged = await shot(page, '04-dragged');
+  assert.ok(changedShare(before, dragged, VIEWPORT) > 0.002, 'the drag changes the picture');
+  assert.equal(undoSteps(await status(page)), stepsBefore + 1, 'ten drag frames are one undo step');
 
-    await page.keyboard.press('Control+z');
-    await waitForStatus(page, /undid edit/);
-    const undone = await shot(page, '05-undone');
-    assert.ok(changedShare(before, undone, VIEWPORT) < 0.0005, 'one undo puts the whole drag back');
-    await page.keyboard.press('Control+Shift+z');
-    await waitForStatus(page, /redid edit/);
-    const redone = await shot(page, '06-redone');
-    assert.ok(changedShare(dragged, redone, VIEWPORT) < 0.0005, 'redo brings the drag back');
+  await page.keyboard.press('Control+z');
+  await waitForStatus(page, /undid edit/);
+  const undone = await shot(page, '05-undone');
+  assert.ok(changedShare(before, undone, VIEWPORT) < 0.0005, 'one undo puts the whole drag back');
+  await page.keyboard.press('Control+Shift+z');
+  await waitForStatus(page, /redid edit/);
+  const redone = await shot(page, '06-redone');
+  assert.ok(changedShare(dragged, redone, VIEWPORT) < 0.0005, 'redo brings the drag back');
 
-    // Picking: hovering the cylinder names it; clicking it selects it (and says the path to it).
-    await page.mouse.move(710, 450);
-    await waitForStatus(page, /over Cylinder/);
-    await page.mouse.click(710, 450);
-    const picked = await waitForStatus(page, /picked root › trunk/);
-    assert.match(picked, /^25 instances/);
-    await shot(page, '06b-picked');
-  } finally {
-    await browser.close();
-  }
+  // Picking: hovering the cylinder names it; clicking it selects it (and says the path to it).
+  await page.mouse.move(710, 450);
+  await waitForStatus(page, /over Cylinder/);
+  await page.mouse.click(710, 450);
+  const picked = await waitForStatus(page, /picked root › trunk/);
+  assert.match(picked, /^25 instances/);
+  await shot(page, '06b-picked');
 });
 
-test('copy and paste nodes between two pages, import a library; text that is not nodes is refused', { skip: !url && 'GREEBLE_URL not set' }, async () => {
-  const browser = await launch();
-  try {
-    const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, acceptDownloads: true });
-    await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: new URL(url).origin });
-    const a = await newPage(context);
-    await openFig3(a);
-    await a.mouse.click(...FIG3.cubeSegment);
-    await a.waitForTimeout(300);
-    await a.keyboard.press('Control+c');
-    await waitForStatus(a, /copied 1 node/);
-    const copied = await a.evaluate(() => navigator.clipboard.readText());
-    assert.equal(JSON.parse(copied).format, 'greeble-fragment', 'the clipboard holds document JSON');
+browserTest('copy and paste nodes between two pages, import a library; text that is not nodes is refused', async ({ context }) => {
+  const a = await newPage(context);
+  await openFig3(a);
+  await a.mouse.click(...FIG3.cubeSegment);
+  await a.waitForTimeout(300);
+  await a.keyboard.press('Control+c');
+  await waitForStatus(a, /copied 1 node/);
+  const copied = await a.evaluate(() => navigator.clipboard.readText());
+  assert.equal(JSON.parse(copied).format, 'greeble-fragment', 'the clipboard holds document JSON');
 
-    const b = await newPage(context);
-    await openFig3(b);
-    await b.mouse.move(200, 500);
-    await b.keyboard.press('Control+v');
-    await waitForStatus(b, /pasted/);
-    await shot(b, '07-pasted');
-    const [download] = await Promise.all([b.waitForEvent('download'), menu(b, 'file', FILE_ITEMS.save)]);
-    const saved = join(artifacts, 'workflow-pasted.json');
-    await download.saveAs(saved);
-    const doc = JSON.parse(readFileSync(saved, 'utf8'));
-    assert.ok(doc.nodes.some((n) => n.id === 'cube-segment-2' && n.kind === 'detail'), 'the pasted node is in the document');
+  const b = await newPage(context);
+  await openFig3(b);
+  await b.mouse.move(200, 500);
+  await b.keyboard.press('Control+v');
+  await waitForStatus(b, /pasted/);
+  await shot(b, '07-pasted');
+  const [download] = await Promise.all([b.waitForEvent('download'), menu(b, 'file', FILE_ITEMS.save)]);
+  const saved = join(artifacts, 'workflow-pasted.json');
+  await download.saveAs(saved);
+  const doc = JSON.parse(readFileSync(saved, 'utf8'));
+  assert.ok(doc.nodes.some((n) => n.id === 'cube-segment-2' && n.kind === 'detail'), 'the pasted node is in the document');
 
-    // Import another file's subgraphs into the library, then place one from the add menu.
-    const [chooser] = await Promise.all([b.waitForEvent('filechooser'), menu(b, 'file', FILE_ITEMS.import)]);
-    await chooser.setFiles(resolve(import.meta.dirname, '../../assets/examples/greebled-tower.json'));
-    await waitForStatus(b, /imported the subgraphs of greebled-tower.json/);
-    // This page's graph view kept another pan and zoom: select the cylinder by clicking it in the viewport.
-    await b.mouse.click(710, 450);
-    await waitForStatus(b, /picked root › trunk/);
-    await addFromMenu(b, 'greeble box');
-    const boxes = await waitForStatus(b, /^(?!13 )\d+ instances/);
-    assert.ok(Number(/^(\d+)/.exec(boxes)[1]) > 13, `boxes scattered on the cylinder: ${boxes}`);
-    await shot(b, '07b-imported');
+  // Import another file's subgraphs into the library, then place one from the add menu.
+  const [chooser] = await Promise.all([b.waitForEvent('filechooser'), menu(b, 'file', FILE_ITEMS.import)]);
+  await chooser.setFiles(resolve(import.meta.dirname, '../../assets/examples/greebled-tower.json'));
+  await waitForStatus(b, /imported the subgraphs of greebled-tower.json/);
+  // This page's graph view kept another pan and zoom: select the cylinder by clicking it in the viewport.
+  await b.mouse.click(710, 450);
+  await waitForStatus(b, /picked root › trunk/);
+  await addFromMenu(b, 'greeble box');
+  const boxes = await waitForStatus(b, /^(?!13 )\d+ instances/);
+  assert.ok(Number(/^(\d+)/.exec(boxes)[1]) > 13, `boxes scattered on the cylinder: ${boxes}`);
+  await shot(b, '07b-imported');
 
-    await b.evaluate(() => navigator.clipboard.writeText('shopping list: bolts, rivets'));
-    await b.keyboard.press('Control+v');
-    const refused = await waitForStatus(b, /not hold Greeble nodes/);
-    assert.equal(refused.split(' | ')[0], boxes.split(' | ')[0], 'the document is unchanged');
-  } finally {
-    await browser.close();
-  }
+  await b.evaluate(() => navigator.clipboard.writeText('shopping list: bolts, rivets'));
+  await b.keyboard.press('Control+v');
+  const refused = await waitForStatus(b, /not hold Greeble nodes/);
+  assert.equal(refused.split(' | ')[0], boxes.split(' | ')[0], 'the document is unchanged');
 });
 
-test('share links open in a fresh browser; autosave survives a reload; a corrupted link changes nothing', { skip: !url && 'GREEBLE_URL not set' }, async () => {
-  const browser = await launch();
-  try {
-    const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
-    await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: new URL(url).origin });
-    const page = await newPage(context);
-    await menu(page, 'examples', EXAMPLE_ITEMS['scifi-panel']);
-    await waitForStatus(page, /^129 instances/);
-    await page.mouse.click(...FIG3.cubeSegment);
-    await page.keyboard.press('Delete');
-    const edited = await waitForStatus(page, /instances/);
-    const count = /^(\d+) instances/.exec(edited)[1];
+browserTest('share links open in a fresh browser; autosave survives a reload; a corrupted link changes nothing', async ({ browser, context }) => {
+  const page = await newPage(context);
+  await menu(page, 'examples', EXAMPLE_ITEMS['scifi-panel']);
+  await waitForStatus(page, /^129 instances/);
+  await page.mouse.click(...FIG3.cubeSegment);
+  await page.keyboard.press('Delete');
+  const edited = await waitForStatus(page, /instances/);
+  const count = /^(\d+) instances/.exec(edited)[1];
 
-    await menu(page, 'file', FILE_ITEMS.share);
-    await waitForStatus(page, /share link copied/);
-    const link = await page.evaluate(() => navigator.clipboard.readText());
-    assert.match(link, /#g1\./);
+  await menu(page, 'file', FILE_ITEMS.share);
+  await waitForStatus(page, /share link copied/);
+  const link = await page.evaluate(() => navigator.clipboard.readText());
+  assert.match(link, /#g1\./);
 
-    // A fresh context: no autosave, no history; the link alone carries the document.
-    const fresh = await browser.newContext({ viewport: { width: 1280, height: 720 } });
-    const other = await fresh.newPage();
-    await other.goto(link);
-    await other.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
-    const opened = await waitForStatus(other, /^\d+ instances.*opened the shared document/);
-    assert.match(opened, new RegExp(`^${count} instances`), 'the same instance count as where it was shared');
-    assert.equal(new URL(other.url()).hash, '', 'the link is cleared from the address bar once opened');
-    await shot(other, '08-shared');
+  // A fresh context: no autosave, no history; the link alone carries the document.
+  const fresh = await browser.newContext({ viewport: PAGE_SIZE });
+  const other = await fresh.newPage();
+  await other.goto(link);
+  await other.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
+  const opened = await waitForStatus(other, /^\d+ instances.*opened the shared document/);
+  assert.match(opened, new RegExp(`^${count} instances`), 'the same instance count as where it was shared');
+  assert.equal(new URL(other.url()).hash, '', 'the link is cleared from the address bar once opened');
+  await shot(other, '08-shared');
 
-    // Reload: the autosave brings the edited document back.
-    await page.waitForTimeout(1500);
-    await page.reload();
-    await page.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
-    const restored = await waitForStatus(page, /^\d+ instances.*Restored/);
-    assert.match(restored, new RegExp(`^${count} instances`));
-    await shot(page, '09-restored');
+  // Reload: the autosave brings the edited document back.
+  await page.waitForTimeout(1500);
+  await page.reload();
+  await page.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
+  const restored = await waitForStatus(page, /^\d+ instances.*Restored/);
+  assert.match(restored, new RegExp(`^${count} instances`));
+  await shot(page, '09-restored');
 
-    // A damaged link: a message, and the work stays.
-    await page.goto(link.slice(0, link.length - 40) + 'XYZ');
-    const message = await waitForStatus(page, /Cannot open this link/);
-    assert.match(message, new RegExp(`^${count} instances`), 'the previous work is intact');
-    await shot(page, '10-corrupted');
-  } finally {
-    await browser.close();
-  }
+  // A damaged link: a message, and the work stays.
+  await page.goto(link.slice(0, link.length - 40) + 'XYZ');
+  const message = await waitForStatus(page, /Cannot open this link/);
+  assert.match(message, new RegExp(`^${count} instances`), 'the previous work is intact');
+  await shot(page, '10-corrupted');
 });
 
-test('wires are dragged between pins, a bad wire is refused, a box selects several nodes', { skip: !url && 'GREEBLE_URL not set' }, async () => {
-  const browser = await launch();
-  try {
-    const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
-    const page = await newPage(context);
-    await fig3WithSphere(page);
+browserTest('wires are dragged between pins, a bad wire is refused, a box selects several nodes', async ({ context }) => {
+  const page = await newPage(context);
+  await fig3WithSphere(page);
 
-    // Drag from the cylinder's output pin to the sphere's input pin: a sphere on the cylinder too.
-    await drag(page, PINS.trunkOut, PINS.sphereIn);
-    await waitForStatus(page, /^26 instances/);
-    await shot(page, '11-wired');
+  // Drag from the cylinder's output pin to the sphere's input pin: a sphere on the cylinder too.
+  await drag(page, PINS.trunkOut, PINS.sphereIn);
+  await waitForStatus(page, /^26 instances/);
+  await shot(page, '11-wired');
 
-    // From the cube loop back up into the cylinder: a cycle, refused with the reason.
-    await drag(page, PINS.cubeSegmentOut, PINS.trunkIn);
-    const refused = await waitForStatus(page, /refused/);
-    assert.match(refused, /^26 instances/, 'the document is unchanged');
-    assert.match(refused, /cycle/);
+  // From the cube loop back up into the cylinder: a cycle, refused with the reason.
+  await drag(page, PINS.cubeSegmentOut, PINS.trunkIn);
+  const refused = await waitForStatus(page, /refused/);
+  assert.match(refused, /^26 instances/, 'the document is unchanged');
+  assert.match(refused, /cycle/);
 
-    // Shift+drag a box around the values node, the cube loop and the sphere, then delete them.
-    await page.keyboard.down('Shift');
-    await drag(page, [212, 300], [432, 390]);
-    await page.keyboard.up('Shift');
-    await page.waitForTimeout(300);
-    await shot(page, '12-box-selected');
-    await page.mouse.move(200, 550);
-    await page.keyboard.press('Delete');
-    await waitForStatus(page, /^1 instances/);
-    await page.keyboard.press('Control+z');
-    await waitForStatus(page, /^26 instances/);
-  } finally {
-    await browser.close();
-  }
+  // Shift+drag a box around the values node, the cube loop and the sphere, then delete them.
+  await page.keyboard.down('Shift');
+  await drag(page, [212, 300], [432, 390]);
+  await page.keyboard.up('Shift');
+  await page.waitForTimeout(300);
+  await shot(page, '12-box-selected');
+  await page.mouse.move(200, 550);
+  await page.keyboard.press('Delete');
+  await waitForStatus(page, /^1 instances/);
+  await page.keyboard.press('Control+z');
+  await waitForStatus(page, /^26 instances/);
 });
 
-test('a library thumbnail dragged onto the node editor adds an instance', { skip: !url && 'GREEBLE_URL not set' }, async () => {
-  const browser = await launch();
-  try {
-    const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
-    const page = await newPage(context);
-    // The greebled tower opens first; its library's first thumbnail is the greeble box.
-    await waitForStatus(page, /^618 instances \| 0 undo steps/);
-    await page.waitForTimeout(1500);
-    await shot(page, '13-library');
-    await drag(page, LIBRARY_FIRST_THUMBNAIL, [200, 600], 20);
-    const added = await waitForStatus(page, /1 undo steps/);
-    assert.match(added, /0 errors, 1 warnings/, 'the new instance is not wired yet, and says so');
-    await shot(page, '14-dropped');
-  } finally {
-    await browser.close();
-  }
+browserTest('a library thumbnail dragged onto the node editor adds an instance', async ({ context }) => {
+  const page = await newPage(context);
+  // The greebled tower opens first; its library's first thumbnail is the greeble box.
+  await waitForStatus(page, /^618 instances \| 0 undo steps/);
+  await page.waitForTimeout(1500);
+  await shot(page, '13-library');
+  await drag(page, LIBRARY_FIRST_THUMBNAIL, [200, 600], 20);
+  const added = await waitForStatus(page, /1 undo steps/);
+  assert.match(added, /0 errors, 1 warnings/, 'the new instance is not wired yet, and says so');
+  await shot(page, '14-dropped');
 });

@@ -49,7 +49,7 @@ pub struct App {
     group_dialog: Option<GroupDialog>,
     /// A notice across the top (what autosave restored) until dismissed.
     banner: Option<String>,
-    /// The document revision the banner speaks of.
+    /// The document revision the banner speaks of (a new editor's, 0).
     banner_revision: u64,
     /// The node name under the pointer in the viewport.
     hover: Option<String>,
@@ -84,11 +84,13 @@ impl App {
         cc.egui_ctx.set_theme(egui::Theme::Dark);
         // Labels are not text to select: Ctrl+C copies nodes.
         cc.egui_ctx.all_styles_mut(|style| style.interaction.selectable_labels = false);
-        #[allow(unused_mut)]
-        let (mut document, mut banner) = (crate::examples::startup(), None);
+        #[cfg(not(target_arch = "wasm32"))]
+        let (document, banner) = (crate::examples::startup(), None);
+        // In the browser, the autosaved work (if any) opens instead of the example.
         #[cfg(target_arch = "wasm32")]
-        let browser = {
-            let store = crate::web::LocalStore::new();
+        let (document, banner, browser) = {
+            let (mut document, mut banner) = (crate::examples::startup(), None);
+            let store = crate::web::LocalStore::default();
             let (previous, tab) = crate::web::tab_ids();
             let autosave = crate::autosave::Autosave::new(&tab);
             if let Some(restored) = crate::autosave::restore(&store, previous.as_deref()) {
@@ -101,10 +103,9 @@ impl App {
             if worker.is_none() {
                 log::warn!("no web worker: evaluating on the UI thread");
             }
-            Browser { autosave, store, fragments: crate::web::FragmentInbox::listen(&cc.egui_ctx), worker }
+            (document, banner, Browser { autosave, store, fragments: crate::web::FragmentInbox::listen(&cc.egui_ctx), worker })
         };
-        #[allow(unused_mut)]
-        let mut app = App {
+        let app = App {
             editor: Editor::new(document),
             graph: GraphView::default(),
             viewport: Viewport::default(),
@@ -127,16 +128,20 @@ impl App {
             #[cfg(target_arch = "wasm32")]
             browser,
         };
-        app.banner_revision = app.editor.revision();
         #[cfg(target_arch = "wasm32")]
-        {
-            let revision = app.editor.revision();
-            app.browser.autosave.mark_written(revision);
-            if let Some(fragment) = crate::web::take_fragment() {
-                app.open_link(&fragment);
-            }
-        }
+        let app = app.opened_in_browser();
         app
+    }
+
+    /// The restored document is stored already; a share link in the URL opens over it.
+    #[cfg(target_arch = "wasm32")]
+    fn opened_in_browser(mut self) -> App {
+        let revision = self.editor.revision();
+        self.browser.autosave.mark_written(revision);
+        if let Some(fragment) = crate::web::take_fragment() {
+            self.open_link(&fragment);
+        }
+        self
     }
 
     /// Takes the worker's answers and starts the next evaluation when the
@@ -199,7 +204,7 @@ impl App {
     }
 
     /// Opens a share link's document as a new, undoable step; a bad link changes nothing.
-    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    #[cfg(target_arch = "wasm32")]
     fn open_link(&mut self, fragment: &str) {
         match greeble_graph::share::decode(fragment) {
             Ok(document) => {
@@ -356,7 +361,7 @@ impl App {
     }
 
     /// The chain of nodes from the graph's start down to `node` (first parents).
-    fn path_to(&self, graph: &greeble_graph::Graph, node: &str) -> String {
+    fn path_to(graph: &greeble_graph::Graph, node: &str) -> String {
         let mut path = vec![node.to_owned()];
         let mut at = node.to_owned();
         loop {
@@ -381,7 +386,7 @@ impl App {
         let graph = self.editor.graph().clone();
         self.editor.selected = Some(node.node.clone());
         self.graph.frame_node = Some(node.node.clone());
-        self.editor.message = Some(format!("picked {}", self.path_to(&graph, &node.node)));
+        self.editor.message = Some(format!("picked {}", Self::path_to(&graph, &node.node)));
     }
 
     fn origin_name(&self, origin: u32) -> Option<String> {
@@ -611,7 +616,7 @@ fn backend_name(backend: wgpu::Backend) -> &'static str {
 }
 
 /// A duration for people: "5 s", "3 min", "2 h".
-#[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+#[cfg(target_arch = "wasm32")]
 fn age(seconds: f64) -> String {
     match seconds {
         s if s < 90.0 => format!("{s:.0} s"),

@@ -31,11 +31,16 @@ pub struct Viewport {
     /// Frame the scene when the next evaluation arrives (after opening a file).
     pub frame_next: bool,
     framed_generation: Option<u64>,
+    /// The last hover pick, reused while nothing it depends on moved.
+    hovered: Option<(HoverKey, Option<u32>)>,
 }
+
+/// What a hover pick depends on: the pointer, the camera and the instances' generation.
+type HoverKey = (egui::Pos2, OrbitCamera, Option<u64>);
 
 impl Default for Viewport {
     fn default() -> Self {
-        Viewport { camera: OrbitCamera::default(), style: ViewStyle::default(), frame_next: true, framed_generation: None }
+        Viewport { camera: OrbitCamera::default(), style: ViewStyle::default(), frame_next: true, framed_generation: None, hovered: None }
     }
 }
 
@@ -140,7 +145,16 @@ impl Viewport {
                 && !response.dragged()
                 && let Some(at) = response.hover_pos()
             {
-                picks.hovered = self.pick(evaluation, rect, at);
+                // Picked again only when the pointer, the camera or the instances moved.
+                let key = (at, self.camera, snapshot.map(|(_, g)| g));
+                picks.hovered = match &self.hovered {
+                    Some((k, hit)) if *k == key => *hit,
+                    _ => {
+                        let hit = self.pick(evaluation, rect, at);
+                        self.hovered = Some((key, hit));
+                        hit
+                    }
+                };
             }
         }
         let aspect = rect.width() / rect.height().max(1.0);

@@ -11,11 +11,11 @@ use wasm_bindgen::closure::Closure;
 
 use crate::autosave::Store;
 
-/// `window.localStorage`.
+/// `window.localStorage` (none when the browser gives none: writes then fail with a message).
 pub struct LocalStore(Option<web_sys::Storage>);
 
-impl LocalStore {
-    pub fn new() -> LocalStore {
+impl Default for LocalStore {
+    fn default() -> LocalStore {
         LocalStore(web_sys::window().and_then(|w| w.local_storage().ok().flatten()))
     }
 }
@@ -100,12 +100,15 @@ impl FragmentInbox {
     }
 }
 
+/// Answers of the worker as (document revision, message bytes).
+type Answers = Vec<(u64, Vec<u8>)>;
+
 /// The evaluation worker (`worker.js`): documents go in as JSON, outcomes
 /// come back as greeble-worker messages. One request at a time; the editor
 /// asks again once the answer is in, so edits made meanwhile coalesce.
 pub struct EvalWorker {
     worker: web_sys::Worker,
-    answers: Rc<RefCell<Vec<(u64, Vec<u8>)>>>,
+    answers: Rc<RefCell<Answers>>,
     /// Set when the worker failed (it could not load): evaluate here instead.
     failed: Rc<RefCell<Option<String>>>,
     busy: bool,
@@ -117,7 +120,7 @@ impl EvalWorker {
         let options = web_sys::WorkerOptions::new();
         options.set_type(web_sys::WorkerType::Module);
         let worker = web_sys::Worker::new_with_options("./worker.js", &options).ok()?;
-        let answers: Rc<RefCell<Vec<(u64, Vec<u8>)>>> = Rc::default();
+        let answers: Rc<RefCell<Answers>> = Rc::default();
         let failed: Rc<RefCell<Option<String>>> = Rc::default();
         let (inbox, failure, repaint) = (answers.clone(), failed.clone(), ctx.clone());
         let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |event: web_sys::MessageEvent| {
@@ -165,7 +168,7 @@ impl EvalWorker {
     }
 
     /// The answers that arrived (revision, message bytes).
-    pub fn take(&mut self) -> Vec<(u64, Vec<u8>)> {
+    pub fn take(&mut self) -> Answers {
         let answers = std::mem::take(&mut *self.answers.borrow_mut());
         if !answers.is_empty() {
             self.busy = false;
