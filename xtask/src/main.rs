@@ -143,7 +143,11 @@ fn node_with_app(url: &str, args: &[&str]) -> Result {
         .env("GREEBLE_URL", url)
         .status()
         .map_err(|e| format!("cannot start node: {e}"))?;
-    if status.success() { Ok(()) } else { Err(format!("`node {}` failed ({status}); screenshots are in tests/artifacts/", args.join(" "))) }
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("`node {}` failed ({status}); screenshots are in tests/artifacts/", args.join(" ")))
+    }
 }
 
 /// The browser tests: the web editor built, served and driven in headless Chromium.
@@ -175,7 +179,21 @@ fn dist(out: &Path) -> std::result::Result<PathBuf, String> {
     let cargo = cargo();
     ensure_target("wasm32-unknown-unknown")?;
     // The app, and the evaluation worker's own module.
-    run(&cargo, &["build", "--profile", "web", "--target", "wasm32-unknown-unknown", "-p", "greeble-editor", "-p", "greeble-worker", "--lib"])?;
+    run(
+        &cargo,
+        &[
+            "build",
+            "--profile",
+            "web",
+            "--target",
+            "wasm32-unknown-unknown",
+            "-p",
+            "greeble-editor",
+            "-p",
+            "greeble-worker",
+            "--lib",
+        ],
+    )?;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     for module in ["greeble_editor", "greeble_worker"] {
         eprintln!("xtask: generating JS bindings for {module}");
@@ -217,7 +235,22 @@ fn optimise_wasm(wasm: &Path) {
     }
     let optimised = wasm.with_extension("opt.wasm");
     let (input, output) = (wasm.to_str().expect("UTF-8 path"), optimised.to_str().expect("UTF-8 path"));
-    match run(tool.to_str().expect("UTF-8 path"), &["-O1", "--enable-simd", "--enable-bulk-memory", "--enable-nontrapping-float-to-int", "--enable-sign-ext", "--enable-mutable-globals", "--enable-reference-types", "--enable-multivalue", input, "-o", output]) {
+    match run(
+        tool.to_str().expect("UTF-8 path"),
+        &[
+            "-O1",
+            "--enable-simd",
+            "--enable-bulk-memory",
+            "--enable-nontrapping-float-to-int",
+            "--enable-sign-ext",
+            "--enable-mutable-globals",
+            "--enable-reference-types",
+            "--enable-multivalue",
+            input,
+            "-o",
+            output,
+        ],
+    ) {
         Ok(()) => {
             if let Err(e) = std::fs::rename(&optimised, wasm) {
                 eprintln!("xtask: cannot replace the module with the optimised one: {e}");
@@ -230,7 +263,8 @@ fn optimise_wasm(wasm: &Path) {
 /// Serves `dir` on 127.0.0.1 (port from GREEBLE_PORT, default 8080) until stopped.
 fn serve(dir: &Path) -> Result {
     let port: u16 = std::env::var("GREEBLE_PORT").ok().and_then(|p| p.parse().ok()).unwrap_or(8080);
-    let listener = std::net::TcpListener::bind(("127.0.0.1", port)).map_err(|e| format!("cannot listen on 127.0.0.1:{port}: {e}"))?;
+    let listener = std::net::TcpListener::bind(("127.0.0.1", port))
+        .map_err(|e| format!("cannot listen on 127.0.0.1:{port}: {e}"))?;
     println!("Greeble is at http://127.0.0.1:{port}/ (Ctrl+C to stop)");
     serve_on(listener, dir);
     Ok(())
@@ -248,7 +282,8 @@ fn serve_on(listener: std::net::TcpListener, dir: &Path) {
         let path = request.split_whitespace().nth(1).unwrap_or("/").split('?').next().unwrap_or("/");
         let name = if path == "/" { "index.html" } else { path.trim_start_matches('/') };
         // Only plain file names from dist/: no directories, no "..".
-        let file = (!name.contains("..") && !name.contains('/')).then(|| dir.join(name)).and_then(|p| std::fs::read(p).ok());
+        let file =
+            (!name.contains("..") && !name.contains('/')).then(|| dir.join(name)).and_then(|p| std::fs::read(p).ok());
         let response = match file {
             Some(body) => {
                 let mime = match name.rsplit('.').next() {

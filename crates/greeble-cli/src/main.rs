@@ -112,7 +112,9 @@ fn main() -> ExitCode {
         Command::Stats { file, json } => stats(&file, json),
         Command::Placements { file, json } => placements(&file, json),
         Command::Export { file, output, format, layout, colors } => export(&file, &output, format, layout, colors),
-        Command::Render { file, output, width, height, camera, colors } => render(&file, &output, [width, height], camera, colors),
+        Command::Render { file, output, width, height, camera, colors } => {
+            render(&file, &output, [width, height], camera, colors)
+        }
     };
     match result {
         Ok(code) => code,
@@ -140,7 +142,8 @@ fn compile_document(path: &Path, doc: &Document) -> Result<Compiled, Failure> {
 }
 
 fn link(path: &Path, base: &str) -> Result<ExitCode, Failure> {
-    let fragment = greeble_graph::share::encode(&load(path)?).map_err(|e| Failure(format!("{}: {e}", path.display())))?;
+    let fragment =
+        greeble_graph::share::encode(&load(path)?).map_err(|e| Failure(format!("{}: {e}", path.display())))?;
     println!("{}#{fragment}", base.split('#').next().unwrap_or(base));
     Ok(ExitCode::SUCCESS)
 }
@@ -248,7 +251,8 @@ fn placements(path: &Path, as_json: bool) -> Result<ExitCode, Failure> {
             let node = compiled.origin(p.origin).map(ToString::to_string).unwrap_or_default();
             let matrix = p.transform.to_cols_array();
             if as_json {
-                let item = json!({ "shape": p.shape.name(), "depth": p.depth, "node": node, "matrix": floats(&matrix) });
+                let item =
+                    json!({ "shape": p.shape.name(), "depth": p.depth, "node": node, "matrix": floats(&matrix) });
                 if i > 0 {
                     w.write_all(b",")?;
                 }
@@ -271,14 +275,25 @@ fn placements(path: &Path, as_json: bool) -> Result<ExitCode, Failure> {
     }
 }
 
-fn export(path: &Path, output: &Path, format: Option<Format>, layout: LayoutArg, colors: ColorsArg) -> Result<ExitCode, Failure> {
+fn export(
+    path: &Path,
+    output: &Path,
+    format: Option<Format>,
+    layout: LayoutArg,
+    colors: ColorsArg,
+) -> Result<ExitCode, Failure> {
     let format = match format {
         Some(f) => f,
         None => match output.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
             Some("glb") => Format::Glb,
             Some("gltf") => Format::Gltf,
             Some("py") => Format::Maya,
-            _ => return Err(Failure(format!("cannot tell the format of {} from its extension; use --format glb|gltf|maya", output.display()))),
+            _ => {
+                return Err(Failure(format!(
+                    "cannot tell the format of {} from its extension; use --format glb|gltf|maya",
+                    output.display()
+                )));
+            }
         },
     };
     let doc = load(path)?;
@@ -286,7 +301,11 @@ fn export(path: &Path, output: &Path, format: Option<Format>, layout: LayoutArg,
     let doc_name = doc.name;
     let (out, _) = evaluate(&compiled);
     let names: Vec<String> = compiled.origins.iter().map(ToString::to_string).collect();
-    let name = if doc_name.is_empty() { path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default() } else { doc_name };
+    let name = if doc_name.is_empty() {
+        path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
+    } else {
+        doc_name
+    };
     let scene = greeble_gltf::Scene { name: &name, instances: &out.instances, origin_names: &names };
     let options = greeble_gltf::gltf::Options {
         layout: match layout {
@@ -301,18 +320,27 @@ fn export(path: &Path, output: &Path, format: Option<Format>, layout: LayoutArg,
     };
     let start = Instant::now();
     let written = match format {
-        Format::Glb => atomic_write(output, |f| greeble_gltf::gltf::write_glb(&scene, &options, f).map(|s| s.placements)),
+        Format::Glb => {
+            atomic_write(output, |f| greeble_gltf::gltf::write_glb(&scene, &options, f).map(|s| s.placements))
+        }
         Format::Maya => atomic_write(output, |f| greeble_gltf::maya::write_script(&scene, f)),
         Format::Gltf => {
             let bin_path = output.with_extension("bin");
             let bin_uri = bin_path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
             atomic_write(&bin_path, |bin| {
-                atomic_write(output, |json| greeble_gltf::gltf::write_gltf(&scene, &options, json, &mut *bin, &bin_uri).map(|s| s.placements))
-                    .map_err(|Failure(m)| std::io::Error::other(m))
+                atomic_write(output, |json| {
+                    greeble_gltf::gltf::write_gltf(&scene, &options, json, &mut *bin, &bin_uri).map(|s| s.placements)
+                })
+                .map_err(|Failure(m)| std::io::Error::other(m))
             })
         }
     }?;
-    eprintln!("greeble: wrote {} placements to {} in {:.0} ms", written, output.display(), start.elapsed().as_secs_f64() * 1e3);
+    eprintln!(
+        "greeble: wrote {} placements to {} in {:.0} ms",
+        written,
+        output.display(),
+        start.elapsed().as_secs_f64() * 1e3
+    );
     Ok(ExitCode::SUCCESS)
 }
 
@@ -336,30 +364,48 @@ fn atomic_write<T>(path: &Path, write: impl FnOnce(&mut std::fs::File) -> std::i
 }
 
 fn parse_camera(text: &str) -> Result<[f32; 3], String> {
-    let parts: Vec<f32> = text.split(',').map(|p| p.trim().parse::<f32>()).collect::<Result<_, _>>().map_err(|e| format!("{e}"))?;
+    let parts: Vec<f32> =
+        text.split(',').map(|p| p.trim().parse::<f32>()).collect::<Result<_, _>>().map_err(|e| format!("{e}"))?;
     match parts.as_slice() {
-        [yaw, pitch, distance] if parts.iter().all(|v| v.is_finite()) && *distance > 0.0 => Ok([*yaw, *pitch, *distance]),
+        [yaw, pitch, distance] if parts.iter().all(|v| v.is_finite()) && *distance > 0.0 => {
+            Ok([*yaw, *pitch, *distance])
+        }
         _ => Err("expected yaw,pitch,distance: three finite numbers, distance > 0".into()),
     }
 }
 
-fn render(path: &Path, output: &Path, size: [u32; 2], camera: Option<[f32; 3]>, colors: ColorsArg) -> Result<ExitCode, Failure> {
+fn render(
+    path: &Path,
+    output: &Path,
+    size: [u32; 2],
+    camera: Option<[f32; 3]>,
+    colors: ColorsArg,
+) -> Result<ExitCode, Failure> {
     use greeble_render::{ColorScheme, Offscreen, OrbitCamera, ViewStyle};
     let compiled = compile(path)?;
     let (out, _) = evaluate(&compiled);
     let mut offscreen = Offscreen::new().map_err(|e| Failure(e.to_string()))?;
     offscreen.update(&out.instances);
-    let bounds = out.instances.bounds().unwrap_or(greeble::Aabb { min: glam::Vec3::splat(-1.0), max: glam::Vec3::splat(1.0) });
+    let bounds =
+        out.instances.bounds().unwrap_or(greeble::Aabb { min: glam::Vec3::splat(-1.0), max: glam::Vec3::splat(1.0) });
     let aspect = size[0] as f32 / size[1].max(1) as f32;
     let view = match camera {
-        Some([yaw, pitch, distance]) => OrbitCamera::new(bounds.centre(), yaw.to_radians(), pitch.to_radians(), distance),
+        Some([yaw, pitch, distance]) => {
+            OrbitCamera::new(bounds.centre(), yaw.to_radians(), pitch.to_radians(), distance)
+        }
         None => {
             let mut c = OrbitCamera::default();
             c.frame(&bounds, aspect);
             c
         }
     };
-    let style = ViewStyle { colors: match colors { ColorsArg::Shape => ColorScheme::Shape, ColorsArg::Depth => ColorScheme::Depth }, ..ViewStyle::default() };
+    let style = ViewStyle {
+        colors: match colors {
+            ColorsArg::Shape => ColorScheme::Shape,
+            ColorsArg::Depth => ColorScheme::Depth,
+        },
+        ..ViewStyle::default()
+    };
     let pixels = offscreen.render(&view, size[0], size[1], &style).map_err(|e| Failure(e.to_string()))?;
     atomic_write(output, |file| {
         let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), size[0], size[1]);

@@ -35,12 +35,16 @@ fn check_passes_examples_and_fails_invalid_documents_with_node_ids() {
     assert!(stdout(&ok).contains("ok (0 warning(s))"));
 
     let dir = tempfile::tempdir().unwrap();
-    let bad = write(&dir, "bad.json", r#"{"format": "greeble", "version": 2, "nodes": [
+    let bad = write(
+        &dir,
+        "bad.json",
+        r#"{"format": "greeble", "version": 2, "nodes": [
         {"id": "root", "kind": "root"},
         {"id": "box", "kind": "detail", "shape": "cube", "selection": {"kind": "centre"}},
         {"id": "ring", "kind": "detail", "shape": "cube", "selection": {"kind": "cylinder_loop", "n": 6, "h": 0.5}},
         {"id": "broken", "kind": "detail", "shape": "cube", "selection": {"kind": "cylinder_loop", "n": -2, "h": 0}}
-    ], "wires": [{"from": "root", "to": "box"}, {"from": "box", "to": "ring"}, {"from": "box", "to": "broken"}, {"from": "box", "to": "void"}]}"#);
+    ], "wires": [{"from": "root", "to": "box"}, {"from": "box", "to": "ring"}, {"from": "box", "to": "broken"}, {"from": "box", "to": "void"}]}"#,
+    );
     let out = greeble(&["check", &bad]);
     assert_eq!(out.status.code(), Some(1));
     let text = stdout(&out);
@@ -49,11 +53,15 @@ fn check_passes_examples_and_fails_invalid_documents_with_node_ids() {
     assert!(text.contains("2 error(s)"), "{text}");
 
     // Warnings alone pass.
-    let warn = write(&dir, "warn.json", r#"{"format": "greeble", "version": 2, "nodes": [
+    let warn = write(
+        &dir,
+        "warn.json",
+        r#"{"format": "greeble", "version": 2, "nodes": [
         {"id": "root", "kind": "root"},
         {"id": "box", "kind": "detail", "shape": "cube", "selection": {"kind": "centre"}},
         {"id": "ring", "kind": "detail", "shape": "cube", "selection": {"kind": "cylinder_loop", "n": 6, "h": 0.5}}
-    ], "wires": [{"from": "root", "to": "box"}, {"from": "box", "to": "ring"}]}"#);
+    ], "wires": [{"from": "root", "to": "box"}, {"from": "box", "to": "ring"}]}"#,
+    );
     let out = greeble(&["check", &warn]);
     assert!(out.status.success());
     assert!(stdout(&out).contains("warning: node `ring`"), "{}", stdout(&out));
@@ -117,9 +125,19 @@ fn bad_input_is_one_line_and_a_nonzero_exit() {
     let cases = [
         (dir.path().join("missing.json").to_str().unwrap().to_owned(), "cannot read"),
         (write(&dir, "malformed.json", "{\"format\": \"greeble\", \"version\": "), "not valid JSON"),
-        (write(&dir, "newer.json", r#"{"format": "greeble", "version": 99, "nodes": []}"#), "newer than this Greeble reads"),
+        (
+            write(&dir, "newer.json", r#"{"format": "greeble", "version": 99, "nodes": []}"#),
+            "newer than this Greeble reads",
+        ),
         (write(&dir, "other.json", r#"{"asset": {"version": "2.0"}}"#), "not a Greeble document"),
-        (write(&dir, "invalid.json", r#"{"format": "greeble", "version": 2, "nodes": [{"id": "root", "kind": "root"}], "wires": [{"from": "root", "to": "x"}]}"#), "node `root`"),
+        (
+            write(
+                &dir,
+                "invalid.json",
+                r#"{"format": "greeble", "version": 2, "nodes": [{"id": "root", "kind": "root"}], "wires": [{"from": "root", "to": "x"}]}"#,
+            ),
+            "node `root`",
+        ),
     ];
     for command in ["check", "stats", "placements"] {
         for (path, expected) in &cases {
@@ -152,14 +170,22 @@ fn export_writes_each_format_and_never_leaves_half_a_file() {
     }
     assert!(dir.path().join("b.bin").exists(), ".gltf comes with its .bin");
     let nodes = dir.path().join("nodes.glb");
-    assert!(greeble(&["export", src, "-o", nodes.to_str().unwrap(), "--layout", "nodes", "--colors", "depth"]).status.success());
+    assert!(
+        greeble(&["export", src, "-o", nodes.to_str().unwrap(), "--layout", "nodes", "--colors", "depth"])
+            .status
+            .success()
+    );
     let forced = dir.path().join("script.txt");
     assert!(greeble(&["export", src, "-o", forced.to_str().unwrap(), "--format", "maya"]).status.success());
 
     // Failures: an unknown extension, an invalid document, an unwritable place.
     let keep = dir.path().join("keep.glb");
     std::fs::write(&keep, b"previous export").unwrap();
-    let invalid = write(&dir, "invalid.json", r#"{"format": "greeble", "version": 2, "nodes": [{"id": "root", "kind": "root"}], "wires": [{"from": "root", "to": "x"}]}"#);
+    let invalid = write(
+        &dir,
+        "invalid.json",
+        r#"{"format": "greeble", "version": 2, "nodes": [{"id": "root", "kind": "root"}], "wires": [{"from": "root", "to": "x"}]}"#,
+    );
     for args in [
         vec!["export", src, "-o", dir.path().join("x.obj").to_str().unwrap()],
         vec!["export", &invalid, "-o", keep.to_str().unwrap()],
@@ -170,7 +196,11 @@ fn export_writes_each_format_and_never_leaves_half_a_file() {
         assert_eq!(stderr(&out).trim().lines().count(), 1, "{}", stderr(&out));
     }
     assert_eq!(std::fs::read(&keep).unwrap(), b"previous export", "a failed export leaves the old file alone");
-    let leftovers: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).filter(|n| n.contains(".tmp")).collect();
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.contains(".tmp"))
+        .collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
 }
 
@@ -179,7 +209,18 @@ fn render_writes_a_png_or_says_there_is_no_adapter() {
     let dir = tempfile::tempdir().unwrap();
     let out_path = dir.path().join("fig2.png");
     let src = example("paper-fig2.json");
-    let out = greeble(&["render", src.to_str().unwrap(), "-o", out_path.to_str().unwrap(), "--width", "160", "--height", "90", "--camera", "30,-10,6"]);
+    let out = greeble(&[
+        "render",
+        src.to_str().unwrap(),
+        "-o",
+        out_path.to_str().unwrap(),
+        "--width",
+        "160",
+        "--height",
+        "90",
+        "--camera",
+        "30,-10,6",
+    ]);
     assert!(out.status.success(), "{}", stderr(&out));
     let png = std::fs::read(&out_path).unwrap();
     assert_eq!(&png[1..4], b"PNG");
@@ -201,7 +242,8 @@ fn render_writes_a_png_or_says_there_is_no_adapter() {
 
 #[test]
 fn link_prints_a_share_link_that_holds_the_document() {
-    let out = greeble(&["link", example("greebled-tower.json").to_str().unwrap(), "--base", "https://greeble.example/app/"]);
+    let out =
+        greeble(&["link", example("greebled-tower.json").to_str().unwrap(), "--base", "https://greeble.example/app/"]);
     assert!(out.status.success(), "{}", stderr(&out));
     let url = stdout(&out).trim().to_owned();
     let fragment = url.strip_prefix("https://greeble.example/app/#").expect("the base, then the fragment");

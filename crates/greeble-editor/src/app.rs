@@ -103,7 +103,11 @@ impl App {
             if worker.is_none() {
                 log::warn!("no web worker: evaluating on the UI thread");
             }
-            (document, banner, Browser { autosave, store, fragments: crate::web::FragmentInbox::listen(&cc.egui_ctx), worker })
+            (
+                document,
+                banner,
+                Browser { autosave, store, fragments: crate::web::FragmentInbox::listen(&cc.egui_ctx), worker },
+            )
         };
         let app = App {
             editor: Editor::new(document),
@@ -252,7 +256,10 @@ impl App {
             let Some(mut node) = self.editor.graph().node(id).cloned() else { continue };
             for (label, num) in node.kind.numbers_mut() {
                 if num.as_const().is_some() {
-                    let name = format!("{}_{}", id, label).chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+                    let name = format!("{}_{}", id, label)
+                        .chars()
+                        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+                        .collect();
                     choices.push((Exposed { node: id.clone(), label, name }, false));
                 }
             }
@@ -307,7 +314,9 @@ impl App {
         }
         // Count the presses: at a low frame rate several arrive in one frame.
         let presses = |shortcuts: &[KeyboardShortcut]| {
-            ctx.input_mut(|i| shortcuts.iter().map(|s| i.count_and_consume_key(s.modifiers, s.logical_key)).sum::<usize>())
+            ctx.input_mut(|i| {
+                shortcuts.iter().map(|s| i.count_and_consume_key(s.modifiers, s.logical_key)).sum::<usize>()
+            })
         };
         for _ in 0..presses(&[REDO, REDO_Y]) {
             if !self.editor.redo() {
@@ -352,7 +361,14 @@ impl App {
                 if cut {
                     // The graph's start (root or input) is never copied, so it is not cut either.
                     let graph = self.editor.graph();
-                    let removable = ids.into_iter().filter(|id| graph.node(id).is_some_and(|n| !matches!(n.kind, greeble_graph::NodeKind::Root | greeble_graph::NodeKind::Input))).collect();
+                    let removable = ids
+                        .into_iter()
+                        .filter(|id| {
+                            graph.node(id).is_some_and(|n| {
+                                !matches!(n.kind, greeble_graph::NodeKind::Root | greeble_graph::NodeKind::Input)
+                            })
+                        })
+                        .collect();
                     self.editor.apply_or_report(Edit::RemoveNodes(removable));
                 }
             }
@@ -405,7 +421,9 @@ impl App {
 
     /// Opens a document from bytes; on failure the current one stays and a message says why.
     fn open(&mut self, name: &str, bytes: &[u8]) {
-        let result = std::str::from_utf8(bytes).map_err(|_| "the file is not UTF-8 text".to_owned()).and_then(|text| self.editor.open_json(text, &format!("open {name}")));
+        let result = std::str::from_utf8(bytes)
+            .map_err(|_| "the file is not UTF-8 text".to_owned())
+            .and_then(|text| self.editor.open_json(text, &format!("open {name}")));
         match result {
             Ok(()) => {
                 self.editor.message = Some(format!("opened {name}"));
@@ -437,7 +455,10 @@ impl App {
                 }
                 if ui.button("Save").clicked() {
                     let name = format!("{}.json", file_stem(&self.editor.document().name));
-                    self.editor.message = Some(files::save(&name, "application/json", self.editor.save_json().as_bytes()).unwrap_or_else(|e| e));
+                    self.editor.message = Some(
+                        files::save(&name, "application/json", self.editor.save_json().as_bytes())
+                            .unwrap_or_else(|e| e),
+                    );
                     ui.close();
                 }
                 if ui.button("Export glTF (.glb)").clicked() {
@@ -451,7 +472,11 @@ impl App {
                 }
                 ui.separator();
                 #[cfg(target_arch = "wasm32")]
-                if ui.button("Import subgraphs…").on_hover_text("add another Greeble file's subgraphs to the library").clicked() {
+                if ui
+                    .button("Import subgraphs…")
+                    .on_hover_text("add another Greeble file's subgraphs to the library")
+                    .clicked()
+                {
                     files::pick(&self.imports, ui.ctx());
                     ui.close();
                 }
@@ -470,12 +495,24 @@ impl App {
             });
             ui.menu_button("Edit", |ui| {
                 let undo = self.editor.history().undo_label().map(|l| format!("Undo {l}"));
-                if ui.add_enabled(undo.is_some(), egui::Button::new(undo.unwrap_or("Undo".into())).shortcut_text("Ctrl+Z")).clicked() {
+                if ui
+                    .add_enabled(
+                        undo.is_some(),
+                        egui::Button::new(undo.unwrap_or("Undo".into())).shortcut_text("Ctrl+Z"),
+                    )
+                    .clicked()
+                {
                     self.editor.undo();
                     ui.close();
                 }
                 let redo = self.editor.history().redo_label().map(|l| format!("Redo {l}"));
-                if ui.add_enabled(redo.is_some(), egui::Button::new(redo.unwrap_or("Redo".into())).shortcut_text("Ctrl+Shift+Z")).clicked() {
+                if ui
+                    .add_enabled(
+                        redo.is_some(),
+                        egui::Button::new(redo.unwrap_or("Redo".into())).shortcut_text("Ctrl+Shift+Z"),
+                    )
+                    .clicked()
+                {
                     self.editor.redo();
                     ui.close();
                 }
@@ -626,7 +663,10 @@ fn age(seconds: f64) -> String {
 }
 
 fn file_stem(name: &str) -> String {
-    let stem: String = name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' { c.to_ascii_lowercase() } else { '-' }).collect();
+    let stem: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '-' { c.to_ascii_lowercase() } else { '-' })
+        .collect();
     if stem.trim_matches('-').is_empty() { "greeble".into() } else { stem }
 }
 
@@ -658,7 +698,9 @@ impl eframe::App for App {
             self.open(&name, &bytes);
         }
         for (name, bytes) in self.imports.take() {
-            let library = std::str::from_utf8(bytes.as_slice()).map_err(|_| "not UTF-8 text".to_owned()).and_then(|t| greeble_graph::Document::from_json(t).map_err(|e| e.to_string()));
+            let library = std::str::from_utf8(bytes.as_slice())
+                .map_err(|_| "not UTF-8 text".to_owned())
+                .and_then(|t| greeble_graph::Document::from_json(t).map_err(|e| e.to_string()));
             match library {
                 Ok(library) => {
                     if self.editor.apply_or_report(Edit::Import(Box::new(library))) {
@@ -684,19 +726,25 @@ impl eframe::App for App {
             self.banner = None;
         }
         if let Some(banner) = self.banner.clone() {
-            egui::Area::new(egui::Id::new("banner")).anchor(egui::Align2::CENTER_TOP, egui::vec2(0.0, 30.0)).show(ui.ctx(), |ui| {
-                egui::Frame::popup(ui.style()).show(ui, |ui| {
-                    ui.horizontal(|ui| {
-                        ui.label(egui::RichText::new(banner).color(egui::Color32::from_rgb(140, 200, 255)));
-                        if ui.small_button("dismiss").clicked() {
-                            self.banner = None;
-                        }
+            egui::Area::new(egui::Id::new("banner")).anchor(egui::Align2::CENTER_TOP, egui::vec2(0.0, 30.0)).show(
+                ui.ctx(),
+                |ui| {
+                    egui::Frame::popup(ui.style()).show(ui, |ui| {
+                        ui.horizontal(|ui| {
+                            ui.label(egui::RichText::new(banner).color(egui::Color32::from_rgb(140, 200, 255)));
+                            if ui.small_button("dismiss").clicked() {
+                                self.banner = None;
+                            }
+                        });
                     });
-                });
-            });
+                },
+            );
         }
         egui::Panel::bottom("status").show(ui, |ui| self.status(ui));
-        let thumbnails = frame.wgpu_render_state().map(|rs| self.thumbnails.update(rs, self.editor.document(), self.editor.revision(), now)).unwrap_or_default();
+        let thumbnails = frame
+            .wgpu_render_state()
+            .map(|rs| self.thumbnails.update(rs, self.editor.document(), self.editor.revision(), now))
+            .unwrap_or_default();
         if self.thumbnails.pending {
             ui.ctx().request_repaint_after(std::time::Duration::from_millis(350));
         }
@@ -704,7 +752,9 @@ impl eframe::App for App {
             egui::ScrollArea::vertical().show(ui, |ui| {
                 properties::show(ui, &mut self.editor);
                 ui.separator();
-                egui::CollapsingHeader::new(egui::RichText::new("Library").strong()).default_open(true).show(ui, |ui| library::show(ui, &mut self.editor, &thumbnails));
+                egui::CollapsingHeader::new(egui::RichText::new("Library").strong())
+                    .default_open(true)
+                    .show(ui, |ui| library::show(ui, &mut self.editor, &thumbnails));
                 ui.separator();
                 ui.strong("Problems");
                 let problems: Vec<_> = self.editor.problems().to_vec();
@@ -712,8 +762,18 @@ impl eframe::App for App {
                     ui.weak("none");
                 }
                 for p in problems {
-                    let colour = if p.is_error() { egui::Color32::from_rgb(230, 90, 80) } else { egui::Color32::from_rgb(230, 180, 70) };
-                    if ui.add(egui::Label::new(egui::RichText::new(p.to_string()).color(colour)).sense(egui::Sense::click())).on_hover_text("select and frame the node").clicked()
+                    let colour = if p.is_error() {
+                        egui::Color32::from_rgb(230, 90, 80)
+                    } else {
+                        egui::Color32::from_rgb(230, 180, 70)
+                    };
+                    if ui
+                        .add(
+                            egui::Label::new(egui::RichText::new(p.to_string()).color(colour))
+                                .sense(egui::Sense::click()),
+                        )
+                        .on_hover_text("select and frame the node")
+                        .clicked()
                         && let Some(node) = p.node
                     {
                         self.editor.enter(node.subgraph.clone());
@@ -738,22 +798,33 @@ impl eframe::App for App {
         });
         egui::CentralPanel::default().show(ui, |ui| {
             if !self.has_renderer {
-                ui.centered_and_justified(|ui| ui.label("No GPU renderer is available in this browser (neither WebGPU nor WebGL2)."));
+                ui.centered_and_justified(|ui| {
+                    ui.label("No GPU renderer is available in this browser (neither WebGPU nor WebGL2).")
+                });
                 return;
             }
             self.viewport.style.highlight = self.editor.selected.as_deref().and_then(|id| self.editor.origin_of(id));
             let snapshot = self.editor.snapshot().map(|s| (s.evaluation.clone(), s.generation));
             let viewport_rect = ui.available_rect_before_wrap();
             let picks = self.viewport.show(ui, snapshot.as_ref().map(|(e, g)| (e, *g)));
-            egui::Area::new(egui::Id::new("limits-notice")).fixed_pos(viewport_rect.min + egui::vec2(8.0, 8.0)).show(ui.ctx(), |ui| {
-                viewport::limits_notice(ui, &mut self.editor);
-            });
+            egui::Area::new(egui::Id::new("limits-notice")).fixed_pos(viewport_rect.min + egui::vec2(8.0, 8.0)).show(
+                ui.ctx(),
+                |ui| {
+                    viewport::limits_notice(ui, &mut self.editor);
+                },
+            );
             if let Some(origin) = picks.clicked {
                 self.select_origin(origin);
             }
             self.hover = picks.hovered.and_then(|o| self.origin_name(o));
             if let Some(name) = &self.hover {
-                egui::Tooltip::always_open(ui.ctx().clone(), ui.layer_id(), egui::Id::new("pick-hover"), egui::PopupAnchor::Pointer).show(|ui| ui.label(name));
+                egui::Tooltip::always_open(
+                    ui.ctx().clone(),
+                    ui.layer_id(),
+                    egui::Id::new("pick-hover"),
+                    egui::PopupAnchor::Pointer,
+                )
+                .show(|ui| ui.label(name));
             }
         });
         if let Some(path) = &mut self.open_path {
@@ -796,7 +867,8 @@ impl eframe::App for App {
                 self.editor.message = Some(e);
             }
             if autosave.is_pending(self.editor.revision()) {
-                ui.ctx().request_repaint_after(std::time::Duration::from_millis(crate::autosave::DEBOUNCE_MS as u64 + 50));
+                ui.ctx()
+                    .request_repaint_after(std::time::Duration::from_millis(crate::autosave::DEBOUNCE_MS as u64 + 50));
             }
         }
         // An edit this frame shows up next frame: keep painting until it has.

@@ -49,7 +49,12 @@ pub fn restore(store: &dyn Store, previous: Option<&str>) -> Option<Restored> {
     if let Some((saved_at_ms, document)) = previous.and_then(|tab| read(&format!("{PREFIX}{tab}"))) {
         return Some(Restored { document, saved_at_ms, own: true });
     }
-    let newest = store.keys().into_iter().filter(|k| k.starts_with(PREFIX)).filter_map(|k| read(&k)).max_by(|a, b| a.0.total_cmp(&b.0))?;
+    let newest = store
+        .keys()
+        .into_iter()
+        .filter(|k| k.starts_with(PREFIX))
+        .filter_map(|k| read(&k))
+        .max_by(|a, b| a.0.total_cmp(&b.0))?;
     Some(Restored { document: newest.1, saved_at_ms: newest.0, own: false })
 }
 
@@ -83,7 +88,13 @@ impl Autosave {
     /// Called every frame: writes `document` once it has stayed unchanged at
     /// `revision` for [`DEBOUNCE_MS`]. Returns an error to show when storage
     /// refuses (full, or disabled).
-    pub fn tick(&mut self, store: &mut dyn Store, revision: u64, now_ms: f64, document: impl FnOnce() -> String) -> Result<bool, String> {
+    pub fn tick(
+        &mut self,
+        store: &mut dyn Store,
+        revision: u64,
+        now_ms: f64,
+        document: impl FnOnce() -> String,
+    ) -> Result<bool, String> {
         if self.written == Some(revision) {
             return Ok(false);
         }
@@ -117,7 +128,9 @@ impl Autosave {
             .keys()
             .into_iter()
             .filter(|k| k.starts_with(PREFIX) && *k != self.key())
-            .map(|k| (store.get(&k).and_then(|v| serde_json::from_str::<Slot>(&v).ok()).map_or(0.0, |s| s.saved_at_ms), k))
+            .map(|k| {
+                (store.get(&k).and_then(|v| serde_json::from_str::<Slot>(&v).ok()).map_or(0.0, |s| s.saved_at_ms), k)
+            })
             .collect();
         slots.sort_by(|a, b| b.0.total_cmp(&a.0));
         for (_, key) in slots.into_iter().skip(keep) {

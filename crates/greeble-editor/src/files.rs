@@ -45,10 +45,12 @@ pub fn save(name: &str, mime: &str, bytes: &[u8]) -> Result<String, String> {
         let parts = js_sys::Array::of1(&array);
         let options = web_sys::BlobPropertyBag::new();
         options.set_type(mime);
-        let blob = web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options).map_err(|e| format!("{e:?}"))?;
+        let blob =
+            web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options).map_err(|e| format!("{e:?}"))?;
         let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(|e| format!("{e:?}"))?;
         let document = web_sys::window().and_then(|w| w.document()).ok_or("no document")?;
-        let anchor: web_sys::HtmlAnchorElement = document.create_element("a").map_err(|e| format!("{e:?}"))?.dyn_into().map_err(|_| "not an anchor")?;
+        let anchor: web_sys::HtmlAnchorElement =
+            document.create_element("a").map_err(|e| format!("{e:?}"))?.dyn_into().map_err(|_| "not an anchor")?;
         anchor.set_href(&url);
         anchor.set_download(name);
         anchor.click();
@@ -59,7 +61,10 @@ pub fn save(name: &str, mime: &str, bytes: &[u8]) -> Result<String, String> {
     {
         let _ = mime;
         std::fs::write(name, bytes).map_err(|e| format!("cannot write {name}: {e}"))?;
-        Ok(format!("saved {}", std::path::Path::new(name).canonicalize().map_or(name.to_owned(), |p| p.display().to_string())))
+        Ok(format!(
+            "saved {}",
+            std::path::Path::new(name).canonicalize().map_or(name.to_owned(), |p| p.display().to_string())
+        ))
     }
 }
 

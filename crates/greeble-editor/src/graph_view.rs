@@ -77,8 +77,10 @@ impl GraphView {
             self.rebuild(editor);
         }
         let frame = self.frame_target(editor, ui.available_rect_before_wrap());
-        let mut viewer = Viewer { editor, edits: Vec::new(), open_menu: None, clicked: None, frame, to_global: self.to_global };
-        let response = SnarlWidget::new().id(Id::new(GRAPH_ID)).style(self.style).show(&mut self.snarl, &mut viewer, ui);
+        let mut viewer =
+            Viewer { editor, edits: Vec::new(), open_menu: None, clicked: None, frame, to_global: self.to_global };
+        let response =
+            SnarlWidget::new().id(Id::new(GRAPH_ID)).style(self.style).show(&mut self.snarl, &mut viewer, ui);
         let Viewer { edits, open_menu, clicked, to_global, .. } = viewer;
         self.to_global = to_global;
         // A library thumbnail dropped here: an instance where it was dropped.
@@ -170,37 +172,47 @@ impl GraphView {
         let Some((pos, mut search)) = self.add_menu.take() else { return };
         let mut close = false;
         let mut chosen: Option<Choice> = None;
-        let subgraphs: Vec<(String, String)> = editor.document().subgraphs.iter().map(|s| (s.id.clone(), s.name.clone())).collect();
-        egui::Window::new("Add node").id(Id::new("greeble-add-menu")).fixed_pos(pos).collapsible(false).resizable(false).show(ui.ctx(), |ui| {
-            let field = ui.text_edit_singleline(&mut search);
-            field.request_focus();
-            let query = search.to_lowercase();
-            let mut matches: Vec<(String, Choice)> = Template::ALL
-                .into_iter()
-                .filter(|t| t.label().to_lowercase().contains(&query))
-                .map(|t| (t.label().to_owned(), Choice::Template(t)))
-                .collect();
-            matches.extend(
-                subgraphs
-                    .iter()
-                    .map(|(id, name)| (format!("Subgraph: {name}"), Choice::Subgraph(id.clone())))
-                    .filter(|(label, _)| label.to_lowercase().contains(&query)),
-            );
-            for (label, choice) in &matches {
-                if ui.button(label).clicked() {
-                    chosen = Some(choice.clone());
+        let subgraphs: Vec<(String, String)> =
+            editor.document().subgraphs.iter().map(|s| (s.id.clone(), s.name.clone())).collect();
+        egui::Window::new("Add node")
+            .id(Id::new("greeble-add-menu"))
+            .fixed_pos(pos)
+            .collapsible(false)
+            .resizable(false)
+            .show(ui.ctx(), |ui| {
+                let field = ui.text_edit_singleline(&mut search);
+                field.request_focus();
+                let query = search.to_lowercase();
+                let mut matches: Vec<(String, Choice)> = Template::ALL
+                    .into_iter()
+                    .filter(|t| t.label().to_lowercase().contains(&query))
+                    .map(|t| (t.label().to_owned(), Choice::Template(t)))
+                    .collect();
+                matches.extend(
+                    subgraphs
+                        .iter()
+                        .map(|(id, name)| (format!("Subgraph: {name}"), Choice::Subgraph(id.clone())))
+                        .filter(|(label, _)| label.to_lowercase().contains(&query)),
+                );
+                for (label, choice) in &matches {
+                    if ui.button(label).clicked() {
+                        chosen = Some(choice.clone());
+                    }
                 }
-            }
-            if ui.input(|i| i.key_pressed(egui::Key::Enter)) {
-                chosen = matches.first().map(|(_, c)| c.clone());
-            }
-            if ui.input(|i| i.key_pressed(egui::Key::Escape)) || ui.button("Cancel").clicked() {
-                close = true;
-            }
-        });
+                if ui.input(|i| i.key_pressed(egui::Key::Enter)) {
+                    chosen = matches.first().map(|(_, c)| c.clone());
+                }
+                if ui.input(|i| i.key_pressed(egui::Key::Escape)) || ui.button("Cancel").clicked() {
+                    close = true;
+                }
+            });
         if let Some(choice) = chosen {
             // Wired below the selected node, as artists usually want, and placed to its right.
-            let parent = editor.selected.clone().and_then(|s| editor.graph().node(&s).cloned()).filter(|n| !matches!(n.kind, NodeKind::Done | NodeKind::Output));
+            let parent = editor
+                .selected
+                .clone()
+                .and_then(|s| editor.graph().node(&s).cloned())
+                .filter(|n| !matches!(n.kind, NodeKind::Done | NodeKind::Output));
             // To the parent's right, below the children it already has.
             let position = parent.as_ref().map_or([pos.x, pos.y], |p| {
                 let siblings = editor.graph().children(&p.id).count() as f32;
@@ -246,7 +258,8 @@ impl SnarlViewer<String> for Viewer<'_> {
         if let Some((target, screen, zoom)) = self.frame.take() {
             let fit = (screen.width() / target.width()).min(screen.height() / target.height());
             let scaling = zoom.unwrap_or(fit).clamp(0.2, 2.0);
-            *to_global = egui::emath::TSTransform::new(screen.center().to_vec2() - scaling * target.center().to_vec2(), scaling);
+            *to_global =
+                egui::emath::TSTransform::new(screen.center().to_vec2() - scaling * target.center().to_vec2(), scaling);
         }
         self.to_global = *to_global;
     }
@@ -269,12 +282,22 @@ impl SnarlViewer<String> for Viewer<'_> {
         }
     }
 
-    fn show_input(&mut self, _pin: &InPin, ui: &mut Ui, _snarl: &mut Snarl<String>) -> impl egui_snarl::ui::SnarlPin + 'static {
+    fn show_input(
+        &mut self,
+        _pin: &InPin,
+        ui: &mut Ui,
+        _snarl: &mut Snarl<String>,
+    ) -> impl egui_snarl::ui::SnarlPin + 'static {
         ui.label("on");
         PinInfo::circle().with_fill(FLOW)
     }
 
-    fn show_output(&mut self, pin: &OutPin, ui: &mut Ui, snarl: &mut Snarl<String>) -> impl egui_snarl::ui::SnarlPin + 'static {
+    fn show_output(
+        &mut self,
+        pin: &OutPin,
+        ui: &mut Ui,
+        snarl: &mut Snarl<String>,
+    ) -> impl egui_snarl::ui::SnarlPin + 'static {
         let id = &snarl[pin.id.node];
         let values = matches!(self.editor.graph().node(id).map(|n| &n.kind), Some(NodeKind::Values(_)));
         ui.label(if values { "each value" } else { "below" });
@@ -285,7 +308,14 @@ impl SnarlViewer<String> for Viewer<'_> {
         true
     }
 
-    fn show_body(&mut self, node: NodeId, _inputs: &[InPin], _outputs: &[OutPin], ui: &mut Ui, snarl: &mut Snarl<String>) {
+    fn show_body(
+        &mut self,
+        node: NodeId,
+        _inputs: &[InPin],
+        _outputs: &[OutPin],
+        ui: &mut Ui,
+        snarl: &mut Snarl<String>,
+    ) {
         let id = snarl[node].clone();
         let Some(text) = self.editor.graph().node(&id).map(|n| summary(&n.kind)) else { return };
         let problems: Vec<greeble_graph::Problem> = self.editor.problems_of(&id).cloned().collect();
@@ -293,7 +323,11 @@ impl SnarlViewer<String> for Viewer<'_> {
             ui.label(egui::RichText::new(text).small());
             if !problems.is_empty() {
                 let error = problems.iter().any(|p| p.severity == Severity::Error);
-                let (text, colour) = if error { ("⚠ error", Color32::from_rgb(230, 80, 70)) } else { ("⚠ warning", Color32::from_rgb(230, 180, 60)) };
+                let (text, colour) = if error {
+                    ("⚠ error", Color32::from_rgb(230, 80, 70))
+                } else {
+                    ("⚠ warning", Color32::from_rgb(230, 180, 60))
+                };
                 let tip: Vec<String> = problems.iter().map(|p| p.message.clone()).collect();
                 ui.label(egui::RichText::new(text).color(colour)).on_hover_text(tip.join("\n"));
             }
@@ -303,7 +337,9 @@ impl SnarlViewer<String> for Viewer<'_> {
     fn final_node_rect(&mut self, node: NodeId, rect: egui::Rect, ui: &mut Ui, snarl: &mut Snarl<String>) {
         // The canvas is a transformed (pannable, zoomable) layer: bring the pointer into it.
         let to_canvas = ui.ctx().layer_transform_from_global(ui.layer_id()).unwrap_or_default();
-        let clicked = ui.input(|i| i.pointer.primary_clicked() && i.pointer.interact_pos().is_some_and(|p| rect.contains(to_canvas * p)));
+        let clicked = ui.input(|i| {
+            i.pointer.primary_clicked() && i.pointer.interact_pos().is_some_and(|p| rect.contains(to_canvas * p))
+        });
         if clicked {
             self.clicked = Some(snarl[node].clone());
         }
@@ -346,7 +382,14 @@ impl SnarlViewer<String> for Viewer<'_> {
         true
     }
 
-    fn show_node_menu(&mut self, node: NodeId, _inputs: &[InPin], _outputs: &[OutPin], ui: &mut Ui, snarl: &mut Snarl<String>) {
+    fn show_node_menu(
+        &mut self,
+        node: NodeId,
+        _inputs: &[InPin],
+        _outputs: &[OutPin],
+        ui: &mut Ui,
+        snarl: &mut Snarl<String>,
+    ) {
         let id = snarl[node].clone();
         if ui.button("Duplicate").clicked() {
             self.edits.push(Edit::Duplicate { ids: vec![id.clone()], offset: [40.0, 40.0] });
@@ -364,10 +407,14 @@ pub fn summary(kind: &NodeKind) -> String {
     match kind {
         NodeKind::Root => "the world".into(),
         NodeKind::Detail(d) => format!("{} on {}", d.shape, selection_name(&d.selection)),
-        NodeKind::Values(v) => format!("{} = {}", v.variable, match &v.values {
-            greeble_graph::ValueList::List(l) => format!("{} values", l.len()),
-            greeble_graph::ValueList::Range(_) => "a range".into(),
-        }),
+        NodeKind::Values(v) => format!(
+            "{} = {}",
+            v.variable,
+            match &v.values {
+                greeble_graph::ValueList::List(l) => format!("{} values", l.len()),
+                greeble_graph::ValueList::Range(_) => "a range".into(),
+            }
+        ),
         NodeKind::Random(r) => format!("random pick ({} weights)", r.weights.len()),
         NodeKind::Done => "nothing below".into(),
         NodeKind::Instance(i) => format!("subgraph {}", i.subgraph),

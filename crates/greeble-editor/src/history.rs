@@ -30,7 +30,11 @@ impl<T: Clone + PartialEq> Splice<T> {
             return None;
         }
         let suffix = a[prefix..].iter().rev().zip(b[prefix..].iter().rev()).take_while(|(x, y)| x == y).count();
-        Some(Splice { at: prefix, before: a[prefix..a.len() - suffix].to_vec(), after: b[prefix..b.len() - suffix].to_vec() })
+        Some(Splice {
+            at: prefix,
+            before: a[prefix..a.len() - suffix].to_vec(),
+            after: b[prefix..b.len() - suffix].to_vec(),
+        })
     }
 
     /// Turns `before` into `after` (`forward`), or back.
@@ -63,7 +67,11 @@ impl Change {
             wires: Splice::between(&a.graph.wires, &b.graph.wires),
             subgraphs: Splice::between(&a.subgraphs, &b.subgraphs),
         };
-        let empty = change.name.is_none() && change.settings.is_none() && change.nodes.is_none() && change.wires.is_none() && change.subgraphs.is_none();
+        let empty = change.name.is_none()
+            && change.settings.is_none()
+            && change.nodes.is_none()
+            && change.wires.is_none()
+            && change.subgraphs.is_none();
         (!empty).then_some(change)
     }
 
@@ -88,7 +96,9 @@ impl Change {
     fn items(&self) -> usize {
         self.nodes.as_ref().map_or(0, Splice::items)
             + self.wires.as_ref().map_or(0, Splice::items)
-            + self.subgraphs.as_ref().map_or(0, |s| s.before.iter().chain(&s.after).map(|g| 1 + g.graph.nodes.len() + g.graph.wires.len()).sum())
+            + self.subgraphs.as_ref().map_or(0, |s| {
+                s.before.iter().chain(&s.after).map(|g| 1 + g.graph.nodes.len() + g.graph.wires.len()).sum()
+            })
     }
 }
 

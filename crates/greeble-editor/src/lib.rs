@@ -20,7 +20,6 @@ pub mod viewport;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
-
 /// Browser entry point: starts the app on the canvas `greeble-canvas`.
 #[cfg(target_arch = "wasm32")]
 #[wasm_bindgen::prelude::wasm_bindgen(start)]
@@ -30,9 +29,13 @@ pub fn start() {
     let _ = eframe::WebLogger::init(log::LevelFilter::Info);
     wasm_bindgen_futures::spawn_local(async {
         let document = web_sys::window().and_then(|w| w.document()).expect("a document");
-        let canvas = document.get_element_by_id("greeble-canvas").and_then(|c| c.dyn_into::<web_sys::HtmlCanvasElement>().ok()).expect("the page has #greeble-canvas");
+        let canvas = document
+            .get_element_by_id("greeble-canvas")
+            .and_then(|c| c.dyn_into::<web_sys::HtmlCanvasElement>().ok())
+            .expect("the page has #greeble-canvas");
         let options = eframe::WebOptions { depth_buffer: 24, ..Default::default() };
-        let result = eframe::WebRunner::new().start(canvas, options, Box::new(|cc| Ok(Box::new(app::App::new(cc))))).await;
+        let result =
+            eframe::WebRunner::new().start(canvas, options, Box::new(|cc| Ok(Box::new(app::App::new(cc))))).await;
         let loading = document.get_element_by_id("loading");
         match result {
             Ok(()) => {

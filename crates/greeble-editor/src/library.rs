@@ -25,8 +25,14 @@ pub fn show(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui:
                 let mut add = false;
                 if let Some(&texture) = thumbnails.get(&id) {
                     let size = egui::vec2(crate::thumbnails::SIZE as f32, crate::thumbnails::SIZE as f32) / 2.0;
-                    let drag = ui.dnd_drag_source(egui::Id::new(("library-drag", &id)), LibraryDrag(id.clone()), |ui| ui.add(egui::Image::new((texture, size))));
-                    add |= drag.response.on_hover_text("drag onto the node editor, or click, to add an instance").clicked();
+                    let drag =
+                        ui.dnd_drag_source(egui::Id::new(("library-drag", &id)), LibraryDrag(id.clone()), |ui| {
+                            ui.add(egui::Image::new((texture, size)))
+                        });
+                    add |= drag
+                        .response
+                        .on_hover_text("drag onto the node editor, or click, to add an instance")
+                        .clicked();
                 }
                 let mut name = sub.name.clone();
                 if ui.add(egui::TextEdit::singleline(&mut name).desired_width(110.0)).changed() {
@@ -35,7 +41,10 @@ pub fn show(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui:
                 add |= ui.button("Add").on_hover_text("place an instance below the selected node").clicked();
                 if add {
                     let parent = editor.selected.clone().filter(|s| editor.graph().node(s).is_some());
-                    let position = parent.as_ref().and_then(|p| editor.graph().node(p)).map_or([0.0, 0.0], |p| [p.position[0] + 200.0, p.position[1] + 60.0]);
+                    let position = parent
+                        .as_ref()
+                        .and_then(|p| editor.graph().node(p))
+                        .map_or([0.0, 0.0], |p| [p.position[0] + 200.0, p.position[1] + 60.0]);
                     if let Some(node) = editor.instance_node(&id, position) {
                         editor.apply_or_report(Edit::AddNode { node, from: parent });
                     }
@@ -61,18 +70,34 @@ pub fn show(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui:
                     if field.lost_focus() {
                         ui.data_mut(|d| d.remove::<String>(key));
                         if text != param.name {
-                            editor.apply_or_report(Edit::RenameParam { subgraph: id.clone(), from: param.name.clone(), to: text });
+                            editor.apply_or_report(Edit::RenameParam {
+                                subgraph: id.clone(),
+                                from: param.name.clone(),
+                                to: text,
+                            });
                         }
                     }
                     let mut default = param.default;
                     if ui.add(egui::DragValue::new(&mut default).speed(0.01)).on_hover_text("default").changed() {
-                        editor.apply_or_report(Edit::SetParamDefault { subgraph: id.clone(), name: param.name.clone(), default });
+                        editor.apply_or_report(Edit::SetParamDefault {
+                            subgraph: id.clone(),
+                            name: param.name.clone(),
+                            default,
+                        });
                     }
                     if ui.add_enabled(i > 0, egui::Button::new("⏶").small()).clicked() {
-                        editor.apply_or_report(Edit::MoveParam { subgraph: id.clone(), name: param.name.clone(), by: -1 });
+                        editor.apply_or_report(Edit::MoveParam {
+                            subgraph: id.clone(),
+                            name: param.name.clone(),
+                            by: -1,
+                        });
                     }
                     if ui.add_enabled(i + 1 < count, egui::Button::new("⏷").small()).clicked() {
-                        editor.apply_or_report(Edit::MoveParam { subgraph: id.clone(), name: param.name.clone(), by: 1 });
+                        editor.apply_or_report(Edit::MoveParam {
+                            subgraph: id.clone(),
+                            name: param.name.clone(),
+                            by: 1,
+                        });
                     }
                     if ui.small_button("🗑").on_hover_text("remove: its default takes its place").clicked() {
                         editor.apply_or_report(Edit::RemoveParam { subgraph: id.clone(), name: param.name.clone() });
@@ -80,7 +105,10 @@ pub fn show(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui:
                 });
             }
             if ui.small_button("+ parameter").clicked() {
-                let name = (1..).map(|i| format!("p{i}")).find(|n| sub.params.iter().all(|p| &p.name != n)).expect("a free name");
+                let name = (1..)
+                    .map(|i| format!("p{i}"))
+                    .find(|n| sub.params.iter().all(|p| &p.name != n))
+                    .expect("a free name");
                 editor.apply_or_report(Edit::AddParam { subgraph: id.clone(), name, default: 0.0 });
             }
         });

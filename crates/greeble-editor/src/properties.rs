@@ -3,9 +3,9 @@
 //! collected into one [`Edit::SetKind`] per frame.
 
 use eframe::egui::{self, Ui};
-use greeble::Shape;
 use greeble::Face;
-use greeble_graph::{Expr, Num, NodeKind, SelectionParam, ValueList, Vec3Param};
+use greeble::Shape;
+use greeble_graph::{Expr, NodeKind, Num, SelectionParam, ValueList, Vec3Param};
 
 use crate::graph_view::selection_name;
 use crate::state::{Edit, Editor};
@@ -22,7 +22,13 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
     ui.heading(node.label());
     ui.weak(format!("id: {id}"));
     let mut name = node.name.clone().unwrap_or_default();
-    if ui.horizontal(|ui| { ui.label("name"); ui.text_edit_singleline(&mut name).changed() }).inner {
+    if ui
+        .horizontal(|ui| {
+            ui.label("name");
+            ui.text_edit_singleline(&mut name).changed()
+        })
+        .inner
+    {
         editor.apply_or_report(Edit::SetName { id: id.clone(), name: Some(name) });
     }
     let mut kind = node.kind.clone();
@@ -40,13 +46,25 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
             changed |= vec3_editor(ui, &format!("{id}/up"), "up", &mut d.up);
             ui.collapsing("variation (seeded)", |ui| {
                 changed |= num_slider(ui, &format!("{id}/keep"), "keep", &mut d.variation.keep, 0.0..=1.0);
-                changed |= num_slider(ui, &format!("{id}/sj"), "scale jitter", &mut d.variation.scale_jitter, 0.0..=0.99);
-                changed |= num_slider(ui, &format!("{id}/spin"), "spin jitter", &mut d.variation.spin_jitter, 0.0..=std::f64::consts::PI);
+                changed |=
+                    num_slider(ui, &format!("{id}/sj"), "scale jitter", &mut d.variation.scale_jitter, 0.0..=0.99);
+                changed |= num_slider(
+                    ui,
+                    &format!("{id}/spin"),
+                    "spin jitter",
+                    &mut d.variation.spin_jitter,
+                    0.0..=std::f64::consts::PI,
+                );
             });
             changed
         }
         NodeKind::Values(v) => {
-            let mut changed = ui.horizontal(|ui| { ui.label("variable"); ui.text_edit_singleline(&mut v.variable).changed() }).inner;
+            let mut changed = ui
+                .horizontal(|ui| {
+                    ui.label("variable");
+                    ui.text_edit_singleline(&mut v.variable).changed()
+                })
+                .inner;
             match &mut v.values {
                 ValueList::List(list) => {
                     for (i, n) in list.iter_mut().enumerate() {
@@ -126,7 +144,8 @@ fn limits_editor(ui: &mut Ui, editor: &mut Editor) {
     let mut changed = false;
     ui.horizontal(|ui| {
         ui.label("depth limit");
-        changed |= ui.add(egui::DragValue::new(&mut settings.max_depth).range(1..=greeble::eval::MAX_DEPTH_LIMIT)).changed();
+        changed |=
+            ui.add(egui::DragValue::new(&mut settings.max_depth).range(1..=greeble::eval::MAX_DEPTH_LIMIT)).changed();
     });
     ui.horizontal(|ui| {
         ui.label("minimum size");
@@ -156,7 +175,9 @@ fn selection_editor(ui: &mut Ui, id: &str, selection: &mut SelectionParam) -> bo
     ];
     egui::ComboBox::from_label("selection").selected_text(selection_name(selection)).show_ui(ui, |ui| {
         for (name, default) in options {
-            if ui.selectable_label(selection_name(selection) == name, name).clicked() && selection_name(selection) != name {
+            if ui.selectable_label(selection_name(selection) == name, name).clicked()
+                && selection_name(selection) != name
+            {
                 *selection = default;
                 changed = true;
             }
@@ -164,7 +185,12 @@ fn selection_editor(ui: &mut Ui, id: &str, selection: &mut SelectionParam) -> bo
     });
     match selection {
         SelectionParam::CubeFaces { axes } => {
-            changed |= ui.horizontal(|ui| { ui.label("axes"); ui.text_edit_singleline(axes).changed() }).inner;
+            changed |= ui
+                .horizontal(|ui| {
+                    ui.label("axes");
+                    ui.text_edit_singleline(axes).changed()
+                })
+                .inner;
         }
         SelectionParam::CylinderLoop { n, h } => {
             changed |= num_editor(ui, &format!("{id}/n"), "n", n, 1.0);

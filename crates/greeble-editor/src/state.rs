@@ -11,7 +11,8 @@ use std::sync::Arc;
 use greeble::Evaluation;
 use greeble_graph::refactor::{self, Exposed};
 use greeble_graph::{
-    DetailNode, Document, Graph, Node, NodeKind, Problem, RandomNode, SelectionParam, Settings, ValueList, ValuesNode, Wire,
+    DetailNode, Document, Graph, Node, NodeKind, Problem, RandomNode, SelectionParam, Settings, ValueList, ValuesNode,
+    Wire,
 };
 
 use crate::history::History;
@@ -20,39 +21,92 @@ use crate::history::History;
 #[derive(Clone, Debug, PartialEq)]
 pub enum Edit {
     /// Adds a node; with `from`, also wires it below that node.
-    AddNode { node: Node, from: Option<String> },
+    AddNode {
+        node: Node,
+        from: Option<String>,
+    },
     /// Removes nodes and every wire touching them.
     RemoveNodes(Vec<String>),
-    Connect { from: String, to: String },
-    Disconnect { from: String, to: String },
+    Connect {
+        from: String,
+        to: String,
+    },
+    Disconnect {
+        from: String,
+        to: String,
+    },
     /// Moves a node in the graph view (no re-evaluation needed).
-    MoveNode { id: String, position: [f32; 2] },
+    MoveNode {
+        id: String,
+        position: [f32; 2],
+    },
     /// Replaces what a node does (its parameters), keeping id and wires.
-    SetKind { id: String, kind: NodeKind },
-    SetName { id: String, name: Option<String> },
+    SetKind {
+        id: String,
+        kind: NodeKind,
+    },
+    SetName {
+        id: String,
+        name: Option<String>,
+    },
     /// Copies nodes (and the wires among them) with fresh ids, offset.
-    Duplicate { ids: Vec<String>, offset: [f32; 2] },
+    Duplicate {
+        ids: Vec<String>,
+        offset: [f32; 2],
+    },
     /// Changes the evaluation settings (seed, depth limit, minimum size, budget).
     SetSettings(Settings),
     /// Replaces the whole document (New, Open, an example, a share link).
-    Replace { document: Box<Document>, label: String },
+    Replace {
+        document: Box<Document>,
+        label: String,
+    },
     /// Groups main-graph nodes into a new subgraph and an instance of it.
-    Group { ids: Vec<String>, name: String, exposed: Vec<Exposed> },
+    Group {
+        ids: Vec<String>,
+        name: String,
+        exposed: Vec<Exposed>,
+    },
     /// Replaces a main-graph instance by its subgraph's nodes.
     Ungroup(String),
     /// Adds the nodes of clipboard fragment JSON to the current graph.
-    Paste { text: String, offset: [f32; 2] },
+    Paste {
+        text: String,
+        offset: [f32; 2],
+    },
     /// Adds another document's subgraphs to the library.
     Import(Box<Document>),
-    RenameSubgraph { id: String, name: String },
+    RenameSubgraph {
+        id: String,
+        name: String,
+    },
     /// Removes a subgraph that nothing instances.
     DeleteSubgraph(String),
-    RenameParam { subgraph: String, from: String, to: String },
-    SetParamDefault { subgraph: String, name: String, default: f64 },
-    AddParam { subgraph: String, name: String, default: f64 },
-    RemoveParam { subgraph: String, name: String },
+    RenameParam {
+        subgraph: String,
+        from: String,
+        to: String,
+    },
+    SetParamDefault {
+        subgraph: String,
+        name: String,
+        default: f64,
+    },
+    AddParam {
+        subgraph: String,
+        name: String,
+        default: f64,
+    },
+    RemoveParam {
+        subgraph: String,
+        name: String,
+    },
     /// Moves a parameter one place up (-1) or down (1).
-    MoveParam { subgraph: String, name: String, by: isize },
+    MoveParam {
+        subgraph: String,
+        name: String,
+        by: isize,
+    },
 }
 
 impl Edit {
@@ -257,7 +311,13 @@ impl Editor {
         let is_replace = matches!(edit, Edit::Replace { .. });
         let checked = !is_replace;
         let scope = self.scope.clone();
-        let main_only = || if scope.is_some() { Err("open the main graph to do this (it works on the main graph's nodes)".to_owned()) } else { Ok(()) };
+        let main_only = || {
+            if scope.is_some() {
+                Err("open the main graph to do this (it works on the main graph's nodes)".to_owned())
+            } else {
+                Ok(())
+            }
+        };
         match edit {
             Edit::AddNode { node, from } => {
                 let graph = scoped(&mut next, &scope)?;
@@ -273,7 +333,10 @@ impl Editor {
             }
             Edit::RemoveNodes(ids) => {
                 let graph = scoped(&mut next, &scope)?;
-                if let Some(entry) = ids.iter().find(|id| matches!(graph.node(id).map(|n| &n.kind), Some(NodeKind::Root | NodeKind::Input))) {
+                if let Some(entry) = ids
+                    .iter()
+                    .find(|id| matches!(graph.node(id).map(|n| &n.kind), Some(NodeKind::Root | NodeKind::Input)))
+                {
                     return Err(format!("`{entry}` is where this graph starts; it stays"));
                 }
                 graph.nodes.retain(|n| !ids.contains(&n.id));
@@ -289,14 +352,18 @@ impl Editor {
                 }
                 graph.wires.push(Wire::new(&from, &to));
             }
-            Edit::Disconnect { from, to } => scoped(&mut next, &scope)?.wires.retain(|w| !(w.from == from && w.to == to)),
+            Edit::Disconnect { from, to } => {
+                scoped(&mut next, &scope)?.wires.retain(|w| !(w.from == from && w.to == to))
+            }
             Edit::MoveNode { id, position } => {
                 if let Some(n) = scoped(&mut next, &scope)?.nodes.iter_mut().find(|n| n.id == id) {
                     n.position = position;
                 }
             }
             Edit::SetKind { id, mut kind } => {
-                if let Some((label, _)) = kind.numbers_mut().into_iter().find(|(_, n)| n.as_const().is_some_and(|v| !v.is_finite())) {
+                if let Some((label, _)) =
+                    kind.numbers_mut().into_iter().find(|(_, n)| n.as_const().is_some_and(|v| !v.is_finite()))
+                {
                     return Err(format!("{label} of `{id}` must be a finite number"));
                 }
                 match scoped(&mut next, &scope)?.nodes.iter_mut().find(|n| n.id == id) {
@@ -326,7 +393,9 @@ impl Editor {
                 }
                 let graph = scoped(&mut next, &scope)?;
                 graph.nodes.extend(copies);
-                graph.wires.extend(source.wires.iter().filter_map(|w| Some(Wire::new(renamed.get(&w.from)?, renamed.get(&w.to)?))));
+                graph.wires.extend(
+                    source.wires.iter().filter_map(|w| Some(Wire::new(renamed.get(&w.from)?, renamed.get(&w.to)?))),
+                );
             }
             Edit::SetSettings(settings) => {
                 if !settings.min_size.is_finite() {
@@ -375,14 +444,26 @@ impl Editor {
             Edit::RenameParam { subgraph, from, to } => next = refactor::rename_param(&next, &subgraph, &from, &to)?,
             Edit::RemoveParam { subgraph, name } => next = refactor::remove_param(&next, &subgraph, &name)?,
             Edit::MoveParam { subgraph, name, by } => next = refactor::move_param(&next, &subgraph, &name, by)?,
-            Edit::SetParamDefault { default, .. } if !default.is_finite() => return Err("a default must be a finite number".into()),
+            Edit::SetParamDefault { default, .. } if !default.is_finite() => {
+                return Err("a default must be a finite number".into());
+            }
             Edit::SetParamDefault { subgraph, name, default } => {
-                let param = next.subgraphs.iter_mut().find(|s| s.id == subgraph).and_then(|s| s.params.iter_mut().find(|p| p.name == name));
+                let param = next
+                    .subgraphs
+                    .iter_mut()
+                    .find(|s| s.id == subgraph)
+                    .and_then(|s| s.params.iter_mut().find(|p| p.name == name));
                 param.ok_or_else(|| format!("no parameter `{name}` in `{subgraph}`"))?.default = default;
             }
-            Edit::AddParam { default, .. } if !default.is_finite() => return Err("a default must be a finite number".into()),
+            Edit::AddParam { default, .. } if !default.is_finite() => {
+                return Err("a default must be a finite number".into());
+            }
             Edit::AddParam { subgraph, name, default } => {
-                let sub = next.subgraphs.iter_mut().find(|s| s.id == subgraph).ok_or_else(|| format!("no subgraph `{subgraph}`"))?;
+                let sub = next
+                    .subgraphs
+                    .iter_mut()
+                    .find(|s| s.id == subgraph)
+                    .ok_or_else(|| format!("no subgraph `{subgraph}`"))?;
                 if !greeble_graph::validate::is_identifier(&name) || sub.params.iter().any(|p| p.name == name) {
                     return Err(format!("`{name}` cannot name a new parameter (taken, or not letters, digits and _)"));
                 }
@@ -451,7 +532,8 @@ impl Editor {
 
     /// Replaces the document (undoably) and re-validates it.
     pub fn replace(&mut self, document: Document, label: &str) {
-        self.apply(Edit::Replace { document: Box::new(document), label: label.to_owned() }).expect("replacing is never refused");
+        self.apply(Edit::Replace { document: Box::new(document), label: label.to_owned() })
+            .expect("replacing is never refused");
     }
 
     pub fn save_json(&self) -> String {
@@ -460,12 +542,20 @@ impl Editor {
 
     /// The last evaluated instances as a GLB (instanced layout).
     pub fn export_glb(&self) -> Result<Vec<u8>, String> {
-        let snapshot = self.snapshot.as_ref().filter(|s| s.revision == self.eval_revision).ok_or("the document changed since it was last evaluated")?;
+        let snapshot = self
+            .snapshot
+            .as_ref()
+            .filter(|s| s.revision == self.eval_revision)
+            .ok_or("the document changed since it was last evaluated")?;
         if self.problems.iter().any(Problem::is_error) {
             return Err("the document has errors; fix them before exporting".into());
         }
         let names: Vec<String> = snapshot.origins.iter().map(ToString::to_string).collect();
-        let scene = greeble_gltf::Scene { name: &self.document.name, instances: &snapshot.evaluation.instances, origin_names: &names };
+        let scene = greeble_gltf::Scene {
+            name: &self.document.name,
+            instances: &snapshot.evaluation.instances,
+            origin_names: &names,
+        };
         let mut bytes = Vec::new();
         greeble_gltf::gltf::write_glb(&scene, &Default::default(), &mut bytes).map_err(|e| e.to_string())?;
         Ok(bytes)
@@ -584,7 +674,10 @@ fn scoped<'d>(next: &'d mut Document, scope: &Option<String>) -> Result<&'d mut 
 /// as badges instead).
 fn refuses(problem: &Problem) -> bool {
     let m = &problem.message;
-    m.contains("cycle") || m.contains("cannot be wired") || m.contains("nothing can be wired into") || m.contains("wired to itself")
+    m.contains("cycle")
+        || m.contains("cannot be wired")
+        || m.contains("nothing can be wired into")
+        || m.contains("wired to itself")
 }
 
 /// The kinds of node the add menu offers.
@@ -599,7 +692,8 @@ pub enum Template {
 }
 
 impl Template {
-    pub const ALL: [Template; 6] = [Template::Cube, Template::Cylinder, Template::Sphere, Template::Values, Template::Random, Template::Done];
+    pub const ALL: [Template; 6] =
+        [Template::Cube, Template::Cylinder, Template::Sphere, Template::Values, Template::Random, Template::Done];
 
     pub fn label(self) -> &'static str {
         match self {
@@ -625,7 +719,13 @@ impl Template {
                 d.scale = greeble_graph::Vec3Param::splat(0.3);
                 (shape.name(), NodeKind::Detail(d))
             }
-            Template::Values => ("values", NodeKind::Values(ValuesNode { variable: "v".into(), values: ValueList::List(vec![0.0.into(), 0.5.into()]) })),
+            Template::Values => (
+                "values",
+                NodeKind::Values(ValuesNode {
+                    variable: "v".into(),
+                    values: ValueList::List(vec![0.0.into(), 0.5.into()]),
+                }),
+            ),
             Template::Random => ("random", NodeKind::Random(RandomNode::default())),
             Template::Done => ("done", NodeKind::Done),
         };

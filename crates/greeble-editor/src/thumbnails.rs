@@ -51,7 +51,13 @@ pub struct Thumbnails {
 impl Thumbnails {
     /// The thumbnail of each subgraph of `doc` (at `revision`) that has one;
     /// draws at most one, once the library has settled.
-    pub fn update(&mut self, render_state: &egui_wgpu::RenderState, doc: &Document, revision: u64, now_ms: f64) -> HashMap<String, egui::TextureId> {
+    pub fn update(
+        &mut self,
+        render_state: &egui_wgpu::RenderState,
+        doc: &Document,
+        revision: u64,
+        now_ms: f64,
+    ) -> HashMap<String, egui::TextureId> {
         if self.seen.is_none_or(|(r, _)| r != revision) {
             self.seen = Some((revision, now_ms));
             let library = (doc.subgraphs.clone(), doc.settings.clone());
@@ -81,11 +87,17 @@ impl Thumbnails {
 
     fn draw(&mut self, render_state: &egui_wgpu::RenderState, doc: &Document, subgraph: &str) {
         let (device, queue) = (&render_state.device, &render_state.queue);
-        let renderer = self.renderer.get_or_insert_with(|| Renderer::new(device, TargetFormat { color: COLOR, depth: DEPTH, samples: 1 }));
+        let renderer = self
+            .renderer
+            .get_or_insert_with(|| Renderer::new(device, TargetFormat { color: COLOR, depth: DEPTH, samples: 1 }));
         let depth = self.depth.get_or_insert_with(|| texture(device, DEPTH).create_view(&Default::default()));
         let thumbnail = self.thumbnails.entry(subgraph.to_owned()).or_insert_with(|| {
             let texture = texture(device, COLOR);
-            let id = render_state.renderer.write().register_native_texture(device, &texture.create_view(&Default::default()), wgpu::FilterMode::Linear);
+            let id = render_state.renderer.write().register_native_texture(
+                device,
+                &texture.create_view(&Default::default()),
+                wgpu::FilterMode::Linear,
+            );
             Thumbnail { texture, id, fresh: false }
         });
         thumbnail.fresh = true;

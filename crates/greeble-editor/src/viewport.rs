@@ -15,7 +15,10 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
 
 /// Creates the renderer in egui's callback resources (once, at start-up).
 pub fn install(render_state: &egui_wgpu::RenderState) {
-    let renderer = Renderer::new(&render_state.device, TargetFormat { color: render_state.target_format, depth: DEPTH_FORMAT, samples: 1 });
+    let renderer = Renderer::new(
+        &render_state.device,
+        TargetFormat { color: render_state.target_format, depth: DEPTH_FORMAT, samples: 1 },
+    );
     render_state.renderer.write().callback_resources.insert(Resources { renderer, uploaded: None });
 }
 
@@ -40,7 +43,13 @@ type HoverKey = (egui::Pos2, OrbitCamera, Option<u64>);
 
 impl Default for Viewport {
     fn default() -> Self {
-        Viewport { camera: OrbitCamera::default(), style: ViewStyle::default(), frame_next: true, framed_generation: None, hovered: None }
+        Viewport {
+            camera: OrbitCamera::default(),
+            style: ViewStyle::default(),
+            frame_next: true,
+            framed_generation: None,
+            hovered: None,
+        }
     }
 }
 
@@ -72,7 +81,12 @@ impl CallbackTrait for Paint {
         Vec::new()
     }
 
-    fn paint(&self, _info: egui::PaintCallbackInfo, pass: &mut wgpu::RenderPass<'static>, resources: &CallbackResources) {
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        pass: &mut wgpu::RenderPass<'static>,
+        resources: &CallbackResources,
+    ) {
         if let Some(res) = resources.get::<Resources>() {
             res.renderer.paint(pass);
         }
@@ -90,16 +104,25 @@ pub fn limits_notice(ui: &mut Ui, editor: &mut crate::state::Editor) {
     egui::Frame::popup(ui.style()).show(ui, |ui| {
         ui.colored_label(
             egui::Color32::from_rgb(240, 170, 60),
-            format!("⚠ Truncated: the budget of {} instances stopped the evaluation; what is drawn is incomplete.", report.instances),
+            format!(
+                "⚠ Truncated: the budget of {} instances stopped the evaluation; what is drawn is incomplete.",
+                report.instances
+            ),
         );
         ui.horizontal(|ui| {
             let budget = settings.budget.saturating_mul(2).min(greeble_graph::MAX_BUDGET);
             if budget > settings.budget && ui.button(format!("raise the budget to {budget}")).clicked() {
-                editor.apply_or_report(crate::state::Edit::SetSettings(greeble_graph::Settings { budget, ..settings.clone() }));
+                editor.apply_or_report(crate::state::Edit::SetSettings(greeble_graph::Settings {
+                    budget,
+                    ..settings.clone()
+                }));
             }
             let depth = settings.max_depth.saturating_mul(2).min(greeble::eval::MAX_DEPTH_LIMIT);
             if depth > settings.max_depth && ui.button(format!("raise the depth limit to {depth}")).clicked() {
-                editor.apply_or_report(crate::state::Edit::SetSettings(greeble_graph::Settings { max_depth: depth, ..settings.clone() }));
+                editor.apply_or_report(crate::state::Edit::SetSettings(greeble_graph::Settings {
+                    max_depth: depth,
+                    ..settings.clone()
+                }));
             }
         });
     });
@@ -123,7 +146,8 @@ impl Viewport {
         let bounds = evaluation.instances.bounds()?;
         let radius = bounds.extent().length().max(1e-3);
         let inverse = self.camera.view_projection(rect.width() / rect.height().max(1.0), radius).inverse();
-        let ndc = glam::vec2((at.x - rect.min.x) / rect.width() * 2.0 - 1.0, 1.0 - (at.y - rect.min.y) / rect.height() * 2.0);
+        let ndc =
+            glam::vec2((at.x - rect.min.x) / rect.width() * 2.0 - 1.0, 1.0 - (at.y - rect.min.y) / rect.height() * 2.0);
         // From the eye, not the near plane: the renderer's near plane depends on
         // its own scene radius, and nothing in front of the eye is hidden anyway.
         let eye = self.camera.eye();
@@ -173,7 +197,10 @@ impl Viewport {
         let shift = ui.input(|i| i.modifiers.shift);
         if response.dragged_by(egui::PointerButton::Primary) && !shift {
             self.camera.orbit(glam::vec2(delta.x, delta.y), rect.height());
-        } else if response.dragged_by(egui::PointerButton::Secondary) || response.dragged_by(egui::PointerButton::Middle) || (response.dragged_by(egui::PointerButton::Primary) && shift) {
+        } else if response.dragged_by(egui::PointerButton::Secondary)
+            || response.dragged_by(egui::PointerButton::Middle)
+            || (response.dragged_by(egui::PointerButton::Primary) && shift)
+        {
             self.camera.pan(glam::vec2(delta.x, delta.y), rect.height());
         }
         if response.hovered() {

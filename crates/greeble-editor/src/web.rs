@@ -56,7 +56,12 @@ pub fn tab_ids() -> (Option<String>, String) {
 /// The page's URL without its fragment, to put a share link's fragment on.
 pub fn page_url() -> String {
     let Some(location) = web_sys::window().map(|w| w.location()) else { return String::new() };
-    format!("{}{}{}", location.origin().unwrap_or_default(), location.pathname().unwrap_or_default(), location.search().unwrap_or_default())
+    format!(
+        "{}{}{}",
+        location.origin().unwrap_or_default(),
+        location.pathname().unwrap_or_default(),
+        location.search().unwrap_or_default()
+    )
 }
 
 /// Takes the URL fragment (without `#`), if any, and removes it from the address bar.
@@ -125,8 +130,12 @@ impl EvalWorker {
         let (inbox, failure, repaint) = (answers.clone(), failed.clone(), ctx.clone());
         let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |event: web_sys::MessageEvent| {
             let data = event.data();
-            let revision = js_sys::Reflect::get(&data, &"revision".into()).ok().and_then(|v| v.as_f64()).unwrap_or(0.0) as u64;
-            match js_sys::Reflect::get(&data, &"bytes".into()).ok().and_then(|b| b.dyn_into::<js_sys::Uint8Array>().ok()) {
+            let revision =
+                js_sys::Reflect::get(&data, &"revision".into()).ok().and_then(|v| v.as_f64()).unwrap_or(0.0) as u64;
+            match js_sys::Reflect::get(&data, &"bytes".into())
+                .ok()
+                .and_then(|b| b.dyn_into::<js_sys::Uint8Array>().ok())
+            {
                 Some(bytes) => inbox.borrow_mut().push((revision, bytes.to_vec())),
                 None => {
                     let error = js_sys::Reflect::get(&data, &"error".into()).ok().and_then(|e| e.as_string());
@@ -139,7 +148,8 @@ impl EvalWorker {
         on_message.forget();
         let (flag, repaint) = (failed.clone(), ctx.clone());
         let on_error = Closure::<dyn FnMut(web_sys::Event)>::new(move |event: web_sys::Event| {
-            let message = event.dyn_ref::<web_sys::ErrorEvent>().map_or_else(|| "it could not start".to_owned(), |e| e.message());
+            let message =
+                event.dyn_ref::<web_sys::ErrorEvent>().map_or_else(|| "it could not start".to_owned(), |e| e.message());
             *flag.borrow_mut() = Some(message);
             repaint.request_repaint();
         });

@@ -6,7 +6,8 @@ use greeble_editor::state::{Edit, Editor, Template};
 use greeble_graph::{Document, NodeKind, Num, SelectionParam};
 
 fn editor() -> Editor {
-    let mut e = Editor::new(Document::from_json(EXAMPLES.iter().find(|(n, _)| *n == "paper-fig3.json").unwrap().1).unwrap());
+    let mut e =
+        Editor::new(Document::from_json(EXAMPLES.iter().find(|(n, _)| *n == "paper-fig3.json").unwrap().1).unwrap());
     e.evaluate_if_stale(|| 0.0);
     e
 }
@@ -18,7 +19,11 @@ fn count(e: &Editor) -> usize {
 #[test]
 fn every_example_is_built_in() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/examples");
-    let mut on_disk: Vec<String> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).filter(|n| n.ends_with(".json")).collect();
+    let mut on_disk: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.ends_with(".json"))
+        .collect();
     let mut built_in: Vec<String> = EXAMPLES.iter().map(|(n, _)| n.to_string()).collect();
     on_disk.sort();
     built_in.sort();
@@ -49,7 +54,9 @@ fn adding_and_wiring_a_node_changes_the_instances() {
 #[test]
 fn editing_a_parameter_changes_the_instances() {
     let mut e = editor();
-    let Some(NodeKind::Detail(mut d)) = e.document().graph.node("cube-segment").map(|n| n.kind.clone()) else { panic!() };
+    let Some(NodeKind::Detail(mut d)) = e.document().graph.node("cube-segment").map(|n| n.kind.clone()) else {
+        panic!()
+    };
     d.selection = SelectionParam::CylinderLoop { n: Num::Const(9.0), h: d.selection_h() };
     e.apply(Edit::SetKind { id: "cube-segment".into(), kind: NodeKind::Detail(d) }).unwrap();
     e.evaluate_if_stale(|| 0.0);
@@ -115,7 +122,9 @@ fn malformed_or_newer_files_leave_the_document_alone() {
 #[test]
 fn a_broken_document_keeps_the_last_good_instances() {
     let mut e = editor();
-    let Some(NodeKind::Detail(mut d)) = e.document().graph.node("cube-segment").map(|n| n.kind.clone()) else { panic!() };
+    let Some(NodeKind::Detail(mut d)) = e.document().graph.node("cube-segment").map(|n| n.kind.clone()) else {
+        panic!()
+    };
     d.scale = greeble_graph::Vec3Param::Uniform(Num::Expr(greeble_graph::Expr::parse("nope * 2").unwrap()));
     e.apply(Edit::SetKind { id: "cube-segment".into(), kind: NodeKind::Detail(d) }).unwrap();
     e.evaluate_if_stale(|| 0.0);

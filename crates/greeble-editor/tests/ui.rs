@@ -3,8 +3,8 @@
 //! document checked afterwards.
 
 use eframe::egui;
-use egui_kittest::Harness;
 use eframe::egui::accesskit::Role;
+use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use greeble_editor::examples::EXAMPLES;
 use greeble_editor::graph_view::GraphView;
@@ -18,7 +18,9 @@ fn editor(name: &str) -> Editor {
 #[test]
 fn a_node_is_added_through_the_searchable_menu() {
     let state = (GraphView::default(), editor("paper-fig3.json"));
-    let mut harness = Harness::builder().with_size(egui::vec2(800.0, 600.0)).build_ui_state(|ui, (graph, editor): &mut (GraphView, Editor)| graph.show(ui, editor), state);
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(800.0, 600.0))
+        .build_ui_state(|ui, (graph, editor): &mut (GraphView, Editor)| graph.show(ui, editor), state);
     harness.run_steps(2);
     harness.hover_at(egui::pos2(400.0, 500.0));
     harness.run_steps(1);
@@ -39,7 +41,9 @@ fn a_node_is_added_through_the_searchable_menu() {
 fn typing_a_name_in_the_properties_changes_the_document() {
     let mut e = editor("paper-fig3.json");
     e.selected = Some("cube-segment".into());
-    let mut harness = Harness::builder().with_size(egui::vec2(400.0, 700.0)).build_ui_state(|ui, editor: &mut Editor| greeble_editor::properties::show(ui, editor), e);
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(400.0, 700.0))
+        .build_ui_state(|ui, editor: &mut Editor| greeble_editor::properties::show(ui, editor), e);
     harness.run_steps(1);
     let field = harness.get_all_by_role(Role::TextInput).next().expect("the name field");
     field.focus();
@@ -75,7 +79,9 @@ fn a_truncated_result_offers_to_raise_the_budget() {
     e.apply(greeble_editor::state::Edit::SetSettings(settings)).unwrap();
     e.evaluate_if_stale(|| 0.0);
     assert!(e.snapshot().unwrap().evaluation.report.truncated);
-    let mut harness = Harness::builder().with_size(egui::vec2(700.0, 200.0)).build_ui_state(|ui, editor: &mut Editor| greeble_editor::viewport::limits_notice(ui, editor), e);
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(700.0, 200.0))
+        .build_ui_state(|ui, editor: &mut Editor| greeble_editor::viewport::limits_notice(ui, editor), e);
     harness.run_steps(1);
     harness.get_by_label("raise the budget to 10").click();
     harness.run_steps(1);

@@ -159,7 +159,9 @@ fn pasting_text_that_is_not_a_fragment_is_refused() {
     let err = e.apply(Edit::Paste { text: "hello, world".into(), offset: [0.0, 0.0] }).unwrap_err();
     assert!(err.contains("not hold Greeble nodes"), "{err}");
     assert_eq!(e.save_json(), before);
-    let fragment = greeble_graph::refactor::copy_fragment(e.document(), e.graph(), &["segment".into(), "cube-segment".into()]).unwrap();
+    let fragment =
+        greeble_graph::refactor::copy_fragment(e.document(), e.graph(), &["segment".into(), "cube-segment".into()])
+            .unwrap();
     e.apply(Edit::Paste { text: fragment, offset: [0.0, 200.0] }).unwrap();
     e.apply(Edit::Connect { from: "trunk".into(), to: "segment-2".into() }).unwrap();
     assert_eq!(count(&mut e), 25);

@@ -26,7 +26,9 @@ fn main() {
     let start = Instant::now();
     let summary = match format {
         "glb" => Some(write_glb(&scene, &Options::default(), file).expect("written")),
-        "glb-nodes" => Some(write_glb(&scene, &Options { layout: Layout::Nodes, ..Options::default() }, file).expect("written")),
+        "glb-nodes" => {
+            Some(write_glb(&scene, &Options { layout: Layout::Nodes, ..Options::default() }, file).expect("written"))
+        }
         "maya" => {
             greeble_gltf::maya::write_script(&scene, file).expect("written");
             None

@@ -26,7 +26,9 @@ impl Decomposed {
     /// The matrix this stands for.
     pub fn to_mat4(&self) -> Mat4 {
         match *self {
-            Decomposed::Trs { translation, rotation, scale } => Mat4::from_scale_rotation_translation(scale, rotation, translation),
+            Decomposed::Trs { translation, rotation, scale } => {
+                Mat4::from_scale_rotation_translation(scale, rotation, translation)
+            }
             Decomposed::Sheared { translation, rotation, scale, pre_rotation } => {
                 Mat4::from_scale_rotation_translation(scale, rotation, translation) * Mat4::from_quat(pre_rotation)
             }
@@ -37,9 +39,14 @@ impl Decomposed {
 /// Decomposes an affine matrix (last row 0, 0, 0, 1).
 pub fn decompose(m: &Mat4) -> Decomposed {
     let translation = m.w_axis.truncate();
-    let a = DMat3::from_cols(m.x_axis.truncate().as_dvec3(), m.y_axis.truncate().as_dvec3(), m.z_axis.truncate().as_dvec3());
+    let a = DMat3::from_cols(
+        m.x_axis.truncate().as_dvec3(),
+        m.y_axis.truncate().as_dvec3(),
+        m.z_axis.truncate().as_dvec3(),
+    );
     let cols = [a.x_axis, a.y_axis, a.z_axis];
-    let orthogonal = (0..3).all(|i| ((i + 1)..3).all(|j| cols[i].dot(cols[j]).abs() <= ORTHOGONAL * cols[i].length() * cols[j].length()));
+    let orthogonal = (0..3)
+        .all(|i| ((i + 1)..3).all(|j| cols[i].dot(cols[j]).abs() <= ORTHOGONAL * cols[i].length() * cols[j].length()));
     if orthogonal {
         let (scale, rotation, _) = m.to_scale_rotation_translation();
         return Decomposed::Trs { translation, rotation: rotation.normalize(), scale };
@@ -86,7 +93,13 @@ fn svd(a: DMat3) -> (DMat3, DVec3, DMat3) {
 fn canonical_right_rotation(values: DVec3, v: DMat3) -> DMat3 {
     let same = |a: f64, b: f64| (a - b).abs() <= 2e-4 * a.abs().max(b.abs());
     let signed = |c: DVec3| {
-        let largest = if c.x.abs() >= c.y.abs() && c.x.abs() >= c.z.abs() { c.x } else if c.y.abs() >= c.z.abs() { c.y } else { c.z };
+        let largest = if c.x.abs() >= c.y.abs() && c.x.abs() >= c.z.abs() {
+            c.x
+        } else if c.y.abs() >= c.z.abs() {
+            c.y
+        } else {
+            c.z
+        };
         if largest < 0.0 { -c } else { c }
     };
     let basis_around = |unique: DVec3| {
@@ -173,7 +186,8 @@ mod tests {
 
     #[test]
     fn trs_matrices_stay_trs() {
-        let m = Mat4::from_scale_rotation_translation(vec3(0.2, 0.4, 0.2), Quat::from_rotation_y(0.7), vec3(1.0, 2.0, 3.0));
+        let m =
+            Mat4::from_scale_rotation_translation(vec3(0.2, 0.4, 0.2), Quat::from_rotation_y(0.7), vec3(1.0, 2.0, 3.0));
         assert!(matches!(assert_round_trip(m), Decomposed::Trs { .. }));
         let mirrored = Mat4::from_scale(vec3(-1.0, 2.0, 1.0));
         assert!(matches!(assert_round_trip(mirrored), Decomposed::Trs { .. }));
@@ -182,11 +196,14 @@ mod tests {
     #[test]
     fn shear_is_exact_as_trs_times_a_pre_rotation() {
         // Non-uniform scale, then a rotation inside it: the paper's Fig. 2 case.
-        let m = Mat4::from_scale(vec3(0.2, 0.4, 0.2)) * Mat4::from_rotation_z(0.785) * Mat4::from_scale(Vec3::splat(0.3));
+        let m =
+            Mat4::from_scale(vec3(0.2, 0.4, 0.2)) * Mat4::from_rotation_z(0.785) * Mat4::from_scale(Vec3::splat(0.3));
         let d = assert_round_trip(Mat4::from_translation(vec3(1.0, -2.0, 0.5)) * Mat4::from_rotation_x(1.1) * m);
         assert!(matches!(d, Decomposed::Sheared { .. }));
         // A strong stretch, a mirror, and a rank-deficient matrix.
-        assert_round_trip(Mat4::from_scale(vec3(30.0, 1.0, 0.1)) * Mat4::from_rotation_x(0.3) * Mat4::from_rotation_y(1.2));
+        assert_round_trip(
+            Mat4::from_scale(vec3(30.0, 1.0, 0.1)) * Mat4::from_rotation_x(0.3) * Mat4::from_rotation_y(1.2),
+        );
         assert_round_trip(Mat4::from_scale(vec3(-0.5, 1.0, 2.0)) * Mat4::from_rotation_z(0.4));
         let flat = Mat4::from_scale(vec3(1.0, 0.0, 2.0)) * Mat4::from_rotation_z(0.4);
         assert_round_trip(flat);

@@ -90,7 +90,8 @@ pub fn write_glb(scene: &Scene, options: &Options, mut out: impl Write) -> io::R
     let json_padded = json_len.div_ceil(4) * 4;
     let bin_padded = plan.bin_len.div_ceil(4) * 4;
     let total = 12 + 8 + json_padded + if plan.bin_len > 0 { 8 + bin_padded } else { 0 };
-    let total = u32::try_from(total).map_err(|_| io::Error::other("the export exceeds the 4 GiB limit of a GLB file; use the .gltf format"))?;
+    let total = u32::try_from(total)
+        .map_err(|_| io::Error::other("the export exceeds the 4 GiB limit of a GLB file; use the .gltf format"))?;
     out.write_all(b"glTF")?;
     out.write_all(&2u32.to_le_bytes())?;
     out.write_all(&total.to_le_bytes())?;
@@ -109,7 +110,13 @@ pub fn write_glb(scene: &Scene, options: &Options, mut out: impl Write) -> io::R
 }
 
 /// Writes a `.gltf` JSON file whose buffer is the file `bin_uri` (written to `bin`).
-pub fn write_gltf(scene: &Scene, options: &Options, mut json_out: impl Write, mut bin: impl Write, bin_uri: &str) -> io::Result<Summary> {
+pub fn write_gltf(
+    scene: &Scene,
+    options: &Options,
+    mut json_out: impl Write,
+    mut bin: impl Write,
+    bin_uri: &str,
+) -> io::Result<Summary> {
     let plan = Plan::new(scene, options);
     let root = plan.root(Some(bin_uri));
     let mut counter = Counter(0);
@@ -259,9 +266,10 @@ impl<'a> Plan<'a> {
     }
 
     fn geometry(&mut self, shape: Shape, pre_rotation: Option<Quat>) -> usize {
-        let found = self.geometries.iter().position(|g| {
-            g.shape == shape && g.pre_rotation.map(turn_key) == pre_rotation.map(turn_key)
-        });
+        let found = self
+            .geometries
+            .iter()
+            .position(|g| g.shape == shape && g.pre_rotation.map(turn_key) == pre_rotation.map(turn_key));
         if let Some(i) = found {
             return i;
         }
@@ -408,7 +416,10 @@ impl<'a> Plan<'a> {
     /// (translation, rotation, scale) accessors of each instance group.
     fn root(&self, bin_uri: Option<&str>) -> Document {
         let mut root = json::Root {
-            asset: json::Asset { generator: Some(format!("Greeble {}", env!("CARGO_PKG_VERSION"))), ..Default::default() },
+            asset: json::Asset {
+                generator: Some(format!("Greeble {}", env!("CARGO_PKG_VERSION"))),
+                ..Default::default()
+            },
             ..Default::default()
         };
         if self.bin_len > 0 {
@@ -436,11 +447,42 @@ impl<'a> Plan<'a> {
             let [positions, normals, indices] = g.offsets;
             let v = g.mesh.vertex_count() as u64;
             let (min, max) = bounds(&g.mesh.positions);
-            let pos = add_accessor(&mut root, positions, 12 * v, Some(json::buffer::Target::ArrayBuffer), v, json::accessor::Type::Vec3, json::accessor::ComponentType::F32, Some((min, max)));
-            let nrm = add_accessor(&mut root, normals, 12 * v, Some(json::buffer::Target::ArrayBuffer), v, json::accessor::Type::Vec3, json::accessor::ComponentType::F32, None);
+            let pos = add_accessor(
+                &mut root,
+                positions,
+                12 * v,
+                Some(json::buffer::Target::ArrayBuffer),
+                v,
+                json::accessor::Type::Vec3,
+                json::accessor::ComponentType::F32,
+                Some((min, max)),
+            );
+            let nrm = add_accessor(
+                &mut root,
+                normals,
+                12 * v,
+                Some(json::buffer::Target::ArrayBuffer),
+                v,
+                json::accessor::Type::Vec3,
+                json::accessor::ComponentType::F32,
+                None,
+            );
             let index_count = g.mesh.indices.len() as u64;
-            let (component, size) = if g.wide_indices { (json::accessor::ComponentType::U32, 4) } else { (json::accessor::ComponentType::U16, 2) };
-            let idx = add_accessor(&mut root, indices, size * index_count, Some(json::buffer::Target::ElementArrayBuffer), index_count, json::accessor::Type::Scalar, component, None);
+            let (component, size) = if g.wide_indices {
+                (json::accessor::ComponentType::U32, 4)
+            } else {
+                (json::accessor::ComponentType::U16, 2)
+            };
+            let idx = add_accessor(
+                &mut root,
+                indices,
+                size * index_count,
+                Some(json::buffer::Target::ElementArrayBuffer),
+                index_count,
+                json::accessor::Type::Scalar,
+                component,
+                None,
+            );
             geometry_accessors.push((pos, nrm, idx));
         }
         for &(geometry, material) in &self.meshes {
@@ -474,15 +516,47 @@ impl<'a> Plan<'a> {
         let mut group_accessors = Vec::with_capacity(self.groups.len());
         for group in &self.groups {
             let n = group.members.len() as u64;
-            let t = add_accessor(&mut root, group.offset, 12 * n, None, n, json::accessor::Type::Vec3, json::accessor::ComponentType::F32, None);
-            let r = add_accessor(&mut root, group.offset + 12 * n, 16 * n, None, n, json::accessor::Type::Vec4, json::accessor::ComponentType::F32, None);
-            let s = add_accessor(&mut root, group.offset + 28 * n, 12 * n, None, n, json::accessor::Type::Vec3, json::accessor::ComponentType::F32, None);
+            let t = add_accessor(
+                &mut root,
+                group.offset,
+                12 * n,
+                None,
+                n,
+                json::accessor::Type::Vec3,
+                json::accessor::ComponentType::F32,
+                None,
+            );
+            let r = add_accessor(
+                &mut root,
+                group.offset + 12 * n,
+                16 * n,
+                None,
+                n,
+                json::accessor::Type::Vec4,
+                json::accessor::ComponentType::F32,
+                None,
+            );
+            let s = add_accessor(
+                &mut root,
+                group.offset + 28 * n,
+                12 * n,
+                None,
+                n,
+                json::accessor::Type::Vec3,
+                json::accessor::ComponentType::F32,
+                None,
+            );
             group_accessors.push([t, r, s].map(|a| a.value() as u32));
         }
         if !self.groups.is_empty() {
             root.extensions_used.push(INSTANCING.into());
         }
-        root.scenes.push(json::Scene { extensions: None, extras: None, name: Some(self.scene.name.to_owned()), nodes: vec![json::Index::new(0)] });
+        root.scenes.push(json::Scene {
+            extensions: None,
+            extras: None,
+            name: Some(self.scene.name.to_owned()),
+            nodes: vec![json::Index::new(0)],
+        });
         root.scene = Some(json::Index::new(0));
         Document { root, group_accessors }
     }
@@ -622,7 +696,11 @@ impl<W: Write> NodeWriter<'_, '_, W> {
         let depth_groups: Vec<u32> = match plan.options.layout {
             Layout::Instanced => Vec::new(),
             Layout::Nodes => {
-                let mut depths: Vec<u32> = plan.node_placements.iter().map(|&(s, i)| scene.instances.batch(s).info()[i as usize].depth).collect();
+                let mut depths: Vec<u32> = plan
+                    .node_placements
+                    .iter()
+                    .map(|&(s, i)| scene.instances.batch(s).info()[i as usize].depth)
+                    .collect();
                 depths.sort_unstable();
                 depths.dedup();
                 depths
@@ -632,11 +710,14 @@ impl<W: Write> NodeWriter<'_, '_, W> {
         let header = 1 + plan.groups.len() + depth_groups.len();
         let placement_index: Vec<u32> = {
             let mut next = header as u32;
-            plan.node_sheared.iter().map(|&sheared| {
-                let here = next;
-                next += 1 + sheared as u32;
-                here
-            }).collect()
+            plan.node_sheared
+                .iter()
+                .map(|&sheared| {
+                    let here = next;
+                    next += 1 + sheared as u32;
+                    here
+                })
+                .collect()
         };
         let root_children: Vec<u32> = match plan.options.layout {
             // Placements that could not be instanced hang directly under the root.
@@ -661,7 +742,9 @@ impl<W: Write> NodeWriter<'_, '_, W> {
             let mut others = serde_json::Map::new();
             others.insert(INSTANCING.into(), json!({ "attributes": { "TRANSLATION": t, "ROTATION": r, "SCALE": s } }));
             node.extensions = Some(json::extensions::scene::Node { others });
-            node.extras = extras(json!({ "greeble_node": origin, "shape": group.shape.name(), "instances": group.members.len() }));
+            node.extras = extras(
+                json!({ "greeble_node": origin, "shape": group.shape.name(), "instances": group.members.len() }),
+            );
             self.node(&node)?;
         }
         for &depth in &depth_groups {
@@ -684,10 +767,16 @@ impl<W: Write> NodeWriter<'_, '_, W> {
             let mesh = plan
                 .meshes
                 .iter()
-                .position(|&(g, m)| plan.geometries[g].shape == shape && plan.geometries[g].pre_rotation.is_none() && plan.materials[m] == plan.material_key(shape, info.depth))
+                .position(|&(g, m)| {
+                    plan.geometries[g].shape == shape
+                        && plan.geometries[g].pre_rotation.is_none()
+                        && plan.materials[m] == plan.material_key(shape, info.depth)
+                })
                 .expect("planned") as u32;
             let mut node = named_node(format!("{origin} #{sequence}"));
-            node.extras = extras(json!({ "greeble_node": origin, "shape": shape.name(), "depth": info.depth, "index": sequence }));
+            node.extras = extras(
+                json!({ "greeble_node": origin, "shape": shape.name(), "depth": info.depth, "index": sequence }),
+            );
             match decompose(&batch.transforms()[i as usize]) {
                 Decomposed::Trs { translation, rotation, scale } => {
                     set_trs(&mut node, translation, rotation, scale);

@@ -18,7 +18,11 @@ fn example(file: &str) -> Example {
     let path = format!("{}/../../assets/examples/{file}", env!("CARGO_MANIFEST_DIR"));
     let doc = greeble_graph::Document::from_json(&std::fs::read_to_string(path).unwrap()).unwrap();
     let compiled = doc.compile().unwrap();
-    Example { name: doc.name.clone(), out: compiled.evaluate(), origins: compiled.origins.iter().map(ToString::to_string).collect() }
+    Example {
+        name: doc.name.clone(),
+        out: compiled.evaluate(),
+        origins: compiled.origins.iter().map(ToString::to_string).collect(),
+    }
 }
 
 impl Example {
@@ -69,8 +73,19 @@ impl Glb {
     }
 
     fn node_local(&self, node: &Value) -> Mat4 {
-        let v3 = |k: &str, d: Vec3| node.get(k).map_or(d, |v| Vec3::new(v[0].as_f64().unwrap() as f32, v[1].as_f64().unwrap() as f32, v[2].as_f64().unwrap() as f32));
-        let r = node.get("rotation").map_or(Quat::IDENTITY, |v| Quat::from_xyzw(v[0].as_f64().unwrap() as f32, v[1].as_f64().unwrap() as f32, v[2].as_f64().unwrap() as f32, v[3].as_f64().unwrap() as f32));
+        let v3 = |k: &str, d: Vec3| {
+            node.get(k).map_or(d, |v| {
+                Vec3::new(v[0].as_f64().unwrap() as f32, v[1].as_f64().unwrap() as f32, v[2].as_f64().unwrap() as f32)
+            })
+        };
+        let r = node.get("rotation").map_or(Quat::IDENTITY, |v| {
+            Quat::from_xyzw(
+                v[0].as_f64().unwrap() as f32,
+                v[1].as_f64().unwrap() as f32,
+                v[2].as_f64().unwrap() as f32,
+                v[3].as_f64().unwrap() as f32,
+            )
+        });
         assert!(node.get("matrix").is_none(), "Greeble writes TRS nodes only");
         Mat4::from_scale_rotation_translation(v3("scale", Vec3::ONE), r, v3("translation", Vec3::ZERO))
     }
@@ -79,7 +94,12 @@ impl Glb {
     fn placements(&self) -> Vec<(Mat4, usize, Value)> {
         let mut out = Vec::new();
         let nodes = self.json["nodes"].as_array().unwrap();
-        let mut stack: Vec<(usize, Mat4)> = self.json["scenes"][0]["nodes"].as_array().unwrap().iter().map(|n| (n.as_u64().unwrap() as usize, Mat4::IDENTITY)).collect();
+        let mut stack: Vec<(usize, Mat4)> = self.json["scenes"][0]["nodes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|n| (n.as_u64().unwrap() as usize, Mat4::IDENTITY))
+            .collect();
         while let Some((i, parent)) = stack.pop() {
             let node = &nodes[i];
             let world = parent * self.node_local(node);
@@ -92,7 +112,11 @@ impl Glb {
                         for k in 0..t.len() / 3 {
                             let q = Quat::from_slice(&r[4 * k..4 * k + 4]);
                             assert!((q.length() - 1.0).abs() < 1e-5, "unit rotations");
-                            let trs = Mat4::from_scale_rotation_translation(Vec3::from_slice(&s[3 * k..]), q, Vec3::from_slice(&t[3 * k..]));
+                            let trs = Mat4::from_scale_rotation_translation(
+                                Vec3::from_slice(&s[3 * k..]),
+                                q,
+                                Vec3::from_slice(&t[3 * k..]),
+                            );
                             out.push((world * trs, mesh as usize, node.clone()));
                         }
                     }
@@ -168,7 +192,13 @@ fn node_exports_place_every_vertex_where_the_core_does() {
         let glb = export(&ex, &Options { layout: Layout::Nodes, ..Options::default() });
         assert_geometry_matches(&ex, &glb);
         // Grouped by depth under the root, like the paper's Maya output.
-        let names: Vec<&str> = glb.json["nodes"].as_array().unwrap().iter().filter_map(|n| n["name"].as_str()).filter(|n| n.starts_with("depth ")).collect();
+        let names: Vec<&str> = glb.json["nodes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter_map(|n| n["name"].as_str())
+            .filter(|n| n.starts_with("depth "))
+            .collect();
         assert_eq!(names.len(), ex.out.instances.count_by_depth().len());
     }
 }
@@ -193,16 +223,23 @@ fn names_and_extras_trace_back_to_graph_nodes() {
     assert_eq!(rivets["extras"]["greeble_node"], "rivets");
     assert_eq!(rivets["extras"]["instances"], 48);
     let nodes_layout = export(&ex, &Options { layout: Layout::Nodes, ..Options::default() });
-    let placed: Vec<&Value> = nodes_layout.json["nodes"].as_array().unwrap().iter().filter(|n| n["extras"]["index"].is_u64()).collect();
+    let placed: Vec<&Value> =
+        nodes_layout.json["nodes"].as_array().unwrap().iter().filter(|n| n["extras"]["index"].is_u64()).collect();
     assert_eq!(placed.len(), 129);
-    assert!(placed.iter().any(|n| n["name"].as_str().unwrap().starts_with("rivets #") && n["extras"]["greeble_node"] == "rivets"));
+    assert!(
+        placed
+            .iter()
+            .any(|n| n["name"].as_str().unwrap().starts_with("rivets #") && n["extras"]["greeble_node"] == "rivets")
+    );
 }
 
 #[test]
 fn materials_per_shape_or_per_depth() {
     let ex = example("paper-fig2.json");
     let per_shape = export(&ex, &Options::default());
-    let names = |g: &Glb| -> Vec<String> { g.json["materials"].as_array().unwrap().iter().map(|m| m["name"].as_str().unwrap().to_owned()).collect() };
+    let names = |g: &Glb| -> Vec<String> {
+        g.json["materials"].as_array().unwrap().iter().map(|m| m["name"].as_str().unwrap().to_owned()).collect()
+    };
     let mut shape_names = names(&per_shape);
     shape_names.sort();
     assert_eq!(shape_names, ["greeble cube", "greeble cylinder", "greeble sphere"]);

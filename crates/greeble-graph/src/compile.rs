@@ -136,9 +136,11 @@ impl Env {
         env
     }
     fn key(&self) -> u64 {
-        key_of_words(self.0.iter().flat_map(|(n, bits)| {
-            n.bytes().map(u32::from).chain([*bits as u32, (*bits >> 32) as u32, u32::MAX])
-        }))
+        key_of_words(
+            self.0
+                .iter()
+                .flat_map(|(n, bits)| n.bytes().map(u32::from).chain([*bits as u32, (*bits >> 32) as u32, u32::MAX])),
+        )
     }
 }
 
@@ -213,7 +215,10 @@ impl Compiler<'_> {
                 Err(message) => self.fail(here, message),
             },
             NodeKind::Random(r) => {
-                let stream = mix(key_of_str(r.key.as_deref().unwrap_or(&here.to_string())), mix(env.key(), self.frames[frame as usize].key));
+                let stream = mix(
+                    key_of_str(r.key.as_deref().unwrap_or(&here.to_string())),
+                    mix(env.key(), self.frames[frame as usize].key),
+                );
                 let choice = self.builder.choice(stream);
                 let mut alternatives = Vec::new();
                 for (i, &child) in graph.children[n].iter().enumerate() {
@@ -233,7 +238,8 @@ impl Compiler<'_> {
                 } else {
                     match self.instance_env(inst, env) {
                         Ok(inner_env) => {
-                            let sub = 1 + self.doc.subgraphs.iter().position(|s| s.id == inst.subgraph).expect("validated");
+                            let sub =
+                                1 + self.doc.subgraphs.iter().position(|s| s.id == inst.subgraph).expect("validated");
                             let parent_key = self.frames[frame as usize].key;
                             let inner = self.frame(Frame {
                                 graph: g,
@@ -253,7 +259,8 @@ impl Compiler<'_> {
                 if frame == 0 {
                     Vec::new()
                 } else {
-                    let Frame { graph: caller, instance, env: caller_env, parent, .. } = self.frames[frame as usize].clone();
+                    let Frame { graph: caller, instance, env: caller_env, parent, .. } =
+                        self.frames[frame as usize].clone();
                     self.children(caller, instance, &caller_env, parent, nesting.saturating_sub(1))
                 }
             }
@@ -359,7 +366,8 @@ fn values(list: &ValueList, env: &Env) -> Result<Vec<f64>, String> {
         ValueList::List(items) => items.iter().map(|n| eval(n, env)).collect::<Result<Vec<_>, _>>()?,
         ValueList::Range(r) => {
             let (from, to) = (eval(&r.from, env)?, eval(&r.to, env)?);
-            let count = count_from(eval(&r.count, env)?, greeble::MAX_SELECTION_POINTS).map_err(|e| format!("count: {e}"))?;
+            let count =
+                count_from(eval(&r.count, env)?, greeble::MAX_SELECTION_POINTS).map_err(|e| format!("count: {e}"))?;
             match count {
                 0 => Vec::new(),
                 1 => vec![from],

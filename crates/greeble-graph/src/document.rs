@@ -50,7 +50,12 @@ pub struct Settings {
 impl Default for Settings {
     fn default() -> Self {
         let core = greeble::EvalOptions::default();
-        Settings { seed: core.seed, max_depth: core.max_depth, min_size: core.min_size as f64, budget: core.budget as u64 }
+        Settings {
+            seed: core.seed,
+            max_depth: core.max_depth,
+            min_size: core.min_size as f64,
+            budget: core.budget as u64,
+        }
     }
 }
 
@@ -171,23 +176,41 @@ impl NodeKind {
         match self {
             NodeKind::Detail(d) => {
                 match &mut d.selection {
-                    SelectionParam::CylinderLoop { n, h } => out.extend([("selection.n".into(), n), ("selection.h".into(), h)]),
-                    SelectionParam::SphereLoop { n, p } => out.extend([("selection.n".into(), n), ("selection.p".into(), p)]),
-                    SelectionParam::Grid { n, m, .. } => out.extend([("selection.n".into(), n), ("selection.m".into(), m)]),
-                    SelectionParam::Row { n, .. } | SelectionParam::Scatter { n } => out.push(("selection.n".into(), n)),
+                    SelectionParam::CylinderLoop { n, h } => {
+                        out.extend([("selection.n".into(), n), ("selection.h".into(), h)])
+                    }
+                    SelectionParam::SphereLoop { n, p } => {
+                        out.extend([("selection.n".into(), n), ("selection.p".into(), p)])
+                    }
+                    SelectionParam::Grid { n, m, .. } => {
+                        out.extend([("selection.n".into(), n), ("selection.m".into(), m)])
+                    }
+                    SelectionParam::Row { n, .. } | SelectionParam::Scatter { n } => {
+                        out.push(("selection.n".into(), n))
+                    }
                     _ => {}
                 }
                 vec3("scale", &mut d.scale, &mut out);
                 vec3("size", &mut d.size, &mut out);
                 vec3("up", &mut d.up, &mut out);
                 let v = &mut d.variation;
-                out.extend([("keep".into(), &mut v.keep), ("scale jitter".into(), &mut v.scale_jitter), ("spin jitter".into(), &mut v.spin_jitter)]);
+                out.extend([
+                    ("keep".into(), &mut v.keep),
+                    ("scale jitter".into(), &mut v.scale_jitter),
+                    ("spin jitter".into(), &mut v.spin_jitter),
+                ]);
             }
             NodeKind::Values(v) => match &mut v.values {
-                ValueList::List(list) => out.extend(list.iter_mut().enumerate().map(|(i, n)| (format!("value {}", i + 1), n))),
-                ValueList::Range(r) => out.extend([("from".into(), &mut r.from), ("to".into(), &mut r.to), ("count".into(), &mut r.count)]),
+                ValueList::List(list) => {
+                    out.extend(list.iter_mut().enumerate().map(|(i, n)| (format!("value {}", i + 1), n)))
+                }
+                ValueList::Range(r) => {
+                    out.extend([("from".into(), &mut r.from), ("to".into(), &mut r.to), ("count".into(), &mut r.count)])
+                }
             },
-            NodeKind::Random(r) => out.extend(r.weights.iter_mut().enumerate().map(|(i, n)| (format!("weight {}", i + 1), n))),
+            NodeKind::Random(r) => {
+                out.extend(r.weights.iter_mut().enumerate().map(|(i, n)| (format!("weight {}", i + 1), n)))
+            }
             NodeKind::Instance(i) => out.extend(i.params.iter_mut().map(|(name, n)| (format!("param {name}"), n))),
             NodeKind::Root | NodeKind::Done | NodeKind::Input | NodeKind::Output => {}
         }
@@ -239,7 +262,15 @@ fn plus_y() -> Vec3Param {
 impl DetailNode {
     /// A detail with scale and size 1 and up +Y.
     pub fn new(shape: Shape, selection: SelectionParam) -> DetailNode {
-        DetailNode { shape, selection, scale: one(), size: one(), up: plus_y(), variation: VariationParam::default(), key: None }
+        DetailNode {
+            shape,
+            selection,
+            scale: one(),
+            size: one(),
+            up: plus_y(),
+            variation: VariationParam::default(),
+            key: None,
+        }
     }
 }
 
@@ -277,13 +308,30 @@ pub enum SelectionParam {
     FaceFront,
     FaceBack,
     /// `axes`: letters from `xyz`, e.g. `"xz"`.
-    CubeFaces { axes: String },
-    CylinderLoop { n: Num, h: Num },
+    CubeFaces {
+        axes: String,
+    },
+    CylinderLoop {
+        n: Num,
+        h: Num,
+    },
     /// `p` in radians, 0 = equator.
-    SphereLoop { n: Num, p: Num },
-    Grid { face: Face, n: Num, m: Num },
-    Row { axis: greeble::Axis, n: Num },
-    Scatter { n: Num },
+    SphereLoop {
+        n: Num,
+        p: Num,
+    },
+    Grid {
+        face: Face,
+        n: Num,
+        m: Num,
+    },
+    Row {
+        axis: greeble::Axis,
+        n: Num,
+    },
+    Scatter {
+        n: Num,
+    },
 }
 
 /// Values for the open ends of a values node: a JSON list, or
@@ -475,7 +523,8 @@ fn compact_scalar_arrays(pretty: &str) -> String {
                     }
                 }
                 if scalar && j < bytes.len() {
-                    let items: Vec<&str> = pretty[i + 1..j].split(",\n").map(str::trim).filter(|s| !s.is_empty()).collect();
+                    let items: Vec<&str> =
+                        pretty[i + 1..j].split(",\n").map(str::trim).filter(|s| !s.is_empty()).collect();
                     out.push('[');
                     out.push_str(&items.join(", "));
                     out.push(']');
@@ -667,7 +716,9 @@ fn read_node(value: Value, index: usize, subgraph: Option<&str>) -> Result<Node,
             "instance" => NodeKind::Instance(serde_json::from_value(body)?),
             "root" | "done" | "input" | "output" => {
                 if let Some(key) = body.as_object().and_then(|m| m.keys().next()) {
-                    return Err(serde::de::Error::custom(format!("unknown field `{key}` (a {kind_name} node has none)")));
+                    return Err(serde::de::Error::custom(format!(
+                        "unknown field `{key}` (a {kind_name} node has none)"
+                    )));
                 }
                 match kind_name.as_str() {
                     "root" => NodeKind::Root,

@@ -44,7 +44,9 @@ impl Expr {
     pub fn eval(&self, lookup: impl Fn(&str) -> Option<f64>) -> Result<f64, String> {
         let mut values = Vec::with_capacity(self.variables().len());
         for name in self.variables() {
-            values.push(lookup(name).ok_or_else(|| format!("`{}` reads `{name}`, but no such value flows here", self.text))?);
+            values.push(
+                lookup(name).ok_or_else(|| format!("`{}` reads `{name}`, but no such value flows here", self.text))?,
+            );
         }
         self.parsed.eval(&values).map_err(|e| format!("cannot evaluate `{}`: {e}", self.text))
     }
@@ -200,7 +202,8 @@ pub fn replace_identifier(text: &str, name: &str, with: &str) -> String {
     let mut rest = text;
     while let Some(start) = rest.find(|c: char| c.is_ascii_alphabetic() || c == '_') {
         out.push_str(&rest[..start]);
-        let word_len = rest[start..].find(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).unwrap_or(rest.len() - start);
+        let word_len =
+            rest[start..].find(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).unwrap_or(rest.len() - start);
         let word = &rest[start..start + word_len];
         // A digit run before it makes it part of a number (`1e5`): keep as is.
         let in_number = out.chars().last().is_some_and(|c| c.is_ascii_digit() || c == '.');

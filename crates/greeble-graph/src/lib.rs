@@ -37,8 +37,8 @@ pub mod validate;
 
 pub use compile::Compiled;
 pub use document::{
-    DetailNode, Document, FORMAT_NAME, FORMAT_VERSION, Graph, MAX_BUDGET, InstanceNode, LoadError, Node, NodeKind, ParamDef,
-    RandomNode, SelectionParam, Settings, Subgraph, ValueList, ValueRange, ValuesNode, VariationParam, Wire,
+    DetailNode, Document, FORMAT_NAME, FORMAT_VERSION, Graph, InstanceNode, LoadError, MAX_BUDGET, Node, NodeKind,
+    ParamDef, RandomNode, SelectionParam, Settings, Subgraph, ValueList, ValueRange, ValuesNode, VariationParam, Wire,
 };
 pub use expr::{Expr, Num, Vec3Param};
 pub use problem::{NodeRef, Problem, Severity};

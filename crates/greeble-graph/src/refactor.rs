@@ -66,13 +66,18 @@ pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) ->
     let parents: BTreeSet<&str> = entering.iter().map(|w| w.from.as_str()).collect();
     if parents.len() > 1 {
         let list: Vec<&str> = parents.into_iter().collect();
-        return Err(format!("the selection hangs below several nodes ({}); a subgraph has one input, so group nodes below one node", list.join(", ")));
+        return Err(format!(
+            "the selection hangs below several nodes ({}); a subgraph has one input, so group nodes below one node",
+            list.join(", ")
+        ));
     }
     if let Some(parent) = parents.first()
         && entering.len() > 1
         && matches!(graph.node(parent).map(|n| &n.kind), Some(NodeKind::Random(_)))
     {
-        return Err(format!("`{parent}` picks at random among several of the selected nodes; grouping them would make one choice of them"));
+        return Err(format!(
+            "`{parent}` picks at random among several of the selected nodes; grouping them would make one choice of them"
+        ));
     }
     // Every node that wires out of the selection must wire to the same nodes,
     // since an instance grafts all it is wired to at each of its outputs.
@@ -81,8 +86,13 @@ pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) ->
         exits.entry(w.from.as_str()).or_default().push(w.to.as_str());
     }
     let targets: Vec<&str> = exits.values().next().cloned().unwrap_or_default();
-    if let Some(random) = exits.keys().find(|from| targets.len() > 1 && matches!(graph.node(from).map(|n| &n.kind), Some(NodeKind::Random(_)))) {
-        return Err(format!("`{random}` picks at random among nodes outside the selection; inside a subgraph it would place all of them"));
+    if let Some(random) = exits
+        .keys()
+        .find(|from| targets.len() > 1 && matches!(graph.node(from).map(|n| &n.kind), Some(NodeKind::Random(_))))
+    {
+        return Err(format!(
+            "`{random}` picks at random among nodes outside the selection; inside a subgraph it would place all of them"
+        ));
     }
     if let Some((from, other)) = exits.iter().find(|(_, t)| **t != targets) {
         return Err(format!(
@@ -107,19 +117,37 @@ pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) ->
         if params.iter().any(|p: &ParamDef| p.name == e.name) {
             return Err(format!("two parameters are named `{}`", e.name));
         }
-        let node = inner.iter_mut().find(|n| n.id == e.node).ok_or_else(|| format!("`{}` is not among the grouped nodes", e.node))?;
+        let node = inner
+            .iter_mut()
+            .find(|n| n.id == e.node)
+            .ok_or_else(|| format!("`{}` is not among the grouped nodes", e.node))?;
         let mut numbers = node.kind.numbers_mut();
-        let (_, num) = numbers.iter_mut().find(|(l, _)| *l == e.label).ok_or_else(|| format!("`{}` has no parameter `{}`", e.node, e.label))?;
+        let (_, num) = numbers
+            .iter_mut()
+            .find(|(l, _)| *l == e.label)
+            .ok_or_else(|| format!("`{}` has no parameter `{}`", e.node, e.label))?;
         let Some(default) = num.as_const() else {
-            return Err(format!("`{}` of `{}` is an expression; only a number can become a parameter", e.label, e.node));
+            return Err(format!(
+                "`{}` of `{}` is an expression; only a number can become a parameter",
+                e.label, e.node
+            ));
         };
         **num = Num::Expr(Expr::parse(&e.name)?);
         params.push(ParamDef { name: e.name.clone(), default });
     }
     // Values flowing in from outside are passed through parameters of the same name.
-    let defined: BTreeSet<&str> = inner.iter().filter_map(|n| if let NodeKind::Values(v) = &n.kind { Some(v.variable.as_str()) } else { None }).collect();
-    let outer_reads: BTreeSet<String> =
-        graph.nodes.iter().filter(|n| is_in(&n.id)).flat_map(|n| read_names(&n.kind)).filter(|v| !defined.contains(v)).map(str::to_owned).collect();
+    let defined: BTreeSet<&str> = inner
+        .iter()
+        .filter_map(|n| if let NodeKind::Values(v) = &n.kind { Some(v.variable.as_str()) } else { None })
+        .collect();
+    let outer_reads: BTreeSet<String> = graph
+        .nodes
+        .iter()
+        .filter(|n| is_in(&n.id))
+        .flat_map(|n| read_names(&n.kind))
+        .filter(|v| !defined.contains(v))
+        .map(str::to_owned)
+        .collect();
     for read in outer_reads {
         if params.iter().any(|p| p.name == read) {
             return Err(format!("`{read}` is read inside the selection and also chosen as a parameter name"));
@@ -128,11 +156,17 @@ pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) ->
         instance_params.insert(read.clone(), Num::Expr(Expr::parse(&read)?));
     }
 
-    inner.insert(0, Node { id: input_id.clone(), name: None, position: [min_x - 200.0, mean_y], kind: NodeKind::Input });
+    inner
+        .insert(0, Node { id: input_id.clone(), name: None, position: [min_x - 200.0, mean_y], kind: NodeKind::Input });
     let mut inner_wires: Vec<Wire> = entering.iter().map(|w| Wire::new(&input_id, &w.to)).collect();
     inner_wires.extend(graph.wires.iter().filter(|w| is_in(&w.from) && is_in(&w.to)).cloned());
     if !exits.is_empty() {
-        inner.push(Node { id: output_id.clone(), name: None, position: [max_x + 200.0, mean_y], kind: NodeKind::Output });
+        inner.push(Node {
+            id: output_id.clone(),
+            name: None,
+            position: [max_x + 200.0, mean_y],
+            kind: NodeKind::Output,
+        });
         inner_wires.extend(exits.keys().map(|from| Wire::new(from, &output_id)));
     }
 
@@ -162,7 +196,12 @@ pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) ->
     }
     wires.extend(targets.iter().map(|to| Wire::new(&instance_id, to)));
     next.graph.wires = wires;
-    next.subgraphs.push(Subgraph { id: subgraph_id.clone(), name: name.to_owned(), params, graph: Graph { nodes: inner, wires: inner_wires } });
+    next.subgraphs.push(Subgraph {
+        id: subgraph_id.clone(),
+        name: name.to_owned(),
+        params,
+        graph: Graph { nodes: inner, wires: inner_wires },
+    });
     let before: BTreeSet<String> = doc.validate().iter().filter(|p| p.is_error()).map(|p| p.message.clone()).collect();
     if let Some(new_error) = next.validate().into_iter().find(|p| p.is_error() && !before.contains(&p.message)) {
         return Err(format!("grouping would break the document: {new_error}"));
@@ -178,14 +217,24 @@ pub fn ungroup(doc: &Document, id: &str) -> Result<Document, String> {
     let Some(Node { kind: NodeKind::Instance(inst), position, .. }) = graph.node(id) else {
         return Err(format!("`{id}` is not a subgraph instance"));
     };
-    let sub = doc.subgraph(&inst.subgraph).ok_or_else(|| format!("`{id}` instances `{}`, which does not exist", inst.subgraph))?;
-    let input = sub.graph.nodes.iter().find(|n| matches!(n.kind, NodeKind::Input)).ok_or_else(|| format!("subgraph `{}` has no input", sub.id))?;
+    let sub = doc
+        .subgraph(&inst.subgraph)
+        .ok_or_else(|| format!("`{id}` instances `{}`, which does not exist", inst.subgraph))?;
+    let input = sub
+        .graph
+        .nodes
+        .iter()
+        .find(|n| matches!(n.kind, NodeKind::Input))
+        .ok_or_else(|| format!("subgraph `{}` has no input", sub.id))?;
     let shadowed = sub.graph.nodes.iter().find_map(|n| match &n.kind {
         NodeKind::Values(v) if sub.params.iter().any(|p| p.name == v.variable) => Some(v.variable.clone()),
         _ => None,
     });
     if let Some(name) = shadowed {
-        return Err(format!("inside `{}`, a values node redefines the parameter `{name}`; rename one of them first", sub.name));
+        return Err(format!(
+            "inside `{}`, a values node redefines the parameter `{name}`; rename one of them first",
+            sub.name
+        ));
     }
     if sub.graph.nodes.iter().filter(|n| matches!(n.kind, NodeKind::Input)).count() != 1 {
         return Err(format!("subgraph `{}` needs exactly one input to be ungrouped", sub.name));
@@ -195,14 +244,28 @@ pub fn ungroup(doc: &Document, id: &str) -> Result<Document, String> {
         return Err(format!("`{id}` is one choice of a random pick; its nodes would become several choices"));
     }
     let continues = graph.children(id).count() > 1;
-    if continues && sub.graph.wires.iter().any(|w| kind_is_output(sub, &w.to) && matches!(sub.graph.node(&w.from).map(|n| &n.kind), Some(NodeKind::Random(_)))) {
-        return Err(format!("inside `{}`, a random pick leads to the output; ungrouped, it would pick among what follows", sub.name));
+    if continues
+        && sub.graph.wires.iter().any(|w| {
+            kind_is_output(sub, &w.to) && matches!(sub.graph.node(&w.from).map(|n| &n.kind), Some(NodeKind::Random(_)))
+        })
+    {
+        return Err(format!(
+            "inside `{}`, a random pick leads to the output; ungrouped, it would pick among what follows",
+            sub.name
+        ));
     }
     // Parameters are first renamed to placeholders, then replaced, so that a
     // value reading another parameter's name is not substituted twice.
-    let values: Vec<(String, Num)> = sub.params.iter().map(|p| (p.name.clone(), inst.params.get(&p.name).cloned().unwrap_or(Num::Const(p.default)))).collect();
-    let placeholders: Vec<(String, Num)> =
-        values.iter().enumerate().map(|(i, (name, _))| Ok((name.clone(), Num::Expr(Expr::parse(&format!("greeble_param_{i}"))?)))).collect::<Result<_, String>>()?;
+    let values: Vec<(String, Num)> = sub
+        .params
+        .iter()
+        .map(|p| (p.name.clone(), inst.params.get(&p.name).cloned().unwrap_or(Num::Const(p.default))))
+        .collect();
+    let placeholders: Vec<(String, Num)> = values
+        .iter()
+        .enumerate()
+        .map(|(i, (name, _))| Ok((name.clone(), Num::Expr(Expr::parse(&format!("greeble_param_{i}"))?))))
+        .collect::<Result<_, String>>()?;
     let offset = [position[0] - input.position[0], position[1] - input.position[1]];
     let mut renamed: HashMap<&str, String> = HashMap::new();
     let mut taken: BTreeSet<String> = graph.nodes.iter().map(|n| n.id.clone()).filter(|n| n != id).collect();
@@ -230,7 +293,12 @@ pub fn ungroup(doc: &Document, id: &str) -> Result<Document, String> {
     let kind_of = |n: &str| sub.graph.node(n).map(|n| &n.kind);
     let continuation: Vec<&str> = graph.children(id).collect();
     let mut inner_wires = Vec::new();
-    let renamed_of = |id: &str| renamed.get(id).cloned().ok_or_else(|| format!("subgraph `{}` has a wire to or from `{id}`, which it does not hold", sub.name));
+    let renamed_of = |id: &str| {
+        renamed
+            .get(id)
+            .cloned()
+            .ok_or_else(|| format!("subgraph `{}` has a wire to or from `{id}`, which it does not hold", sub.name))
+    };
     for w in &sub.graph.wires {
         match (kind_of(&w.from), kind_of(&w.to)) {
             (Some(NodeKind::Input), _) => {}
@@ -303,14 +371,19 @@ pub fn rename_param(doc: &Document, subgraph: &str, from: &str, to: &str) -> Res
         return Err(format!("`{to}` cannot name a parameter: use letters, digits and _"));
     }
     let mut next = doc.clone();
-    let sub = next.subgraphs.iter_mut().find(|s| s.id == subgraph).ok_or_else(|| format!("no subgraph `{subgraph}`"))?;
+    let sub =
+        next.subgraphs.iter_mut().find(|s| s.id == subgraph).ok_or_else(|| format!("no subgraph `{subgraph}`"))?;
     if sub.params.iter().any(|p| p.name == to) {
         return Err(format!("`{}` already has a parameter `{to}`", sub.name));
     }
     if sub.graph.nodes.iter().any(|n| matches!(&n.kind, NodeKind::Values(v) if v.variable == to)) {
         return Err(format!("inside `{}`, a values node already defines `{to}`", sub.name));
     }
-    let param = sub.params.iter_mut().find(|p| p.name == from).ok_or_else(|| format!("`{}` has no parameter `{from}`", sub.name))?;
+    let param = sub
+        .params
+        .iter_mut()
+        .find(|p| p.name == from)
+        .ok_or_else(|| format!("`{}` has no parameter `{from}`", sub.name))?;
     param.name = to.to_owned();
     let replacement = Num::Expr(Expr::parse(to)?);
     for node in &mut sub.graph.nodes {
@@ -329,8 +402,13 @@ pub fn rename_param(doc: &Document, subgraph: &str, from: &str, to: &str) -> Res
 /// Removes the parameter `name` of `subgraph`; inside, its default takes its place.
 pub fn remove_param(doc: &Document, subgraph: &str, name: &str) -> Result<Document, String> {
     let mut next = doc.clone();
-    let sub = next.subgraphs.iter_mut().find(|s| s.id == subgraph).ok_or_else(|| format!("no subgraph `{subgraph}`"))?;
-    let index = sub.params.iter().position(|p| p.name == name).ok_or_else(|| format!("`{}` has no parameter `{name}`", sub.name))?;
+    let sub =
+        next.subgraphs.iter_mut().find(|s| s.id == subgraph).ok_or_else(|| format!("no subgraph `{subgraph}`"))?;
+    let index = sub
+        .params
+        .iter()
+        .position(|p| p.name == name)
+        .ok_or_else(|| format!("`{}` has no parameter `{name}`", sub.name))?;
     let default = Num::Const(sub.params.remove(index).default);
     for node in &mut sub.graph.nodes {
         for (_, num) in node.kind.numbers_mut() {
@@ -346,8 +424,13 @@ pub fn remove_param(doc: &Document, subgraph: &str, name: &str) -> Result<Docume
 /// Moves the parameter `name` of `subgraph` one place up (`-1`) or down (`1`).
 pub fn move_param(doc: &Document, subgraph: &str, name: &str, by: isize) -> Result<Document, String> {
     let mut next = doc.clone();
-    let sub = next.subgraphs.iter_mut().find(|s| s.id == subgraph).ok_or_else(|| format!("no subgraph `{subgraph}`"))?;
-    let index = sub.params.iter().position(|p| p.name == name).ok_or_else(|| format!("`{}` has no parameter `{name}`", sub.name))?;
+    let sub =
+        next.subgraphs.iter_mut().find(|s| s.id == subgraph).ok_or_else(|| format!("no subgraph `{subgraph}`"))?;
+    let index = sub
+        .params
+        .iter()
+        .position(|p| p.name == name)
+        .ok_or_else(|| format!("`{}` has no parameter `{name}`", sub.name))?;
     let target = index as isize + by;
     if target < 0 || target as usize >= sub.params.len() {
         return Ok(next);
@@ -378,7 +461,9 @@ pub fn import_subgraphs(doc: &Document, library: &[Subgraph]) -> (Document, Vec<
     let mut ids: HashMap<String, String> = HashMap::new();
     let mut added = Vec::new();
     for sub in library {
-        if let Some(same) = next.subgraphs.iter().find(|s| s.name == sub.name && s.params == sub.params && s.graph == sub.graph) {
+        if let Some(same) =
+            next.subgraphs.iter().find(|s| s.name == sub.name && s.params == sub.params && s.graph == sub.graph)
+        {
             ids.insert(sub.id.clone(), same.id.clone());
             continue;
         }
@@ -406,13 +491,22 @@ pub fn import_subgraphs(doc: &Document, library: &[Subgraph]) -> (Document, Vec<
 /// instance (and those instance, in turn) as fragment JSON, for the
 /// clipboard. Root, input and output nodes are left out: a graph has only one.
 pub fn copy_fragment(doc: &Document, graph: &Graph, ids: &[String]) -> Option<String> {
-    let nodes: Vec<Node> =
-        graph.nodes.iter().filter(|n| ids.contains(&n.id) && !matches!(n.kind, NodeKind::Root | NodeKind::Input | NodeKind::Output)).cloned().collect();
+    let nodes: Vec<Node> = graph
+        .nodes
+        .iter()
+        .filter(|n| ids.contains(&n.id) && !matches!(n.kind, NodeKind::Root | NodeKind::Input | NodeKind::Output))
+        .cloned()
+        .collect();
     if nodes.is_empty() {
         return None;
     }
     let copied: BTreeSet<&str> = nodes.iter().map(|n| n.id.as_str()).collect();
-    let wires = graph.wires.iter().filter(|w| copied.contains(w.from.as_str()) && copied.contains(w.to.as_str())).cloned().collect();
+    let wires = graph
+        .wires
+        .iter()
+        .filter(|w| copied.contains(w.from.as_str()) && copied.contains(w.to.as_str()))
+        .cloned()
+        .collect();
     let mut needed: Vec<String> = Vec::new();
     let mut queue: Vec<&Node> = nodes.iter().collect();
     while let Some(node) = queue.pop() {
@@ -425,7 +519,8 @@ pub fn copy_fragment(doc: &Document, graph: &Graph, ids: &[String]) -> Option<St
         }
     }
     let subgraphs = doc.subgraphs.iter().filter(|s| needed.contains(&s.id)).cloned().collect();
-    let fragment = Document { name: doc.name.clone(), settings: doc.settings.clone(), graph: Graph { nodes, wires }, subgraphs };
+    let fragment =
+        Document { name: doc.name.clone(), settings: doc.settings.clone(), graph: Graph { nodes, wires }, subgraphs };
     let mut value = fragment.to_value();
     if let Value::Object(map) = &mut value {
         map.insert("format".into(), FRAGMENT_FORMAT.into());
@@ -437,10 +532,15 @@ pub fn copy_fragment(doc: &Document, graph: &Graph, ids: &[String]) -> Option<St
 /// Reads fragment JSON (from [`copy_fragment`]); the error says why the text is not one.
 pub fn read_fragment(text: &str) -> Result<Document, String> {
     if text.len() > crate::share::MAX_DOCUMENT_BYTES {
-        return Err(format!("the clipboard holds {} MB of text, more than copied nodes can be", text.len() / (1024 * 1024)));
+        return Err(format!(
+            "the clipboard holds {} MB of text, more than copied nodes can be",
+            text.len() / (1024 * 1024)
+        ));
     }
-    let mut value: Value = serde_json::from_str(text.trim()).map_err(|_| "the clipboard does not hold Greeble nodes (it is not JSON)".to_owned())?;
-    let Some(map) = value.as_object_mut().filter(|m| m.get("format").and_then(Value::as_str) == Some(FRAGMENT_FORMAT)) else {
+    let mut value: Value = serde_json::from_str(text.trim())
+        .map_err(|_| "the clipboard does not hold Greeble nodes (it is not JSON)".to_owned())?;
+    let Some(map) = value.as_object_mut().filter(|m| m.get("format").and_then(Value::as_str) == Some(FRAGMENT_FORMAT))
+    else {
         return Err("the clipboard does not hold Greeble nodes (no \"format\": \"greeble-fragment\")".into());
     };
     map.insert("format".into(), crate::document::FORMAT_NAME.into());
@@ -450,9 +550,15 @@ pub fn read_fragment(text: &str) -> Result<Document, String> {
 /// Adds the nodes of `fragment` to `graph` (the main graph, or the subgraph
 /// `scope`), moved by `offset`, with ids made unique and the subgraphs they
 /// need imported. Returns the new document and the ids of the pasted nodes.
-pub fn paste_fragment(doc: &Document, scope: Option<&str>, fragment: &Document, offset: [f32; 2]) -> Result<(Document, Vec<String>), String> {
+pub fn paste_fragment(
+    doc: &Document,
+    scope: Option<&str>,
+    fragment: &Document,
+    offset: [f32; 2],
+) -> Result<(Document, Vec<String>), String> {
     let (mut next, imported) = import_subgraphs(doc, &fragment.subgraphs);
-    let sub_ids: HashMap<&str, &String> = fragment.subgraphs.iter().map(|s| s.id.as_str()).zip(imported.iter()).collect();
+    let sub_ids: HashMap<&str, &String> =
+        fragment.subgraphs.iter().map(|s| s.id.as_str()).zip(imported.iter()).collect();
     let graph = next.graph_of_mut(scope).ok_or_else(|| format!("no subgraph `{}`", scope.unwrap_or_default()))?;
     let mut renamed = HashMap::new();
     let mut pasted = Vec::new();
@@ -496,7 +602,8 @@ fn fresh(base: &str, taken: impl Fn(&str) -> bool) -> String {
 
 /// An id made from a name: lower case, letters, digits and dashes.
 fn slug(name: &str, fallback: &str) -> String {
-    let s: String = name.trim().chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '-' }).collect();
+    let s: String =
+        name.trim().chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '-' }).collect();
     let s = s.split('-').filter(|p| !p.is_empty()).collect::<Vec<_>>().join("-");
     if s.is_empty() { fallback.to_owned() } else { s }
 }

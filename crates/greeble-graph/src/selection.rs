@@ -24,15 +24,18 @@ pub fn resolve(selection: &SelectionParam, eval: impl Fn(&Num) -> Result<f64, St
         SelectionParam::FaceDown => Selection::face(Face::Down),
         SelectionParam::FaceFront => Selection::face(Face::Front),
         SelectionParam::FaceBack => Selection::face(Face::Back),
-        SelectionParam::CubeFaces { axes } => {
-            Selection::cube_faces(Axes::parse(axes).ok_or_else(|| format!("cube_faces axes `{axes}` must be distinct letters from `xyz`"))?)
-        }
+        SelectionParam::CubeFaces { axes } => Selection::cube_faces(
+            Axes::parse(axes).ok_or_else(|| format!("cube_faces axes `{axes}` must be distinct letters from `xyz`"))?,
+        ),
         SelectionParam::CylinderLoop { n, h } => Selection::cylinder_loop(count("n", n)?, number("h", h)?),
         SelectionParam::SphereLoop { n, p } => Selection::sphere_loop(count("n", n)?, number("p", p)?),
         SelectionParam::Grid { face, n, m } => {
             let (n, m) = (count("n", n)?, count("m", m)?);
             if n as u64 * m as u64 > MAX_SELECTION_POINTS {
-                return Err(format!("the grid has {} points; at most {MAX_SELECTION_POINTS} are allowed", n as u64 * m as u64));
+                return Err(format!(
+                    "the grid has {} points; at most {MAX_SELECTION_POINTS} are allowed",
+                    n as u64 * m as u64
+                ));
             }
             Selection::Grid { face: *face, n, m }
         }

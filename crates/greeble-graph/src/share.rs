@@ -40,21 +40,31 @@ pub fn encode(doc: &Document) -> Result<String, String> {
 pub fn decode(fragment: &str) -> Result<Document, String> {
     let payload = fragment.strip_prefix('#').unwrap_or(fragment).trim();
     if payload.len() > MAX_LINK_CHARS {
-        return Err(format!("the link is too long ({} KB; at most {} KB)", payload.len() / 1024, MAX_LINK_CHARS / 1024));
+        return Err(format!(
+            "the link is too long ({} KB; at most {} KB)",
+            payload.len() / 1024,
+            MAX_LINK_CHARS / 1024
+        ));
     }
     let Some(data) = payload.strip_prefix(LINK_PREFIX) else {
         return match payload.split_once('.') {
-            Some((version, _)) if version.starts_with('g') && version[1..].parse::<u32>().is_ok() => {
-                Err(format!("the link was made by a newer Greeble (link version {}); update Greeble to open it", &version[1..]))
-            }
+            Some((version, _)) if version.starts_with('g') && version[1..].parse::<u32>().is_ok() => Err(format!(
+                "the link was made by a newer Greeble (link version {}); update Greeble to open it",
+                &version[1..]
+            )),
             _ => Err("the link does not hold a Greeble document".into()),
         };
     };
     let deflated = URL_SAFE_NO_PAD.decode(data).map_err(|e| format!("the link is damaged (not base64url: {e})"))?;
-    let json = miniz_oxide::inflate::decompress_to_vec_with_limit(&deflated, MAX_DOCUMENT_BYTES).map_err(|e| match e.status {
-        miniz_oxide::inflate::TINFLStatus::HasMoreOutput => format!("the link's document is larger than {} MB", MAX_DOCUMENT_BYTES / (1024 * 1024)),
-        _ => "the link is damaged or cut short (its data does not inflate)".to_owned(),
-    })?;
+    let json =
+        miniz_oxide::inflate::decompress_to_vec_with_limit(&deflated, MAX_DOCUMENT_BYTES).map_err(|e| {
+            match e.status {
+                miniz_oxide::inflate::TINFLStatus::HasMoreOutput => {
+                    format!("the link's document is larger than {} MB", MAX_DOCUMENT_BYTES / (1024 * 1024))
+                }
+                _ => "the link is damaged or cut short (its data does not inflate)".to_owned(),
+            }
+        })?;
     let text = std::str::from_utf8(&json).map_err(|_| "the link is damaged (not UTF-8 text)".to_owned())?;
     Document::from_json(text).map_err(|e| format!("the link's document cannot be opened: {e}"))
 }

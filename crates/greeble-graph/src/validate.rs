@@ -27,13 +27,25 @@ impl Document {
             let mut names = HashSet::new();
             for p in &sub.params {
                 if !is_identifier(&p.name) {
-                    problems.push(Problem::error(None, format!("subgraph `{}`: parameter name `{}` is not an identifier", sub.id, p.name)));
+                    problems.push(Problem::error(
+                        None,
+                        format!("subgraph `{}`: parameter name `{}` is not an identifier", sub.id, p.name),
+                    ));
                 }
                 if !names.insert(p.name.as_str()) {
-                    problems.push(Problem::error(None, format!("subgraph `{}`: two parameters are named `{}`", sub.id, p.name)));
+                    problems.push(Problem::error(
+                        None,
+                        format!("subgraph `{}`: two parameters are named `{}`", sub.id, p.name),
+                    ));
                 }
                 if !p.default.is_finite() {
-                    problems.push(Problem::error(None, format!("subgraph `{}`: parameter `{}` has a default that is not a finite number", sub.id, p.name)));
+                    problems.push(Problem::error(
+                        None,
+                        format!(
+                            "subgraph `{}`: parameter `{}` has a default that is not a finite number",
+                            sub.id, p.name
+                        ),
+                    ));
                 }
             }
             let params: BTreeSet<String> = sub.params.iter().map(|p| p.name.clone()).collect();
@@ -48,13 +60,19 @@ impl Document {
 fn check_settings(doc: &Document, problems: &mut Vec<Problem>) {
     let s = &doc.settings;
     if s.max_depth > greeble::eval::MAX_DEPTH_LIMIT {
-        problems.push(Problem::error(None, format!("settings: max_depth {} is above the limit {}", s.max_depth, greeble::eval::MAX_DEPTH_LIMIT)));
+        problems.push(Problem::error(
+            None,
+            format!("settings: max_depth {} is above the limit {}", s.max_depth, greeble::eval::MAX_DEPTH_LIMIT),
+        ));
     }
     if !(s.min_size.is_finite() && s.min_size >= 0.0) {
         problems.push(Problem::error(None, format!("settings: min_size {} is not a finite number >= 0", s.min_size)));
     }
     if s.budget > crate::document::MAX_BUDGET {
-        problems.push(Problem::warning(None, format!("settings: the budget {} is capped at {}", s.budget, crate::document::MAX_BUDGET)));
+        problems.push(Problem::warning(
+            None,
+            format!("settings: the budget {} is capped at {}", s.budget, crate::document::MAX_BUDGET),
+        ));
     }
     if s.budget == 0 {
         problems.push(Problem::warning(None, "settings: the budget is 0, so nothing is placed".into()));
@@ -65,7 +83,8 @@ fn check_settings(doc: &Document, problems: &mut Vec<Problem>) {
 /// starting with a digit).
 pub fn is_identifier(name: &str) -> bool {
     let mut chars = name.chars();
-    chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_') && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+    chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
 struct GraphCheck<'a> {
@@ -109,7 +128,10 @@ impl GraphCheck<'_> {
         let order = match topological_order(graph) {
             Ok(order) => order,
             Err(on_cycle) => {
-                self.error(&on_cycle, "this node is on a cycle of wires; use a subgraph that instances itself for recursion".into());
+                self.error(
+                    &on_cycle,
+                    "this node is on a cycle of wires; use a subgraph that instances itself for recursion".into(),
+                );
                 return;
             }
         };
@@ -124,7 +146,10 @@ impl GraphCheck<'_> {
         match self.subgraph {
             None => {
                 if count("root") != 1 {
-                    self.problems.push(Problem::error(None, format!("the document needs exactly one root node; it has {}", count("root"))));
+                    self.problems.push(Problem::error(
+                        None,
+                        format!("the document needs exactly one root node; it has {}", count("root")),
+                    ));
                 }
                 for n in graph.nodes.iter().filter(|n| matches!(n.kind, NodeKind::Input | NodeKind::Output)) {
                     self.error(&n.id, format!("{} nodes belong inside subgraphs", n.kind.name()));
@@ -132,7 +157,10 @@ impl GraphCheck<'_> {
             }
             Some(sub) => {
                 if count("input") != 1 {
-                    self.problems.push(Problem::error(None, format!("subgraph `{sub}` needs exactly one input node; it has {}", count("input"))));
+                    self.problems.push(Problem::error(
+                        None,
+                        format!("subgraph `{sub}` needs exactly one input node; it has {}", count("input")),
+                    ));
                 }
                 for n in graph.nodes.iter().filter(|n| matches!(n.kind, NodeKind::Root)) {
                     self.error(&n.id, "a root node belongs in the main graph, not in a subgraph".into());
@@ -147,15 +175,28 @@ impl GraphCheck<'_> {
         for wire in &graph.wires {
             let (from, to) = (graph.node(&wire.from), graph.node(&wire.to));
             match (from, to) {
-                (None, None) => self.problems.push(Problem::error(None, format!("a wire joins `{}` to `{}`, neither of which exists", wire.from, wire.to))),
-                (None, Some(_)) => self.error(&wire.to, format!("a wire comes from `{}`, which does not exist", wire.from)),
-                (Some(_), None) => self.error(&wire.from, format!("a wire goes to `{}`, which does not exist", wire.to)),
+                (None, None) => self.problems.push(Problem::error(
+                    None,
+                    format!("a wire joins `{}` to `{}`, neither of which exists", wire.from, wire.to),
+                )),
+                (None, Some(_)) => {
+                    self.error(&wire.to, format!("a wire comes from `{}`, which does not exist", wire.from))
+                }
+                (Some(_), None) => {
+                    self.error(&wire.from, format!("a wire goes to `{}`, which does not exist", wire.to))
+                }
                 (Some(from), Some(to)) => {
                     if matches!(to.kind, NodeKind::Root | NodeKind::Input) {
-                        self.error(&to.id, format!("nothing can be wired into a {} node (wire from `{}`)", to.kind.name(), from.id));
+                        self.error(
+                            &to.id,
+                            format!("nothing can be wired into a {} node (wire from `{}`)", to.kind.name(), from.id),
+                        );
                     }
                     if matches!(from.kind, NodeKind::Done | NodeKind::Output) {
-                        self.error(&from.id, format!("a {} node cannot be wired to anything (wire to `{}`)", from.kind.name(), to.id));
+                        self.error(
+                            &from.id,
+                            format!("a {} node cannot be wired to anything (wire to `{}`)", from.kind.name(), to.id),
+                        );
                     }
                     if from.id == to.id && !matches!(from.kind, NodeKind::Done | NodeKind::Output) {
                         self.error(&from.id, "the node is wired to itself".into());
@@ -194,7 +235,10 @@ impl GraphCheck<'_> {
             }
             NodeKind::Values(v) => {
                 if !is_identifier(&v.variable) {
-                    self.error(id, format!("the value name `{}` is not an identifier (letters, digits, _)", v.variable));
+                    self.error(
+                        id,
+                        format!("the value name `{}` is not an identifier (letters, digits, _)", v.variable),
+                    );
                 }
                 match &v.values {
                     ValueList::List(list) => {
@@ -221,7 +265,13 @@ impl GraphCheck<'_> {
                     }
                 }
                 if r.weights.len() > outgoing {
-                    self.warning(id, format!("{} weights but {outgoing} outgoing wires; the extra weights are ignored", r.weights.len()));
+                    self.warning(
+                        id,
+                        format!(
+                            "{} weights but {outgoing} outgoing wires; the extra weights are ignored",
+                            r.weights.len()
+                        ),
+                    );
                 }
             }
             NodeKind::Instance(inst) => match self.doc.subgraph(&inst.subgraph) {
@@ -346,7 +396,9 @@ impl GraphCheck<'_> {
             for p in graph.parents(id) {
                 match graph.node(p).map(|n| &n.kind) {
                     Some(NodeKind::Detail(d)) => placed_on.push((p, d.shape)),
-                    Some(NodeKind::Values(_) | NodeKind::Random(_)) => placed_on.extend(parents_of.get(p).into_iter().flatten().copied()),
+                    Some(NodeKind::Values(_) | NodeKind::Random(_)) => {
+                        placed_on.extend(parents_of.get(p).into_iter().flatten().copied())
+                    }
                     _ => {}
                 }
             }

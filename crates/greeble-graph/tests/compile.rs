@@ -2,7 +2,7 @@
 //! nodes, subgraphs, and the stability of randomness across edits.
 
 use greeble::Shape;
-use greeble_graph::{Document, Num, NodeKind};
+use greeble_graph::{Document, NodeKind, Num};
 use serde_json::{Value, json};
 
 fn doc(nodes: Value, wires: Value, subgraphs: Value) -> Document {
@@ -63,7 +63,10 @@ fn values_bind_per_open_end_and_ranges_include_both_ends() {
         .map(|p| (p.transform.w_axis.y, p.transform.x_axis.length()))
         .collect();
     assert!((first_of_each_row[0].0 + 0.9).abs() < 1e-6 && (first_of_each_row[0].1 - 0.1).abs() < 1e-6);
-    assert!((first_of_each_row.last().unwrap().0 - 0.9).abs() < 1e-6 && (first_of_each_row.last().unwrap().1 - 0.2).abs() < 1e-6);
+    assert!(
+        (first_of_each_row.last().unwrap().0 - 0.9).abs() < 1e-6
+            && (first_of_each_row.last().unwrap().1 - 0.2).abs() < 1e-6
+    );
 }
 
 #[test]
@@ -142,7 +145,8 @@ fn subgraph_parameters_and_outputs() {
     );
     let compiled = d.compile().unwrap();
     let out = compiled.evaluate();
-    let shafts: Vec<f32> = out.instances.batch(Shape::Cylinder).transforms().iter().map(|m| m.y_axis.length()).collect();
+    let shafts: Vec<f32> =
+        out.instances.batch(Shape::Cylinder).transforms().iter().map(|m| m.y_axis.length()).collect();
     assert_eq!(shafts.len(), 2);
     assert!((shafts[0] - 0.05).abs() < 1e-6 && (shafts[1] - 0.2).abs() < 1e-6, "{shafts:?}");
     // Only the short bolt continues to the nut, which stands on its head (depth 3).

@@ -82,8 +82,16 @@ fn the_railing_has_posts_rails_and_caps() {
     assert_eq!(out.instances.batch(Shape::Sphere).len(), 11);
     assert_eq!(out.instances.batch(Shape::Cube).len(), 1 + 10 + 22);
     // Rails run along X at two heights on each post (post centre 0.5, half-height 0.6).
-    let heights: Vec<f32> = out.instances.iter_canonical().filter(|p| p.depth == 2 && p.shape == Shape::Cube).map(|p| p.transform.w_axis.y).collect();
-    assert!((heights[0] - (0.5 + 0.6 * 0.5)).abs() < 1e-5 && (heights[1] - (0.5 + 0.6 * 0.92)).abs() < 1e-5, "{heights:?}");
+    let heights: Vec<f32> = out
+        .instances
+        .iter_canonical()
+        .filter(|p| p.depth == 2 && p.shape == Shape::Cube)
+        .map(|p| p.transform.w_axis.y)
+        .collect();
+    assert!(
+        (heights[0] - (0.5 + 0.6 * 0.5)).abs() < 1e-5 && (heights[1] - (0.5 + 0.6 * 0.92)).abs() < 1e-5,
+        "{heights:?}"
+    );
 }
 
 #[test]

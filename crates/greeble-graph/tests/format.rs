@@ -49,13 +49,15 @@ fn version_1_is_migrated() {
     let saved: serde_json::Value = serde_json::from_str(&doc.to_json()).unwrap();
     assert_eq!(saved["version"], json!(FORMAT_VERSION));
     assert!(saved["nodes"][0].get("children").is_none());
-    let bad = json!({ "format": "greeble", "version": 1, "nodes": [{ "id": "root", "kind": "root", "children": [3] }] });
+    let bad =
+        json!({ "format": "greeble", "version": 1, "nodes": [{ "id": "root", "kind": "root", "children": [3] }] });
     assert!(Document::from_json(&bad.to_string()).unwrap_err().to_string().contains("root"));
 }
 
 #[test]
 fn saved_json_is_stable_and_readable() {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/examples/paper-fig3.json")).unwrap();
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/examples/paper-fig3.json")).unwrap();
     let doc = Document::from_json(&text).unwrap();
     let saved = doc.to_json();
     // Pretty-printed, top-level fields first, one node field per line.

@@ -31,11 +31,12 @@ fn grouping_keeps_every_placement_and_passes_outer_values_in() {
     assert_eq!(placements(&grouped.document), placements(&doc));
 
     // Two nodes with an exposed parameter: the default is the value it had.
-    let grouped = refactor::group(&doc, &ids(&["segment", "cube-segment"]), "Banded", &[Exposed {
-        node: "cube-segment".into(),
-        label: "scale".into(),
-        name: "size".into(),
-    }])
+    let grouped = refactor::group(
+        &doc,
+        &ids(&["segment", "cube-segment"]),
+        "Banded",
+        &[Exposed { node: "cube-segment".into(), label: "scale".into(), name: "size".into() }],
+    )
     .unwrap();
     let sub = grouped.document.subgraph("banded").unwrap();
     assert_eq!(sub.params, vec![greeble_graph::ParamDef { name: "size".into(), default: 0.2 }]);
@@ -71,11 +72,12 @@ fn grouping_refuses_what_a_subgraph_cannot_hold() {
     assert!(err.contains("several nodes"), "{err}");
     let err = refactor::group(&doc, &ids(&["nothing"]), "x", &[]).unwrap_err();
     assert!(err.contains("nothing"), "{err}");
-    let err = refactor::group(&example("paper-fig3"), &ids(&["cube-segment"]), "x", &[Exposed {
-        node: "cube-segment".into(),
-        label: "selection.h".into(),
-        name: "hh".into(),
-    }])
+    let err = refactor::group(
+        &example("paper-fig3"),
+        &ids(&["cube-segment"]),
+        "x",
+        &[Exposed { node: "cube-segment".into(), label: "selection.h".into(), name: "hh".into() }],
+    )
     .unwrap_err();
     assert!(err.contains("expression"), "{err}");
 }
@@ -125,14 +127,22 @@ fn fragments_round_trip_with_fresh_ids() {
     assert_eq!(new_ids, ids(&["panels-2", "greebles-2"]));
     assert_eq!(pasted.subgraphs.len(), doc.subgraphs.len(), "an identical subgraph is not duplicated");
     assert!(pasted.graph.wires.iter().any(|w| w.from == "panels-2" && w.to == "greebles-2"));
-    for bad in ["hello", "{}", r#"{"format": "greeble", "version": 2}"#, r#"{"format": "greeble-fragment", "version": 99, "nodes": []}"#] {
+    for bad in [
+        "hello",
+        "{}",
+        r#"{"format": "greeble", "version": 2}"#,
+        r#"{"format": "greeble-fragment", "version": 99, "nodes": []}"#,
+    ] {
         assert!(refactor::read_fragment(bad).is_err(), "{bad}");
     }
 }
 
 #[test]
 fn substitution_replaces_whole_names_only() {
-    assert_eq!(greeble_graph::expr::replace_identifier("h + height * 2e1 + h2*h", "h", "(0.5)"), "(0.5) + height * 2e1 + h2*(0.5)");
+    assert_eq!(
+        greeble_graph::expr::replace_identifier("h + height * 2e1 + h2*h", "h", "(0.5)"),
+        "(0.5) + height * 2e1 + h2*(0.5)"
+    );
 }
 
 #[test]
@@ -169,7 +179,14 @@ fn ungrouping_a_broken_or_random_subgraph_is_refused_not_a_panic() {
     let mut broken = doc.clone();
     broken.subgraphs[0].graph.wires.push(greeble_graph::Wire::new("ghost", "boxes"));
     broken.subgraphs[0].graph.wires.push(greeble_graph::Wire::new("knobs", "in"));
-    let instance = broken.graph.nodes.iter().find(|n| matches!(&n.kind, NodeKind::Instance(i) if i.subgraph == "greeble-box")).unwrap().id.clone();
+    let instance = broken
+        .graph
+        .nodes
+        .iter()
+        .find(|n| matches!(&n.kind, NodeKind::Instance(i) if i.subgraph == "greeble-box"))
+        .unwrap()
+        .id
+        .clone();
     let err = refactor::ungroup(&broken, &instance).unwrap_err();
     assert!(err.contains("does not hold"), "{err}");
 

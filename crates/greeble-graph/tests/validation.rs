@@ -20,13 +20,18 @@ fn cube(id: &str, selection: Value) -> Value {
 /// The (severity, node, message fragment) of each problem, for asserts.
 fn has(problems: &[Problem], severity: Severity, node: &str, fragment: &str) -> bool {
     problems.iter().any(|p| {
-        p.severity == severity && p.node.as_ref().map(ToString::to_string).as_deref() == Some(node) && p.message.contains(fragment)
+        p.severity == severity
+            && p.node.as_ref().map(ToString::to_string).as_deref() == Some(node)
+            && p.message.contains(fragment)
     })
 }
 
 #[test]
 fn a_good_document_has_no_problems() {
-    let p = problems(json!([{ "id": "root", "kind": "root" }, cube("a", json!({"kind": "centre"}))]), json!([{ "from": "root", "to": "a" }]));
+    let p = problems(
+        json!([{ "id": "root", "kind": "root" }, cube("a", json!({"kind": "centre"}))]),
+        json!([{ "from": "root", "to": "a" }]),
+    );
     assert_eq!(p, vec![]);
 }
 
@@ -135,7 +140,12 @@ fn bad_numbers_are_errors() {
 
 #[test]
 fn nan_and_infinity_from_the_api_or_expressions_are_errors() {
-    let mut d = doc(json!([{ "id": "root", "kind": "root" }, cube("a", json!({"kind": "centre"}))]), json!([{ "from": "root", "to": "a" }]), json!([])).unwrap();
+    let mut d = doc(
+        json!([{ "id": "root", "kind": "root" }, cube("a", json!({"kind": "centre"}))]),
+        json!([{ "from": "root", "to": "a" }]),
+        json!([]),
+    )
+    .unwrap();
     if let greeble_graph::NodeKind::Detail(detail) = &mut d.graph.nodes[1].kind {
         detail.scale = greeble_graph::Vec3Param::splat(f64::NAN);
     }

@@ -14,8 +14,11 @@ use greeble::prelude::*;
 use greeble_render::{Offscreen, OrbitCamera, ViewStyle};
 
 fn cubes(side: u32) -> greeble::Instances {
-    let grid = detail(Detail::root(Shape::Cube).size(glam::vec3(10.0, 0.1, 10.0)))
-        .then(detail(Detail::new(Shape::Cube, Selection::Grid { face: Face::Up, n: side, m: side }).scale(3.0 / side as f32).up(glam::Vec3::Y)));
+    let grid = detail(Detail::root(Shape::Cube).size(glam::vec3(10.0, 0.1, 10.0))).then(detail(
+        Detail::new(Shape::Cube, Selection::Grid { face: Face::Up, n: side, m: side })
+            .scale(3.0 / side as f32)
+            .up(glam::Vec3::Y),
+    ));
     grid.to_program().expect("valid").evaluate(&EvalOptions::default()).instances
 }
 

@@ -163,7 +163,10 @@ mod tests {
                 );
                 let clip = vp * p.extend(1.0);
                 let ndc = clip.truncate() / clip.w;
-                assert!(ndc.x.abs() <= 1.0 && ndc.y.abs() <= 1.0 && (0.0..=1.0).contains(&ndc.z), "aspect {aspect}: {ndc}");
+                assert!(
+                    ndc.x.abs() <= 1.0 && ndc.y.abs() <= 1.0 && (0.0..=1.0).contains(&ndc.z),
+                    "aspect {aspect}: {ndc}"
+                );
             }
         }
     }

@@ -13,7 +13,11 @@ pub enum RenderError {
     /// No GPU or software adapter at all.
     NoAdapter(String),
     Device(String),
-    InvalidSize { width: u32, height: u32, max: u32 },
+    InvalidSize {
+        width: u32,
+        height: u32,
+        max: u32,
+    },
 }
 
 impl std::fmt::Display for RenderError {
@@ -24,7 +28,9 @@ impl std::fmt::Display for RenderError {
                 "no graphics adapter found ({e}); install a Vulkan or OpenGL driver (Mesa's lavapipe or llvmpipe works without a GPU)"
             ),
             RenderError::Device(e) => write!(f, "the graphics device could not be opened: {e}"),
-            RenderError::InvalidSize { width, height, max } => write!(f, "image size {width}x{height} is outside 1..{max}"),
+            RenderError::InvalidSize { width, height, max } => {
+                write!(f, "image size {width}x{height} is outside 1..{max}")
+            }
         }
     }
 }
@@ -73,7 +79,8 @@ impl Offscreen {
             ..Default::default()
         }))
         .map_err(|e| RenderError::Device(e.to_string()))?;
-        let samples = if adapter.get_texture_format_features(OFFSCREEN_COLOR).flags.sample_count_supported(4) { 4 } else { 1 };
+        let samples =
+            if adapter.get_texture_format_features(OFFSCREEN_COLOR).flags.sample_count_supported(4) { 4 } else { 1 };
         let renderer = Renderer::new(&device, TargetFormat { color: OFFSCREEN_COLOR, depth: DEPTH_FORMAT, samples });
         Ok(Offscreen { device, queue, adapter_info: adapter.get_info(), renderer })
     }
@@ -96,7 +103,13 @@ impl Offscreen {
     }
 
     /// Renders a frame and reads it back as tightly packed RGBA8 rows (sRGB).
-    pub fn render(&mut self, camera: &OrbitCamera, width: u32, height: u32, style: &ViewStyle) -> Result<Vec<u8>, RenderError> {
+    pub fn render(
+        &mut self,
+        camera: &OrbitCamera,
+        width: u32,
+        height: u32,
+        style: &ViewStyle,
+    ) -> Result<Vec<u8>, RenderError> {
         let max = self.device.limits().max_texture_dimension_2d;
         if width == 0 || height == 0 || width > max || height > max {
             return Err(RenderError::InvalidSize { width, height, max });
@@ -104,21 +117,21 @@ impl Offscreen {
         let target = self.renderer.target();
         let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
         let texture = |format, samples, usage| {
-            self.device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some("greeble offscreen"),
-                    size,
-                    mip_level_count: 1,
-                    sample_count: samples,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage,
-                    view_formats: &[],
-                })
+            self.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("greeble offscreen"),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
         };
         let resolved = texture(target.color, 1, wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC);
         let resolved_view = resolved.create_view(&Default::default());
-        let msaa = (target.samples > 1).then(|| texture(target.color, target.samples, wgpu::TextureUsages::RENDER_ATTACHMENT));
+        let msaa =
+            (target.samples > 1).then(|| texture(target.color, target.samples, wgpu::TextureUsages::RENDER_ATTACHMENT));
         let msaa_view = msaa.as_ref().map(|t| t.create_view(&Default::default()));
         let depth = texture(target.depth, target.samples, wgpu::TextureUsages::RENDER_ATTACHMENT);
         let depth_view = depth.create_view(&Default::default());
@@ -141,7 +154,11 @@ impl Offscreen {
             resolved.as_image_copy(),
             wgpu::TexelCopyBufferInfo {
                 buffer: &readback,
-                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: Some(height) },
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded),
+                    rows_per_image: Some(height),
+                },
             },
             size,
         );

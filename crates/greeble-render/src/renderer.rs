@@ -138,7 +138,11 @@ impl Renderer {
                 entries: &[wgpu::BindGroupLayoutEntry {
                     binding: 0,
                     visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                    ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
                     count: None,
                 }],
             })
@@ -214,7 +218,11 @@ impl Renderer {
                 module: &shader,
                 entry_point: Some("fs_instance"),
                 compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState { format: target.color, blend: None, write_mask: wgpu::ColorWrites::ALL })],
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: target.color,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
             }),
             multiview_mask: None,
             cache: None,
@@ -222,7 +230,12 @@ impl Renderer {
         let grid_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("greeble grid"),
             layout: Some(&layout),
-            vertex: wgpu::VertexState { module: &shader, entry_point: Some("vs_grid"), compilation_options: Default::default(), buffers: &[] },
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_grid"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
             primitive: wgpu::PrimitiveState::default(),
             depth_stencil: Some(depth(false)),
             multisample,
@@ -240,7 +253,8 @@ impl Renderer {
             cache: None,
         });
         let upload = |mesh: &Mesh| {
-            let vertices: Vec<Vertex> = mesh.positions.iter().zip(&mesh.normals).map(|(p, n)| Vertex { position: *p, normal: *n }).collect();
+            let vertices: Vec<Vertex> =
+                mesh.positions.iter().zip(&mesh.normals).map(|(p, n)| Vertex { position: *p, normal: *n }).collect();
             GpuMesh {
                 vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                     label: Some("greeble mesh vertices"),
@@ -301,7 +315,12 @@ impl Renderer {
 
     /// Uploads the instances. Shapes whose bytes did not change are skipped;
     /// buffers grow geometrically and are reused when they are big enough.
-    pub fn update_instances(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, instances: &Instances) -> UploadStats {
+    pub fn update_instances(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        instances: &Instances,
+    ) -> UploadStats {
         let mut stats = UploadStats::default();
         self.bounds = instances.bounds();
         for shape in Shape::ALL {
@@ -391,7 +410,13 @@ impl Renderer {
     /// Records a pass of its own: clears `color` to [`BACKGROUND`] (resolving
     /// into `resolve` when `color` is multisampled) and `depth` to far, then
     /// paints. For drawing into textures (offscreen images, thumbnails).
-    pub fn paint_cleared(&self, encoder: &mut wgpu::CommandEncoder, color: &wgpu::TextureView, resolve: Option<&wgpu::TextureView>, depth: &wgpu::TextureView) {
+    pub fn paint_cleared(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        color: &wgpu::TextureView,
+        resolve: Option<&wgpu::TextureView>,
+        depth: &wgpu::TextureView,
+    ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("greeble"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -440,7 +465,9 @@ fn content_hash(a: &[u8], b: &[u8]) -> u64 {
     for bytes in [a, b] {
         let mut chunks = bytes.chunks_exact(8);
         for c in &mut chunks {
-            h = (h ^ u64::from_le_bytes(c.try_into().expect("8 bytes"))).wrapping_mul(0x0000_0100_0000_01B3).rotate_left(29);
+            h = (h ^ u64::from_le_bytes(c.try_into().expect("8 bytes")))
+                .wrapping_mul(0x0000_0100_0000_01B3)
+                .rotate_left(29);
         }
         for &byte in chunks.remainder() {
             h = (h ^ byte as u64).wrapping_mul(0x0000_0100_0000_01B3);

@@ -32,7 +32,9 @@ fn render(offscreen: &mut Offscreen, doc: &Document, colors: ColorScheme) -> Vec
 }
 
 fn read_png(path: &Path) -> Vec<u8> {
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))));
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())),
+    ));
     let mut reader = decoder.read_info().unwrap();
     let mut pixels = vec![0; reader.output_buffer_size().unwrap()];
     let info = reader.next_frame(&mut pixels).unwrap();
@@ -50,7 +52,8 @@ fn write_png(path: &Path, pixels: &[u8]) {
 
 /// The share of pixels whose largest channel difference exceeds 40 levels.
 fn differing_share(a: &[u8], b: &[u8]) -> f64 {
-    let differing = a.chunks(4).zip(b.chunks(4)).filter(|(p, q)| p.iter().zip(q.iter()).any(|(x, y)| x.abs_diff(*y) > 40)).count();
+    let differing =
+        a.chunks(4).zip(b.chunks(4)).filter(|(p, q)| p.iter().zip(q.iter()).any(|(x, y)| x.abs_diff(*y) > 40)).count();
     differing as f64 / (a.len() / 4) as f64
 }
 
@@ -71,7 +74,12 @@ fn compare_with_reference(name: &str, colors: ColorScheme, offscreen: &mut Offsc
     if share > TOLERANCE {
         let actual = std::env::temp_dir().join(name.replace(".json", ".actual.png"));
         write_png(&actual, &pixels);
-        panic!("{name}: {:.2}% of pixels differ from {} (wrote {})", share * 100.0, reference.display(), actual.display());
+        panic!(
+            "{name}: {:.2}% of pixels differ from {} (wrote {})",
+            share * 100.0,
+            reference.display(),
+            actual.display()
+        );
     }
 }
 

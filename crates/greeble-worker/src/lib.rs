@@ -9,9 +9,9 @@
 //! sequence numbers as raw little-endian bytes, so that a million instances
 //! cross as one transferable buffer without any per-number parsing.
 
+use glam::Mat4;
 use greeble::{EvalReport, Evaluation, InstanceInfo, Instances, Shape, ShapeBatch};
 use greeble_graph::{Document, NodeRef, Problem};
-use glam::Mat4;
 use serde::{Deserialize, Serialize};
 
 /// What evaluating a document gave.
@@ -39,7 +39,10 @@ pub fn evaluate(document: &Document, now_ms: impl Fn() -> f64) -> Outcome {
         Ok(compiled) => {
             let evaluation = compiled.evaluate();
             let eval_ms = now_ms() - start;
-            Outcome { problems: compiled.warnings.clone(), evaluated: Some(Evaluated { evaluation, origins: compiled.origins.clone(), eval_ms }) }
+            Outcome {
+                problems: compiled.warnings.clone(),
+                evaluated: Some(Evaluated { evaluation, origins: compiled.origins.clone(), eval_ms }),
+            }
         }
         Err(mut problems) => {
             problems.extend(document.validate().into_iter().filter(|p| !p.is_error()));
@@ -101,7 +104,8 @@ pub fn decode(bytes: &[u8]) -> Result<Outcome, String> {
     };
     let mut at = 0;
     let len = u32::from_le_bytes(take(&mut at, 4)?.try_into().expect("four bytes")) as usize;
-    let header: Header = serde_json::from_slice(take(&mut at, len)?).map_err(|e| format!("the evaluation message's header is damaged: {e}"))?;
+    let header: Header = serde_json::from_slice(take(&mut at, len)?)
+        .map_err(|e| format!("the evaluation message's header is damaged: {e}"))?;
     let evaluated = match header.evaluated {
         None => None,
         Some(h) => {
@@ -137,7 +141,10 @@ pub fn evaluate_json(document: &str) -> Vec<u8> {
     }
     let outcome = match Document::from_json(document) {
         Ok(doc) => evaluate(&doc, now),
-        Err(e) => Outcome { problems: vec![Problem::error(None, format!("the worker cannot read the document: {e}"))], evaluated: None },
+        Err(e) => Outcome {
+            problems: vec![Problem::error(None, format!("the worker cannot read the document: {e}"))],
+            evaluated: None,
+        },
     };
     encode(&outcome)
 }

@@ -36,7 +36,8 @@ fn evaluate(c: &mut Criterion) {
         // The same into fresh memory, as a one-shot evaluation must.
         group.bench_with_input(BenchmarkId::new("memory_floor_fresh", placements), &count, |b, &count| {
             b.iter(|| {
-                let fresh: Vec<Mat4> = (0..count).map(|i| Mat4::from_translation(glam::Vec3::splat(i as f32))).collect();
+                let fresh: Vec<Mat4> =
+                    (0..count).map(|i| Mat4::from_translation(glam::Vec3::splat(i as f32))).collect();
                 black_box(fresh)
             })
         });

@@ -10,7 +10,8 @@ use greeble::{EvalOptions, Instances, paper};
 fn main() {
     let target = if cfg!(target_family = "wasm") { "wasm32" } else { "native" };
     for placements in [10_000u64, 100_000, 1_000_000] {
-        let program = paper::fig2(paper::fig2_cubes_for(placements)).to_program().expect("the paper's program is valid");
+        let program =
+            paper::fig2(paper::fig2_cubes_for(placements)).to_program().expect("the paper's program is valid");
         let options = EvalOptions::default();
         let mut out = Instances::new();
         let count = program.evaluate_into(&options, &mut out).instances;
@@ -24,6 +25,9 @@ fn main() {
             best = best.min(ms);
             total += ms;
         }
-        println!("{target}: {count:>8} instances: best {best:.2} ms, mean {:.2} ms over {runs} runs (reused output)", total / runs as f64);
+        println!(
+            "{target}: {count:>8} instances: best {best:.2} ms, mean {:.2} ms over {runs} runs (reused output)",
+            total / runs as f64
+        );
     }
 }

@@ -198,7 +198,8 @@ impl Evaluator<'_> {
                     if varies {
                         let mut rng = random::stream(self.seed, point_key);
                         // Always draw all three so that one setting never shifts another's rolls.
-                        let (keep_roll, scale_roll, spin_roll) = (unit(&mut rng), signed_unit(&mut rng), signed_unit(&mut rng));
+                        let (keep_roll, scale_roll, spin_roll) =
+                            (unit(&mut rng), signed_unit(&mut rng), signed_unit(&mut rng));
                         if keep_roll >= variation.keep {
                             continue;
                         }
@@ -258,9 +259,11 @@ impl Evaluator<'_> {
         self.scratch.clear();
         // Deterministic selections never draw from the stream.
         detail.selection.points_into(Shape::Cube, &mut random::stream(0, 0), &mut self.scratch);
-        self.cached.extend(self.scratch.iter().map(|p| {
-            (local_transform(p, parent_size, &detail.selection, detail.up, detail.scale), p.normal)
-        }));
+        self.cached.extend(
+            self.scratch
+                .iter()
+                .map(|p| (local_transform(p, parent_size, &detail.selection, detail.up, detail.scale), p.normal)),
+        );
         let len = self.cached.len() - start;
         entries.push(CacheEntry { parent_size, start: start as u32, len: len as u32 });
         (start, len)
@@ -274,9 +277,11 @@ impl Evaluator<'_> {
         self.scratch.clear();
         detail.selection.points_into(parent.shape, &mut rng, &mut self.scratch);
         let start = self.dynamic.len();
-        self.dynamic.extend(self.scratch.iter().map(|p| {
-            (local_transform(p, parent.size, &detail.selection, detail.up, detail.scale), p.normal)
-        }));
+        self.dynamic.extend(
+            self.scratch
+                .iter()
+                .map(|p| (local_transform(p, parent.size, &detail.selection, detail.up, detail.scale), p.normal)),
+        );
         (start, self.dynamic.len() - start)
     }
 }

@@ -57,7 +57,11 @@ impl ShapeBatch {
     /// A batch from its three lists (as an evaluation made them, e.g. in
     /// another thread or a web worker); `None` when their lengths differ.
     pub fn from_parts(transforms: Vec<Mat4>, info: Vec<InstanceInfo>, sequence: Vec<u32>) -> Option<ShapeBatch> {
-        (transforms.len() == info.len() && info.len() == sequence.len()).then_some(ShapeBatch { transforms, info, sequence })
+        (transforms.len() == info.len() && info.len() == sequence.len()).then_some(ShapeBatch {
+            transforms,
+            info,
+            sequence,
+        })
     }
 
     #[inline]
@@ -167,7 +171,12 @@ impl Instances {
             let batch = &self.batches[shape.index()];
             let i = cursor[shape.index()];
             cursor[shape.index()] += 1;
-            Some(Placement { shape, depth: batch.info[i].depth, origin: batch.info[i].origin, transform: batch.transforms[i] })
+            Some(Placement {
+                shape,
+                depth: batch.info[i].depth,
+                origin: batch.info[i].origin,
+                transform: batch.transforms[i],
+            })
         })
     }
 

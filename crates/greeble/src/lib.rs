@@ -69,7 +69,7 @@ pub use shape::Shape;
 /// Everything a DSL program needs, for `use greeble::prelude::*`.
 pub mod prelude {
     pub use crate::{
-        Axes, Axis, Detail, DetailGen, EvalOptions, Face, Selection, Shape, Step, Variation, branch, choose,
-        detail, done, pure, pure_branch, recursive,
+        Axes, Axis, Detail, DetailGen, EvalOptions, Face, Selection, Shape, Step, Variation, branch, choose, detail,
+        done, pure, pure_branch, recursive,
     };
 }

@@ -78,7 +78,9 @@ fn cube() -> Mesh {
         ([0.0, 0.0, -1.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
     ];
     for (n, u, v) in faces {
-        let corner = |su: f32, sv: f32| [n[0] + su * u[0] + sv * v[0], n[1] + su * u[1] + sv * v[1], n[2] + su * u[2] + sv * v[2]];
+        let corner = |su: f32, sv: f32| {
+            [n[0] + su * u[0] + sv * v[0], n[1] + su * u[1] + sv * v[1], n[2] + su * u[2] + sv * v[2]]
+        };
         let a = mesh.vertex(corner(-1.0, -1.0), n);
         let b = mesh.vertex(corner(1.0, -1.0), n);
         let c = mesh.vertex(corner(1.0, 1.0), n);

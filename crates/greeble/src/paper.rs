@@ -11,10 +11,16 @@ use crate::prelude::*;
 /// first loop (the paper has 6, giving 631 placements; each cube carries a
 /// subtree of 105, so the total is `1 + 105 * cubes_around`).
 pub fn fig2(cubes_around: u32) -> DetailGen<()> {
-    let first_branch = detail((Shape::Sphere, Selection::cube_faces(Axes::Y), 0.6))
-        .then(detail((Shape::Cylinder, Selection::sphere_loop(8, 0.0), 0.3)));
-    let second_branch = detail((Shape::Cube, Selection::cube_faces(Axes::X), 0.4))
-        .then(detail((Shape::Cylinder, Selection::cube_faces(Axes::Z), 0.7)));
+    let first_branch = detail((Shape::Sphere, Selection::cube_faces(Axes::Y), 0.6)).then(detail((
+        Shape::Cylinder,
+        Selection::sphere_loop(8, 0.0),
+        0.3,
+    )));
+    let second_branch = detail((Shape::Cube, Selection::cube_faces(Axes::X), 0.4)).then(detail((
+        Shape::Cylinder,
+        Selection::cube_faces(Axes::Z),
+        0.7,
+    )));
     let apply_detail = detail((Shape::Cube, Selection::cylinder_loop(cubes_around, 0.0), vec3(0.2, 0.4, 0.2)))
         .then(branch([first_branch, second_branch]))
         .then(detail((Shape::Sphere, Selection::cylinder_loop(4, 0.0), 0.4)));

@@ -99,10 +99,22 @@ mod tests {
 
     fn scene() -> Instances {
         let mut instances = Instances::new();
-        instances.batch_mut(Shape::Cube).push(Mat4::from_translation(Vec3::new(0.0, 0.0, -5.0)), InstanceInfo { origin: 1, depth: 1 }, 0);
-        instances.batch_mut(Shape::Sphere).push(Mat4::from_translation(Vec3::new(0.0, 0.0, -10.0)), InstanceInfo { origin: 2, depth: 1 }, 1);
+        instances.batch_mut(Shape::Cube).push(
+            Mat4::from_translation(Vec3::new(0.0, 0.0, -5.0)),
+            InstanceInfo { origin: 1, depth: 1 },
+            0,
+        );
+        instances.batch_mut(Shape::Sphere).push(
+            Mat4::from_translation(Vec3::new(0.0, 0.0, -10.0)),
+            InstanceInfo { origin: 2, depth: 1 },
+            1,
+        );
         instances.batch_mut(Shape::Cylinder).push(
-            Mat4::from_scale_rotation_translation(Vec3::new(0.5, 2.0, 0.5), glam::Quat::IDENTITY, Vec3::new(3.0, 0.0, -5.0)),
+            Mat4::from_scale_rotation_translation(
+                Vec3::new(0.5, 2.0, 0.5),
+                glam::Quat::IDENTITY,
+                Vec3::new(3.0, 0.0, -5.0),
+            ),
             InstanceInfo { origin: 3, depth: 2 },
             2,
         );

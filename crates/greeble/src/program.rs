@@ -227,7 +227,10 @@ fn check_node(id: NodeId, node: &Node) -> Result<(), ProgramError> {
             }
             let count = d.selection.point_count();
             if count > MAX_SELECTION_POINTS {
-                return fail(origin, format!("the selection yields {count} points; at most {MAX_SELECTION_POINTS} are allowed"));
+                return fail(
+                    origin,
+                    format!("the selection yields {count} points; at most {MAX_SELECTION_POINTS} are allowed"),
+                );
             }
             let finite_selection = match d.selection {
                 Selection::CylinderLoop { h: x, .. } | Selection::SphereLoop { p: x, .. } => x.is_finite(),

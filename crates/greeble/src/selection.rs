@@ -139,10 +139,7 @@ impl Axes {
 
     /// The canonical string, letters in x, y, z order.
     pub fn to_letters(self) -> String {
-        [(self.x, 'x'), (self.y, 'y'), (self.z, 'z')]
-            .into_iter()
-            .filter_map(|(on, c)| on.then_some(c))
-            .collect()
+        [(self.x, 'x'), (self.y, 'y'), (self.z, 'z')].into_iter().filter_map(|(on, c)| on.then_some(c)).collect()
     }
 
     /// The faces this set selects: for x, y, z in that order, + then -.
@@ -284,10 +281,9 @@ impl Selection {
                     }
                 }
             }
-            Selection::Row { axis, n } => out.extend((0..n).map(|i| SurfacePoint {
-                location: axis.unit() * cell_centre(i, n),
-                normal: Vec3::Y,
-            })),
+            Selection::Row { axis, n } => {
+                out.extend((0..n).map(|i| SurfacePoint { location: axis.unit() * cell_centre(i, n), normal: Vec3::Y }))
+            }
             Selection::Scatter { n } => out.extend((0..n).map(|_| scatter_point(parent, rng))),
         }
     }

@@ -5,7 +5,8 @@ use greeble::prelude::*;
 use greeble::{ProgramBuilder, eval::DEFAULT_BUDGET};
 
 fn tower() -> DetailGen<()> {
-    detail(Detail::root(Shape::Cube)).then(recursive(|me| detail((Shape::Cube, Selection::face(Face::Up), 0.5)).then(me)))
+    detail(Detail::root(Shape::Cube))
+        .then(recursive(|me| detail((Shape::Cube, Selection::face(Face::Up), 0.5)).then(me)))
 }
 
 #[test]
@@ -35,7 +36,8 @@ fn a_recursive_program_is_trimmed_by_minimum_size() {
 fn binding_after_recursion_binds_in_every_unfolding() {
     // A chain that may stop at each storey (the pure end), with a sphere bound there.
     let chain = recursive(|me| detail((Shape::Cube, Selection::face(Face::Up), 0.5)).then(branch([me, pure(())])));
-    let program = detail(Detail::root(Shape::Cube)).then(chain).then(detail((Shape::Sphere, Selection::face(Face::Right), 0.5)));
+    let program =
+        detail(Detail::root(Shape::Cube)).then(chain).then(detail((Shape::Sphere, Selection::face(Face::Right), 0.5)));
     let out = program.to_program().unwrap().evaluate(&EvalOptions { max_depth: 4, ..EvalOptions::default() });
     // Cubes at depths 0..3; each cube below the root carries a sphere (if depth allows).
     assert_eq!(out.instances.batch(Shape::Cube).len(), 4);
@@ -44,7 +46,8 @@ fn binding_after_recursion_binds_in_every_unfolding() {
 
 #[test]
 fn an_exploding_tree_stops_at_the_budget() {
-    let program = detail(Detail::root(Shape::Cube)).then(recursive(|me: DetailGen<()>| detail((Shape::Cube, Selection::cube_faces(Axes::ALL), 0.5)).then(me)));
+    let program = detail(Detail::root(Shape::Cube))
+        .then(recursive(|me: DetailGen<()>| detail((Shape::Cube, Selection::cube_faces(Axes::ALL), 0.5)).then(me)));
     let program = program.to_program().unwrap();
     let out = program.evaluate(&EvalOptions { budget: 10_000, ..EvalOptions::default() });
     assert_eq!(out.instances.len(), 10_000);
@@ -77,7 +80,8 @@ fn bad_numbers_are_refused_when_building() {
     assert!(zero_up.to_program().unwrap_err().message.contains("zero"));
     let huge = detail(Detail::new(Shape::Cube, Selection::Grid { face: Face::Up, n: 100_000, m: 100_000 }));
     assert!(huge.to_program().unwrap_err().message.contains("points"));
-    let keep = detail(Detail::new(Shape::Cube, Selection::Centre).vary(Variation { keep: 1.5, ..Variation::default() }));
+    let keep =
+        detail(Detail::new(Shape::Cube, Selection::Centre).vary(Variation { keep: 1.5, ..Variation::default() }));
     assert!(keep.to_program().is_err());
     let weight = choose([(-1.0, detail((Shape::Cube, Selection::Centre, 1.0)))]);
     assert!(weight.to_program().is_err());

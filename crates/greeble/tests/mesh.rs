@@ -8,7 +8,8 @@ use std::collections::HashMap;
 fn meshes() -> Vec<(Shape, Tessellation, Mesh)> {
     let mut out = Vec::new();
     for shape in Shape::ALL {
-        for t in [Tessellation::EXPORT, Tessellation { segments: 3, rings: 2 }, Tessellation { segments: 7, rings: 5 }] {
+        for t in [Tessellation::EXPORT, Tessellation { segments: 3, rings: 2 }, Tessellation { segments: 7, rings: 5 }]
+        {
             out.push((shape, t, Mesh::primitive(shape, t)));
         }
     }

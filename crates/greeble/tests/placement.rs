@@ -24,11 +24,8 @@ fn a_root_on_centre_with_up_y_is_the_identity_times_its_size() {
 
 #[test]
 fn the_semantics_example_gives_one_cylinder_and_six_cubes() {
-    let got = place(detail(Detail::root(Shape::Cylinder)).then(detail((
-        Shape::Cube,
-        Selection::cylinder_loop(6, 0.0),
-        0.2,
-    ))));
+    let got =
+        place(detail(Detail::root(Shape::Cylinder)).then(detail((Shape::Cube, Selection::cylinder_loop(6, 0.0), 0.2))));
     assert_eq!(got.len(), 7);
     assert!(got[1..].iter().all(|(s, d, _)| *s == Shape::Cube && *d == 1));
     // k = 0: on (1, 0, 0) facing +X, which is already `up`: no rotation.
@@ -54,7 +51,10 @@ fn size_spreads_children_but_only_scale_is_inherited() {
     assert_mat(got[1].2, cube_frame);
     // The cube's size is 1, so its right face is at (1, 0, 0) in its frame:
     // world (0, 3 + 0.5, 0); the sphere's frame is scaled 0.5 * 0.5, its mesh by 2 more.
-    let sphere = cube_frame * Mat4::from_translation(Vec3::X) * Mat4::from_scale(Vec3::splat(0.5)) * Mat4::from_scale(Vec3::splat(2.0));
+    let sphere = cube_frame
+        * Mat4::from_translation(Vec3::X)
+        * Mat4::from_scale(Vec3::splat(0.5))
+        * Mat4::from_scale(Vec3::splat(2.0));
     assert_mat(got[2].2, sphere);
     assert!(got[2].2.w_axis.truncate().abs_diff_eq(vec3(0.0, 3.5, 0.0), 1e-6));
     assert!((got[2].2.x_axis.length() - 0.5).abs() < 1e-6, "0.5 * 0.5 * 2");
@@ -62,8 +62,11 @@ fn size_spreads_children_but_only_scale_is_inherited() {
 
 #[test]
 fn a_parent_size_moves_points_but_keeps_normals() {
-    let program = detail(Detail::root(Shape::Cube).size(vec3(2.0, 1.0, 1.0)))
-        .then(detail((Shape::Cube, Selection::cylinder_loop(8, 0.0), 0.1)));
+    let program = detail(Detail::root(Shape::Cube).size(vec3(2.0, 1.0, 1.0))).then(detail((
+        Shape::Cube,
+        Selection::cylinder_loop(8, 0.0),
+        0.1,
+    )));
     let got = place(program);
     let a = 45f32.to_radians();
     // Location (2 cos a, 0, sin a); the rotation still faces the unscaled normal (cos a, 0, sin a).
@@ -76,21 +79,26 @@ fn a_parent_size_moves_points_but_keeps_normals() {
 #[test]
 fn opposite_directions_turn_half_about_the_selection_axis() {
     // face_left under up +X: half a turn about +Z.
-    let got = place(detail(Detail::root(Shape::Cube)).then(detail(Detail::new(Shape::Cube, Selection::face(Face::Left)))));
+    let got =
+        place(detail(Detail::root(Shape::Cube)).then(detail(Detail::new(Shape::Cube, Selection::face(Face::Left)))));
     let expected = Mat4::from_translation(Vec3::NEG_X) * Mat4::from_rotation_z(std::f32::consts::PI);
     assert_mat(got[1].2, expected);
     assert!(got[1].2.y_axis.truncate().abs_diff_eq(Vec3::NEG_Y, 1e-6));
 
     // cylinder_loop point k = 1 of 2 (a = pi): half a turn about +Y, so +Z goes to -Z
     // and +Y stays: the loop's placements keep turning smoothly around it.
-    let got = place(detail(Detail::root(Shape::Cylinder)).then(detail(Detail::new(Shape::Cube, Selection::cylinder_loop(2, 0.0)))));
+    let got = place(
+        detail(Detail::root(Shape::Cylinder)).then(detail(Detail::new(Shape::Cube, Selection::cylinder_loop(2, 0.0)))),
+    );
     let m = got[2].2;
     assert!(m.x_axis.truncate().abs_diff_eq(Vec3::NEG_X, 1e-6));
     assert!(m.y_axis.truncate().abs_diff_eq(Vec3::Y, 1e-6));
     assert!(m.z_axis.truncate().abs_diff_eq(Vec3::NEG_Z, 1e-6));
 
     // sphere_loop point k = 1 of 2: half a turn about +Z, so +Y goes to -Y.
-    let got = place(detail(Detail::root(Shape::Sphere)).then(detail(Detail::new(Shape::Cube, Selection::sphere_loop(2, 0.0)))));
+    let got = place(
+        detail(Detail::root(Shape::Sphere)).then(detail(Detail::new(Shape::Cube, Selection::sphere_loop(2, 0.0)))),
+    );
     let m = got[2].2;
     assert!(m.x_axis.truncate().abs_diff_eq(Vec3::NEG_X, 1e-6));
     assert!(m.y_axis.truncate().abs_diff_eq(Vec3::NEG_Y, 1e-6));
@@ -100,7 +108,10 @@ fn opposite_directions_turn_half_about_the_selection_axis() {
 #[test]
 fn the_half_turn_rule_in_isolation() {
     let q = rotation_between(Vec3::X, Vec3::NEG_X, Vec3::Y);
-    assert!(q.abs_diff_eq(Quat::from_rotation_y(std::f32::consts::PI), 1e-6) || q.abs_diff_eq(-Quat::from_rotation_y(std::f32::consts::PI), 1e-6));
+    assert!(
+        q.abs_diff_eq(Quat::from_rotation_y(std::f32::consts::PI), 1e-6)
+            || q.abs_diff_eq(-Quat::from_rotation_y(std::f32::consts::PI), 1e-6)
+    );
     // Within the 1e-6 tolerance still counts as opposite.
     let almost = vec3(-1.0, 5e-7, 0.0);
     let q = rotation_between(Vec3::X, almost, Vec3::Z);

@@ -42,8 +42,10 @@ fn editing_one_subtree_does_not_reroll_another() {
 #[test]
 fn keep_keeps_about_that_share_of_points() {
     let share = |keep: f32| {
-        let program = detail(Detail::root(Shape::Cube))
-            .then(detail(Detail::new(Shape::Cube, Selection::Grid { face: Face::Up, n: 100, m: 100 }).vary(Variation { keep, ..Variation::default() })));
+        let program = detail(Detail::root(Shape::Cube)).then(detail(
+            Detail::new(Shape::Cube, Selection::Grid { face: Face::Up, n: 100, m: 100 })
+                .vary(Variation { keep, ..Variation::default() }),
+        ));
         (eval(&program, 3).instances.len() - 1) as f32 / 10_000.0
     };
     assert_eq!(share(0.0), 0.0);
@@ -51,8 +53,10 @@ fn keep_keeps_about_that_share_of_points() {
     assert!((share(0.3) - 0.3).abs() < 0.02, "{}", share(0.3));
     // Lowering keep only removes points: the kept set is nested.
     let kept = |keep: f32| {
-        let program = detail(Detail::root(Shape::Cube))
-            .then(detail(Detail::new(Shape::Cube, Selection::Row { axis: Axis::X, n: 200 }).vary(Variation { keep, ..Variation::default() })));
+        let program = detail(Detail::root(Shape::Cube)).then(detail(
+            Detail::new(Shape::Cube, Selection::Row { axis: Axis::X, n: 200 })
+                .vary(Variation { keep, ..Variation::default() }),
+        ));
         transforms(&eval(&program, 5), Shape::Cube)
     };
     let (few, many) = (kept(0.2), kept(0.6));
@@ -64,7 +68,8 @@ fn jitter_stays_within_its_range_and_keeps_the_point() {
     let jitter = Variation { keep: 1.0, scale_jitter: 0.25, spin_jitter: 0.7 };
     let program = detail(Detail::root(Shape::Cylinder))
         .then(detail(Detail::new(Shape::Cube, Selection::cylinder_loop(500, 0.0)).scale(0.1).vary(jitter)));
-    let plain = detail(Detail::root(Shape::Cylinder)).then(detail(Detail::new(Shape::Cube, Selection::cylinder_loop(500, 0.0)).scale(0.1)));
+    let plain = detail(Detail::root(Shape::Cylinder))
+        .then(detail(Detail::new(Shape::Cube, Selection::cylinder_loop(500, 0.0)).scale(0.1)));
     let (varied, plain) = (transforms(&eval(&program, 4), Shape::Cube), transforms(&eval(&plain, 4), Shape::Cube));
     let mut scales = Vec::new();
     for (v, p) in varied.iter().zip(&plain) {
@@ -83,11 +88,13 @@ fn jitter_stays_within_its_range_and_keeps_the_point() {
 
 #[test]
 fn choice_picks_by_weight_per_placement() {
-    let program = detail(Detail::root(Shape::Cylinder)).then(detail((Shape::Cube, Selection::cylinder_loop(3000, 0.0), 0.01))).then(choose([
-        (3.0, detail((Shape::Sphere, Selection::face(Face::Right), 0.5))),
-        (1.0, detail((Shape::Cylinder, Selection::face(Face::Right), 0.5))),
-        (0.0, detail((Shape::Cube, Selection::face(Face::Right), 0.5))),
-    ]));
+    let program = detail(Detail::root(Shape::Cylinder))
+        .then(detail((Shape::Cube, Selection::cylinder_loop(3000, 0.0), 0.01)))
+        .then(choose([
+            (3.0, detail((Shape::Sphere, Selection::face(Face::Right), 0.5))),
+            (1.0, detail((Shape::Cylinder, Selection::face(Face::Right), 0.5))),
+            (0.0, detail((Shape::Cube, Selection::face(Face::Right), 0.5))),
+        ]));
     let out = eval(&program, 21);
     let spheres = out.instances.batch(Shape::Sphere).len() as f32;
     let cylinders = out.instances.batch(Shape::Cylinder).len() as f32 - 1.0;
@@ -95,7 +102,8 @@ fn choice_picks_by_weight_per_placement() {
     assert_eq!(out.instances.batch(Shape::Cube).len(), 3000, "weight 0 is never picked");
     assert!((spheres / 3000.0 - 0.75).abs() < 0.03, "{spheres}");
     // All weights zero: nothing is placed.
-    let nothing = detail(Detail::root(Shape::Cube)).then(choose([(0.0, detail((Shape::Cube, Selection::Centre, 0.5)))]));
+    let nothing =
+        detail(Detail::root(Shape::Cube)).then(choose([(0.0, detail((Shape::Cube, Selection::Centre, 0.5)))]));
     assert_eq!(eval(&nothing, 0).instances.len(), 1);
 }
 
