@@ -1,21 +1,22 @@
 // The evaluation worker: compiles and evaluates documents off the editor's
 // UI thread (crates/greeble-worker, its own small WebAssembly module).
-// Message in: { revision, document } (the document's JSON). Message out:
-// { revision, bytes } with the result encoded by greeble-worker, its buffer
-// transferred rather than copied; or { revision, error } when evaluating
-// failed (the module could not load, or ran out of memory), so that the
-// editor never waits for an answer that will not come.
+// Message in: { document, limits } (both JSON text). Message out: { bytes }
+// with the result encoded by greeble-worker, its buffer transferred rather
+// than copied; or { error } when evaluating failed (the module could not
+// load, or ran out of memory), so that the editor never waits for an answer
+// that will not come. The editor terminates a worker that runs past its
+// deadline and starts another.
 import init, { evaluate_json } from './greeble_worker.js';
 
 const ready = init();
 
 self.onmessage = async (event) => {
-  const { revision, document } = event.data;
+  const { document, limits } = event.data;
   try {
     await ready;
-    const bytes = evaluate_json(document);
-    self.postMessage({ revision, bytes }, [bytes.buffer]);
+    const bytes = evaluate_json(document, limits);
+    self.postMessage({ bytes }, [bytes.buffer]);
   } catch (error) {
-    self.postMessage({ revision, error: String(error) });
+    self.postMessage({ error: String(error) });
   }
 };

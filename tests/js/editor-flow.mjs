@@ -30,9 +30,34 @@ export async function drag(page, from, to, steps = 12) {
   await page.mouse.up();
 }
 
-export const MENU = { file: [19, 11], examples: [69, 11] };
-export const FILE_ITEMS = { new: 36, open: 57, save: 78, export: 99, import: 129, share: 150 };
-export const EXAMPLE_ITEMS = { 'greebled-tower': 36, 'scifi-panel': 57, railing: 78, 'paper-fig2': 99, 'paper-fig3': 120 };
+/** Where the app drew its named parts last frame (`#layout`): name -> [x, y, w, h]. */
+export async function layout(page) {
+  return JSON.parse((await page.textContent('#layout')) || '{}');
+}
+
+/** The rect of a named part of the UI ({x, y, width, height}), once it is drawn. */
+export async function rectOf(page, name, timeout = 15_000) {
+  const end = Date.now() + timeout;
+  while (Date.now() < end) {
+    const r = (await layout(page))[name];
+    if (r) return { x: r[0], y: r[1], width: r[2], height: r[3] };
+    await page.waitForTimeout(100);
+  }
+  throw new Error(`${name} is never drawn; drawn: ${Object.keys(await layout(page)).join(', ')}`);
+}
+
+/** The middle of a named part of the UI. */
+export async function centreOf(page, name) {
+  const r = await rectOf(page, name);
+  return [r.x + r.width / 2, r.y + r.height / 2];
+}
+
+/** Clicks a named part of the UI, as a person would. */
+export async function clickOn(page, name, options = {}) {
+  const [x, y] = await centreOf(page, name);
+  await page.mouse.click(x, y, options);
+  await page.waitForTimeout(300);
+}
 
 /** The share of pixels that differ between two screenshots in a region. */
 export function changedShare(a, b, { x, y, width, height }) {
@@ -47,8 +72,11 @@ export function changedShare(a, b, { x, y, width, height }) {
   return changed / (width * height);
 }
 
-/** The 3D viewport's region of the 1280x720 page. */
-export const VIEWPORT = { x: 450, y: 32, width: 520, height: 655 };
+/** The 3D viewport's region of the page. */
+export async function viewportRect(page) {
+  const r = await rectOf(page, 'viewport');
+  return { x: Math.round(r.x), y: Math.round(r.y), width: Math.floor(r.width), height: Math.floor(r.height) };
+}
 
 export async function status(page) {
   return (await page.textContent('#status')) ?? '';
@@ -67,9 +95,9 @@ export async function waitForStatus(page, pattern, timeout = 60_000) {
   throw new Error(`status never matched ${pattern}: "${text}"`);
 }
 
-export async function menu(page, which, y) {
-  await page.mouse.click(...MENU[which]);
-  await page.waitForTimeout(400);
-  await page.mouse.click(which === 'file' ? 40 : 78, y);
-  await page.waitForTimeout(400);
+/** Opens a menu of the menu bar and clicks one of its entries ("File", "Save"). */
+export async function menu(page, which, entry) {
+  await clickOn(page, `menu/${which}`);
+  await clickOn(page, `menu/${which}/${entry}`);
+  await page.waitForTimeout(200);
 }

@@ -8,7 +8,7 @@ import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import { PNG } from 'pngjs';
 import validator from 'gltf-validator';
-import { BACKENDS, EXAMPLE_ITEMS, FILE_ITEMS, changedShare, drag, launch, menu, status, waitForStatus, VIEWPORT } from './editor-flow.mjs';
+import { BACKENDS, centreOf, changedShare, clickOn, drag, launch, menu, status, viewportRect, waitForStatus } from './editor-flow.mjs';
 
 const url = process.env.GREEBLE_URL;
 const artifacts = resolve(import.meta.dirname, '../artifacts');
@@ -48,7 +48,7 @@ for (const backend of Object.keys(BACKENDS)) {
       // The loading screen goes once the app runs.
       await page.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
       // The viewport (right of the node graph, left of the properties) shows the tower.
-      const viewport = { x: 560, y: 60, width: 400, height: 600 };
+      const viewport = await viewportRect(page);
       let pixels = 0;
       for (let i = 0; i < 120 && pixels < 500; i++) {
         pixels = await colourfulPixels(page, viewport);
@@ -84,15 +84,15 @@ for (const backend of Object.keys(BACKENDS)) test(`an artist opens an example, a
     await waitForStatus(page, /618 instances/);
     const tower = await shot('01-loaded');
 
+    const VIEWPORT = await viewportRect(page);
     // Examples > paper-fig3.
-    await menu(page, 'examples', EXAMPLE_ITEMS['paper-fig3']);
+    await menu(page, 'Examples', 'paper-fig3');
     await waitForStatus(page, /^13 instances/);
     const fig3 = await shot('02-example');
     assert.ok(changedShare(tower, fig3, VIEWPORT) > 0.05, 'the picture changed to the example');
 
-    // Select the cube loop (click its header), add a sphere below it from the menu (Space, search, Enter).
-    await page.mouse.click(330, 330);
-    await page.waitForTimeout(300);
+    // Select the cube loop (click it), add a sphere below it from the menu (Space, search, Enter).
+    await clickOn(page, 'node/cube-segment');
     await page.mouse.move(200, 500);
     await page.keyboard.press('Space');
     await page.waitForTimeout(400);
@@ -104,12 +104,13 @@ for (const backend of Object.keys(BACKENDS)) test(`an artist opens an example, a
     assert.ok(changedShare(fig3, withSpheres, VIEWPORT) > 0.0002, 'the spheres are drawn');
 
     // Change a parameter of the new node: drag its scale in the properties panel.
-    await drag(page, [1040, 161], [1140, 161], 10);
+    const scale = await centreOf(page, 'field/scale/u');
+    await drag(page, scale, [scale[0] + 100, scale[1]], 10);
     const edited = await shot('04-parameter');
     assert.ok(changedShare(withSpheres, edited, VIEWPORT) > 0.002, 'dragging the scale changes the picture');
 
     // Save: the document downloads as JSON holding the new node.
-    const [download] = await Promise.all([page.waitForEvent('download'), menu(page, 'file', FILE_ITEMS.save)]);
+    const [download] = await Promise.all([page.waitForEvent('download'), menu(page, 'File', 'Save')]);
     const saved = join(artifacts, `flow-${backend}-saved.json`);
     await download.saveAs(saved);
     const doc = JSON.parse(readFileSync(saved, 'utf8'));
@@ -117,15 +118,15 @@ for (const backend of Object.keys(BACKENDS)) test(`an artist opens an example, a
     assert.ok(doc.nodes.some((n) => n.kind === 'detail' && n.shape === 'sphere'), 'the saved document has the sphere');
 
     // Open something else, then reopen the saved file through the file picker.
-    await menu(page, 'examples', EXAMPLE_ITEMS['scifi-panel']);
+    await menu(page, 'Examples', 'scifi-panel');
     await waitForStatus(page, /^129 instances/);
-    const [chooser] = await Promise.all([page.waitForEvent('filechooser'), menu(page, 'file', FILE_ITEMS.open)]);
+    const [chooser] = await Promise.all([page.waitForEvent('filechooser'), menu(page, 'File', 'Open')]);
     await chooser.setFiles(saved);
     await waitForStatus(page, /^25 instances/);
     await shot('05-reopened');
 
     // Export a GLB and validate it.
-    const [glb] = await Promise.all([page.waitForEvent('download'), menu(page, 'file', FILE_ITEMS.export)]);
+    const [glb] = await Promise.all([page.waitForEvent('download'), menu(page, 'File', 'Export')]);
     const glbPath = join(artifacts, `flow-${backend}-export.glb`);
     await glb.saveAs(glbPath);
     const report = await validator.validateBytes(new Uint8Array(readFileSync(glbPath)));
@@ -135,7 +136,7 @@ for (const backend of Object.keys(BACKENDS)) test(`an artist opens an example, a
     // A malformed file: a clear message, and the document stays.
     const bad = join(artifacts, `flow-${backend}-malformed.json`);
     writeFileSync(bad, '{"format": "greeble", "version": 2, "nodes": [');
-    const [chooser2] = await Promise.all([page.waitForEvent('filechooser'), menu(page, 'file', FILE_ITEMS.open)]);
+    const [chooser2] = await Promise.all([page.waitForEvent('filechooser'), menu(page, 'File', 'Open')]);
     await chooser2.setFiles(bad);
     const message = await waitForStatus(page, /Cannot open/);
     assert.match(message, /^25 instances/, 'the current document is intact');

@@ -7,21 +7,11 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { EXAMPLE_ITEMS, FILE_ITEMS, changedShare, drag, launch, menu, status, waitForStatus, VIEWPORT } from './editor-flow.mjs';
+import { centreOf, changedShare, clickOn, drag, launch, layout, menu, rectOf, status, viewportRect, waitForStatus } from './editor-flow.mjs';
 
 const url = process.env.GREEBLE_URL;
 const artifacts = resolve(import.meta.dirname, '../artifacts');
 mkdirSync(artifacts, { recursive: true });
-// Graph canvas: where paper-fig3's nodes are drawn (headers), and the
-// properties panel's uniform-scale drag value of a new sphere node.
-const FIG3 = { trunk: [160, 330], cubeSegment: [330, 330] };
-const SPHERE_SCALE = [1040, 161];
-// Pins (the dots on the nodes' sides) of paper-fig3's nodes, and of a sphere
-// added below the cube loop.
-// The first subgraph's thumbnail in the library panel (nothing selected).
-const LIBRARY_FIRST_THUMBNAIL = [1024, 97];
-const PINS = { trunkIn: [140, 343], trunkOut: [204, 343], cubeSegmentOut: [363, 343], sphereIn: [395, 360] };
-
 const PAGE_SIZE = { width: 1280, height: 720 };
 
 /** A test with its own Chromium (WebGL2) and a 1280x720 context that may
@@ -53,15 +43,14 @@ async function shot(page, name) {
 }
 
 async function openFig3(page) {
-  await menu(page, 'examples', EXAMPLE_ITEMS['paper-fig3']);
+  await menu(page, 'Examples', 'paper-fig3');
   await waitForStatus(page, /^13 instances/);
 }
 
 /** paper-fig3 with a sphere added below the cube loop (25 instances). */
 async function fig3WithSphere(page) {
   await openFig3(page);
-  await page.mouse.click(...FIG3.cubeSegment);
-  await page.waitForTimeout(300);
+  await clickOn(page, 'node/cube-segment');
   await addFromMenu(page, 'sphere');
   await waitForStatus(page, /^25 instances/);
 }
@@ -84,8 +73,7 @@ browserTest('group into a subgraph, instance it twice, undo and redo a drag', as
   await openFig3(page);
 
   // Select the cube loop and group it (Ctrl+G, then Enter in the dialog).
-  await page.mouse.click(...FIG3.cubeSegment);
-  await page.waitForTimeout(300);
+  await clickOn(page, 'node/cube-segment');
   await page.keyboard.press('Control+g');
   await page.waitForTimeout(500);
   await shot(page, '01-group-dialog');
@@ -94,12 +82,10 @@ browserTest('group into a subgraph, instance it twice, undo and redo a drag', as
   assert.match(grouped, /^13 instances/, 'grouping keeps the placements');
 
   // Two instances of the new subgraph below the cylinder: four cubes each (height 0).
-  await page.mouse.click(...FIG3.trunk);
-  await page.waitForTimeout(300);
+  await clickOn(page, 'node/trunk');
   await addFromMenu(page, 'subgraph');
   await waitForStatus(page, /^17 instances/);
-  await page.mouse.click(...FIG3.trunk);
-  await page.waitForTimeout(300);
+  await clickOn(page, 'node/trunk');
   await addFromMenu(page, 'subgraph');
   await waitForStatus(page, /^21 instances/);
   await shot(page, '02-two-instances');
@@ -109,10 +95,12 @@ browserTest('group into a subgraph, instance it twice, undo and redo a drag', as
   for (let i = 0; i < 3; i++) await page.keyboard.press('Control+z');
   await waitForStatus(page, /^13 instances/);
   await fig3WithSphere(page);
+  const VIEWPORT = await viewportRect(page);
   const before = await shot(page, '03-before-drag');
   const stepsBefore = undoSteps(await status(page));
 
-  await drag(page, SPHERE_SCALE, [SPHERE_SCALE[0] + 100, SPHERE_SCALE[1]], 10);
+  const scale = await centreOf(page, 'field/scale/u');
+  await drag(page, scale, [scale[0] + 100, scale[1]], 10);
   // Off the viewport, where hovering would show a tooltip naming the node under the pointer.
   await page.mouse.move(200, 500);
   const dragged = await shot(page, '04-dragged');
@@ -129,10 +117,11 @@ browserTest('group into a subgraph, instance it twice, undo and redo a drag', as
   assert.ok(changedShare(dragged, redone, VIEWPORT) < 0.0005, 'redo brings the drag back');
 
   // Picking: hovering the cylinder names it; clicking it selects it (and says the path to it).
-  await page.mouse.move(710, 450);
+  const cylinder = [VIEWPORT.x + VIEWPORT.width / 2, VIEWPORT.y + VIEWPORT.height * 0.6];
+  await page.mouse.move(...cylinder);
   await waitForStatus(page, /over Cylinder/);
-  await page.mouse.click(710, 450);
-  const picked = await waitForStatus(page, /picked root › trunk/);
+  await page.mouse.click(...cylinder);
+  const picked = await waitForStatus(page, /picked root › Cylinder/);
   assert.match(picked, /^25 instances/);
   await shot(page, '06b-picked');
 });
@@ -140,8 +129,7 @@ browserTest('group into a subgraph, instance it twice, undo and redo a drag', as
 browserTest('copy and paste nodes between two pages, import a library; text that is not nodes is refused', async ({ context }) => {
   const a = await newPage(context);
   await openFig3(a);
-  await a.mouse.click(...FIG3.cubeSegment);
-  await a.waitForTimeout(300);
+  await clickOn(a, 'node/cube-segment');
   await a.keyboard.press('Control+c');
   await waitForStatus(a, /copied 1 node/);
   const copied = await a.evaluate(() => navigator.clipboard.readText());
@@ -153,19 +141,18 @@ browserTest('copy and paste nodes between two pages, import a library; text that
   await b.keyboard.press('Control+v');
   await waitForStatus(b, /pasted/);
   await shot(b, '07-pasted');
-  const [download] = await Promise.all([b.waitForEvent('download'), menu(b, 'file', FILE_ITEMS.save)]);
+  const [download] = await Promise.all([b.waitForEvent('download'), menu(b, 'File', 'Save')]);
   const saved = join(artifacts, 'workflow-pasted.json');
   await download.saveAs(saved);
   const doc = JSON.parse(readFileSync(saved, 'utf8'));
   assert.ok(doc.nodes.some((n) => n.id === 'cube-segment-2' && n.kind === 'detail'), 'the pasted node is in the document');
 
   // Import another file's subgraphs into the library, then place one from the add menu.
-  const [chooser] = await Promise.all([b.waitForEvent('filechooser'), menu(b, 'file', FILE_ITEMS.import)]);
+  const [chooser] = await Promise.all([b.waitForEvent('filechooser'), menu(b, 'File', 'Import')]);
   await chooser.setFiles(resolve(import.meta.dirname, '../../assets/examples/greebled-tower.json'));
   await waitForStatus(b, /imported the subgraphs of greebled-tower.json/);
-  // This page's graph view kept another pan and zoom: select the cylinder by clicking it in the viewport.
-  await b.mouse.click(710, 450);
-  await waitForStatus(b, /picked root › trunk/);
+  await clickOn(b, 'node/trunk');
+  await shot(b, '07a-trunk-selected');
   await addFromMenu(b, 'greeble box');
   const boxes = await waitForStatus(b, /^(?!13 )\d+ instances/);
   assert.ok(Number(/^(\d+)/.exec(boxes)[1]) > 13, `boxes scattered on the cylinder: ${boxes}`);
@@ -179,14 +166,14 @@ browserTest('copy and paste nodes between two pages, import a library; text that
 
 browserTest('share links open in a fresh browser; autosave survives a reload; a corrupted link changes nothing', async ({ browser, context }) => {
   const page = await newPage(context);
-  await menu(page, 'examples', EXAMPLE_ITEMS['scifi-panel']);
+  await menu(page, 'Examples', 'scifi-panel');
   await waitForStatus(page, /^129 instances/);
-  await page.mouse.click(...FIG3.cubeSegment);
+  await clickOn(page, 'node/rivets');
   await page.keyboard.press('Delete');
   const edited = await waitForStatus(page, /instances/);
   const count = /^(\d+) instances/.exec(edited)[1];
 
-  await menu(page, 'file', FILE_ITEMS.share);
+  await menu(page, 'File', 'Share');
   await waitForStatus(page, /share link copied/);
   const link = await page.evaluate(() => navigator.clipboard.readText());
   assert.match(link, /#g1\./);
@@ -221,19 +208,24 @@ browserTest('wires are dragged between pins, a bad wire is refused, a box select
   await fig3WithSphere(page);
 
   // Drag from the cylinder's output pin to the sphere's input pin: a sphere on the cylinder too.
-  await drag(page, PINS.trunkOut, PINS.sphereIn);
+  const sphere = Object.keys(await layout(page)).find((k) => k.startsWith('node/sphere')).slice('node/'.length);
+  await drag(page, await centreOf(page, 'pin-out/trunk'), await centreOf(page, `pin-in/${sphere}`));
   await waitForStatus(page, /^26 instances/);
   await shot(page, '11-wired');
 
   // From the cube loop back up into the cylinder: a cycle, refused with the reason.
-  await drag(page, PINS.cubeSegmentOut, PINS.trunkIn);
+  await drag(page, await centreOf(page, 'pin-out/cube-segment'), await centreOf(page, 'pin-in/trunk'));
   const refused = await waitForStatus(page, /refused/);
   assert.match(refused, /^26 instances/, 'the document is unchanged');
   assert.match(refused, /cycle/);
 
   // Shift+drag a box around the values node, the cube loop and the sphere, then delete them.
+  const [first, last] = [await rectOf(page, 'node/segment'), await rectOf(page, `node/${sphere}`)];
+  const graph = await rectOf(page, 'graph');
+  const boxFrom = [first.x - 8, Math.max(graph.y + 4, Math.min(first.y, last.y) - 8)];
+  const boxTo = [Math.min(graph.x + graph.width - 4, last.x + last.width + 8), Math.max(first.y + first.height, last.y + last.height) + 8];
   await page.keyboard.down('Shift');
-  await drag(page, [212, 300], [432, 390]);
+  await drag(page, boxFrom, boxTo);
   await page.keyboard.up('Shift');
   await page.waitForTimeout(300);
   await shot(page, '12-box-selected');
@@ -250,7 +242,8 @@ browserTest('a library thumbnail dragged onto the node editor adds an instance',
   await waitForStatus(page, /^618 instances \| 0 undo steps/);
   await page.waitForTimeout(1500);
   await shot(page, '13-library');
-  await drag(page, LIBRARY_FIRST_THUMBNAIL, [200, 600], 20);
+  const graph = await rectOf(page, 'graph');
+  await drag(page, await centreOf(page, 'library/greeble-box'), [graph.x + 40, graph.y + graph.height - 60], 20);
   const added = await waitForStatus(page, /1 undo steps/);
   assert.match(added, /0 errors, 1 warnings/, 'the new instance is not wired yet, and says so');
   await shot(page, '14-dropped');

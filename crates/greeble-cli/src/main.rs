@@ -150,15 +150,11 @@ fn link(path: &Path, base: &str) -> Result<ExitCode, Failure> {
 
 fn check(path: &Path) -> Result<ExitCode, Failure> {
     let doc = load(path)?;
-    let problems = doc.validate();
-    // Values only compilation sees (an expression giving a negative count) are checked too.
-    let problems = if problems.iter().any(|p| p.is_error()) {
-        problems
-    } else {
-        match doc.compile() {
-            Ok(compiled) => compiled.warnings,
-            Err(errors) => errors,
-        }
+    // Compiling validates, and checks what only values show (an expression
+    // giving a negative count); either way every problem comes back.
+    let problems = match doc.compile() {
+        Ok(compiled) => compiled.warnings,
+        Err(problems) => problems,
     };
     for p in &problems {
         println!("{}: {p}", path.display());
@@ -385,7 +381,7 @@ fn render(
     let compiled = compile(path)?;
     let (out, _) = evaluate(&compiled);
     let mut offscreen = Offscreen::new().map_err(|e| Failure(e.to_string()))?;
-    offscreen.update(&out.instances);
+    offscreen.update(&out.instances).map_err(|e| Failure(e.to_string()))?;
     let bounds =
         out.instances.bounds().unwrap_or(greeble::Aabb { min: glam::Vec3::splat(-1.0), max: glam::Vec3::splat(1.0) });
     let aspect = size[0] as f32 / size[1].max(1) as f32;

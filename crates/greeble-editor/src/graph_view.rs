@@ -1,19 +1,29 @@
-//! The node editor: an egui-snarl canvas that shows the document's main
-//! graph. The snarl is a view, rebuilt whenever the document's nodes or wires
-//! change; what the artist does in it (wiring, deleting, moving) is turned
-//! into [`Edit`]s and applied to the document.
+//! The node editor: an egui-snarl canvas that shows the graph being edited.
+//! The snarl is a view, rebuilt whenever the document's nodes or wires
+//! change; what the artist does in it (clicking, box-selecting, wiring,
+//! deleting, moving) becomes selection changes and [`Edit`]s.
+//!
+//! The editor's [`crate::selection::Selection`] is the only selection: the
+//! snarl's own is hidden and ignored (a click, a Shift/Ctrl click and a
+//! Shift+drag box are handled here), and dragging a node moves the
+//! selection it belongs to, or that node alone.
 
 use std::collections::HashMap;
 
 use eframe::egui::{self, Color32, Id, Pos2, Ui};
-use egui_snarl::ui::{PinInfo, SnarlStyle, SnarlViewer, SnarlWidget, get_selected_nodes};
+use egui_snarl::ui::{PinInfo, SelectionStyle, SnarlStyle, SnarlViewer, SnarlWidget, WireLayer};
 use egui_snarl::{InPin, InPinId, NodeId, OutPin, OutPinId, Snarl};
-use greeble_graph::{NodeKind, Severity};
+use greeble_graph::{Edit, NodeKind, Severity, Wire};
 
-use crate::state::{Edit, Editor, Template};
+use crate::editor::Editor;
+use crate::templates::{Template, selection_name};
 
-/// The snarl's id, so that selection can be read from outside the widget.
+/// The snarl's id.
 pub const GRAPH_ID: &str = "greeble-graph";
+
+/// The selection's outline and the active node's, in the canvas.
+const SELECTED: Color32 = Color32::from_rgb(230, 150, 60);
+const ACTIVE: Color32 = Color32::from_rgb(255, 200, 90);
 
 /// The canvas and its mapping to document node ids.
 pub struct GraphView {
@@ -23,39 +33,50 @@ pub struct GraphView {
     style: SnarlStyle,
     /// Where the add menu was opened (graph coordinates), and its search text.
     add_menu: Option<(Pos2, String)>,
-    last_selection: Vec<String>,
     /// A node to bring to the middle of the canvas next frame (a problem or a pick).
     pub frame_node: Option<String>,
     /// Fit every node into the canvas next frame (Home).
     pub frame_all: bool,
     /// Graph space to screen, as snarl drew the last frame.
     to_global: egui::emath::TSTransform,
+    /// Each node's rect on screen in the last frame (for clicks and boxes).
+    node_rects: Vec<(String, egui::Rect)>,
+    /// Where a Shift+drag box started (screen), while it is drawn.
+    box_from: Option<Pos2>,
+    /// The node the primary button went down on, while it is held.
+    pressed_node: Option<String>,
 }
 
 impl Default for GraphView {
     fn default() -> Self {
         let mut style = SnarlStyle::new();
         style.collapsible = Some(false);
+        // Wires over nodes, so that a wire is never hidden behind the node it passes.
+        style.wire_layer = Some(WireLayer::AboveNodes);
+        // The snarl's own selection is not the editor's: draw nothing for it.
+        style.select_style = Some(SelectionStyle {
+            margin: egui::Margin::ZERO,
+            rounding: egui::CornerRadius::ZERO,
+            fill: Color32::TRANSPARENT,
+            stroke: egui::Stroke::NONE,
+        });
         GraphView {
             snarl: Snarl::new(),
             ids: HashMap::new(),
             built_for: None,
             style,
             add_menu: None,
-            last_selection: Vec::new(),
             frame_node: None,
             frame_all: false,
             to_global: Default::default(),
+            node_rects: Vec::new(),
+            box_from: None,
+            pressed_node: None,
         }
     }
 }
 
 impl GraphView {
-    /// The selected document node ids.
-    pub fn selected(&self, ctx: &egui::Context) -> Vec<String> {
-        get_selected_nodes(Id::new(GRAPH_ID), ctx).into_iter().filter_map(|n| self.snarl.get_node(n).cloned()).collect()
-    }
-
     fn rebuild(&mut self, editor: &Editor) {
         let graph = editor.graph();
         self.snarl = Snarl::new();
@@ -69,20 +90,63 @@ impl GraphView {
                 self.snarl.connect(OutPinId { node: from, output: 0 }, InPinId { node: to, input: 0 });
             }
         }
-        self.built_for = Some(editor.structure_version());
+        self.built_for = Some(editor.revisions().structure);
+    }
+
+    /// Where a node of the graph is on screen, as last drawn.
+    pub fn node_rect(&self, id: &str) -> Option<egui::Rect> {
+        self.node_rects.iter().find(|(n, _)| n == id).map(|(_, r)| *r)
+    }
+
+    fn node_at(&self, at: Pos2) -> Option<String> {
+        // The last drawn is on top.
+        self.node_rects.iter().rev().find(|(_, r)| r.contains(at)).map(|(n, _)| n.clone())
     }
 
     pub fn show(&mut self, ui: &mut Ui, editor: &mut Editor) {
-        if self.built_for != Some(editor.structure_version()) {
+        if self.built_for != Some(editor.revisions().structure) {
             self.rebuild(editor);
         }
-        let frame = self.frame_target(editor, ui.available_rect_before_wrap());
+        let canvas = ui.available_rect_before_wrap();
+        let (pointer, modifiers, pressed, released) = ui.input(|i| {
+            (i.pointer.interact_pos(), i.modifiers, i.pointer.primary_pressed(), i.pointer.primary_released())
+        });
+        // Selection by clicks and boxes, from what the last frame drew.
+        if pressed && let Some(at) = pointer.filter(|p| canvas.contains(*p)) {
+            self.pressed_node = self.node_at(at);
+            if modifiers.shift && self.pressed_node.is_none() {
+                self.box_from = Some(at);
+            }
+        }
+        let frame = self.frame_target(editor, canvas);
         let mut viewer =
-            Viewer { editor, edits: Vec::new(), open_menu: None, clicked: None, frame, to_global: self.to_global };
+            Viewer { editor, edits: Vec::new(), open_menu: None, frame, to_global: self.to_global, rects: Vec::new() };
         let response =
             SnarlWidget::new().id(Id::new(GRAPH_ID)).style(self.style).show(&mut self.snarl, &mut viewer, ui);
-        let Viewer { edits, open_menu, clicked, to_global, .. } = viewer;
+        let Viewer { edits, open_menu, to_global, rects, .. } = viewer;
         self.to_global = to_global;
+        self.node_rects = rects;
+        if released {
+            let dragged = ui.input(|i| i.pointer.press_origin()).zip(pointer).is_some_and(|(a, b)| a.distance(b) > 4.0);
+            if let (Some(from), Some(to)) = (self.box_from.take(), pointer) {
+                let area = egui::Rect::from_two_pos(from, to);
+                let boxed: Vec<String> =
+                    self.node_rects.iter().filter(|(_, r)| area.intersects(*r)).map(|(n, _)| n.clone()).collect();
+                if modifiers.command {
+                    editor.selection_mut().remove_all(&boxed);
+                } else {
+                    editor.selection_mut().set(boxed);
+                }
+            } else if !dragged && let Some(id) = self.pressed_node.clone() {
+                if modifiers.shift || modifiers.command {
+                    editor.selection_mut().toggle(&id);
+                } else {
+                    editor.selection_mut().select_only(&id);
+                }
+            } else if !dragged && response.clicked() && !modifiers.any() {
+                editor.selection_mut().clear();
+            }
+        }
         // A library thumbnail dropped here: an instance where it was dropped.
         if let Some(drag) = response.dnd_release_payload::<crate::library::LibraryDrag>()
             && let Some(at) = ui.input(|i| i.pointer.interact_pos())
@@ -92,49 +156,35 @@ impl GraphView {
                 editor.apply_or_report(Edit::AddNode { node, from: None });
             }
         }
-        if let Some(id) = clicked {
-            editor.selected = Some(id);
-        }
-        // Node positions live in the document too (what is saved is what is seen).
-        let mut moves = Vec::new();
-        for (pos, doc_id) in self.snarl.nodes_pos_ids().map(|(_, p, d)| (p, d.clone())) {
-            if let Some(node) = editor.graph().node(&doc_id)
-                && (node.position[0] - pos.x).abs() + (node.position[1] - pos.y).abs() > 0.01
-            {
-                moves.push(Edit::MoveNode { id: doc_id, position: [pos.x, pos.y] });
-            }
-        }
+        let moves = self.moves(editor);
         for edit in edits.into_iter().chain(moves) {
             editor.apply_or_report(edit);
         }
-        // Selecting one node in the canvas selects it for the properties panel
-        // and the viewport's highlight (when the canvas selection changes, so a
-        // selection made elsewhere, in the problems list, is kept).
-        let selection = self.selected(ui.ctx());
-        if selection != self.last_selection {
-            if let [only] = selection.as_slice() {
-                editor.selected = Some(only.clone());
-            }
-            self.last_selection = selection;
+        if released {
+            self.pressed_node = None;
         }
         if let Some(pos) = open_menu {
             self.add_menu = Some((pos, String::new()));
         }
-        // Keyboard: Shift+A or Space opens the add menu; X or Delete deletes; Shift+D duplicates.
-        if response.hovered() || response.has_focus() {
+        // Keyboard: Shift+A, Tab or Space opens the add menu; X or Delete deletes; Shift+D duplicates.
+        // Not while a text field (the add menu's search, a name) takes the keys.
+        let typing = ui.ctx().egui_wants_keyboard_input();
+        if (response.contains_pointer() || response.has_focus()) && !typing {
             let (add, delete, duplicate, home) = ui.input(|i| {
                 (
-                    i.key_pressed(egui::Key::Space) || (i.modifiers.shift && i.key_pressed(egui::Key::A)),
+                    i.key_pressed(egui::Key::Space)
+                        || i.key_pressed(egui::Key::Tab)
+                        || (i.modifiers.shift && i.key_pressed(egui::Key::A)),
                     i.key_pressed(egui::Key::Delete) || (!i.modifiers.any() && i.key_pressed(egui::Key::X)),
                     i.modifiers.shift && i.key_pressed(egui::Key::D),
                     i.key_pressed(egui::Key::Home),
                 )
             });
             self.frame_all |= home;
-            let selected = self.selected(ui.ctx());
+            let selected = editor.selection().nodes().to_vec();
             if add {
                 let pointer = ui.input(|i| i.pointer.hover_pos()).unwrap_or(response.rect.center());
-                self.add_menu = Some((pointer, String::new()));
+                self.add_menu = Some((self.to_global.inverse() * pointer, String::new()));
             }
             if delete && !selected.is_empty() {
                 editor.apply_or_report(Edit::RemoveNodes(selected.clone()));
@@ -144,6 +194,44 @@ impl GraphView {
             }
         }
         self.show_add_menu(ui, editor);
+    }
+
+    /// The moves of this frame's drag as one edit: the dragged node's
+    /// selection moves with it (or the node alone when it is not selected);
+    /// anything else the snarl moved goes back.
+    fn moves(&mut self, editor: &Editor) -> Option<Edit> {
+        let graph = editor.graph();
+        let mut delta = None;
+        let mut moved = Vec::new();
+        for (id, pos, doc_id) in self.snarl.nodes_pos_ids() {
+            if let Some(node) = graph.node(doc_id) {
+                let d = pos - Pos2::new(node.position[0], node.position[1]);
+                if d.length() > 0.01 {
+                    delta.get_or_insert(d);
+                    moved.push((id, doc_id.clone()));
+                }
+            }
+        }
+        let delta = delta?;
+        let dragged = self.pressed_node.clone().filter(|n| moved.iter().any(|(_, m)| m == n));
+        let Some(dragged) = dragged.or_else(|| moved.first().map(|(_, m)| m.clone())) else { return None };
+        let group: Vec<String> =
+            if editor.selection().contains(&dragged) { editor.selection().nodes().to_vec() } else { vec![dragged] };
+        // Put every node where the document (plus this move) has it.
+        for (id, doc_id) in self.snarl.nodes_ids_data().map(|(id, node)| (id, node.value.clone())).collect::<Vec<_>>() {
+            if let (Some(node), Some(info)) = (graph.node(&doc_id), self.snarl.get_node_info_mut(id)) {
+                let at = Pos2::new(node.position[0], node.position[1]);
+                info.pos = if group.contains(&doc_id) { at + delta } else { at };
+            }
+        }
+        let moves: Vec<(String, [f32; 2])> = group
+            .into_iter()
+            .filter_map(|id| {
+                let node = graph.node(&id)?;
+                Some((id, [node.position[0] + delta.x, node.position[1] + delta.y]))
+            })
+            .collect();
+        (!moves.is_empty()).then_some(Edit::MoveNodes(moves))
     }
 
     /// Where to move the view this frame: (graph-space rect to show, the
@@ -174,44 +262,48 @@ impl GraphView {
         let mut chosen: Option<Choice> = None;
         let subgraphs: Vec<(String, String)> =
             editor.document().subgraphs.iter().map(|s| (s.id.clone(), s.name.clone())).collect();
+        let at_screen = self.to_global * pos;
         egui::Window::new("Add node")
             .id(Id::new("greeble-add-menu"))
-            .fixed_pos(pos)
+            .fixed_pos(at_screen)
             .collapsible(false)
             .resizable(false)
             .show(ui.ctx(), |ui| {
                 let field = ui.text_edit_singleline(&mut search);
                 field.request_focus();
-                let query = search.to_lowercase();
-                let mut matches: Vec<(String, Choice)> = Template::ALL
+                let query = search.trim();
+                let templates = if query.is_empty() { Template::menu() } else { Template::searchable() };
+                let mut matches: Vec<(String, String, Choice)> = templates
                     .into_iter()
-                    .filter(|t| t.label().to_lowercase().contains(&query))
-                    .map(|t| (t.label().to_owned(), Choice::Template(t)))
+                    .filter(|t| t.matches(query))
+                    .map(|t| (t.label.clone(), t.description.clone(), Choice::Template(Box::new(t))))
                     .collect();
-                matches.extend(
-                    subgraphs
-                        .iter()
-                        .map(|(id, name)| (format!("Subgraph: {name}"), Choice::Subgraph(id.clone())))
-                        .filter(|(label, _)| label.to_lowercase().contains(&query)),
-                );
-                for (label, choice) in &matches {
-                    if ui.button(label).clicked() {
-                        chosen = Some(choice.clone());
+                matches.extend(subgraphs.iter().filter_map(|(id, name)| {
+                    let label = format!("Subgraph: {name}");
+                    let description = "an instance of this subgraph from the library".to_owned();
+                    let matching = query.split_whitespace().all(|w| label.to_lowercase().contains(&w.to_lowercase()));
+                    matching.then(|| (label, description, Choice::Subgraph(id.clone())))
+                }));
+                egui::ScrollArea::vertical().max_height(320.0).show(ui, |ui| {
+                    for (label, description, choice) in &matches {
+                        if ui.button(label).on_hover_text(description).clicked() {
+                            chosen = Some(choice.clone());
+                        }
                     }
-                }
+                });
                 if ui.input(|i| i.key_pressed(egui::Key::Enter)) {
-                    chosen = matches.first().map(|(_, c)| c.clone());
+                    chosen = matches.first().map(|(_, _, c)| c.clone());
                 }
                 if ui.input(|i| i.key_pressed(egui::Key::Escape)) || ui.button("Cancel").clicked() {
                     close = true;
                 }
             });
         if let Some(choice) = chosen {
-            // Wired below the selected node, as artists usually want, and placed to its right.
+            // Wired below the active node, as artists usually want, and placed to its right.
             let parent = editor
-                .selected
-                .clone()
-                .and_then(|s| editor.graph().node(&s).cloned())
+                .selection()
+                .active()
+                .and_then(|s| editor.graph().node(s).cloned())
                 .filter(|n| !matches!(n.kind, NodeKind::Done | NodeKind::Output));
             // To the parent's right, below the children it already has.
             let position = parent.as_ref().map_or([pos.x, pos.y], |p| {
@@ -219,7 +311,10 @@ impl GraphView {
                 [p.position[0] + 200.0, p.position[1] + 40.0 + 90.0 * siblings]
             });
             let node = match choice {
-                Choice::Template(t) => Some(t.node(editor, position)),
+                Choice::Template(t) => {
+                    let id = editor.new_id(t.id_stem());
+                    Some(t.node(id, position))
+                }
                 Choice::Subgraph(id) => editor.instance_node(&id, position),
             };
             if let Some(node) = node {
@@ -234,7 +329,7 @@ impl GraphView {
 /// An entry of the add menu.
 #[derive(Clone)]
 enum Choice {
-    Template(Template),
+    Template(Box<Template>),
     Subgraph(String),
 }
 
@@ -242,10 +337,30 @@ struct Viewer<'e> {
     editor: &'e mut Editor,
     edits: Vec<Edit>,
     open_menu: Option<Pos2>,
-    /// The node the artist clicked this frame (snarl itself selects only on Shift+click).
-    clicked: Option<String>,
     frame: Option<(egui::Rect, egui::Rect, Option<f32>)>,
     to_global: egui::emath::TSTransform,
+    /// Each node's rect on screen, in drawing order.
+    rects: Vec<(String, egui::Rect)>,
+}
+
+/// A pin that records where it is drawn in the layout (`pin-in/ID`, `pin-out/ID`).
+struct NamedPin {
+    info: PinInfo,
+    name: String,
+}
+
+impl egui_snarl::ui::SnarlPin for NamedPin {
+    fn draw(
+        self,
+        snarl_style: &SnarlStyle,
+        style: &egui::Style,
+        rect: egui::Rect,
+        painter: &egui::Painter,
+    ) -> egui_snarl::ui::PinWireInfo {
+        let to_screen = painter.ctx().layer_transform_to_global(painter.layer_id()).unwrap_or_default();
+        crate::layout::record(painter.ctx(), self.name, to_screen * rect);
+        self.info.draw(snarl_style, style, rect, painter)
+    }
 }
 
 const FLOW: Color32 = Color32::from_rgb(120, 170, 230);
@@ -268,6 +383,25 @@ impl SnarlViewer<String> for Viewer<'_> {
         self.editor.graph().node(node).map_or_else(|| node.clone(), |n| n.label().to_owned())
     }
 
+    fn node_frame(
+        &mut self,
+        default: egui::Frame,
+        node: NodeId,
+        _inputs: &[InPin],
+        _outputs: &[OutPin],
+        snarl: &Snarl<String>,
+    ) -> egui::Frame {
+        let id = &snarl[node];
+        let selection = self.editor.selection();
+        if selection.active() == Some(id.as_str()) {
+            default.stroke(egui::Stroke::new(3.0, ACTIVE))
+        } else if selection.contains(id) {
+            default.stroke(egui::Stroke::new(2.0, SELECTED))
+        } else {
+            default
+        }
+    }
+
     fn inputs(&mut self, node: &String) -> usize {
         match self.editor.graph().node(node).map(|n| &n.kind) {
             Some(NodeKind::Root | NodeKind::Input) | None => 0,
@@ -284,12 +418,12 @@ impl SnarlViewer<String> for Viewer<'_> {
 
     fn show_input(
         &mut self,
-        _pin: &InPin,
+        pin: &InPin,
         ui: &mut Ui,
-        _snarl: &mut Snarl<String>,
+        snarl: &mut Snarl<String>,
     ) -> impl egui_snarl::ui::SnarlPin + 'static {
         ui.label("on");
-        PinInfo::circle().with_fill(FLOW)
+        NamedPin { info: PinInfo::circle().with_fill(FLOW), name: format!("pin-in/{}", snarl[pin.id.node]) }
     }
 
     fn show_output(
@@ -301,7 +435,8 @@ impl SnarlViewer<String> for Viewer<'_> {
         let id = &snarl[pin.id.node];
         let values = matches!(self.editor.graph().node(id).map(|n| &n.kind), Some(NodeKind::Values(_)));
         ui.label(if values { "each value" } else { "below" });
-        PinInfo::circle().with_fill(if values { VALUE_FLOW } else { FLOW })
+        let info = PinInfo::circle().with_fill(if values { VALUE_FLOW } else { FLOW });
+        NamedPin { info, name: format!("pin-out/{id}") }
     }
 
     fn has_body(&mut self, _node: &String) -> bool {
@@ -335,14 +470,12 @@ impl SnarlViewer<String> for Viewer<'_> {
     }
 
     fn final_node_rect(&mut self, node: NodeId, rect: egui::Rect, ui: &mut Ui, snarl: &mut Snarl<String>) {
-        // The canvas is a transformed (pannable, zoomable) layer: bring the pointer into it.
-        let to_canvas = ui.ctx().layer_transform_from_global(ui.layer_id()).unwrap_or_default();
-        let clicked = ui.input(|i| {
-            i.pointer.primary_clicked() && i.pointer.interact_pos().is_some_and(|p| rect.contains(to_canvas * p))
-        });
-        if clicked {
-            self.clicked = Some(snarl[node].clone());
-        }
+        let id = snarl[node].clone();
+        // The canvas is a transformed (pannable, zoomable) layer: bring the rect to the screen.
+        let to_screen = ui.ctx().layer_transform_to_global(ui.layer_id()).unwrap_or_default();
+        let rect = to_screen * rect;
+        crate::layout::record(ui.ctx(), format!("node/{id}"), rect);
+        self.rects.push((id, rect));
     }
 
     fn connect(&mut self, from: &OutPin, to: &InPin, snarl: &mut Snarl<String>) {
@@ -355,15 +488,21 @@ impl SnarlViewer<String> for Viewer<'_> {
         self.edits.push(Edit::Disconnect { from, to });
     }
 
+    /// Right-clicking an output pin removes its wires: one undo step, with a message.
     fn drop_outputs(&mut self, pin: &OutPin, snarl: &mut Snarl<String>) {
-        for remote in &pin.remotes {
-            self.edits.push(Edit::Disconnect { from: snarl[pin.id.node].clone(), to: snarl[remote.node].clone() });
+        let from = snarl[pin.id.node].clone();
+        let wires: Vec<Wire> = pin.remotes.iter().map(|r| Wire::new(&from, &snarl[r.node])).collect();
+        if !wires.is_empty() {
+            self.edits.push(Edit::Unwire(wires));
         }
     }
 
+    /// Right-clicking an input pin removes its wires: one undo step, with a message.
     fn drop_inputs(&mut self, pin: &InPin, snarl: &mut Snarl<String>) {
-        for remote in &pin.remotes {
-            self.edits.push(Edit::Disconnect { from: snarl[remote.node].clone(), to: snarl[pin.id.node].clone() });
+        let to = snarl[pin.id.node].clone();
+        let wires: Vec<Wire> = pin.remotes.iter().map(|r| Wire::new(&snarl[r.node], &to)).collect();
+        if !wires.is_empty() {
+            self.edits.push(Edit::Unwire(wires));
         }
     }
 
@@ -420,24 +559,5 @@ pub fn summary(kind: &NodeKind) -> String {
         NodeKind::Instance(i) => format!("subgraph {}", i.subgraph),
         NodeKind::Input => "input".into(),
         NodeKind::Output => "output".into(),
-    }
-}
-
-pub fn selection_name(s: &greeble_graph::SelectionParam) -> &'static str {
-    use greeble_graph::SelectionParam::*;
-    match s {
-        Centre => "centre",
-        FaceRight => "face_right",
-        FaceLeft => "face_left",
-        FaceUp => "face_up",
-        FaceDown => "face_down",
-        FaceFront => "face_front",
-        FaceBack => "face_back",
-        CubeFaces { .. } => "cube_faces",
-        CylinderLoop { .. } => "cylinder_loop",
-        SphereLoop { .. } => "sphere_loop",
-        Grid { .. } => "grid",
-        Row { .. } => "row",
-        Scatter { .. } => "scatter",
     }
 }

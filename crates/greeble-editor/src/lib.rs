@@ -2,19 +2,27 @@
 //!
 //! An eframe app: the document's node graph (egui-snarl) beside a live 3D
 //! viewport (greeble-render in an egui paint callback). Everything the
-//! artist changes goes through [`state::Editor`], which owns the one
-//! document; the graph view and viewport are views of it. Runs in the
-//! browser (WebGPU, or WebGL2) and natively.
+//! artist changes is an edit that [`editor::Editor`] applies to the one
+//! document (through greeble-graph); the graph view, the panels and the
+//! viewport only turn input into edits and draw the state. Evaluation runs
+//! off the UI thread through [`evaluation::EvalClient`]. Runs in the
+//! browser (WebGPU, or WebGL2) and natively. ARCHITECTURE.md has the map.
 
 pub mod app;
 pub mod autosave;
+pub mod editor;
+pub mod evaluation;
 pub mod examples;
+pub mod export;
 pub mod files;
 pub mod graph_view;
 pub mod history;
+pub mod layout;
 pub mod library;
+pub mod notices;
 pub mod properties;
-pub mod state;
+pub mod selection;
+pub mod templates;
 pub mod thumbnails;
 pub mod viewport;
 #[cfg(target_arch = "wasm32")]

@@ -7,7 +7,9 @@ use std::collections::HashMap;
 
 use eframe::egui::{self, Ui};
 
-use crate::state::{Edit, Editor};
+use greeble_graph::Edit;
+
+use crate::editor::Editor;
 
 /// What a thumbnail carries while dragged: the subgraph's id.
 pub struct LibraryDrag(pub String);
@@ -29,6 +31,7 @@ pub fn show(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui:
                         ui.dnd_drag_source(egui::Id::new(("library-drag", &id)), LibraryDrag(id.clone()), |ui| {
                             ui.add(egui::Image::new((texture, size)))
                         });
+                    crate::layout::record(ui.ctx(), format!("library/{id}"), drag.response.rect);
                     add |= drag
                         .response
                         .on_hover_text("drag onto the node editor, or click, to add an instance")
@@ -40,7 +43,8 @@ pub fn show(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui:
                 }
                 add |= ui.button("Add").on_hover_text("place an instance below the selected node").clicked();
                 if add {
-                    let parent = editor.selected.clone().filter(|s| editor.graph().node(s).is_some());
+                    let parent =
+                        editor.selection().active().map(str::to_owned).filter(|s| editor.graph().node(s).is_some());
                     let position = parent
                         .as_ref()
                         .and_then(|p| editor.graph().node(p))

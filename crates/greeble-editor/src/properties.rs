@@ -7,16 +7,18 @@ use greeble::Face;
 use greeble::Shape;
 use greeble_graph::{Expr, NodeKind, Num, SelectionParam, ValueList, Vec3Param};
 
-use crate::graph_view::selection_name;
-use crate::state::{Edit, Editor};
+use crate::templates::selection_name;
+use greeble_graph::Edit;
+
+use crate::editor::Editor;
 
 pub fn show(ui: &mut Ui, editor: &mut Editor) {
-    let Some(id) = editor.selected.clone() else {
+    let Some(id) = editor.selection().active().map(str::to_owned) else {
         ui.weak("Select a node to edit it.");
         return;
     };
     let Some(node) = editor.graph().node(&id).cloned() else {
-        editor.selected = None;
+        editor.selection_mut().clear();
         return;
     };
     ui.heading(node.label());
@@ -266,15 +268,17 @@ enum Widget {
 fn number(ui: &mut Ui, key: &str, label: &str, n: &mut Num, widget: Widget) -> bool {
     let mut replacement = None;
     let mut changed = false;
+    let mut field = None;
     ui.horizontal(|ui| {
         ui.label(label);
         match n {
             Num::Const(v) => {
-                changed |= match widget {
+                let response = match widget {
                     Widget::Drag(speed) => ui.add(egui::DragValue::new(v).speed(speed)),
                     Widget::Slider(range) => ui.add(egui::Slider::new(v, range)),
-                }
-                .changed();
+                };
+                changed |= response.changed();
+                field = Some(response.rect);
                 if ui.small_button("ƒ").on_hover_text("type an expression (e.g. 0.2 * h)").clicked() {
                     replacement = Expr::parse(&format!("{v}")).ok().map(Num::Expr);
                 }
@@ -283,6 +287,7 @@ fn number(ui: &mut Ui, key: &str, label: &str, n: &mut Num, widget: Widget) -> b
                 let id = ui.id().with(key);
                 let mut text = ui.data_mut(|d| d.get_temp::<String>(id)).unwrap_or_else(|| e.text().to_owned());
                 let response = ui.add(egui::TextEdit::singleline(&mut text).desired_width(120.0));
+                field = Some(response.rect);
                 if response.changed() {
                     ui.data_mut(|d| d.insert_temp(id, text.clone()));
                 }
@@ -290,7 +295,7 @@ fn number(ui: &mut Ui, key: &str, label: &str, n: &mut Num, widget: Widget) -> b
                     Ok(expr) if expr.text() != e.text() => replacement = Some(Num::Expr(expr)),
                     Ok(_) => {}
                     Err(err) => {
-                        ui.colored_label(egui::Color32::from_rgb(230, 80, 70), "✖").on_hover_text(err);
+                        ui.colored_label(egui::Color32::from_rgb(230, 80, 70), "✖").on_hover_text(err.to_string());
                     }
                 }
                 if ui.small_button("#").on_hover_text("back to a number").clicked() {
@@ -301,6 +306,11 @@ fn number(ui: &mut Ui, key: &str, label: &str, n: &mut Num, widget: Widget) -> b
             }
         }
     });
+    // Named by the parameter's path without the node's id (`field/scale/u`).
+    if let Some(rect) = field {
+        let path = key.split_once('/').map_or(key, |(_, rest)| rest);
+        crate::layout::record(ui.ctx(), format!("field/{path}"), rect);
+    }
     if let Some(new) = replacement {
         *n = new;
         changed = true;

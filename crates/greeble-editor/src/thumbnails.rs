@@ -3,10 +3,11 @@
 //!
 //! A subgraph's thumbnail is one instance of it, with its parameters at
 //! their defaults, on the world, framed from the viewport's default angle.
-//! Thumbnails are redrawn when the library or the settings change, once
-//! they have stayed unchanged for a moment (dragging a default does not
-//! redraw every frame), and one at a time, so a large library never stalls
-//! the UI.
+//! It is evaluated like the document, off the UI thread through the
+//! evaluation client (one job at a time, after the document's), and drawn
+//! when its answer arrives. Thumbnails are redrawn when the library or the
+//! settings change, once they have stayed unchanged for a moment (dragging
+//! a default does not redraw every frame).
 
 use std::collections::HashMap;
 
@@ -14,6 +15,9 @@ use eframe::egui;
 use eframe::egui_wgpu;
 use greeble_graph::{Document, InstanceNode, Node, NodeKind, Settings, Subgraph, Wire};
 use greeble_render::{OrbitCamera, Renderer, TargetFormat, ViewStyle};
+use greeble_worker::{Limits, Outcome};
+
+use crate::evaluation::{Job, Purpose};
 
 /// The library must stay unchanged this long before thumbnails are redrawn,
 /// and redraws are this far apart.
@@ -23,6 +27,8 @@ const SETTLE_MS: f64 = 300.0;
 pub const SIZE: u32 = 96;
 /// A thumbnail shows at most this many instances.
 const BUDGET: u64 = 50_000;
+/// A thumbnail's evaluation stops after this long.
+const DEADLINE_MS: f64 = 2_000.0;
 const COLOR: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 const DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
 
@@ -39,53 +45,51 @@ pub struct Thumbnails {
     renderer: Option<Renderer>,
     depth: Option<wgpu::TextureView>,
     thumbnails: HashMap<String, Thumbnail>,
-    /// The library and settings the thumbnails were drawn for.
+    /// The library and settings the thumbnails are drawn for, and its revision.
     drawn_for: Option<(Vec<Subgraph>, Settings)>,
+    library_revision: u64,
     /// The document revision last looked at, and when it changed.
     seen: Option<(u64, f64)>,
-    last_draw_ms: f64,
+    last_job_ms: f64,
+    /// The subgraph being evaluated.
+    in_flight: Option<String>,
+    /// Draws so far (the renderer's upload revision).
+    draws: u64,
     /// Some thumbnail still waits to be drawn (the app wakes up for it).
     pub pending: bool,
 }
 
 impl Thumbnails {
-    /// The thumbnail of each subgraph of `doc` (at `revision`) that has one;
-    /// draws at most one, once the library has settled.
-    pub fn update(
-        &mut self,
-        render_state: &egui_wgpu::RenderState,
-        doc: &Document,
-        revision: u64,
-        now_ms: f64,
-    ) -> HashMap<String, egui::TextureId> {
+    /// The next thumbnail to evaluate, once the library has settled: one
+    /// subgraph whose thumbnail is missing or stale.
+    pub fn next_job(&mut self, doc: &Document, revision: u64, now_ms: f64) -> Option<Job> {
         if self.seen.is_none_or(|(r, _)| r != revision) {
             self.seen = Some((revision, now_ms));
             let library = (doc.subgraphs.clone(), doc.settings.clone());
             if self.drawn_for.as_ref() != Some(&library) {
                 self.thumbnails.values_mut().for_each(|t| t.fresh = false);
                 self.drawn_for = Some(library);
+                self.library_revision += 1;
             }
         }
+        let stale = |t: &Self, s: &Subgraph| t.thumbnails.get(&s.id).is_none_or(|t| !t.fresh);
+        self.pending = doc.subgraphs.iter().any(|s| stale(self, s));
         let settled = self.seen.is_some_and(|(_, since)| now_ms - since >= SETTLE_MS) || self.thumbnails.is_empty();
-        if settled
-            && now_ms - self.last_draw_ms >= SETTLE_MS
-            && let Some(stale) = doc.subgraphs.iter().find(|s| self.thumbnails.get(&s.id).is_none_or(|t| !t.fresh))
-        {
-            let id = stale.id.clone();
-            self.draw(render_state, doc, &id);
-            self.last_draw_ms = now_ms;
+        if !settled || now_ms - self.last_job_ms < SETTLE_MS || self.in_flight.is_some() {
+            return None;
         }
-        self.pending = doc.subgraphs.iter().any(|s| self.thumbnails.get(&s.id).is_none_or(|t| !t.fresh));
-        let gone: Vec<String> = self.thumbnails.keys().filter(|id| doc.subgraph(id).is_none()).cloned().collect();
-        for id in gone {
-            if let Some(t) = self.thumbnails.remove(&id) {
-                render_state.renderer.write().free_texture(&t.id);
-            }
-        }
-        self.thumbnails.iter().map(|(id, t)| (id.clone(), t.id)).collect()
+        let subgraph = doc.subgraphs.iter().find(|s| stale(self, s))?.id.clone();
+        self.last_job_ms = now_ms;
+        self.in_flight = Some(subgraph.clone());
+        let limits = Limits { max_instances: Some(BUDGET), deadline_ms: DEADLINE_MS };
+        let document = one_instance(doc, &subgraph);
+        Some(Job { purpose: Purpose::Thumbnail { subgraph, revision: self.library_revision }, document, limits })
     }
 
-    fn draw(&mut self, render_state: &egui_wgpu::RenderState, doc: &Document, subgraph: &str) {
+    /// Draws the thumbnail of `subgraph` from its evaluation (the background
+    /// only, when it does not evaluate).
+    pub fn draw(&mut self, render_state: &egui_wgpu::RenderState, subgraph: &str, revision: u64, outcome: Outcome) {
+        self.in_flight = None;
         let (device, queue) = (&render_state.device, &render_state.queue);
         let renderer = self
             .renderer
@@ -100,10 +104,14 @@ impl Thumbnails {
             );
             Thumbnail { texture, id, fresh: false }
         });
-        thumbnail.fresh = true;
-        // One that does not compile shows the background only.
-        let instances = one_instance(doc, subgraph).unwrap_or_default();
-        renderer.update_instances(device, queue, &instances);
+        // An answer for an older library is drawn, and drawn again later.
+        thumbnail.fresh = revision == self.library_revision;
+        let instances = outcome.evaluated.map(|e| e.evaluation.instances).unwrap_or_default();
+        self.draws += 1;
+        if let Err(e) = renderer.update_instances(device, queue, &instances, self.draws) {
+            log::warn!("the thumbnail of {subgraph} cannot be drawn: {e}");
+            return;
+        }
         let mut camera = OrbitCamera::default();
         if let Some(bounds) = instances.bounds() {
             camera.frame(&bounds, 1.0);
@@ -112,6 +120,22 @@ impl Thumbnails {
         let mut encoder = device.create_command_encoder(&Default::default());
         renderer.paint_cleared(&mut encoder, &thumbnail.texture.create_view(&Default::default()), None, depth);
         queue.submit([encoder.finish()]);
+    }
+
+    /// The thumbnail of each subgraph of `doc` that has one; frees those of
+    /// subgraphs that are gone.
+    pub fn textures(
+        &mut self,
+        render_state: &egui_wgpu::RenderState,
+        doc: &Document,
+    ) -> HashMap<String, egui::TextureId> {
+        let gone: Vec<String> = self.thumbnails.keys().filter(|id| doc.subgraph(id).is_none()).cloned().collect();
+        for id in gone {
+            if let Some(t) = self.thumbnails.remove(&id) {
+                render_state.renderer.write().free_texture(&t.id);
+            }
+        }
+        self.thumbnails.iter().map(|(id, t)| (id.clone(), t.id)).collect()
     }
 }
 
@@ -128,13 +152,14 @@ fn texture(device: &wgpu::Device, format: wgpu::TextureFormat) -> wgpu::Texture 
     })
 }
 
-/// The instances of one instance of `subgraph` on the world (none when it does not compile).
-pub fn one_instance(doc: &Document, subgraph: &str) -> Option<greeble::Instances> {
+/// A document holding one instance of `subgraph` on the world, with `doc`'s
+/// library and settings (its budget capped for a thumbnail).
+pub fn one_instance(doc: &Document, subgraph: &str) -> Document {
     let mut scene = Document::new("thumbnail");
     scene.subgraphs = doc.subgraphs.clone();
     scene.settings = Settings { budget: doc.settings.budget.min(BUDGET), ..doc.settings.clone() };
     let kind = NodeKind::Instance(InstanceNode { subgraph: subgraph.to_owned(), params: Default::default() });
     scene.graph.nodes.push(Node::new("thumbnail", kind));
     scene.graph.wires.push(Wire::new("root", "thumbnail"));
-    Some(scene.compile().ok()?.evaluate().instances)
+    scene
 }

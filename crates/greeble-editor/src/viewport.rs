@@ -1,30 +1,46 @@
 //! The 3D viewport: greeble-render's renderer drawn inside egui through a
-//! paint callback, an orbit camera driven by mouse and touchpad, and the
-//! view options (colours, grid, frame all), and picking: what the pointer
-//! is over or clicked (see `greeble::pick`).
+//! paint callback, an orbit camera driven by mouse and touchpad, the view
+//! options (colours, grid, frame all), and picking: what the pointer is
+//! over or clicked (see `greeble::pick`).
+//!
+//! The callback uploads an evaluation by its revision (so nothing is
+//! uploaded twice) and records what it drew in [`Shown`], which is what the
+//! status line reports.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use eframe::egui::{self, Ui};
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
 use greeble::Evaluation;
+use greeble_graph::{Edit, Settings};
 use greeble_render::{ColorScheme, OrbitCamera, Renderer, TargetFormat, ViewStyle};
+
+use crate::editor::{Editor, Snapshot};
 
 /// The depth format of eframe's pass (`depth_buffer = 24`).
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
 
 /// Creates the renderer in egui's callback resources (once, at start-up).
 pub fn install(render_state: &egui_wgpu::RenderState) {
-    let renderer = Renderer::new(
-        &render_state.device,
-        TargetFormat { color: render_state.target_format, depth: DEPTH_FORMAT, samples: 1 },
-    );
-    render_state.renderer.write().callback_resources.insert(Resources { renderer, uploaded: None });
+    let target = TargetFormat { color: render_state.target_format, depth: DEPTH_FORMAT, samples: 1 };
+    let renderer = Renderer::new(&render_state.device, target);
+    render_state.renderer.write().callback_resources.insert(Resources { renderer });
 }
 
 struct Resources {
     renderer: Renderer,
-    uploaded: Option<u64>,
+}
+
+/// What the viewport draws, as its last upload left it (written by the
+/// paint callback, read by the status line).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Shown {
+    /// The evaluation revision on screen.
+    pub revision: Option<u64>,
+    pub instances: usize,
+    pub truncated: bool,
+    /// Why the latest evaluation is not drawn (GPU limits or memory).
+    pub error: Option<String>,
 }
 
 /// The viewport's own state.
@@ -33,13 +49,14 @@ pub struct Viewport {
     pub style: ViewStyle,
     /// Frame the scene when the next evaluation arrives (after opening a file).
     pub frame_next: bool,
-    framed_generation: Option<u64>,
+    framed_revision: Option<u64>,
     /// The last hover pick, reused while nothing it depends on moved.
     hovered: Option<(HoverKey, Option<u32>)>,
+    shown: Arc<Mutex<Shown>>,
 }
 
-/// What a hover pick depends on: the pointer, the camera and the instances' generation.
-type HoverKey = (egui::Pos2, OrbitCamera, Option<u64>);
+/// What a hover pick depends on: the pointer, the camera and the instances' revision.
+type HoverKey = (egui::Pos2, OrbitCamera, u64);
 
 impl Default for Viewport {
     fn default() -> Self {
@@ -47,8 +64,9 @@ impl Default for Viewport {
             camera: OrbitCamera::default(),
             style: ViewStyle::default(),
             frame_next: true,
-            framed_generation: None,
+            framed_revision: None,
             hovered: None,
+            shown: Default::default(),
         }
     }
 }
@@ -57,10 +75,11 @@ impl Default for Viewport {
 /// uniforms, then records the renderer's draws into egui's pass.
 struct Paint {
     evaluation: Arc<Evaluation>,
-    generation: u64,
+    revision: u64,
     camera: OrbitCamera,
     style: ViewStyle,
     size: [u32; 2],
+    shown: Arc<Mutex<Shown>>,
 }
 
 impl CallbackTrait for Paint {
@@ -73,9 +92,23 @@ impl CallbackTrait for Paint {
         resources: &mut CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         let Some(res) = resources.get_mut::<Resources>() else { return Vec::new() };
-        if res.uploaded != Some(self.generation) {
-            res.renderer.update_instances(device, queue, &self.evaluation.instances);
-            res.uploaded = Some(self.generation);
+        let result = res.renderer.update_instances(device, queue, &self.evaluation.instances, self.revision);
+        if let Ok(mut shown) = self.shown.lock() {
+            match result {
+                Ok(stats) if !stats.skipped => {
+                    *shown = Shown {
+                        revision: Some(self.revision),
+                        instances: self.evaluation.instances.len(),
+                        truncated: self.evaluation.report.truncated,
+                        error: None,
+                    };
+                }
+                Ok(_) => {}
+                Err(e) => shown.error = Some(e.to_string()),
+            }
+            if let Some(e) = res.renderer.take_allocation_error() {
+                *shown = Shown { error: Some(e.to_string()), ..Shown::default() };
+            }
         }
         res.renderer.prepare(queue, &self.camera, self.size, &self.style);
         Vec::new()
@@ -95,7 +128,7 @@ impl CallbackTrait for Paint {
 
 /// Over the viewport when the budget cut the result: how many instances
 /// there are, and buttons to raise the budget or the depth limit.
-pub fn limits_notice(ui: &mut Ui, editor: &mut crate::state::Editor) {
+pub fn limits_notice(ui: &mut Ui, editor: &mut Editor) {
     let Some(report) = editor.snapshot().map(|s| s.evaluation.report) else { return };
     if !report.truncated {
         return;
@@ -110,22 +143,27 @@ pub fn limits_notice(ui: &mut Ui, editor: &mut crate::state::Editor) {
             ),
         );
         ui.horizontal(|ui| {
-            let budget = settings.budget.saturating_mul(2).min(greeble_graph::MAX_BUDGET);
-            if budget > settings.budget && ui.button(format!("raise the budget to {budget}")).clicked() {
-                editor.apply_or_report(crate::state::Edit::SetSettings(greeble_graph::Settings {
-                    budget,
-                    ..settings.clone()
-                }));
+            let effective = settings.budget.min(editor.allowance());
+            let budget = effective.saturating_mul(2).min(greeble_graph::MAX_BUDGET);
+            if budget > effective && ui.button(format!("raise the budget to {budget}")).clicked() {
+                raise_budget(editor, budget);
             }
             let depth = settings.max_depth.saturating_mul(2).min(greeble::eval::MAX_DEPTH_LIMIT);
             if depth > settings.max_depth && ui.button(format!("raise the depth limit to {depth}")).clicked() {
-                editor.apply_or_report(crate::state::Edit::SetSettings(greeble_graph::Settings {
-                    max_depth: depth,
-                    ..settings.clone()
-                }));
+                editor.apply_or_report(Edit::SetSettings(Settings { max_depth: depth, ..settings.clone() }));
             }
         });
     });
+}
+
+/// The artist raised the budget: evaluations may make that many instances,
+/// and the document asks for at least that many.
+pub fn raise_budget(editor: &mut Editor, budget: u64) {
+    editor.allow_instances(editor.allowance().max(budget));
+    let settings = editor.document().settings.clone();
+    if settings.budget < budget {
+        editor.apply_or_report(Edit::SetSettings(Settings { budget, ..settings }));
+    }
 }
 
 /// Hovering is picked only below this many instances (a click always is).
@@ -141,6 +179,11 @@ pub struct Picks {
 }
 
 impl Viewport {
+    /// What the viewport draws, as of its last upload.
+    pub fn shown(&self) -> Shown {
+        self.shown.lock().map(|s| s.clone()).unwrap_or_default()
+    }
+
     /// The instance under a point of the viewport's rect.
     fn pick(&self, evaluation: &Evaluation, rect: egui::Rect, at: egui::Pos2) -> Option<u32> {
         let bounds = evaluation.instances.bounds()?;
@@ -156,11 +199,12 @@ impl Viewport {
     }
 
     /// Draws the viewport filling `ui`, handling camera input; says what was picked.
-    pub fn show(&mut self, ui: &mut Ui, snapshot: Option<(&Arc<Evaluation>, u64)>) -> Picks {
+    pub fn show(&mut self, ui: &mut Ui, snapshot: Option<&Snapshot>) -> Picks {
         let rect = ui.available_rect_before_wrap();
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
         let mut picks = Picks::default();
-        if let Some((evaluation, _)) = snapshot {
+        if let Some(snapshot) = snapshot {
+            let evaluation = &snapshot.evaluation;
             if response.clicked()
                 && let Some(at) = response.interact_pointer_pos()
             {
@@ -170,7 +214,7 @@ impl Viewport {
                 && let Some(at) = response.hover_pos()
             {
                 // Picked again only when the pointer, the camera or the instances moved.
-                let key = (at, self.camera, snapshot.map(|(_, g)| g));
+                let key = (at, self.camera, snapshot.revision);
                 picks.hovered = match &self.hovered {
                     Some((k, hit)) if *k == key => *hit,
                     _ => {
@@ -182,14 +226,14 @@ impl Viewport {
             }
         }
         let aspect = rect.width() / rect.height().max(1.0);
-        if let Some((evaluation, generation)) = snapshot
+        if let Some(snapshot) = snapshot
             && self.frame_next
-            && self.framed_generation != Some(generation)
-            && let Some(bounds) = evaluation.instances.bounds()
+            && self.framed_revision != Some(snapshot.revision)
+            && let Some(bounds) = snapshot.evaluation.instances.bounds()
         {
             self.camera.frame(&bounds, aspect);
             self.frame_next = false;
-            self.framed_generation = Some(generation);
+            self.framed_revision = Some(snapshot.revision);
         }
         // Orbit with the primary button, pan with the secondary or middle one
         // (or Shift + primary), zoom with the wheel or a pinch.
@@ -211,23 +255,39 @@ impl Viewport {
             if zoom != 1.0 {
                 self.camera.dolly(1.0 / zoom);
             }
-            if ui.input(|i| i.key_pressed(egui::Key::F)) {
-                self.frame_next = true;
-                self.framed_generation = None;
+            if !ui.ctx().egui_wants_keyboard_input() && ui.input(|i| i.key_pressed(egui::Key::F)) {
+                self.frame_all();
             }
         }
         // The renderer draws into egui's pass without clearing it: paint its background.
         let b = greeble_render::BACKGROUND;
         let srgb = egui::Rgba::from_rgb(b.r as f32, b.g as f32, b.b as f32);
         ui.painter_at(rect).rect_filled(rect, 0.0, egui::Color32::from(srgb));
-        let Some((evaluation, generation)) = snapshot else { return picks };
+        let Some(snapshot) = snapshot else { return picks };
         let ppp = ui.ctx().pixels_per_point();
         let size = [(rect.width() * ppp).round().max(1.0) as u32, (rect.height() * ppp).round().max(1.0) as u32];
-        ui.painter_at(rect).add(egui_wgpu::Callback::new_paint_callback(
-            rect,
-            Paint { evaluation: evaluation.clone(), generation, camera: self.camera, style: self.style, size },
-        ));
+        let paint = Paint {
+            evaluation: snapshot.evaluation.clone(),
+            revision: snapshot.revision,
+            camera: self.camera,
+            style: self.style,
+            size,
+            shown: self.shown.clone(),
+        };
+        ui.painter_at(rect).add(egui_wgpu::Callback::new_paint_callback(rect, paint));
         picks
+    }
+
+    /// Frames the whole scene when the next frame draws.
+    pub fn frame_all(&mut self) {
+        self.frame_next = true;
+        self.framed_revision = None;
+    }
+
+    /// Frames the scene once a newer evaluation than the one shown arrives
+    /// (after opening a document).
+    pub fn frame_next_evaluation(&mut self) {
+        self.frame_next = true;
     }
 
     /// The view options, for a toolbar.
@@ -237,8 +297,7 @@ impl Viewport {
         ui.selectable_value(&mut self.style.colors, ColorScheme::Depth, "depth");
         ui.checkbox(&mut self.style.grid, "grid");
         if ui.button("Frame all").on_hover_text("F over the viewport").clicked() {
-            self.frame_next = true;
-            self.framed_generation = None;
+            self.frame_all();
         }
     }
 }

@@ -105,18 +105,15 @@ impl FragmentInbox {
     }
 }
 
-/// Answers of the worker as (document revision, message bytes).
-type Answers = Vec<(u64, Vec<u8>)>;
-
-/// The evaluation worker (`worker.js`): documents go in as JSON, outcomes
-/// come back as greeble-worker messages. One request at a time; the editor
-/// asks again once the answer is in, so edits made meanwhile coalesce.
+/// The evaluation worker (`worker.js`): documents go in as JSON with their
+/// limits, outcomes come back as greeble-worker messages. One job at a time
+/// ([`crate::evaluation::EvalClient`] keeps the order and the watchdog).
 pub struct EvalWorker {
     worker: web_sys::Worker,
-    answers: Rc<RefCell<Answers>>,
-    /// Set when the worker failed (it could not load): evaluate here instead.
+    /// The answer's bytes, once it arrived.
+    answer: Rc<RefCell<Option<Vec<u8>>>>,
+    /// Set when the worker failed (it could not load, or threw): evaluate elsewhere.
     failed: Rc<RefCell<Option<String>>>,
-    busy: bool,
 }
 
 impl EvalWorker {
@@ -125,18 +122,16 @@ impl EvalWorker {
         let options = web_sys::WorkerOptions::new();
         options.set_type(web_sys::WorkerType::Module);
         let worker = web_sys::Worker::new_with_options("./worker.js", &options).ok()?;
-        let answers: Rc<RefCell<Answers>> = Rc::default();
+        let answer: Rc<RefCell<Option<Vec<u8>>>> = Rc::default();
         let failed: Rc<RefCell<Option<String>>> = Rc::default();
-        let (inbox, failure, repaint) = (answers.clone(), failed.clone(), ctx.clone());
+        let (inbox, failure, repaint) = (answer.clone(), failed.clone(), ctx.clone());
         let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |event: web_sys::MessageEvent| {
             let data = event.data();
-            let revision =
-                js_sys::Reflect::get(&data, &"revision".into()).ok().and_then(|v| v.as_f64()).unwrap_or(0.0) as u64;
             match js_sys::Reflect::get(&data, &"bytes".into())
                 .ok()
                 .and_then(|b| b.dyn_into::<js_sys::Uint8Array>().ok())
             {
-                Some(bytes) => inbox.borrow_mut().push((revision, bytes.to_vec())),
+                Some(bytes) => *inbox.borrow_mut() = Some(bytes.to_vec()),
                 None => {
                     let error = js_sys::Reflect::get(&data, &"error".into()).ok().and_then(|e| e.as_string());
                     *failure.borrow_mut() = Some(error.unwrap_or_else(|| "it answered without a result".into()));
@@ -155,7 +150,7 @@ impl EvalWorker {
         });
         worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
         on_error.forget();
-        Some(EvalWorker { worker, answers, failed, busy: false })
+        Some(EvalWorker { worker, answer, failed })
     }
 
     /// Why the worker cannot be used, once it failed.
@@ -163,26 +158,26 @@ impl EvalWorker {
         self.failed.borrow().clone()
     }
 
-    pub fn is_busy(&self) -> bool {
-        self.busy
-    }
-
-    /// Sends a document to evaluate.
-    pub fn post(&mut self, revision: u64, document_json: &str) -> Result<(), String> {
+    /// Sends a document and its limits (both JSON) to evaluate.
+    pub fn post(&mut self, document_json: &str, limits_json: &str) -> Result<(), String> {
         let message = js_sys::Object::new();
-        let _ = js_sys::Reflect::set(&message, &"revision".into(), &(revision as f64).into());
         let _ = js_sys::Reflect::set(&message, &"document".into(), &document_json.into());
-        self.worker.post_message(&message).map_err(|e| format!("{e:?}"))?;
-        self.busy = true;
-        Ok(())
+        let _ = js_sys::Reflect::set(&message, &"limits".into(), &limits_json.into());
+        self.worker.post_message(&message).map_err(|e| format!("{e:?}"))
     }
 
-    /// The answers that arrived (revision, message bytes).
-    pub fn take(&mut self) -> Answers {
-        let answers = std::mem::take(&mut *self.answers.borrow_mut());
-        if !answers.is_empty() {
-            self.busy = false;
+    /// The answer, once it arrived.
+    pub fn take(&mut self) -> Option<Vec<u8>> {
+        self.answer.borrow_mut().take()
+    }
+
+    /// Terminates the worker (a job ran past its deadline) and starts a fresh
+    /// one; if that cannot start, the next post fails and evaluation moves here.
+    pub fn restart(&mut self, ctx: &eframe::egui::Context) {
+        self.worker.terminate();
+        match EvalWorker::start(ctx) {
+            Some(fresh) => *self = fresh,
+            None => *self.failed.borrow_mut() = Some("a fresh worker could not start".into()),
         }
-        answers
     }
 }

@@ -1,9 +1,10 @@
 //! The editor's logic, natively: edits change the one document, invalid
 //! ones are refused with a reason, bad files leave the document alone.
 
+use greeble_editor::editor::Editor;
 use greeble_editor::examples::EXAMPLES;
-use greeble_editor::state::{Edit, Editor, Template};
-use greeble_graph::{Document, NodeKind, Num, SelectionParam};
+use greeble_editor::templates::Template;
+use greeble_graph::{Document, Edit, EditError, NodeKind, Num, ProblemKind, SelectionParam};
 
 fn editor() -> Editor {
     let mut e =
@@ -38,10 +39,10 @@ fn every_example_is_built_in() {
 fn adding_and_wiring_a_node_changes_the_instances() {
     let mut e = editor();
     assert_eq!(count(&e), 13);
-    let node = Template::Sphere.node(&mut e, [700.0, 0.0]);
-    let id = node.id.clone();
+    let id = e.new_id("sphere");
+    let node = Template::detail(greeble::Shape::Sphere).node(id.clone(), [700.0, 0.0]);
     e.apply(Edit::AddNode { node, from: Some("cube-segment".into()) }).unwrap();
-    assert_eq!(e.selected.as_deref(), Some(id.as_str()));
+    assert_eq!(e.selection().active(), Some(id.as_str()));
     assert!(e.is_stale());
     e.evaluate_if_stale(|| 0.0);
     assert_eq!(count(&e), 13 + 12, "a sphere on top of each cube");
@@ -79,15 +80,19 @@ impl SelectionH for greeble_graph::DetailNode {
 fn invalid_wires_are_refused_with_the_reason() {
     let mut e = editor();
     let before = e.save_json();
+    let refused = |err: EditError| match err {
+        EditError::Refused(problem) => problem.kind,
+        other => panic!("{other}"),
+    };
     let err = e.apply(Edit::Connect { from: "cube-segment".into(), to: "trunk".into() }).unwrap_err();
-    assert!(err.contains("cycle"), "{err}");
+    assert_eq!(refused(err), ProblemKind::Cycle);
     let err = e.apply(Edit::Connect { from: "trunk".into(), to: "root".into() }).unwrap_err();
-    assert!(err.contains("root"), "{err}");
+    assert_eq!(refused(err), ProblemKind::WireIntoEntry);
     let err = e.apply(Edit::RemoveNodes(vec!["root".into()])).unwrap_err();
-    assert!(err.contains("root"), "{err}");
+    assert_eq!(err, EditError::EntryStays("root".into()));
     assert_eq!(e.save_json(), before, "refused edits change nothing");
     assert!(!e.apply_or_report(Edit::Connect { from: "trunk".into(), to: "trunk".into() }));
-    assert!(e.message.as_deref().unwrap_or_default().contains("refused"));
+    assert!(e.notice().unwrap().text.starts_with("refused"), "the artist is told why");
 }
 
 #[test]
@@ -110,10 +115,12 @@ fn malformed_or_newer_files_leave_the_document_alone() {
     let before = e.save_json();
     for bad in ["{ not json", r#"{"format": "greeble", "version": 99, "nodes": []}"#, r#"{"format": "other"}"#] {
         let err = e.open_json(bad, "open").unwrap_err();
-        assert!(!err.is_empty());
+        assert!(!err.to_string().is_empty());
         assert_eq!(e.save_json(), before);
     }
-    assert!(e.open_json(r#"{"format": "greeble", "version": 99, "nodes": []}"#, "open").unwrap_err().contains("newer"));
+    let err = e.open_json(r#"{"format": "greeble", "version": 99, "nodes": []}"#, "open").unwrap_err();
+    assert!(matches!(err, greeble_graph::LoadError::UnsupportedVersion { .. }));
+    assert!(err.to_string().contains("newer"), "{err}");
     e.open_json(EXAMPLES[0].1, "open").unwrap();
     e.evaluate_if_stale(|| 0.0);
     assert!(count(&e) > 100);
@@ -129,7 +136,8 @@ fn a_broken_document_keeps_the_last_good_instances() {
     e.apply(Edit::SetKind { id: "cube-segment".into(), kind: NodeKind::Detail(d) }).unwrap();
     e.evaluate_if_stale(|| 0.0);
     assert_eq!(count(&e), 13);
-    assert!(e.problems_of("cube-segment").any(|p| p.message.contains("nope")));
+    assert!(e.problems_of("cube-segment").any(|p| p.kind == ProblemKind::UnboundValue && p.message.contains("nope")));
+    assert!(e.shows_older_result(), "the viewport keeps the last good instances, and says so");
 }
 
 #[test]
@@ -138,7 +146,9 @@ fn the_selected_node_maps_to_its_instances_origin() {
     let origin = e.origin_of("cube-segment").unwrap();
     let instances = &e.snapshot().unwrap().evaluation.instances;
     assert_eq!(instances.batch(greeble::Shape::Cube).info().iter().filter(|i| i.origin == origin).count(), 12);
-    assert_eq!(e.export_glb().unwrap()[0..4], *b"glTF");
+    let files = greeble_editor::export::export(&e, &Default::default()).unwrap();
+    assert_eq!(files[0].bytes[0..4], *b"glTF");
+    assert_eq!(files[0].name, "paper-fig-3.glb", "named after the document");
 }
 
 #[test]

@@ -6,9 +6,9 @@ use eframe::egui;
 use eframe::egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
+use greeble_editor::editor::Editor;
 use greeble_editor::examples::EXAMPLES;
 use greeble_editor::graph_view::GraphView;
-use greeble_editor::state::Editor;
 use greeble_graph::{Document, NodeKind};
 
 fn editor(name: &str) -> Editor {
@@ -40,7 +40,7 @@ fn a_node_is_added_through_the_searchable_menu() {
 #[test]
 fn typing_a_name_in_the_properties_changes_the_document() {
     let mut e = editor("paper-fig3.json");
-    e.selected = Some("cube-segment".into());
+    e.selection_mut().select_only("cube-segment");
     let mut harness = Harness::builder()
         .with_size(egui::vec2(400.0, 700.0))
         .build_ui_state(|ui, editor: &mut Editor| greeble_editor::properties::show(ui, editor), e);
@@ -57,7 +57,7 @@ fn typing_a_name_in_the_properties_changes_the_document() {
 #[test]
 fn the_library_adds_an_instance_below_the_selected_node() {
     let mut e = editor("greebled-tower.json");
-    e.selected = Some("core".into());
+    e.selection_mut().select_only("core");
     let thumbnails = std::collections::HashMap::new();
     let mut harness = Harness::builder()
         .with_size(egui::vec2(400.0, 500.0))
@@ -76,7 +76,7 @@ fn a_truncated_result_offers_to_raise_the_budget() {
     let mut e = editor("paper-fig3.json");
     let mut settings = e.document().settings.clone();
     settings.budget = 5;
-    e.apply(greeble_editor::state::Edit::SetSettings(settings)).unwrap();
+    e.apply(greeble_graph::Edit::SetSettings(settings)).unwrap();
     e.evaluate_if_stale(|| 0.0);
     assert!(e.snapshot().unwrap().evaluation.report.truncated);
     let mut harness = Harness::builder()
@@ -88,4 +88,78 @@ fn a_truncated_result_offers_to_raise_the_budget() {
     assert_eq!(harness.state().document().settings.budget, 10);
     harness.state_mut().evaluate_if_stale(|| 0.0);
     assert_eq!(harness.state().snapshot().unwrap().evaluation.instances.len(), 10);
+}
+
+/// The graph view in a harness, with an example open.
+fn graph_harness(name: &str) -> Harness<'static, (GraphView, Editor)> {
+    let state = (GraphView::default(), editor(name));
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(900.0, 600.0))
+        .build_ui_state(|ui, (graph, editor): &mut (GraphView, Editor)| graph.show(ui, editor), state);
+    harness.run_steps(3);
+    harness
+}
+
+fn centre_of(harness: &Harness<'static, (GraphView, Editor)>, id: &str) -> egui::Pos2 {
+    harness.state().0.node_rect(id).unwrap_or_else(|| panic!("{id} is drawn")).center()
+}
+
+/// Presses and releases the primary button at `pos` (with `modifiers`), as a mouse does.
+fn button(
+    harness: &mut Harness<'static, (GraphView, Editor)>,
+    pos: egui::Pos2,
+    pressed: bool,
+    modifiers: egui::Modifiers,
+) {
+    let button = egui::PointerButton::Primary;
+    harness.event(egui::Event::PointerButton { pos, button, pressed, modifiers });
+}
+
+/// Clicks the middle of node `id`.
+fn click(harness: &mut Harness<'static, (GraphView, Editor)>, id: &str, modifiers: egui::Modifiers) {
+    let pos = centre_of(harness, id);
+    harness.event(egui::Event::ModifiersChanged(modifiers));
+    harness.hover_at(pos);
+    harness.run_steps(1);
+    button(harness, pos, true, modifiers);
+    button(harness, pos, false, modifiers);
+    harness.run_steps(1);
+    harness.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+    harness.run_steps(1);
+}
+
+#[test]
+fn one_selection_a_click_replaces_a_box_and_delete_removes_only_what_is_selected() {
+    let mut harness = graph_harness("paper-fig3.json");
+    // Box-select the trunk and the values node (Shift+drag around them).
+    let (trunk, segment) = (centre_of(&harness, "trunk"), centre_of(&harness, "segment"));
+    let (from, to) = (trunk.min(segment) - egui::vec2(40.0, 40.0), trunk.max(segment) + egui::vec2(40.0, 40.0));
+    harness.event(egui::Event::ModifiersChanged(egui::Modifiers::SHIFT));
+    harness.hover_at(from);
+    harness.run_steps(1);
+    button(&mut harness, from, true, egui::Modifiers::SHIFT);
+    harness.run_steps(1);
+    for k in 1..=4 {
+        harness.hover_at(from + (to - from) * (k as f32 / 4.0));
+        harness.run_steps(1);
+    }
+    button(&mut harness, to, false, egui::Modifiers::SHIFT);
+    harness.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+    harness.run_steps(2);
+    assert_eq!(harness.state().1.selection().nodes(), ["trunk", "segment"], "the box selects both");
+    // A click on a third node replaces the selection.
+    click(&mut harness, "cube-segment", egui::Modifiers::NONE);
+    assert_eq!(harness.state().1.selection().nodes(), ["cube-segment"]);
+    // Shift+click adds, and the added node is the active one.
+    click(&mut harness, "trunk", egui::Modifiers::SHIFT);
+    assert_eq!(harness.state().1.selection().nodes(), ["cube-segment", "trunk"]);
+    assert_eq!(harness.state().1.selection().active(), Some("trunk"));
+    click(&mut harness, "cube-segment", egui::Modifiers::NONE);
+    // Delete removes the clicked node only, and says so.
+    harness.key_press(egui::Key::Delete);
+    harness.run_steps(2);
+    let doc = harness.state().1.document();
+    assert!(doc.graph.node("cube-segment").is_none());
+    assert!(doc.graph.node("trunk").is_some() && doc.graph.node("segment").is_some(), "the boxed nodes stay");
+    assert_eq!(harness.state().1.notice().unwrap().text, "deleted cubeSegment", "by the name the artist sees");
 }

@@ -2,10 +2,11 @@
 //! memory stays bounded), grouping, subgraphs edited in place, the library's
 //! parameters, and pasting.
 
+use greeble_editor::editor::Editor;
 use greeble_editor::examples::EXAMPLES;
 use greeble_editor::history::{MAX_ITEMS, MAX_STEPS};
-use greeble_editor::state::{Edit, Editor, Template};
-use greeble_graph::{Document, NodeKind, Num, Vec3Param};
+use greeble_editor::templates::Template;
+use greeble_graph::{Document, Edit, EditError, NodeKind, Num, RefactorError, Vec3Param};
 
 fn open(name: &str) -> Editor {
     let text = EXAMPLES.iter().find(|(n, _)| *n == name).unwrap().1;
@@ -66,7 +67,8 @@ fn structure_edits_and_opening_a_file_undo() {
     let mut e = open("paper-fig3.json");
     let original = e.save_json();
     assert_eq!(count(&mut e), 13);
-    let sphere = Template::Sphere.node(&mut e, [700.0, 0.0]);
+    let id = e.new_id("sphere");
+    let sphere = Template::detail(greeble::Shape::Sphere).node(id, [700.0, 0.0]);
     e.apply(Edit::AddNode { node: sphere, from: Some("cube-segment".into()) }).unwrap();
     assert_eq!(count(&mut e), 25);
     e.apply(Edit::RemoveNodes(vec!["segment".into()])).unwrap();
@@ -99,7 +101,7 @@ fn history_memory_is_bounded() {
 fn grouping_makes_an_instance_that_can_be_placed_twice_and_undone() {
     let mut e = open("paper-fig3.json");
     e.apply(Edit::Group { ids: vec!["cube-segment".into()], name: "Ring".into(), exposed: vec![] }).unwrap();
-    let instance = e.selected.clone().expect("the instance is selected");
+    let instance = e.selection().active().expect("the instance is selected").to_owned();
     assert_eq!(count(&mut e), 13, "grouping keeps the placements");
     // A second instance of the new subgraph, passing the height through.
     let mut second = e.instance_node("ring", [600.0, 100.0]).unwrap();
@@ -130,7 +132,7 @@ fn a_subgraph_is_edited_in_place() {
     assert!(e.document().graph.node("core").is_some(), "the main graph is untouched");
     assert!(count(&mut e) < before, "the knobs are gone from every instance");
     let err = e.apply(Edit::RemoveNodes(vec!["in".into()])).unwrap_err();
-    assert!(err.contains("in"), "{err}");
+    assert_eq!(err, EditError::EntryStays("in".into()));
     e.enter(None);
     assert!(e.graph().node("core").is_some());
     e.undo();
@@ -149,7 +151,10 @@ fn parameters_are_renamed_reordered_and_removed() {
     assert_eq!(names, ["spare", "narrowing"]);
     e.apply(Edit::RemoveParam { subgraph: "antenna".into(), name: "spare".into() }).unwrap();
     assert!(e.apply(Edit::AddParam { subgraph: "antenna".into(), name: "narrowing".into(), default: 0.0 }).is_err());
-    assert!(e.apply(Edit::DeleteSubgraph("antenna".into())).unwrap_err().contains("instanced"));
+    assert_eq!(
+        e.apply(Edit::DeleteSubgraph("antenna".into())).unwrap_err(),
+        EditError::StillInstanced("antenna".into())
+    );
 }
 
 #[test]
@@ -157,7 +162,8 @@ fn pasting_text_that_is_not_a_fragment_is_refused() {
     let mut e = open("paper-fig3.json");
     let before = e.save_json();
     let err = e.apply(Edit::Paste { text: "hello, world".into(), offset: [0.0, 0.0] }).unwrap_err();
-    assert!(err.contains("not hold Greeble nodes"), "{err}");
+    assert!(matches!(err, EditError::Refactor(RefactorError::NotAFragment(_))), "{err}");
+    assert!(err.to_string().contains("not hold Greeble nodes"), "{err}");
     assert_eq!(e.save_json(), before);
     let fragment =
         greeble_graph::refactor::copy_fragment(e.document(), e.graph(), &["segment".into(), "cube-segment".into()])
@@ -170,11 +176,14 @@ fn pasting_text_that_is_not_a_fragment_is_refused() {
 #[test]
 fn a_thumbnail_shows_one_instance_of_its_subgraph() {
     let e = open("greebled-tower.json");
-    let antenna = greeble_editor::thumbnails::one_instance(e.document(), "antenna").unwrap();
-    assert!(antenna.len() > 3, "the recursive antenna: {}", antenna.len());
-    let boxes = greeble_editor::thumbnails::one_instance(e.document(), "greeble-box").unwrap();
-    assert!(!boxes.is_empty());
-    assert!(greeble_editor::thumbnails::one_instance(e.document(), "missing").is_none());
+    let placed = |subgraph: &str| {
+        let scene = greeble_editor::thumbnails::one_instance(e.document(), subgraph);
+        scene.compile().ok().map(|c| c.evaluate().instances.len())
+    };
+    let antenna = placed("antenna").unwrap();
+    assert!(antenna > 3, "the recursive antenna: {antenna}");
+    assert!(placed("greeble-box").unwrap() > 0);
+    assert!(placed("missing").is_none());
 }
 
 #[test]
@@ -183,15 +192,16 @@ fn refused_and_empty_edits_leave_selection_and_redo_alone() {
     set_scale(&mut e, "cube-segment", 0.5);
     e.seal_history();
     e.undo();
-    e.selected = Some("trunk".into());
+    e.selection_mut().select_only("trunk");
     // A wire into the root is refused: the selection stays, and redo is still there.
-    let node = Template::Done.node(&mut e, [0.0, 0.0]);
+    let id = e.new_id("done");
+    let node = Template::done().node(id, [0.0, 0.0]);
     let done = node.id.clone();
     e.apply(Edit::AddNode { node, from: Some("cube-segment".into()) }).unwrap();
     e.undo();
-    e.selected = Some("trunk".into());
+    e.selection_mut().select_only("trunk");
     assert!(e.apply(Edit::Connect { from: "cube-segment".into(), to: "root".into() }).is_err());
-    assert_eq!(e.selected.as_deref(), Some("trunk"));
+    assert_eq!(e.selection().active(), Some("trunk"));
     // Removing a wire that is not there changes nothing and keeps redo.
     e.apply(Edit::Disconnect { from: "trunk".into(), to: "nowhere".into() }).unwrap();
     assert!(e.redo(), "redo survived a no-op edit");
@@ -199,6 +209,7 @@ fn refused_and_empty_edits_leave_selection_and_redo_alone() {
     // Non-finite numbers are refused (they could not be saved as JSON).
     let Some(NodeKind::Detail(mut d)) = e.graph().node("trunk").map(|n| n.kind.clone()) else { panic!() };
     d.scale = Vec3Param::Uniform(Num::Const(f64::INFINITY));
-    assert!(e.apply(Edit::SetKind { id: "trunk".into(), kind: NodeKind::Detail(d) }).unwrap_err().contains("finite"));
+    let err = e.apply(Edit::SetKind { id: "trunk".into(), kind: NodeKind::Detail(d) }).unwrap_err();
+    assert!(matches!(err, EditError::NotFinite { .. }), "{err}");
     assert!(e.apply(Edit::SetParamDefault { subgraph: "x".into(), name: "y".into(), default: f64::NAN }).is_err());
 }

@@ -8,7 +8,13 @@
 //! memoised on (node, bound values, instance context, nesting depth), so a
 //! node wired below several parents is compiled once and shared.
 //! Recursive subgraphs unfold to the document's `max_depth` levels of
-//! nesting; the evaluator's depth and size limits then trim the tree.
+//! nesting (deeper instances are cut, with a warning naming the instance);
+//! the evaluator's depth and size limits then trim the tree.
+//!
+//! The walk uses an explicit stack (no recursion, so no graph is too deep
+//! for it) and is bounded: at most [`MAX_VISITS`] node visits,
+//! [`MAX_PROGRAM_NODES`] program nodes and [`MAX_BINDINGS`] nested values;
+//! past a bound it stops with an error naming the node where it stopped.
 
 use std::collections::HashMap;
 
@@ -16,14 +22,20 @@ use glam::Vec3;
 use greeble::random::{key_of_str, key_of_words, mix};
 use greeble::{Alternative, Detail, EvalOptions, NodeId, Program, ProgramBuilder, Step, Variation};
 
-use crate::document::{DetailNode, Document, Graph, NodeKind, ValueList};
+use crate::document::{DetailNode, Document, InstanceNode, NodeKind, ValueList};
 use crate::expr::{Num, Vec3Param};
-use crate::problem::{NodeRef, Problem};
+use crate::index::GraphIndex;
+use crate::problem::{NodeRef, Problem, ProblemKind, sort_for_display};
 use crate::selection::resolve;
 use crate::validate::count_from;
 
 /// The most program nodes a document may expand to.
 pub const MAX_PROGRAM_NODES: usize = 1 << 18;
+/// The most node visits one compilation makes (values multiplied by values
+/// multiply the visits even where they place nothing).
+pub const MAX_VISITS: usize = 1 << 20;
+/// The most values bound at once along one path (values nodes nested in values nodes).
+pub const MAX_BINDINGS: usize = 256;
 
 /// A compiled document, ready to evaluate.
 #[derive(Clone, Debug)]
@@ -33,7 +45,7 @@ pub struct Compiled {
     pub options: EvalOptions,
     /// For each instance `origin`, the document node that made it.
     pub origins: Vec<NodeRef>,
-    /// The document's warnings (compilation went ahead regardless).
+    /// The document's warnings, from validation and compilation (it went ahead regardless).
     pub warnings: Vec<Problem>,
 }
 
@@ -49,39 +61,55 @@ impl Compiled {
 }
 
 impl Document {
-    /// Validates and compiles; errors (from validation, or values that only
-    /// compilation sees, such as an expression giving a negative count)
-    /// come back as problems naming their nodes.
+    /// Validates and compiles. On failure, every problem comes back (errors
+    /// first, then warnings), from validation or from values that only
+    /// compilation sees (an expression giving a negative count), each naming
+    /// its node: nothing needs validating again.
     pub fn compile(&self) -> Result<Compiled, Vec<Problem>> {
-        let problems = self.validate();
+        let mut problems = self.validate();
         if problems.iter().any(Problem::is_error) {
-            return Err(problems.into_iter().filter(Problem::is_error).collect());
+            return Err(problems);
         }
-        let graphs: Vec<Indexed> = std::iter::once((None, &self.graph))
+        let graphs: Vec<(Option<&str>, GraphIndex)> = std::iter::once((None, &self.graph))
             .chain(self.subgraphs.iter().map(|s| (Some(s.id.as_str()), &s.graph)))
-            .map(|(name, graph)| Indexed::new(name, graph))
+            .map(|(name, graph)| (name, GraphIndex::new(graph)))
             .collect();
+        let subgraph_index: HashMap<&str, usize> =
+            self.subgraphs.iter().enumerate().map(|(i, s)| (s.id.as_str(), i + 1)).collect();
         let mut compiler = Compiler {
             doc: self,
             graphs: &graphs,
+            subgraph_index,
             builder: ProgramBuilder::new(),
             origins: Vec::new(),
             origin_index: HashMap::new(),
             memo: HashMap::new(),
-            frames: vec![Frame { graph: 0, instance: usize::MAX, env: Env::default(), parent: 0, key: 0 }],
-            frame_index: HashMap::new(),
+            envs: Interner::default(),
+            frames: Interner::default(),
             errors: Vec::new(),
+            warnings: Vec::new(),
             max_nesting: self.settings.max_depth.min(greeble::eval::MAX_DEPTH_LIMIT),
+            visits: 0,
         };
-        let root = graphs[0].entry.expect("validation guarantees one root");
-        let roots = compiler.node(0, root, &Env::default(), 0, 0);
-        if !compiler.errors.is_empty() {
-            return Err(compiler.errors);
+        let empty = compiler.envs.intern(Env::default());
+        let top = compiler.frames.intern(Frame { graph: 0, instance: usize::MAX, env: empty, parent: 0, key: 0 });
+        let Some(root) = graphs[0].1.entry else {
+            return Err(problems); // validation reports the missing root
+        };
+        let roots = compiler.run(Key { graph: 0, node: root, env: empty, frame: top, nesting: 0 });
+        let Compiler { errors, warnings, origins, builder, .. } = compiler;
+        problems.extend(warnings);
+        if !errors.is_empty() {
+            let mut all = errors;
+            all.extend(problems);
+            sort_for_display(&mut all);
+            return Err(all);
         }
-        let origins = compiler.origins;
-        let program = compiler.builder.finish(roots).map_err(|e| {
+        let program = builder.finish(roots).map_err(|e| {
             let node = e.origin.and_then(|o| origins.get(o as usize).cloned());
-            vec![Problem::error(node, e.message)]
+            let mut all = vec![Problem::error(ProblemKind::TooLarge, node, e.message)];
+            all.extend(problems.iter().cloned());
+            all
         })?;
         let s = &self.settings;
         let options = EvalOptions {
@@ -92,32 +120,6 @@ impl Document {
             budget: usize::try_from(s.budget.min(crate::document::MAX_BUDGET)).unwrap_or(usize::MAX),
         };
         Ok(Compiled { program, options, origins, warnings: problems })
-    }
-}
-
-/// A graph with ids resolved to indices.
-struct Indexed<'d> {
-    subgraph: Option<&'d str>,
-    graph: &'d Graph,
-    children: Vec<Vec<usize>>,
-    /// The root (main graph) or input (subgraph) node.
-    entry: Option<usize>,
-}
-
-impl<'d> Indexed<'d> {
-    fn new(subgraph: Option<&'d str>, graph: &'d Graph) -> Self {
-        let index: HashMap<&str, usize> = graph.nodes.iter().enumerate().map(|(i, n)| (n.id.as_str(), i)).collect();
-        let mut children = vec![Vec::new(); graph.nodes.len()];
-        for w in &graph.wires {
-            if let (Some(&from), Some(&to)) = (index.get(w.from.as_str()), index.get(w.to.as_str())) {
-                children[from].push(to);
-            }
-        }
-        let entry = graph.nodes.iter().position(|n| matches!(n.kind, NodeKind::Root | NodeKind::Input));
-        Indexed { subgraph, graph, children, entry }
-    }
-    fn node_ref(&self, node: usize) -> NodeRef {
-        NodeRef::new(self.subgraph, &self.graph.nodes[node].id)
     }
 }
 
@@ -149,139 +151,285 @@ impl Env {
 struct Frame {
     graph: usize,
     instance: usize,
-    env: Env,
+    /// The caller's environment (interned).
+    env: u32,
     parent: u32,
     /// Mixed into the random keys of everything inside the instance, so two
     /// instances of one subgraph side by side vary independently.
     key: u64,
 }
 
-type MemoKey = (usize, usize, Env, u32, u32);
+/// Values stored once and referred to by index, so memo keys are small.
+struct Interner<T> {
+    items: Vec<T>,
+    index: HashMap<T, u32>,
+}
+
+impl<T> Default for Interner<T> {
+    fn default() -> Self {
+        Interner { items: Vec::new(), index: HashMap::new() }
+    }
+}
+
+impl<T: Clone + Eq + std::hash::Hash> Interner<T> {
+    fn intern(&mut self, item: T) -> u32 {
+        if let Some(&i) = self.index.get(&item) {
+            return i;
+        }
+        let i = self.items.len() as u32;
+        self.items.push(item.clone());
+        self.index.insert(item, i);
+        i
+    }
+    fn get(&self, i: u32) -> &T {
+        &self.items[i as usize]
+    }
+}
+
+/// One node compiled in one context: what the memo is keyed on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct Key {
+    graph: usize,
+    node: usize,
+    env: u32,
+    frame: u32,
+    nesting: u32,
+}
+
+/// Work on the explicit stack. Each `Visit` leaves exactly one result (the
+/// program nodes its node places at one point of its parent) on the result
+/// stack; each `Finish` takes the results of the visits it was pushed with.
+enum Task {
+    Visit(Key),
+    /// Concatenates the last `count` results (roots, values, outputs, instances).
+    Concat {
+        key: Key,
+        count: usize,
+    },
+    /// The last `count` results are the children of the detail `id`.
+    Detail {
+        key: Key,
+        id: NodeId,
+        count: usize,
+    },
+    /// The last results are the alternatives of the choice `id`, one per weight.
+    Choice {
+        key: Key,
+        id: NodeId,
+        weights: Vec<f32>,
+    },
+}
+
+/// A problem found while compiling one node: its kind and its words.
+type Fail = (ProblemKind, String);
 
 struct Compiler<'d> {
     doc: &'d Document,
-    graphs: &'d [Indexed<'d>],
+    graphs: &'d [(Option<&'d str>, GraphIndex<'d>)],
+    /// Subgraph id to its index in `graphs`.
+    subgraph_index: HashMap<&'d str, usize>,
     builder: ProgramBuilder,
     origins: Vec<NodeRef>,
     origin_index: HashMap<NodeRef, u32>,
-    memo: HashMap<MemoKey, Vec<NodeId>>,
-    frames: Vec<Frame>,
-    frame_index: HashMap<Frame, u32>,
+    memo: HashMap<Key, Vec<NodeId>>,
+    envs: Interner<Env>,
+    frames: Interner<Frame>,
     errors: Vec<Problem>,
+    warnings: Vec<Problem>,
     max_nesting: u32,
+    visits: usize,
 }
 
 impl Compiler<'_> {
-    /// Compiles node `n` of graph `g`: the program nodes it places at one
-    /// point of its parent.
-    fn node(&mut self, g: usize, n: usize, env: &Env, frame: u32, nesting: u32) -> Vec<NodeId> {
-        let key: MemoKey = (g, n, env.clone(), frame, nesting);
-        if let Some(known) = self.memo.get(&key) {
-            return known.clone();
-        }
-        if self.builder.len() > MAX_PROGRAM_NODES {
-            if self.errors.is_empty() {
-                let at = self.graphs[g].node_ref(n);
-                self.errors.push(Problem::error(Some(at), format!("the graph expands to more than {MAX_PROGRAM_NODES} program nodes here (values multiplied by values, or deep recursion)")));
-            }
-            return Vec::new();
-        }
-        let graphs = self.graphs;
-        let graph = &graphs[g];
-        let node = &graph.graph.nodes[n];
-        let here = graph.node_ref(n);
-        let result = match &node.kind {
-            NodeKind::Root | NodeKind::Input => self.children(g, n, env, frame, nesting),
-            NodeKind::Done => Vec::new(),
-            NodeKind::Detail(d) => match self.step(d, &here, env, frame) {
-                Ok(step) => {
-                    let origin = self.origin(&here);
-                    let id = self.builder.detail(step, Some(origin));
-                    self.memo.insert(key.clone(), vec![id]);
-                    let children = self.children(g, n, env, frame, nesting);
-                    self.builder.set_children(id, children);
-                    vec![id]
-                }
-                Err(message) => self.fail(here, message),
-            },
-            NodeKind::Values(v) => match values(&v.values, env) {
-                Ok(list) => {
-                    let mut placed = Vec::new();
-                    for value in list {
-                        placed.extend(self.children(g, n, &env.with(&v.variable, value), frame, nesting));
+    fn node_ref(&self, graph: usize, node: usize) -> NodeRef {
+        let (subgraph, index) = &self.graphs[graph];
+        NodeRef::new(*subgraph, &index.node(node).id)
+    }
+
+    /// Compiles from `start` to the end; the roots of the program.
+    fn run(&mut self, start: Key) -> Vec<NodeId> {
+        let mut tasks = vec![Task::Visit(start)];
+        let mut results: Vec<Vec<NodeId>> = Vec::new();
+        while let Some(task) = tasks.pop() {
+            match task {
+                Task::Visit(key) => {
+                    if let Some(known) = self.memo.get(&key) {
+                        results.push(known.clone());
+                        continue;
                     }
-                    placed
+                    self.visits += 1;
+                    if self.visits > MAX_VISITS || self.builder.len() > MAX_PROGRAM_NODES {
+                        let at = self.node_ref(key.graph, key.node);
+                        let message = format!(
+                            "the graph expands past the limit here ({MAX_VISITS} steps or {MAX_PROGRAM_NODES} program nodes): values multiplied by values, or deep recursion"
+                        );
+                        self.errors.push(Problem::error(ProblemKind::TooLarge, Some(at), message));
+                        return Vec::new();
+                    }
+                    if let Err((kind, message)) = self.visit(key, &mut tasks, &mut results) {
+                        let at = self.node_ref(key.graph, key.node);
+                        if !self.errors.iter().any(|e| e.node.as_ref() == Some(&at) && e.message == message) {
+                            self.errors.push(Problem::error(kind, Some(at), message));
+                        }
+                        if kind == ProblemKind::TooDeep || kind == ProblemKind::TooLarge {
+                            return Vec::new();
+                        }
+                        self.memo.insert(key, Vec::new());
+                        results.push(Vec::new());
+                    }
                 }
-                Err(message) => self.fail(here, message),
-            },
+                Task::Concat { key, count } => {
+                    let placed: Vec<NodeId> = results.drain(results.len() - count..).flatten().collect();
+                    self.memo.insert(key, placed.clone());
+                    results.push(placed);
+                }
+                Task::Detail { key, id, count } => {
+                    let children: Vec<NodeId> = results.drain(results.len() - count..).flatten().collect();
+                    self.builder.set_children(id, children);
+                    results.push(vec![id]);
+                    self.memo.insert(key, vec![id]);
+                }
+                Task::Choice { key, id, weights } => {
+                    let alternatives: Vec<Alternative> = results
+                        .drain(results.len() - weights.len()..)
+                        .zip(weights)
+                        .map(|(nodes, weight)| Alternative { weight, nodes })
+                        .collect();
+                    self.builder.set_alternatives(id, alternatives);
+                    results.push(vec![id]);
+                    self.memo.insert(key, vec![id]);
+                }
+            }
+        }
+        results.pop().unwrap_or_default()
+    }
+
+    /// Pushes the work for one node: either its result, or a finishing task
+    /// followed by the visits it needs (in reverse, so they run in order).
+    fn visit(&mut self, key: Key, tasks: &mut Vec<Task>, results: &mut Vec<Vec<NodeId>>) -> Result<(), Fail> {
+        let graphs = self.graphs;
+        let (_, index) = &graphs[key.graph];
+        let node = index.node(key.node);
+        let child_keys = |env: u32| {
+            index.children[key.node].iter().map(move |&child| Key { node: child, env, ..key }).collect::<Vec<_>>()
+        };
+        let push_all = |tasks: &mut Vec<Task>, finish: Task, visits: Vec<Key>| {
+            tasks.push(finish);
+            tasks.extend(visits.into_iter().rev().map(Task::Visit));
+        };
+        match &node.kind {
+            NodeKind::Root | NodeKind::Input => {
+                let visits = child_keys(key.env);
+                push_all(tasks, Task::Concat { key, count: visits.len() }, visits);
+            }
+            NodeKind::Done => {
+                self.memo.insert(key, Vec::new());
+                results.push(Vec::new());
+            }
+            NodeKind::Detail(d) => {
+                let here = self.node_ref(key.graph, key.node);
+                let step = self.step(d, &here, key)?;
+                let origin = self.origin(&here);
+                let id = self.builder.detail(step, Some(origin));
+                // Known before its children, so a loop back to it (recursion) refers to it.
+                self.memo.insert(key, vec![id]);
+                let visits = child_keys(key.env);
+                push_all(tasks, Task::Detail { key, id, count: visits.len() }, visits);
+            }
+            NodeKind::Values(v) => {
+                let env = self.envs.get(key.env).clone();
+                if env.0.len() >= MAX_BINDINGS {
+                    return Err((ProblemKind::TooDeep, format!("more than {MAX_BINDINGS} values are nested here")));
+                }
+                let list = values(&v.values, &env)?;
+                let children = index.children[key.node].len();
+                if self.visits + list.len().saturating_mul(children) > MAX_VISITS {
+                    let message =
+                        format!("the graph expands past the limit here ({MAX_VISITS} steps): too many values");
+                    return Err((ProblemKind::TooLarge, message));
+                }
+                let mut visits = Vec::with_capacity(list.len() * children);
+                for value in list {
+                    let bound = self.envs.intern(env.with(&v.variable, value));
+                    visits.extend(child_keys(bound));
+                }
+                push_all(tasks, Task::Concat { key, count: visits.len() }, visits);
+            }
             NodeKind::Random(r) => {
-                let stream = mix(
-                    key_of_str(r.key.as_deref().unwrap_or(&here.to_string())),
-                    mix(env.key(), self.frames[frame as usize].key),
-                );
-                let choice = self.builder.choice(stream);
-                let mut alternatives = Vec::new();
-                for (i, &child) in graph.children[n].iter().enumerate() {
-                    let weight = match r.weights.get(i).map(|w| eval(w, env)).unwrap_or(Ok(1.0)) {
-                        Ok(w) if w.is_finite() && w >= 0.0 => w as f32,
-                        Ok(w) => return self.fail(here, format!("weight {} is {w}, not a finite number >= 0", i + 1)),
-                        Err(message) => return self.fail(here, message),
+                let here = self.node_ref(key.graph, key.node);
+                let env = self.envs.get(key.env);
+                let frame_key = self.frames.get(key.frame).key;
+                let stream = mix(key_of_str(r.key.as_deref().unwrap_or(&here.to_string())), mix(env.key(), frame_key));
+                let mut weights = Vec::with_capacity(index.children[key.node].len());
+                for i in 0..index.children[key.node].len() {
+                    let weight = match r.weights.get(i) {
+                        Some(w) => eval(w, env)?,
+                        None => 1.0,
                     };
-                    alternatives.push(Alternative { weight, nodes: self.node(g, child, env, frame, nesting) });
+                    if !(weight.is_finite() && weight >= 0.0) {
+                        return Err((
+                            ProblemKind::OutOfRange,
+                            format!("weight {} is {weight}, not a finite number >= 0", i + 1),
+                        ));
+                    }
+                    weights.push(weight as f32);
                 }
-                self.builder.set_alternatives(choice, alternatives);
-                vec![choice]
+                let id = self.builder.choice(stream);
+                let visits = child_keys(key.env);
+                tasks.push(Task::Choice { key, id, weights });
+                tasks.extend(visits.into_iter().rev().map(Task::Visit));
             }
             NodeKind::Instance(inst) => {
-                if nesting >= self.max_nesting {
-                    Vec::new()
-                } else {
-                    match self.instance_env(inst, env) {
-                        Ok(inner_env) => {
-                            let sub =
-                                1 + self.doc.subgraphs.iter().position(|s| s.id == inst.subgraph).expect("validated");
-                            let parent_key = self.frames[frame as usize].key;
-                            let inner = self.frame(Frame {
-                                graph: g,
-                                instance: n,
-                                env: env.clone(),
-                                parent: frame,
-                                key: mix(parent_key, key_of_str(&here.to_string())),
-                            });
-                            let entry = graphs[sub].entry.expect("validated: one input");
-                            self.node(sub, entry, &inner_env, inner, nesting + 1)
-                        }
-                        Err(message) => self.fail(here, message),
+                if key.nesting >= self.max_nesting {
+                    let here = self.node_ref(key.graph, key.node);
+                    if !self.warnings.iter().any(|w| w.node.as_ref() == Some(&here)) {
+                        let message = format!(
+                            "subgraph instances nest {} deep here, the depth limit: deeper ones are cut (raise the depth limit to see more)",
+                            self.max_nesting
+                        );
+                        self.warnings.push(Problem::warning(ProblemKind::NestingCut, Some(here), message));
                     }
+                    self.memo.insert(key, Vec::new());
+                    results.push(Vec::new());
+                    return Ok(());
                 }
+                let inner_env = self.instance_env(inst, key.env)?;
+                let Some(&sub) = self.subgraph_index.get(inst.subgraph.as_str()) else {
+                    return Err((ProblemKind::MissingSubgraph, format!("no subgraph `{}`", inst.subgraph)));
+                };
+                let Some(entry) = graphs[sub].1.entry else {
+                    return Err((ProblemKind::EntryNodes, format!("subgraph `{}` has no input", inst.subgraph)));
+                };
+                let here = self.node_ref(key.graph, key.node);
+                let parent_key = self.frames.get(key.frame).key;
+                let frame = self.frames.intern(Frame {
+                    graph: key.graph,
+                    instance: key.node,
+                    env: key.env,
+                    parent: key.frame,
+                    key: mix(parent_key, key_of_str(&here.to_string())),
+                });
+                let env = self.envs.intern(inner_env);
+                let inner = Key { graph: sub, node: entry, env, frame, nesting: key.nesting + 1 };
+                push_all(tasks, Task::Concat { key, count: 1 }, vec![inner]);
             }
             NodeKind::Output => {
-                if frame == 0 {
-                    Vec::new()
+                if key.frame == 0 {
+                    self.memo.insert(key, Vec::new());
+                    results.push(Vec::new());
                 } else {
-                    let Frame { graph: caller, instance, env: caller_env, parent, .. } =
-                        self.frames[frame as usize].clone();
-                    self.children(caller, instance, &caller_env, parent, nesting.saturating_sub(1))
+                    let Frame { graph, instance, env, parent, .. } = self.frames.get(key.frame).clone();
+                    let (_, caller) = &graphs[graph];
+                    let nesting = key.nesting.saturating_sub(1);
+                    let visits: Vec<Key> = caller.children[instance]
+                        .iter()
+                        .map(|&child| Key { graph, node: child, env, frame: parent, nesting })
+                        .collect();
+                    push_all(tasks, Task::Concat { key, count: visits.len() }, visits);
                 }
             }
-        };
-        self.memo.insert(key, result.clone());
-        result
-    }
-
-    fn children(&mut self, g: usize, n: usize, env: &Env, frame: u32, nesting: u32) -> Vec<NodeId> {
-        let mut placed = Vec::new();
-        for &child in &self.graphs[g].children[n] {
-            placed.extend(self.node(g, child, env, frame, nesting));
         }
-        placed
-    }
-
-    fn fail(&mut self, at: NodeRef, message: String) -> Vec<NodeId> {
-        if !self.errors.iter().any(|e| e.node.as_ref() == Some(&at) && e.message == message) {
-            self.errors.push(Problem::error(Some(at), message));
-        }
-        Vec::new()
+        Ok(())
     }
 
     fn origin(&mut self, node: &NodeRef) -> u32 {
@@ -294,43 +442,44 @@ impl Compiler<'_> {
         o
     }
 
-    fn frame(&mut self, frame: Frame) -> u32 {
-        if let Some(&f) = self.frame_index.get(&frame) {
-            return f;
-        }
-        let f = self.frames.len() as u32;
-        self.frames.push(frame.clone());
-        self.frame_index.insert(frame, f);
-        f
-    }
-
-    fn instance_env(&self, inst: &crate::document::InstanceNode, env: &Env) -> Result<Env, String> {
-        let sub = self.doc.subgraph(&inst.subgraph).expect("validated");
+    fn instance_env(&self, inst: &InstanceNode, env: u32) -> Result<Env, Fail> {
+        let Some(sub) = self.doc.subgraph(&inst.subgraph) else {
+            return Err((ProblemKind::MissingSubgraph, format!("no subgraph `{}`", inst.subgraph)));
+        };
+        let outer = self.envs.get(env);
         let mut inner = Env::default();
         for p in &sub.params {
             let value = match inst.params.get(&p.name) {
-                Some(n) => eval(n, env)?,
+                Some(n) => eval(n, outer)?,
                 None => p.default,
             };
             if !value.is_finite() {
-                return Err(format!("parameter `{}` is {value}, not a finite number", p.name));
+                return Err((
+                    ProblemKind::NotFinite,
+                    format!("parameter `{}` is {value}, not a finite number", p.name),
+                ));
             }
             inner = inner.with(&p.name, value);
         }
         Ok(inner)
     }
 
-    fn step(&self, d: &DetailNode, here: &NodeRef, env: &Env, frame: u32) -> Result<Step, String> {
+    fn step(&self, d: &DetailNode, here: &NodeRef, key: Key) -> Result<Step, Fail> {
+        let env = self.envs.get(key.env);
         let selection = resolve(&d.selection, |n| eval(n, env))?;
         let scale = vec3(&d.scale, "scale", env)?;
         let size = vec3(&d.size, "size", env)?;
         let up = vec3(&d.up, "up", env)?;
         if up == Vec3::ZERO {
-            return Err("up is the zero vector".into());
+            return Err((ProblemKind::ZeroUp, "up is the zero vector".into()));
         }
-        let scalar = |n: &Num, what: &str| -> Result<f32, String> {
+        let scalar = |n: &Num, what: &str| -> Result<f32, Fail> {
             let v = eval(n, env)?;
-            if v.is_finite() { Ok(v as f32) } else { Err(format!("{what} is {v}, not a finite number")) }
+            if v.is_finite() {
+                Ok(v as f32)
+            } else {
+                Err((ProblemKind::NotFinite, format!("{what} is {v}, not a finite number")))
+            }
         };
         let variation = Variation {
             keep: scalar(&d.variation.keep, "keep")?,
@@ -338,36 +487,42 @@ impl Compiler<'_> {
             spin_jitter: scalar(&d.variation.spin_jitter, "spin_jitter")?,
         };
         if !(0.0..=1.0).contains(&variation.keep) {
-            return Err(format!("keep {} is not a probability in [0, 1]", variation.keep));
+            return Err((ProblemKind::OutOfRange, format!("keep {} is not a probability in [0, 1]", variation.keep)));
         }
         if !(0.0..1.0).contains(&variation.scale_jitter) {
-            return Err(format!("scale_jitter {} is not in [0, 1)", variation.scale_jitter));
+            return Err((ProblemKind::OutOfRange, format!("scale_jitter {} is not in [0, 1)", variation.scale_jitter)));
         }
         let name = d.key.clone().unwrap_or_else(|| here.to_string());
-        let key = mix(key_of_str(&name), mix(env.key(), self.frames[frame as usize].key));
+        let key = mix(key_of_str(&name), mix(env.key(), self.frames.get(key.frame).key));
         let detail = Detail { shape: d.shape, selection, scale, size, up };
         Ok(Step { detail, variation, key: Some(key) })
     }
 }
 
-fn eval(n: &Num, env: &Env) -> Result<f64, String> {
-    n.eval(|name| env.get(name))
+/// A parameter's value in `env`; an unbound name (which validation rules
+/// out) is reported like validation reports it.
+fn eval(n: &Num, env: &Env) -> Result<f64, Fail> {
+    n.eval(|name| env.get(name)).map_err(|e| (ProblemKind::UnboundValue, e.to_string()))
 }
 
-fn vec3(v: &Vec3Param, what: &str, env: &Env) -> Result<Vec3, String> {
+fn vec3(v: &Vec3Param, what: &str, env: &Env) -> Result<Vec3, Fail> {
     let [x, y, z] = v.components().map(|c| eval(c, env));
     let out = Vec3::new(x? as f32, y? as f32, z? as f32);
-    if out.is_finite() { Ok(out) } else { Err(format!("{what} is {out}, not a finite vector")) }
+    if out.is_finite() {
+        Ok(out)
+    } else {
+        Err((ProblemKind::NotFinite, format!("{what} is {out}, not a finite vector")))
+    }
 }
 
 /// The values of a values node, in order.
-fn values(list: &ValueList, env: &Env) -> Result<Vec<f64>, String> {
+fn values(list: &ValueList, env: &Env) -> Result<Vec<f64>, Fail> {
     let out = match list {
         ValueList::List(items) => items.iter().map(|n| eval(n, env)).collect::<Result<Vec<_>, _>>()?,
         ValueList::Range(r) => {
             let (from, to) = (eval(&r.from, env)?, eval(&r.to, env)?);
-            let count =
-                count_from(eval(&r.count, env)?, greeble::MAX_SELECTION_POINTS).map_err(|e| format!("count: {e}"))?;
+            let count = count_from(eval(&r.count, env)?, greeble::MAX_SELECTION_POINTS)
+                .map_err(|e| (ProblemKind::BadCount, format!("count: {e}")))?;
             match count {
                 0 => Vec::new(),
                 1 => vec![from],
@@ -376,7 +531,7 @@ fn values(list: &ValueList, env: &Env) -> Result<Vec<f64>, String> {
         }
     };
     match out.iter().find(|v| !v.is_finite()) {
-        Some(bad) => Err(format!("a value is {bad}, not a finite number")),
+        Some(bad) => Err((ProblemKind::NotFinite, format!("a value is {bad}, not a finite number"))),
         None => Ok(out),
     }
 }

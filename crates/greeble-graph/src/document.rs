@@ -1,19 +1,15 @@
-//! The document artists edit and share: nodes, wires and subgraphs.
+//! The document artists edit and share, as data: nodes, wires and
+//! subgraphs, and the questions about them that every layer asks (which
+//! node has this id, what is wired below it, the path from the root).
 //!
-//! Its JSON form (`docs/format.md`) has a top-level `"format": "greeble"`
-//! and a `"version"`; nodes are objects with a stable `"id"` and a `"kind"`,
-//! wires are `{"from", "to"}` pairs listed in branch order. Loading reads
-//! each node on its own so that a bad field is reported with the node's id,
-//! and collects every such problem before giving up.
+//! Reading and writing its JSON form is `json.rs`; what the nodes mean is
+//! `docs/semantics.md`; validation and compilation have their own modules.
 
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
-use serde_json::{Map, Value};
 
 use crate::expr::{Num, Vec3Param};
-use crate::migrate;
-use crate::problem::{NodeRef, Problem};
 use greeble::{Face, Shape};
 
 /// The value of the top-level `"format"` field.
@@ -78,6 +74,28 @@ impl Graph {
     /// The sources of the wires entering `id`.
     pub fn parents<'a>(&'a self, id: &'a str) -> impl Iterator<Item = &'a str> + 'a {
         self.wires.iter().filter(move |w| w.to == id).map(|w| w.from.as_str())
+    }
+
+    /// The chain of node ids from the graph's start (root or input) down to
+    /// `node`, following each node's first parent; a cycle or an
+    /// unconnected node ends the chain where it is. `node` is last.
+    pub fn path_to(&self, node: &str) -> Vec<String> {
+        let mut first_parent: std::collections::HashMap<&str, &str> = std::collections::HashMap::new();
+        for w in &self.wires {
+            first_parent.entry(w.to.as_str()).or_insert(w.from.as_str());
+        }
+        let mut path = vec![node.to_owned()];
+        let mut seen = std::collections::HashSet::from([node]);
+        let mut at = node;
+        while let Some(&parent) = first_parent.get(at) {
+            if !seen.insert(parent) {
+                break;
+            }
+            path.push(parent.to_owned());
+            at = parent;
+        }
+        path.reverse();
+        path
     }
 }
 
@@ -242,7 +260,8 @@ pub struct DetailNode {
     pub scale: Vec3Param,
     #[serde(default = "one")]
     pub size: Vec3Param,
-    /// Defaults to +Y, the primitive's own up (the DSL's default is the paper's +X).
+    /// Defaults to +Y, the primitive's own up; the editor writes the paper's +X
+    /// for the nodes it adds (docs/semantics.md §2).
     #[serde(default = "plus_y")]
     pub up: Vec3Param,
     #[serde(default, skip_serializing_if = "VariationParam::is_default")]
@@ -381,48 +400,6 @@ pub struct InstanceNode {
     pub params: BTreeMap<String, Num>,
 }
 
-/// Why a document could not be loaded. Loading never changes anything the
-/// caller already has; it either returns a whole document or this.
-#[derive(Clone, Debug, PartialEq)]
-pub enum LoadError {
-    /// The text is not JSON at all.
-    Syntax(String),
-    /// Not a Greeble document (no or another `"format"`).
-    NotGreeble(String),
-    /// A version this build cannot read.
-    UnsupportedVersion { found: Value },
-    /// The JSON is a Greeble document, but parts of it are malformed.
-    Invalid(Vec<Problem>),
-}
-
-impl std::fmt::Display for LoadError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            LoadError::Syntax(e) => write!(f, "not valid JSON: {e}"),
-            LoadError::NotGreeble(e) => write!(f, "not a Greeble document: {e}"),
-            LoadError::UnsupportedVersion { found } => match found.as_u64() {
-                Some(v) if v > FORMAT_VERSION => write!(
-                    f,
-                    "this document is format version {v}, newer than this Greeble reads (up to {FORMAT_VERSION}); update Greeble to open it"
-                ),
-                _ => write!(f, "unknown format version {found}; this Greeble reads versions 1 to {FORMAT_VERSION}"),
-            },
-            LoadError::Invalid(problems) => {
-                write!(f, "{} problem(s): ", problems.len())?;
-                for (i, p) in problems.iter().enumerate() {
-                    if i > 0 {
-                        f.write_str("; ")?;
-                    }
-                    write!(f, "{p}")?;
-                }
-                Ok(())
-            }
-        }
-    }
-}
-
-impl std::error::Error for LoadError {}
-
 impl Document {
     /// An empty document holding only a root.
     pub fn new(name: &str) -> Document {
@@ -455,285 +432,4 @@ impl Document {
             Some(id) => self.subgraphs.iter_mut().find(|s| s.id == id).map(|s| &mut s.graph),
         }
     }
-
-    /// Reads a document, migrating older versions.
-    pub fn from_json(text: &str) -> Result<Document, LoadError> {
-        let value: Value = serde_json::from_str(text).map_err(|e| LoadError::Syntax(e.to_string()))?;
-        let value = migrate::to_current(value)?;
-        read_document(value)
-    }
-
-    /// Writes the document as pretty, diff-friendly JSON (one field per line,
-    /// nodes and wires in document order).
-    pub fn to_json(&self) -> String {
-        let pretty = serde_json::to_string_pretty(&self.to_value()).expect("documents always serialise");
-        let mut text = compact_scalar_arrays(&pretty);
-        text.push('\n');
-        text
-    }
-
-    /// The document as a JSON value.
-    pub fn to_value(&self) -> Value {
-        let mut doc = Map::new();
-        doc.insert("format".into(), FORMAT_NAME.into());
-        doc.insert("version".into(), FORMAT_VERSION.into());
-        doc.insert("name".into(), self.name.clone().into());
-        doc.insert("settings".into(), serde_json::to_value(&self.settings).expect("settings serialise"));
-        write_graph(&self.graph, &mut doc);
-        if !self.subgraphs.is_empty() {
-            let subgraphs = self.subgraphs.iter().map(|s| {
-                let mut sub = Map::new();
-                sub.insert("id".into(), s.id.clone().into());
-                sub.insert("name".into(), s.name.clone().into());
-                sub.insert("params".into(), serde_json::to_value(&s.params).expect("params serialise"));
-                write_graph(&s.graph, &mut sub);
-                Value::Object(sub)
-            });
-            doc.insert("subgraphs".into(), Value::Array(subgraphs.collect()));
-        }
-        Value::Object(doc)
-    }
-}
-
-/// Puts arrays that hold only numbers and strings (positions, vectors,
-/// value lists) on one line: `[0, 1, 0]` reads better than five lines.
-fn compact_scalar_arrays(pretty: &str) -> String {
-    let bytes = pretty.as_bytes();
-    let mut out = String::with_capacity(pretty.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        match bytes[i] {
-            b'"' => {
-                let end = string_end(bytes, i);
-                out.push_str(&pretty[i..end]);
-                i = end;
-            }
-            b'[' => {
-                // Find the matching bracket; give up on nesting.
-                let mut j = i + 1;
-                let mut scalar = true;
-                while j < bytes.len() && bytes[j] != b']' {
-                    match bytes[j] {
-                        b'"' => j = string_end(bytes, j),
-                        b'[' | b'{' => {
-                            scalar = false;
-                            break;
-                        }
-                        _ => j += 1,
-                    }
-                }
-                if scalar && j < bytes.len() {
-                    let items: Vec<&str> =
-                        pretty[i + 1..j].split(",\n").map(str::trim).filter(|s| !s.is_empty()).collect();
-                    out.push('[');
-                    out.push_str(&items.join(", "));
-                    out.push(']');
-                    i = j + 1;
-                } else {
-                    out.push('[');
-                    i += 1;
-                }
-            }
-            _ => {
-                let next = pretty[i..].find(['"', '[']).map_or(bytes.len(), |k| i + k);
-                out.push_str(&pretty[i..next]);
-                i = next;
-            }
-        }
-    }
-    out
-}
-
-/// The index just past the JSON string starting at `start` (a quote).
-fn string_end(bytes: &[u8], start: usize) -> usize {
-    let mut j = start + 1;
-    while j < bytes.len() {
-        match bytes[j] {
-            b'\\' => j += 2,
-            b'"' => return j + 1,
-            _ => j += 1,
-        }
-    }
-    bytes.len()
-}
-
-fn write_graph(graph: &Graph, into: &mut Map<String, Value>) {
-    into.insert("nodes".into(), Value::Array(graph.nodes.iter().map(node_to_value).collect()));
-    into.insert("wires".into(), serde_json::to_value(&graph.wires).expect("wires serialise"));
-}
-
-fn node_to_value(node: &Node) -> Value {
-    let mut map = Map::new();
-    map.insert("id".into(), node.id.clone().into());
-    map.insert("kind".into(), node.kind.name().into());
-    if let Some(name) = &node.name {
-        map.insert("name".into(), name.clone().into());
-    }
-    map.insert("position".into(), serde_json::json!(node.position));
-    let body = match &node.kind {
-        NodeKind::Detail(d) => serde_json::to_value(d),
-        NodeKind::Values(v) => serde_json::to_value(v),
-        NodeKind::Random(r) => serde_json::to_value(r),
-        NodeKind::Instance(i) => serde_json::to_value(i),
-        NodeKind::Root | NodeKind::Done | NodeKind::Input | NodeKind::Output => Ok(Value::Object(Map::new())),
-    }
-    .expect("node bodies serialise");
-    if let Value::Object(body) = body {
-        map.extend(body);
-    }
-    Value::Object(map)
-}
-
-/// Reads a current-version document value, collecting every problem.
-fn read_document(value: Value) -> Result<Document, LoadError> {
-    let Value::Object(mut doc) = value else { unreachable!("migrate checks for an object") };
-    let mut problems = Vec::new();
-    doc.remove("format");
-    doc.remove("version");
-    let name = match doc.remove("name") {
-        None => String::new(),
-        Some(Value::String(s)) => s,
-        Some(other) => {
-            problems.push(Problem::error(None, format!("document name must be a string, not {other}")));
-            String::new()
-        }
-    };
-    let settings = match doc.remove("settings") {
-        None => Settings::default(),
-        Some(v) => serde_json::from_value(v).unwrap_or_else(|e| {
-            problems.push(Problem::error(None, format!("settings: {e}")));
-            Settings::default()
-        }),
-    };
-    let graph = read_graph(&mut doc, None, &mut problems);
-    let mut subgraphs = Vec::new();
-    match doc.remove("subgraphs") {
-        None => {}
-        Some(Value::Array(items)) => {
-            for (index, item) in items.into_iter().enumerate() {
-                if let Some(s) = read_subgraph(item, index, &mut problems) {
-                    subgraphs.push(s);
-                }
-            }
-        }
-        Some(_) => problems.push(Problem::error(None, "subgraphs must be a list".into())),
-    }
-    for key in doc.keys() {
-        problems.push(Problem::error(None, format!("unknown document field `{key}`")));
-    }
-    if problems.is_empty() {
-        Ok(Document { name, settings, graph, subgraphs })
-    } else {
-        Err(LoadError::Invalid(problems))
-    }
-}
-
-fn read_subgraph(value: Value, index: usize, problems: &mut Vec<Problem>) -> Option<Subgraph> {
-    let Value::Object(mut map) = value else {
-        problems.push(Problem::error(None, format!("subgraph {index} is not an object")));
-        return None;
-    };
-    let id = match map.remove("id") {
-        Some(Value::String(id)) if !id.is_empty() => id,
-        _ => {
-            problems.push(Problem::error(None, format!("subgraph {index} has no string `id`")));
-            return None;
-        }
-    };
-    let name = match map.remove("name") {
-        Some(Value::String(s)) => s,
-        _ => id.clone(),
-    };
-    let params = match map.remove("params") {
-        None => Vec::new(),
-        Some(v) => serde_json::from_value(v).unwrap_or_else(|e| {
-            problems.push(Problem::error(None, format!("subgraph `{id}` params: {e}")));
-            Vec::new()
-        }),
-    };
-    let graph = read_graph(&mut map, Some(&id), problems);
-    for key in map.keys() {
-        problems.push(Problem::error(None, format!("subgraph `{id}`: unknown field `{key}`")));
-    }
-    Some(Subgraph { id, name, params, graph })
-}
-
-fn read_graph(map: &mut Map<String, Value>, subgraph: Option<&str>, problems: &mut Vec<Problem>) -> Graph {
-    let mut graph = Graph::default();
-    let place = subgraph.map_or(String::new(), |s| format!("subgraph `{s}`: "));
-    match map.remove("nodes") {
-        Some(Value::Array(items)) => {
-            for (index, item) in items.into_iter().enumerate() {
-                match read_node(item, index, subgraph) {
-                    Ok(node) => graph.nodes.push(node),
-                    Err(problem) => problems.push(problem),
-                }
-            }
-        }
-        None => problems.push(Problem::error(None, format!("{place}no `nodes` list"))),
-        Some(_) => problems.push(Problem::error(None, format!("{place}`nodes` must be a list"))),
-    }
-    match map.remove("wires") {
-        None => {}
-        Some(v) => match serde_json::from_value(v) {
-            Ok(wires) => graph.wires = wires,
-            Err(e) => problems.push(Problem::error(None, format!("{place}wires: {e}"))),
-        },
-    }
-    graph
-}
-
-fn read_node(value: Value, index: usize, subgraph: Option<&str>) -> Result<Node, Problem> {
-    let at_index = || NodeRef::new(subgraph, &format!("#{index}"));
-    let Value::Object(mut map) = value else {
-        return Err(Problem::error(Some(at_index()), "a node must be an object".into()));
-    };
-    let id = match map.remove("id") {
-        Some(Value::String(id)) if !id.is_empty() => id,
-        _ => return Err(Problem::error(Some(at_index()), "the node has no string `id`".into())),
-    };
-    let here = NodeRef::new(subgraph, &id);
-    let fail = |message: String| Problem::error(Some(here.clone()), message);
-    let kind_name = match map.remove("kind") {
-        Some(Value::String(k)) => k,
-        _ => return Err(fail("the node has no string `kind`".into())),
-    };
-    let name = match map.remove("name") {
-        None | Some(Value::Null) => None,
-        Some(Value::String(s)) => Some(s),
-        Some(_) => return Err(fail("`name` must be a string".into())),
-    };
-    let position = match map.remove("position") {
-        None => [0.0, 0.0],
-        Some(v) => serde_json::from_value::<[f32; 2]>(v).map_err(|e| fail(format!("position: {e}")))?,
-    };
-    let body = Value::Object(map);
-    let parse = |body: Value| -> Result<NodeKind, serde_json::Error> {
-        Ok(match kind_name.as_str() {
-            "detail" => NodeKind::Detail(serde_json::from_value(body)?),
-            "values" => NodeKind::Values(serde_json::from_value(body)?),
-            "random" => NodeKind::Random(serde_json::from_value(body)?),
-            "instance" => NodeKind::Instance(serde_json::from_value(body)?),
-            "root" | "done" | "input" | "output" => {
-                if let Some(key) = body.as_object().and_then(|m| m.keys().next()) {
-                    return Err(serde::de::Error::custom(format!(
-                        "unknown field `{key}` (a {kind_name} node has none)"
-                    )));
-                }
-                match kind_name.as_str() {
-                    "root" => NodeKind::Root,
-                    "done" => NodeKind::Done,
-                    "input" => NodeKind::Input,
-                    _ => NodeKind::Output,
-                }
-            }
-            other => {
-                return Err(serde::de::Error::custom(format!(
-                    "unknown kind `{other}` (expected root, detail, values, random, done, instance, input or output)"
-                )));
-            }
-        })
-    };
-    let kind = parse(body).map_err(|e| fail(format!("{kind_name} node: {e}")))?;
-    Ok(Node { id, name, position, kind })
 }

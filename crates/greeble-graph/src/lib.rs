@@ -27,7 +27,10 @@
 
 pub mod compile;
 pub mod document;
+pub mod edit;
 pub mod expr;
+pub mod index;
+pub mod json;
 pub mod migrate;
 pub mod problem;
 pub mod refactor;
@@ -37,8 +40,12 @@ pub mod validate;
 
 pub use compile::Compiled;
 pub use document::{
-    DetailNode, Document, FORMAT_NAME, FORMAT_VERSION, Graph, InstanceNode, LoadError, MAX_BUDGET, Node, NodeKind,
-    ParamDef, RandomNode, SelectionParam, Settings, Subgraph, ValueList, ValueRange, ValuesNode, VariationParam, Wire,
+    DetailNode, Document, FORMAT_NAME, FORMAT_VERSION, Graph, InstanceNode, MAX_BUDGET, Node, NodeKind, ParamDef,
+    RandomNode, SelectionParam, Settings, Subgraph, ValueList, ValueRange, ValuesNode, VariationParam, Wire,
 };
-pub use expr::{Expr, Num, Vec3Param};
-pub use problem::{NodeRef, Problem, Severity};
+pub use edit::{Applied, Changes, Edit, EditError};
+pub use expr::{Expr, ExprError, Num, Vec3Param};
+pub use json::LoadError;
+pub use problem::{NodeRef, Problem, ProblemKind, Severity};
+pub use refactor::RefactorError;
+pub use share::ShareError;

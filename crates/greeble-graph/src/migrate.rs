@@ -12,8 +12,9 @@
 
 use serde_json::{Map, Value, json};
 
-use crate::document::{FORMAT_NAME, FORMAT_VERSION, LoadError};
-use crate::problem::{NodeRef, Problem};
+use crate::document::{FORMAT_NAME, FORMAT_VERSION};
+use crate::json::LoadError;
+use crate::problem::{NodeRef, Problem, ProblemKind};
 
 /// Checks the format and version, and upgrades `value` to [`FORMAT_VERSION`].
 pub fn to_current(value: Value) -> Result<Value, LoadError> {
@@ -33,7 +34,7 @@ pub fn to_current(value: Value) -> Result<Value, LoadError> {
     while version < FORMAT_VERSION {
         match version {
             1 => v1_children_to_wires(&mut doc)?,
-            _ => unreachable!("every version below the current one has a step"),
+            _ => return Err(LoadError::UnsupportedVersion { found: json!(version) }),
         }
         version += 1;
     }
@@ -65,6 +66,7 @@ fn children_to_wires(graph: &mut Map<String, Value>, subgraph: Option<&str>, pro
                     wires.extend(list.into_iter().map(|to| json!({ "from": id, "to": to })));
                 }
                 _ => problems.push(Problem::error(
+                    ProblemKind::Malformed,
                     Some(NodeRef::new(subgraph, &id)),
                     "version 1 `children` must be a list of node ids".into(),
                 )),

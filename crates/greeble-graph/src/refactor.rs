@@ -17,8 +17,75 @@ use std::collections::{BTreeMap, BTreeSet, HashMap};
 use serde_json::Value;
 
 use crate::document::{Document, Graph, InstanceNode, Node, NodeKind, ParamDef, Subgraph, Wire};
-use crate::expr::{Expr, Num};
+use crate::expr::{Expr, ExprError, Num};
+use crate::json::LoadError;
+use crate::problem::Problem;
 use crate::validate::{is_identifier, read_names};
+
+/// Why a refactoring cannot be done; the document stays as it was.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RefactorError {
+    #[error("select the nodes to group first")]
+    NothingSelected,
+    #[error("no node `{0}` in the graph")]
+    NoSuchNode(String),
+    #[error("`{0}` is the root; it cannot go into a subgraph")]
+    RootInGroup(String),
+    #[error("the selection hangs below several nodes ({}); a subgraph has one input, so group nodes below one node", .0.join(", "))]
+    SeveralParents(Vec<String>),
+    #[error("`{0}` picks at random among several of the selected nodes; grouping them would make one choice of them")]
+    SplitsRandomPick(String),
+    #[error("`{0}` picks at random among nodes outside the selection; inside a subgraph it would place all of them")]
+    RandomPickLeaves(String),
+    #[error("`{from}` wires out of the selection to {} but others to {}; a subgraph's outputs all continue the same way", .to.join(", "), .others.join(", "))]
+    DifferentExits { from: String, to: Vec<String>, others: Vec<String> },
+    #[error("`{0}` cannot name a parameter: use letters, digits and _ (and not a function's name)")]
+    BadParameterName(String),
+    #[error("two parameters are named `{0}`")]
+    DuplicateParameter(String),
+    #[error("`{0}` is not among the grouped nodes")]
+    NotGrouped(String),
+    #[error("`{node}` has no parameter `{label}`")]
+    NoSuchNumber { node: String, label: String },
+    #[error("`{label}` of `{node}` is an expression; only a number can become a parameter")]
+    ExposedExpression { node: String, label: String },
+    #[error("`{0}` is read inside the selection and also chosen as a parameter name")]
+    ReadAndExposed(String),
+    #[error("grouping would break the document: {0}")]
+    WouldBreak(Box<Problem>),
+    #[error("`{0}` is not a subgraph instance")]
+    NotAnInstance(String),
+    #[error("`{instance}` instances `{subgraph}`, which does not exist")]
+    MissingSubgraph { instance: String, subgraph: String },
+    #[error("subgraph `{0}` needs exactly one input to be ungrouped")]
+    InputCount(String),
+    #[error("inside `{subgraph}`, a values node redefines the parameter `{name}`; rename one of them first")]
+    ShadowedParameter { subgraph: String, name: String },
+    #[error("`{0}` is one choice of a random pick; its nodes would become several choices")]
+    ChoiceWouldSplit(String),
+    #[error("inside `{0}`, a random pick leads to the output; ungrouped, it would pick among what follows")]
+    RandomPickToOutput(String),
+    #[error("subgraph `{subgraph}` has a wire to or from `{node}`, which it does not hold")]
+    BrokenWire { subgraph: String, node: String },
+    #[error("no subgraph `{0}`")]
+    NoSuchSubgraph(String),
+    #[error("`{subgraph}` already has a parameter `{name}`")]
+    ParameterTaken { subgraph: String, name: String },
+    #[error("inside `{subgraph}`, a values node already defines `{name}`")]
+    ValueTaken { subgraph: String, name: String },
+    #[error("`{subgraph}` has no parameter `{name}`")]
+    NoSuchParameter { subgraph: String, name: String },
+    #[error(transparent)]
+    Expression(#[from] ExprError),
+    #[error("the clipboard holds {megabytes} MB of text, more than copied nodes can be")]
+    ClipboardTooLarge { megabytes: usize },
+    #[error("the clipboard does not hold Greeble nodes ({0})")]
+    NotAFragment(&'static str),
+    #[error("the copied nodes cannot be read: {0}")]
+    UnreadableFragment(Box<LoadError>),
+    #[error("the copied fragment holds no nodes to paste")]
+    EmptyFragment,
+}
 
 /// A number parameter of a node to expose when grouping: the node's id, the
 /// parameter's label (from [`NodeKind::numbers_mut`]) and the name the
@@ -47,16 +114,16 @@ pub const FRAGMENT_FORMAT: &str = "greeble-fragment";
 /// the subgraph's input, the wires that left it its output; values read from
 /// outside become parameters passed by the instance, and each of `exposed`
 /// becomes a parameter with the node's current value as its default.
-pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) -> Result<Grouped, String> {
+pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) -> Result<Grouped, RefactorError> {
     let graph = &doc.graph;
     let inside: BTreeSet<&str> = ids.iter().map(String::as_str).collect();
     if inside.is_empty() {
-        return Err("select the nodes to group first".into());
+        return Err(RefactorError::NothingSelected);
     }
     for id in &inside {
         match graph.node(id).map(|n| &n.kind) {
-            None => return Err(format!("no node `{id}` in the graph")),
-            Some(NodeKind::Root) => return Err(format!("`{id}` is the root; it cannot go into a subgraph")),
+            None => return Err(RefactorError::NoSuchNode((*id).to_owned())),
+            Some(NodeKind::Root) => return Err(RefactorError::RootInGroup((*id).to_owned())),
             _ => {}
         }
     }
@@ -65,19 +132,13 @@ pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) ->
     let leaving: Vec<&Wire> = graph.wires.iter().filter(|w| is_in(&w.from) && !is_in(&w.to)).collect();
     let parents: BTreeSet<&str> = entering.iter().map(|w| w.from.as_str()).collect();
     if parents.len() > 1 {
-        let list: Vec<&str> = parents.into_iter().collect();
-        return Err(format!(
-            "the selection hangs below several nodes ({}); a subgraph has one input, so group nodes below one node",
-            list.join(", ")
-        ));
+        return Err(RefactorError::SeveralParents(parents.into_iter().map(str::to_owned).collect()));
     }
     if let Some(parent) = parents.first()
         && entering.len() > 1
         && matches!(graph.node(parent).map(|n| &n.kind), Some(NodeKind::Random(_)))
     {
-        return Err(format!(
-            "`{parent}` picks at random among several of the selected nodes; grouping them would make one choice of them"
-        ));
+        return Err(RefactorError::SplitsRandomPick((*parent).to_owned()));
     }
     // Every node that wires out of the selection must wire to the same nodes,
     // since an instance grafts all it is wired to at each of its outputs.
@@ -90,16 +151,15 @@ pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) ->
         .keys()
         .find(|from| targets.len() > 1 && matches!(graph.node(from).map(|n| &n.kind), Some(NodeKind::Random(_))))
     {
-        return Err(format!(
-            "`{random}` picks at random among nodes outside the selection; inside a subgraph it would place all of them"
-        ));
+        return Err(RefactorError::RandomPickLeaves((*random).to_owned()));
     }
     if let Some((from, other)) = exits.iter().find(|(_, t)| **t != targets) {
-        return Err(format!(
-            "`{from}` wires out of the selection to {} but others to {}; a subgraph's outputs all continue the same way",
-            other.join(", "),
-            targets.join(", ")
-        ));
+        let names = |list: &[&str]| list.iter().map(|s| (*s).to_owned()).collect();
+        return Err(RefactorError::DifferentExits {
+            from: (*from).to_owned(),
+            to: names(other),
+            others: names(&targets),
+        });
     }
 
     let subgraph_id = fresh(&slug(name, "group"), |id| doc.subgraph(id).is_some());
@@ -111,26 +171,21 @@ pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) ->
     let mut params = Vec::new();
     let mut instance_params = BTreeMap::new();
     for e in exposed {
-        if !is_identifier(&e.name) {
-            return Err(format!("`{}` cannot name a parameter: use letters, digits and _", e.name));
+        if !is_identifier(&e.name) || crate::expr::is_reserved(&e.name) {
+            return Err(RefactorError::BadParameterName(e.name.clone()));
         }
         if params.iter().any(|p: &ParamDef| p.name == e.name) {
-            return Err(format!("two parameters are named `{}`", e.name));
+            return Err(RefactorError::DuplicateParameter(e.name.clone()));
         }
-        let node = inner
-            .iter_mut()
-            .find(|n| n.id == e.node)
-            .ok_or_else(|| format!("`{}` is not among the grouped nodes", e.node))?;
+        let node =
+            inner.iter_mut().find(|n| n.id == e.node).ok_or_else(|| RefactorError::NotGrouped(e.node.clone()))?;
         let mut numbers = node.kind.numbers_mut();
         let (_, num) = numbers
             .iter_mut()
             .find(|(l, _)| *l == e.label)
-            .ok_or_else(|| format!("`{}` has no parameter `{}`", e.node, e.label))?;
+            .ok_or_else(|| RefactorError::NoSuchNumber { node: e.node.clone(), label: e.label.clone() })?;
         let Some(default) = num.as_const() else {
-            return Err(format!(
-                "`{}` of `{}` is an expression; only a number can become a parameter",
-                e.label, e.node
-            ));
+            return Err(RefactorError::ExposedExpression { node: e.node.clone(), label: e.label.clone() });
         };
         **num = Num::Expr(Expr::parse(&e.name)?);
         params.push(ParamDef { name: e.name.clone(), default });
@@ -150,7 +205,7 @@ pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) ->
         .collect();
     for read in outer_reads {
         if params.iter().any(|p| p.name == read) {
-            return Err(format!("`{read}` is read inside the selection and also chosen as a parameter name"));
+            return Err(RefactorError::ReadAndExposed(read));
         }
         params.push(ParamDef { name: read.clone(), default: 0.0 });
         instance_params.insert(read.clone(), Num::Expr(Expr::parse(&read)?));
@@ -202,9 +257,8 @@ pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) ->
         params,
         graph: Graph { nodes: inner, wires: inner_wires },
     });
-    let before: BTreeSet<String> = doc.validate().iter().filter(|p| p.is_error()).map(|p| p.message.clone()).collect();
-    if let Some(new_error) = next.validate().into_iter().find(|p| p.is_error() && !before.contains(&p.message)) {
-        return Err(format!("grouping would break the document: {new_error}"));
+    if let Some(new_error) = crate::edit::new_errors(&doc.validate(), &next.validate()).next() {
+        return Err(RefactorError::WouldBreak(Box::new(new_error.clone())));
     }
     Ok(Grouped { document: next, subgraph: subgraph_id, instance: instance_id })
 }
@@ -212,36 +266,33 @@ pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) ->
 /// Replaces the main-graph instance node `id` by a copy of its subgraph's
 /// nodes, with the instance's parameter values written into them. The
 /// subgraph stays in the library while anything else still instances it.
-pub fn ungroup(doc: &Document, id: &str) -> Result<Document, String> {
+pub fn ungroup(doc: &Document, id: &str) -> Result<Document, RefactorError> {
     let graph = &doc.graph;
     let Some(Node { kind: NodeKind::Instance(inst), position, .. }) = graph.node(id) else {
-        return Err(format!("`{id}` is not a subgraph instance"));
+        return Err(RefactorError::NotAnInstance(id.to_owned()));
     };
     let sub = doc
         .subgraph(&inst.subgraph)
-        .ok_or_else(|| format!("`{id}` instances `{}`, which does not exist", inst.subgraph))?;
+        .ok_or_else(|| RefactorError::MissingSubgraph { instance: id.to_owned(), subgraph: inst.subgraph.clone() })?;
     let input = sub
         .graph
         .nodes
         .iter()
         .find(|n| matches!(n.kind, NodeKind::Input))
-        .ok_or_else(|| format!("subgraph `{}` has no input", sub.id))?;
+        .ok_or_else(|| RefactorError::InputCount(sub.name.clone()))?;
     let shadowed = sub.graph.nodes.iter().find_map(|n| match &n.kind {
         NodeKind::Values(v) if sub.params.iter().any(|p| p.name == v.variable) => Some(v.variable.clone()),
         _ => None,
     });
     if let Some(name) = shadowed {
-        return Err(format!(
-            "inside `{}`, a values node redefines the parameter `{name}`; rename one of them first",
-            sub.name
-        ));
+        return Err(RefactorError::ShadowedParameter { subgraph: sub.name.clone(), name });
     }
     if sub.graph.nodes.iter().filter(|n| matches!(n.kind, NodeKind::Input)).count() != 1 {
-        return Err(format!("subgraph `{}` needs exactly one input to be ungrouped", sub.name));
+        return Err(RefactorError::InputCount(sub.name.clone()));
     }
     let parent_random = graph.parents(id).any(|p| matches!(graph.node(p).map(|n| &n.kind), Some(NodeKind::Random(_))));
     if parent_random && sub.graph.children(&input.id).count() > 1 {
-        return Err(format!("`{id}` is one choice of a random pick; its nodes would become several choices"));
+        return Err(RefactorError::ChoiceWouldSplit(id.to_owned()));
     }
     let continues = graph.children(id).count() > 1;
     if continues
@@ -249,10 +300,7 @@ pub fn ungroup(doc: &Document, id: &str) -> Result<Document, String> {
             kind_is_output(sub, &w.to) && matches!(sub.graph.node(&w.from).map(|n| &n.kind), Some(NodeKind::Random(_)))
         })
     {
-        return Err(format!(
-            "inside `{}`, a random pick leads to the output; ungrouped, it would pick among what follows",
-            sub.name
-        ));
+        return Err(RefactorError::RandomPickToOutput(sub.name.clone()));
     }
     // Parameters are first renamed to placeholders, then replaced, so that a
     // value reading another parameter's name is not substituted twice.
@@ -265,7 +313,7 @@ pub fn ungroup(doc: &Document, id: &str) -> Result<Document, String> {
         .iter()
         .enumerate()
         .map(|(i, (name, _))| Ok((name.clone(), Num::Expr(Expr::parse(&format!("greeble_param_{i}"))?))))
-        .collect::<Result<_, String>>()?;
+        .collect::<Result<_, ExprError>>()?;
     let offset = [position[0] - input.position[0], position[1] - input.position[1]];
     let mut renamed: HashMap<&str, String> = HashMap::new();
     let mut taken: BTreeSet<String> = graph.nodes.iter().map(|n| n.id.clone()).filter(|n| n != id).collect();
@@ -297,7 +345,7 @@ pub fn ungroup(doc: &Document, id: &str) -> Result<Document, String> {
         renamed
             .get(id)
             .cloned()
-            .ok_or_else(|| format!("subgraph `{}` has a wire to or from `{id}`, which it does not hold", sub.name))
+            .ok_or_else(|| RefactorError::BrokenWire { subgraph: sub.name.clone(), node: id.to_owned() })
     };
     for w in &sub.graph.wires {
         match (kind_of(&w.from), kind_of(&w.to)) {
@@ -366,24 +414,27 @@ pub fn recurses(doc: &Document, subgraph: &str) -> bool {
 /// Renames the parameter `from` of `subgraph` to `to`: inside it, every
 /// expression that reads it, and in every instance, the value passed, so
 /// instances stay wired as they were.
-pub fn rename_param(doc: &Document, subgraph: &str, from: &str, to: &str) -> Result<Document, String> {
-    if !is_identifier(to) {
-        return Err(format!("`{to}` cannot name a parameter: use letters, digits and _"));
+pub fn rename_param(doc: &Document, subgraph: &str, from: &str, to: &str) -> Result<Document, RefactorError> {
+    if !is_identifier(to) || crate::expr::is_reserved(to) {
+        return Err(RefactorError::BadParameterName(to.to_owned()));
     }
     let mut next = doc.clone();
-    let sub =
-        next.subgraphs.iter_mut().find(|s| s.id == subgraph).ok_or_else(|| format!("no subgraph `{subgraph}`"))?;
+    let sub = next
+        .subgraphs
+        .iter_mut()
+        .find(|s| s.id == subgraph)
+        .ok_or_else(|| RefactorError::NoSuchSubgraph(subgraph.to_owned()))?;
     if sub.params.iter().any(|p| p.name == to) {
-        return Err(format!("`{}` already has a parameter `{to}`", sub.name));
+        return Err(RefactorError::ParameterTaken { subgraph: sub.name.clone(), name: to.to_owned() });
     }
     if sub.graph.nodes.iter().any(|n| matches!(&n.kind, NodeKind::Values(v) if v.variable == to)) {
-        return Err(format!("inside `{}`, a values node already defines `{to}`", sub.name));
+        return Err(RefactorError::ValueTaken { subgraph: sub.name.clone(), name: to.to_owned() });
     }
     let param = sub
         .params
         .iter_mut()
         .find(|p| p.name == from)
-        .ok_or_else(|| format!("`{}` has no parameter `{from}`", sub.name))?;
+        .ok_or_else(|| RefactorError::NoSuchParameter { subgraph: sub.name.clone(), name: from.to_owned() })?;
     param.name = to.to_owned();
     let replacement = Num::Expr(Expr::parse(to)?);
     for node in &mut sub.graph.nodes {
@@ -400,15 +451,18 @@ pub fn rename_param(doc: &Document, subgraph: &str, from: &str, to: &str) -> Res
 }
 
 /// Removes the parameter `name` of `subgraph`; inside, its default takes its place.
-pub fn remove_param(doc: &Document, subgraph: &str, name: &str) -> Result<Document, String> {
+pub fn remove_param(doc: &Document, subgraph: &str, name: &str) -> Result<Document, RefactorError> {
     let mut next = doc.clone();
-    let sub =
-        next.subgraphs.iter_mut().find(|s| s.id == subgraph).ok_or_else(|| format!("no subgraph `{subgraph}`"))?;
+    let sub = next
+        .subgraphs
+        .iter_mut()
+        .find(|s| s.id == subgraph)
+        .ok_or_else(|| RefactorError::NoSuchSubgraph(subgraph.to_owned()))?;
     let index = sub
         .params
         .iter()
         .position(|p| p.name == name)
-        .ok_or_else(|| format!("`{}` has no parameter `{name}`", sub.name))?;
+        .ok_or_else(|| RefactorError::NoSuchParameter { subgraph: sub.name.clone(), name: name.to_owned() })?;
     let default = Num::Const(sub.params.remove(index).default);
     for node in &mut sub.graph.nodes {
         for (_, num) in node.kind.numbers_mut() {
@@ -422,15 +476,18 @@ pub fn remove_param(doc: &Document, subgraph: &str, name: &str) -> Result<Docume
 }
 
 /// Moves the parameter `name` of `subgraph` one place up (`-1`) or down (`1`).
-pub fn move_param(doc: &Document, subgraph: &str, name: &str, by: isize) -> Result<Document, String> {
+pub fn move_param(doc: &Document, subgraph: &str, name: &str, by: isize) -> Result<Document, RefactorError> {
     let mut next = doc.clone();
-    let sub =
-        next.subgraphs.iter_mut().find(|s| s.id == subgraph).ok_or_else(|| format!("no subgraph `{subgraph}`"))?;
+    let sub = next
+        .subgraphs
+        .iter_mut()
+        .find(|s| s.id == subgraph)
+        .ok_or_else(|| RefactorError::NoSuchSubgraph(subgraph.to_owned()))?;
     let index = sub
         .params
         .iter()
         .position(|p| p.name == name)
-        .ok_or_else(|| format!("`{}` has no parameter `{name}`", sub.name))?;
+        .ok_or_else(|| RefactorError::NoSuchParameter { subgraph: sub.name.clone(), name: name.to_owned() })?;
     let target = index as isize + by;
     if target < 0 || target as usize >= sub.params.len() {
         return Ok(next);
@@ -530,21 +587,18 @@ pub fn copy_fragment(doc: &Document, graph: &Graph, ids: &[String]) -> Option<St
 }
 
 /// Reads fragment JSON (from [`copy_fragment`]); the error says why the text is not one.
-pub fn read_fragment(text: &str) -> Result<Document, String> {
-    if text.len() > crate::share::MAX_DOCUMENT_BYTES {
-        return Err(format!(
-            "the clipboard holds {} MB of text, more than copied nodes can be",
-            text.len() / (1024 * 1024)
-        ));
+pub fn read_fragment(text: &str) -> Result<Document, RefactorError> {
+    if text.len() > crate::share::MAX_LINK_DOCUMENT_BYTES {
+        return Err(RefactorError::ClipboardTooLarge { megabytes: text.len() / (1024 * 1024) });
     }
-    let mut value: Value = serde_json::from_str(text.trim())
-        .map_err(|_| "the clipboard does not hold Greeble nodes (it is not JSON)".to_owned())?;
+    let mut value: Value =
+        serde_json::from_str(text.trim()).map_err(|_| RefactorError::NotAFragment("it is not JSON"))?;
     let Some(map) = value.as_object_mut().filter(|m| m.get("format").and_then(Value::as_str) == Some(FRAGMENT_FORMAT))
     else {
-        return Err("the clipboard does not hold Greeble nodes (no \"format\": \"greeble-fragment\")".into());
+        return Err(RefactorError::NotAFragment("no \"format\": \"greeble-fragment\""));
     };
     map.insert("format".into(), crate::document::FORMAT_NAME.into());
-    Document::from_json(&value.to_string()).map_err(|e| format!("the copied nodes cannot be read: {e}"))
+    Document::from_json(&value.to_string()).map_err(|e| RefactorError::UnreadableFragment(Box::new(e)))
 }
 
 /// Adds the nodes of `fragment` to `graph` (the main graph, or the subgraph
@@ -555,18 +609,21 @@ pub fn paste_fragment(
     scope: Option<&str>,
     fragment: &Document,
     offset: [f32; 2],
-) -> Result<(Document, Vec<String>), String> {
+) -> Result<(Document, Vec<String>), RefactorError> {
     let (mut next, imported) = import_subgraphs(doc, &fragment.subgraphs);
     let sub_ids: HashMap<&str, &String> =
         fragment.subgraphs.iter().map(|s| s.id.as_str()).zip(imported.iter()).collect();
-    let graph = next.graph_of_mut(scope).ok_or_else(|| format!("no subgraph `{}`", scope.unwrap_or_default()))?;
+    let graph =
+        next.graph_of_mut(scope).ok_or_else(|| RefactorError::NoSuchSubgraph(scope.unwrap_or_default().to_owned()))?;
+    let mut taken: std::collections::HashSet<String> = graph.nodes.iter().map(|n| n.id.clone()).collect();
     let mut renamed = HashMap::new();
     let mut pasted = Vec::new();
     for node in &fragment.graph.nodes {
         if matches!(node.kind, NodeKind::Root | NodeKind::Input | NodeKind::Output) {
             continue;
         }
-        let id = fresh(&node.id, |c| graph.node(c).is_some());
+        let id = fresh(&node.id, |c| taken.contains(c));
+        taken.insert(id.clone());
         let mut copy = node.clone();
         copy.id = id.clone();
         copy.position = [node.position[0] + offset[0], node.position[1] + offset[1]];
@@ -580,7 +637,7 @@ pub fn paste_fragment(
         pasted.push(id);
     }
     if pasted.is_empty() {
-        return Err("the copied fragment holds no nodes to paste".into());
+        return Err(RefactorError::EmptyFragment);
     }
     for w in &fragment.graph.wires {
         if let (Some(from), Some(to)) = (renamed.get(&w.from), renamed.get(&w.to)) {
@@ -597,7 +654,8 @@ fn fresh(base: &str, taken: impl Fn(&str) -> bool) -> String {
     }
     let stem = base.trim_end_matches(|c: char| c.is_ascii_digit()).trim_end_matches('-');
     let stem = if stem.is_empty() { "node" } else { stem };
-    (2..).map(|i| format!("{stem}-{i}")).find(|c| !taken(c)).expect("some id is free")
+    // Finitely many ids are taken, so some number is free.
+    (2u64..).map(|i| format!("{stem}-{i}")).find(|c| !taken(c)).unwrap_or_else(|| format!("{stem}-{}", u64::MAX))
 }
 
 /// An id made from a name: lower case, letters, digits and dashes.
@@ -614,4 +672,63 @@ fn extent(nodes: &[Node]) -> (f32, f32, f32) {
     let max_x = nodes.iter().map(|n| n.position[0]).fold(f32::NEG_INFINITY, f32::max);
     let mean_y = nodes.iter().map(|n| n.position[1]).sum::<f32>() / nodes.len().max(1) as f32;
     (min_x, max_x, mean_y)
+}
+
+/// Every number of the nodes `ids` of `graph` that could become a parameter
+/// when grouping (constants only), named for people from the node's name and
+/// the parameter (`ring_count`, `bolt_scale_x`); the names are identifiers,
+/// distinct, and never a function's name. Ids not in the graph are skipped.
+pub fn exposable(graph: &Graph, ids: &[String]) -> Vec<Exposed> {
+    let mut out: Vec<Exposed> = Vec::new();
+    let mut taken = std::collections::HashSet::new();
+    for id in ids {
+        let Some(mut node) = graph.node(id).cloned() else { continue };
+        let stem = identifier_from(node.label());
+        let selection = match &node.kind {
+            NodeKind::Detail(d) => Some(d.selection.clone()),
+            _ => None,
+        };
+        for (label, num) in node.kind.numbers_mut() {
+            if num.as_const().is_none() {
+                continue;
+            }
+            let word = parameter_word(&label, selection.as_ref());
+            let base = format!("{stem}_{word}");
+            let name = if taken.contains(&base) || crate::expr::is_reserved(&base) {
+                (2..).map(|i| format!("{base}_{i}")).find(|n| !taken.contains(n)).unwrap_or(base)
+            } else {
+                base
+            };
+            taken.insert(name.clone());
+            out.push(Exposed { node: id.clone(), label, name });
+        }
+    }
+    out
+}
+
+/// A word for a parameter label of [`NodeKind::numbers_mut`].
+fn parameter_word(label: &str, selection: Option<&crate::document::SelectionParam>) -> String {
+    use crate::document::SelectionParam;
+    let word = match (label, selection) {
+        ("selection.n", Some(SelectionParam::Grid { .. })) => "columns",
+        ("selection.m", Some(SelectionParam::Grid { .. })) => "rows",
+        ("selection.n", _) => "count",
+        ("selection.h", _) => "height",
+        ("selection.p", _) => "latitude",
+        (other, _) => return identifier_from(other.strip_prefix("param ").unwrap_or(other)),
+    };
+    word.to_owned()
+}
+
+/// `text` as an identifier: lower case, runs of other characters as `_`,
+/// never starting with a digit (`Bolt ring 2` becomes `bolt_ring_2`).
+fn identifier_from(text: &str) -> String {
+    let lowered: String =
+        text.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
+    let joined = lowered.split('_').filter(|p| !p.is_empty()).collect::<Vec<_>>().join("_");
+    match joined.chars().next() {
+        None => "node".into(),
+        Some(c) if c.is_ascii_digit() => format!("n_{joined}"),
+        Some(_) => joined,
+    }
 }

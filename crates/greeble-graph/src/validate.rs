@@ -1,17 +1,30 @@
-//! Validation: every problem in a document, each with the node it concerns.
+//! Validation: every problem in a document, each with its kind and the node
+//! it concerns.
 //!
 //! Errors stop compilation; warnings do not. Checks that need values (an
 //! expression for a count that turns out negative) are made again, with the
 //! real values, by the compiler, which reports them the same way.
+//!
+//! Validation is linear in the document: each graph is indexed once
+//! ([`GraphIndex`]), and the names in scope at each node are bit sets over
+//! the graph's value names, of which a graph may define at most
+//! [`MAX_VALUE_NAMES`].
 
-use std::collections::{BTreeSet, HashMap, HashSet};
+use std::collections::{BTreeSet, HashSet};
 
 use greeble::{Axes, MAX_SELECTION_POINTS, Shape};
 
-use crate::document::{Document, Graph, NodeKind, SelectionParam, ValueList};
-use crate::expr::Num;
-use crate::problem::{NodeRef, Problem};
+use crate::document::{Document, NodeKind, SelectionParam, ValueList};
+use crate::expr::{Num, is_reserved};
+use crate::index::GraphIndex;
+use crate::problem::{NodeRef, Problem, ProblemKind, sort_for_display};
 use crate::selection::selection_for_check;
+
+/// The most distinct value and parameter names one graph may define.
+pub const MAX_VALUE_NAMES: usize = 1024;
+
+/// A selection is checked against at most this many distinct parent shapes.
+const MAX_PARENT_SHAPES: usize = 16;
 
 impl Document {
     /// Every problem in the document: errors first, then warnings, each in
@@ -22,60 +35,58 @@ impl Document {
         let mut subgraph_ids = HashSet::new();
         for sub in &self.subgraphs {
             if !subgraph_ids.insert(sub.id.as_str()) {
-                problems.push(Problem::error(None, format!("two subgraphs have the id `{}`", sub.id)));
+                let message = format!("two subgraphs have the id `{}`", sub.id);
+                problems.push(Problem::error(ProblemKind::DuplicateSubgraph, None, message));
             }
             let mut names = HashSet::new();
             for p in &sub.params {
+                let at =
+                    |kind, message: String| Problem::error(kind, None, format!("subgraph `{}`: {message}", sub.id));
                 if !is_identifier(&p.name) {
-                    problems.push(Problem::error(
-                        None,
-                        format!("subgraph `{}`: parameter name `{}` is not an identifier", sub.id, p.name),
-                    ));
+                    problems
+                        .push(at(ProblemKind::BadName, format!("parameter name `{}` is not an identifier", p.name)));
+                } else if is_reserved(&p.name) {
+                    let message = format!("parameter name `{}` is a function or constant of expressions", p.name);
+                    problems.push(at(ProblemKind::BadName, message));
                 }
                 if !names.insert(p.name.as_str()) {
-                    problems.push(Problem::error(
-                        None,
-                        format!("subgraph `{}`: two parameters are named `{}`", sub.id, p.name),
-                    ));
+                    let message = format!("two parameters are named `{}`", p.name);
+                    problems.push(at(ProblemKind::DuplicateParameter, message));
                 }
                 if !p.default.is_finite() {
-                    problems.push(Problem::error(
-                        None,
-                        format!(
-                            "subgraph `{}`: parameter `{}` has a default that is not a finite number",
-                            sub.id, p.name
-                        ),
-                    ));
+                    let message = format!("parameter `{}` has a default that is not a finite number", p.name);
+                    problems.push(at(ProblemKind::NotFinite, message));
                 }
             }
-            let params: BTreeSet<String> = sub.params.iter().map(|p| p.name.clone()).collect();
-            GraphCheck { doc: self, graph: &sub.graph, subgraph: Some(&sub.id), problems: &mut problems }.run(params);
+            let params: Vec<&str> = sub.params.iter().map(|p| p.name.as_str()).collect();
+            let index = GraphIndex::new(&sub.graph);
+            GraphCheck { doc: self, index: &index, subgraph: Some(&sub.id), problems: &mut problems }.run(&params);
         }
-        GraphCheck { doc: self, graph: &self.graph, subgraph: None, problems: &mut problems }.run(BTreeSet::new());
-        problems.sort_by_key(|p| std::cmp::Reverse(p.severity));
+        let index = GraphIndex::new(&self.graph);
+        GraphCheck { doc: self, index: &index, subgraph: None, problems: &mut problems }.run(&[]);
+        sort_for_display(&mut problems);
         problems
     }
 }
 
 fn check_settings(doc: &Document, problems: &mut Vec<Problem>) {
     let s = &doc.settings;
-    if s.max_depth > greeble::eval::MAX_DEPTH_LIMIT {
-        problems.push(Problem::error(
-            None,
-            format!("settings: max_depth {} is above the limit {}", s.max_depth, greeble::eval::MAX_DEPTH_LIMIT),
-        ));
+    let limit = greeble::eval::MAX_DEPTH_LIMIT;
+    if s.max_depth > limit {
+        let message = format!("settings: max_depth {} is above the limit {limit}", s.max_depth);
+        problems.push(Problem::error(ProblemKind::Settings, None, message));
     }
     if !(s.min_size.is_finite() && s.min_size >= 0.0) {
-        problems.push(Problem::error(None, format!("settings: min_size {} is not a finite number >= 0", s.min_size)));
+        let message = format!("settings: min_size {} is not a finite number >= 0", s.min_size);
+        problems.push(Problem::error(ProblemKind::Settings, None, message));
     }
     if s.budget > crate::document::MAX_BUDGET {
-        problems.push(Problem::warning(
-            None,
-            format!("settings: the budget {} is capped at {}", s.budget, crate::document::MAX_BUDGET),
-        ));
+        let message = format!("settings: the budget {} is capped at {}", s.budget, crate::document::MAX_BUDGET);
+        problems.push(Problem::warning(ProblemKind::BudgetCapped, None, message));
     }
     if s.budget == 0 {
-        problems.push(Problem::warning(None, "settings: the budget is 0, so nothing is placed".into()));
+        let message = "settings: the budget is 0, so nothing is placed".into();
+        problems.push(Problem::warning(ProblemKind::NothingPlaced, None, message));
     }
 }
 
@@ -89,49 +100,54 @@ pub fn is_identifier(name: &str) -> bool {
 
 struct GraphCheck<'a> {
     doc: &'a Document,
-    graph: &'a Graph,
+    index: &'a GraphIndex<'a>,
     subgraph: Option<&'a str>,
     problems: &'a mut Vec<Problem>,
 }
 
 impl GraphCheck<'_> {
-    fn at(&self, id: &str) -> NodeRef {
-        NodeRef::new(self.subgraph, id)
+    fn at(&self, i: usize) -> NodeRef {
+        NodeRef::new(self.subgraph, &self.index.node(i).id)
     }
-    fn error(&mut self, id: &str, message: String) {
-        let node = Some(self.at(id));
-        self.problems.push(Problem::error(node, message));
+    fn error(&mut self, i: usize, kind: ProblemKind, message: String) {
+        let node = Some(self.at(i));
+        self.problems.push(Problem::error(kind, node, message));
     }
-    fn warning(&mut self, id: &str, message: String) {
-        let node = Some(self.at(id));
-        self.problems.push(Problem::warning(node, message));
+    fn warning(&mut self, i: usize, kind: ProblemKind, message: String) {
+        let node = Some(self.at(i));
+        self.problems.push(Problem::warning(kind, node, message));
+    }
+    fn graph_error(&mut self, kind: ProblemKind, message: String) {
+        let message = match self.subgraph {
+            Some(s) => format!("subgraph `{s}`: {message}"),
+            None => message,
+        };
+        self.problems.push(Problem::error(kind, None, message));
     }
 
-    fn run(mut self, params: BTreeSet<String>) {
-        let graph = self.graph;
-        let mut ids = HashSet::new();
+    fn run(mut self, params: &[&str]) {
+        let index = self.index;
         let mut unique = true;
-        for node in &graph.nodes {
+        let mut ids = HashSet::with_capacity(index.len());
+        for (i, node) in index.graph.nodes.iter().enumerate() {
             if !ids.insert(node.id.as_str()) {
-                self.error(&node.id, "another node has the same id".into());
+                self.error(i, ProblemKind::DuplicateId, "another node has the same id".into());
                 unique = false;
             }
         }
         self.check_entry_nodes();
         self.check_wires();
-        for node in &graph.nodes {
-            self.check_fields(&node.id, &node.kind);
+        for i in 0..index.len() {
+            self.check_fields(i);
         }
         if !unique {
             return; // wires to a duplicated id are ambiguous: fix the ids first
         }
-        let order = match topological_order(graph) {
+        let order = match index.topological_order() {
             Ok(order) => order,
             Err(on_cycle) => {
-                self.error(
-                    &on_cycle,
-                    "this node is on a cycle of wires; use a subgraph that instances itself for recursion".into(),
-                );
+                let message = "this node is on a cycle of wires; use a subgraph that instances itself for recursion";
+                self.error(on_cycle, ProblemKind::Cycle, message.into());
                 return;
             }
         };
@@ -141,147 +157,164 @@ impl GraphCheck<'_> {
     }
 
     fn check_entry_nodes(&mut self) {
-        let graph = self.graph;
-        let count = |kind: &str| graph.nodes.iter().filter(|n| n.kind.name() == kind).count();
+        let index = self.index;
+        let count = |f: fn(&NodeKind) -> bool| index.graph.nodes.iter().filter(|n| f(&n.kind)).count();
         match self.subgraph {
             None => {
-                if count("root") != 1 {
-                    self.problems.push(Problem::error(
-                        None,
-                        format!("the document needs exactly one root node; it has {}", count("root")),
-                    ));
+                let roots = count(|k| matches!(k, NodeKind::Root));
+                if roots != 1 {
+                    self.graph_error(
+                        ProblemKind::EntryNodes,
+                        format!("the document needs exactly one root node; it has {roots}"),
+                    );
                 }
-                for n in graph.nodes.iter().filter(|n| matches!(n.kind, NodeKind::Input | NodeKind::Output)) {
-                    self.error(&n.id, format!("{} nodes belong inside subgraphs", n.kind.name()));
+                for (i, n) in index.graph.nodes.iter().enumerate() {
+                    if matches!(n.kind, NodeKind::Input | NodeKind::Output) {
+                        self.error(
+                            i,
+                            ProblemKind::MisplacedNode,
+                            format!("{} nodes belong inside subgraphs", n.kind.name()),
+                        );
+                    }
                 }
             }
-            Some(sub) => {
-                if count("input") != 1 {
-                    self.problems.push(Problem::error(
-                        None,
-                        format!("subgraph `{sub}` needs exactly one input node; it has {}", count("input")),
-                    ));
+            Some(_) => {
+                let inputs = count(|k| matches!(k, NodeKind::Input));
+                if inputs != 1 {
+                    self.graph_error(ProblemKind::EntryNodes, format!("needs exactly one input node; it has {inputs}"));
                 }
-                for n in graph.nodes.iter().filter(|n| matches!(n.kind, NodeKind::Root)) {
-                    self.error(&n.id, "a root node belongs in the main graph, not in a subgraph".into());
+                for (i, n) in index.graph.nodes.iter().enumerate() {
+                    if matches!(n.kind, NodeKind::Root) {
+                        let message = "a root node belongs in the main graph, not in a subgraph".into();
+                        self.error(i, ProblemKind::MisplacedNode, message);
+                    }
                 }
             }
         }
     }
 
     fn check_wires(&mut self) {
-        let graph = self.graph;
-        let mut seen = HashSet::new();
-        for wire in &graph.wires {
-            let (from, to) = (graph.node(&wire.from), graph.node(&wire.to));
-            match (from, to) {
-                (None, None) => self.problems.push(Problem::error(
-                    None,
+        let index = self.index;
+        let mut seen = HashSet::with_capacity(index.graph.wires.len());
+        for wire in &index.graph.wires {
+            match (index.index_of(&wire.from), index.index_of(&wire.to)) {
+                (None, None) => self.graph_error(
+                    ProblemKind::DanglingWire,
                     format!("a wire joins `{}` to `{}`, neither of which exists", wire.from, wire.to),
-                )),
-                (None, Some(_)) => {
-                    self.error(&wire.to, format!("a wire comes from `{}`, which does not exist", wire.from))
-                }
-                (Some(_), None) => {
-                    self.error(&wire.from, format!("a wire goes to `{}`, which does not exist", wire.to))
-                }
+                ),
+                (None, Some(to)) => self.error(
+                    to,
+                    ProblemKind::DanglingWire,
+                    format!("a wire comes from `{}`, which does not exist", wire.from),
+                ),
+                (Some(from), None) => self.error(
+                    from,
+                    ProblemKind::DanglingWire,
+                    format!("a wire goes to `{}`, which does not exist", wire.to),
+                ),
                 (Some(from), Some(to)) => {
-                    if matches!(to.kind, NodeKind::Root | NodeKind::Input) {
-                        self.error(
-                            &to.id,
-                            format!("nothing can be wired into a {} node (wire from `{}`)", to.kind.name(), from.id),
-                        );
+                    let (from_kind, to_kind) = (&index.node(from).kind, &index.node(to).kind);
+                    if matches!(to_kind, NodeKind::Root | NodeKind::Input) {
+                        let message =
+                            format!("nothing can be wired into a {} node (wire from `{}`)", to_kind.name(), wire.from);
+                        self.error(to, ProblemKind::WireIntoEntry, message);
                     }
-                    if matches!(from.kind, NodeKind::Done | NodeKind::Output) {
-                        self.error(
-                            &from.id,
-                            format!("a {} node cannot be wired to anything (wire to `{}`)", from.kind.name(), to.id),
-                        );
+                    if matches!(from_kind, NodeKind::Done | NodeKind::Output) {
+                        let message =
+                            format!("a {} node cannot be wired to anything (wire to `{}`)", from_kind.name(), wire.to);
+                        self.error(from, ProblemKind::WireFromEnd, message);
                     }
-                    if from.id == to.id && !matches!(from.kind, NodeKind::Done | NodeKind::Output) {
-                        self.error(&from.id, "the node is wired to itself".into());
+                    if from == to && !matches!(from_kind, NodeKind::Done | NodeKind::Output) {
+                        self.error(from, ProblemKind::SelfWire, "the node is wired to itself".into());
                     }
-                    if !seen.insert((wire.from.as_str(), wire.to.as_str())) {
-                        self.warning(&from.id, format!("wired to `{}` twice, so it is placed twice", to.id));
+                    if !seen.insert((from, to)) {
+                        let message = format!("wired to `{}` twice, so it is placed twice", wire.to);
+                        self.warning(from, ProblemKind::DuplicateWire, message);
                     }
                 }
             }
         }
     }
 
-    fn check_fields(&mut self, id: &str, kind: &NodeKind) {
-        match kind {
+    fn check_fields(&mut self, i: usize) {
+        let index = self.index;
+        match &index.node(i).kind {
             NodeKind::Detail(d) => {
                 let parts = [("scale", &d.scale), ("size", &d.size), ("up", &d.up)];
                 for (name, v) in parts {
                     for c in v.components() {
-                        self.check_finite(id, name, c);
+                        self.check_finite(i, name, c);
                     }
                 }
                 if d.up.components().iter().all(|c| c.as_const() == Some(0.0)) {
-                    self.error(id, "up is the zero vector".into());
+                    self.error(i, ProblemKind::ZeroUp, "up is the zero vector".into());
                 }
-                self.check_selection(id, &d.selection);
+                self.check_selection(i, &d.selection);
                 let v = &d.variation;
-                self.check_finite(id, "keep", &v.keep);
-                self.check_finite(id, "scale_jitter", &v.scale_jitter);
-                self.check_finite(id, "spin_jitter", &v.spin_jitter);
+                self.check_finite(i, "keep", &v.keep);
+                self.check_finite(i, "scale_jitter", &v.scale_jitter);
+                self.check_finite(i, "spin_jitter", &v.spin_jitter);
                 if let Some(keep) = v.keep.as_const().filter(|k| !(0.0..=1.0).contains(k)) {
-                    self.error(id, format!("keep {keep} is not a probability in [0, 1]"));
+                    self.error(i, ProblemKind::OutOfRange, format!("keep {keep} is not a probability in [0, 1]"));
                 }
                 if let Some(j) = v.scale_jitter.as_const().filter(|j| !(0.0..1.0).contains(j)) {
-                    self.error(id, format!("scale_jitter {j} is not in [0, 1)"));
+                    self.error(i, ProblemKind::OutOfRange, format!("scale_jitter {j} is not in [0, 1)"));
                 }
             }
             NodeKind::Values(v) => {
                 if !is_identifier(&v.variable) {
-                    self.error(
-                        id,
-                        format!("the value name `{}` is not an identifier (letters, digits, _)", v.variable),
-                    );
+                    let message = format!("the value name `{}` is not an identifier (letters, digits, _)", v.variable);
+                    self.error(i, ProblemKind::BadName, message);
+                } else if is_reserved(&v.variable) {
+                    let message =
+                        format!("`{}` is a function or constant of expressions; name the value otherwise", v.variable);
+                    self.error(i, ProblemKind::BadName, message);
                 }
                 match &v.values {
                     ValueList::List(list) => {
                         if list.is_empty() {
-                            self.warning(id, "the values list is empty, so nothing is placed below it".into());
+                            let message = "the values list is empty, so nothing is placed below it".into();
+                            self.warning(i, ProblemKind::EmptyValues, message);
                         }
                         for n in list {
-                            self.check_finite(id, "value", n);
+                            self.check_finite(i, "value", n);
                         }
                     }
                     ValueList::Range(r) => {
-                        self.check_finite(id, "from", &r.from);
-                        self.check_finite(id, "to", &r.to);
-                        self.check_count(id, "count", &r.count, MAX_SELECTION_POINTS);
+                        self.check_finite(i, "from", &r.from);
+                        self.check_finite(i, "to", &r.to);
+                        self.check_count(i, "count", &r.count, MAX_SELECTION_POINTS);
                     }
                 }
             }
             NodeKind::Random(r) => {
-                let outgoing = self.graph.children(id).count();
+                let outgoing = index.children[i].len();
                 for w in &r.weights {
-                    self.check_finite(id, "weight", w);
+                    self.check_finite(i, "weight", w);
                     if let Some(w) = w.as_const().filter(|w| *w < 0.0) {
-                        self.error(id, format!("weight {w} is negative"));
+                        self.error(i, ProblemKind::OutOfRange, format!("weight {w} is negative"));
                     }
                 }
                 if r.weights.len() > outgoing {
-                    self.warning(
-                        id,
-                        format!(
-                            "{} weights but {outgoing} outgoing wires; the extra weights are ignored",
-                            r.weights.len()
-                        ),
+                    let message = format!(
+                        "{} weights but {outgoing} outgoing wires; the extra weights are ignored",
+                        r.weights.len()
                     );
+                    self.warning(i, ProblemKind::ExtraWeights, message);
                 }
             }
             NodeKind::Instance(inst) => match self.doc.subgraph(&inst.subgraph) {
-                None => self.error(id, format!("instances the subgraph `{}`, which does not exist", inst.subgraph)),
+                None => {
+                    let message = format!("instances the subgraph `{}`, which does not exist", inst.subgraph);
+                    self.error(i, ProblemKind::MissingSubgraph, message);
+                }
                 Some(sub) => {
                     for (name, value) in &inst.params {
                         if !sub.params.iter().any(|p| &p.name == name) {
-                            self.error(id, format!("subgraph `{}` has no parameter `{name}`", sub.id));
+                            let message = format!("subgraph `{}` has no parameter `{name}`", sub.id);
+                            self.error(i, ProblemKind::UnknownParameter, message);
                         }
-                        self.check_finite(id, name, value);
+                        self.check_finite(i, name, value);
                     }
                 }
             },
@@ -289,135 +322,183 @@ impl GraphCheck<'_> {
         }
     }
 
-    fn check_finite(&mut self, id: &str, what: &str, n: &Num) {
+    fn check_finite(&mut self, i: usize, what: &str, n: &Num) {
         if let Some(v) = n.as_const().filter(|v| !v.is_finite()) {
-            self.error(id, format!("{what} is {v}, not a finite number"));
+            self.error(i, ProblemKind::NotFinite, format!("{what} is {v}, not a finite number"));
         }
     }
 
-    fn check_count(&mut self, id: &str, what: &str, n: &Num, max: u64) {
-        if let Some(v) = n.as_const() {
-            if let Err(message) = count_from(v, max) {
-                self.error(id, format!("{what}: {message}"));
-            }
+    fn check_count(&mut self, i: usize, what: &str, n: &Num, max: u64) {
+        if let Some(v) = n.as_const()
+            && let Err(message) = count_from(v, max)
+        {
+            self.error(i, ProblemKind::BadCount, format!("{what}: {message}"));
         }
     }
 
-    fn check_selection(&mut self, id: &str, selection: &SelectionParam) {
+    fn check_selection(&mut self, i: usize, selection: &SelectionParam) {
         let max = MAX_SELECTION_POINTS;
         match selection {
             SelectionParam::CubeFaces { axes } => {
                 if Axes::parse(axes).is_none() {
-                    self.error(id, format!("cube_faces axes `{axes}` must be distinct letters from `xyz`"));
+                    let message = format!("cube_faces axes `{axes}` must be distinct letters from `xyz`");
+                    self.error(i, ProblemKind::BadAxes, message);
                 }
             }
             SelectionParam::CylinderLoop { n, h } => {
-                self.check_count(id, "n", n, max);
-                self.check_finite(id, "h", h);
+                self.check_count(i, "n", n, max);
+                self.check_finite(i, "h", h);
             }
             SelectionParam::SphereLoop { n, p } => {
-                self.check_count(id, "n", n, max);
-                self.check_finite(id, "p", p);
+                self.check_count(i, "n", n, max);
+                self.check_finite(i, "p", p);
             }
             SelectionParam::Grid { n, m, .. } => {
-                self.check_count(id, "n", n, max);
-                self.check_count(id, "m", m, max);
+                self.check_count(i, "n", n, max);
+                self.check_count(i, "m", m, max);
                 if let (Some(n), Some(m)) = (n.as_const(), m.as_const())
                     && n * m > max as f64
                 {
-                    self.error(id, format!("the grid has {} points; at most {max} are allowed", n * m));
+                    self.error(
+                        i,
+                        ProblemKind::BadCount,
+                        format!("the grid has {} points; at most {max} are allowed", n * m),
+                    );
                 }
             }
-            SelectionParam::Row { n, .. } | SelectionParam::Scatter { n } => self.check_count(id, "n", n, max),
+            SelectionParam::Row { n, .. } | SelectionParam::Scatter { n } => self.check_count(i, "n", n, max),
             _ => {}
         }
     }
 
     fn check_reachability(&mut self) {
-        let graph = self.graph;
-        let entry = graph.nodes.iter().find(|n| matches!(n.kind, NodeKind::Root | NodeKind::Input));
-        let Some(entry) = entry else { return };
-        let mut reached = HashSet::from([entry.id.as_str()]);
-        let mut stack = vec![entry.id.as_str()];
-        while let Some(id) = stack.pop() {
-            for child in graph.children(id) {
-                if reached.insert(child) {
+        let index = self.index;
+        let Some(entry) = index.entry else { return };
+        let mut reached = vec![false; index.len()];
+        reached[entry] = true;
+        let mut stack = vec![entry];
+        while let Some(i) = stack.pop() {
+            for &child in &index.children[i] {
+                if !std::mem::replace(&mut reached[child], true) {
                     stack.push(child);
                 }
             }
         }
-        for n in &graph.nodes {
-            if !reached.contains(n.id.as_str()) {
-                let from = if self.subgraph.is_some() { "the input" } else { "the root" };
-                self.warning(&n.id, format!("not connected to {from}, so it places nothing"));
-            }
+        let from = if self.subgraph.is_some() { "the input" } else { "the root" };
+        for i in (0..index.len()).filter(|&i| !reached[i]) {
+            self.warning(i, ProblemKind::Unreachable, format!("not connected to {from}, so it places nothing"));
         }
     }
 
     /// Every name an expression reads must flow into its node on every path.
-    fn check_scopes(&mut self, order: &[&str], params: BTreeSet<String>) {
-        let graph = self.graph;
-        let mut scope_out: HashMap<&str, BTreeSet<String>> = HashMap::new();
-        for &id in order {
-            let node = graph.node(id).expect("ordered ids exist");
+    fn check_scopes(&mut self, order: &[usize], params: &[&str]) {
+        let index = self.index;
+        // Number the graph's names (parameters, then values in document order).
+        let mut names: Vec<&str> = Vec::new();
+        let mut id_of = std::collections::HashMap::new();
+        let defined = params.iter().copied().chain(index.graph.nodes.iter().filter_map(|n| match &n.kind {
+            NodeKind::Values(v) => Some(v.variable.as_str()),
+            _ => None,
+        }));
+        for name in defined {
+            if !id_of.contains_key(name) {
+                if names.len() == MAX_VALUE_NAMES {
+                    let message = format!("defines more than {MAX_VALUE_NAMES} different value names");
+                    self.graph_error(ProblemKind::TooLarge, message);
+                    return;
+                }
+                id_of.insert(name, names.len());
+                names.push(name);
+            }
+        }
+        let words = names.len().div_ceil(64).max(1);
+        let param_bits: Vec<u64> = {
+            let mut bits = vec![0u64; words];
+            for p in params {
+                if let Some(&k) = id_of.get(p) {
+                    bits[k / 64] |= 1 << (k % 64);
+                }
+            }
+            bits
+        };
+        // Per node, the names flowing out of it (None: not reached from the entry).
+        let mut scope_out: Vec<Option<Vec<u64>>> = vec![None; index.len()];
+        for &i in order {
+            let node = index.node(i);
             let scope_in = match node.kind {
-                NodeKind::Root => BTreeSet::new(),
-                NodeKind::Input => params.clone(),
+                NodeKind::Root => vec![0u64; words],
+                NodeKind::Input => param_bits.clone(),
                 _ => {
-                    let mut parents = graph.parents(id).filter_map(|p| scope_out.get(p));
-                    match parents.next() {
-                        None => continue, // unreachable: reported elsewhere
-                        Some(first) => parents.fold(first.clone(), |acc, s| acc.intersection(s).cloned().collect()),
+                    let mut parents = index.parents[i].iter().filter_map(|&p| scope_out[p].as_ref());
+                    let Some(first) = parents.next() else { continue }; // unreachable: reported elsewhere
+                    let mut scope = first.clone();
+                    for other in parents {
+                        scope.iter_mut().zip(other).for_each(|(a, b)| *a &= b);
                     }
+                    scope
                 }
             };
             for name in read_names(&node.kind) {
-                if !scope_in.contains(name) {
-                    self.error(id, format!("reads `{name}`, but no values node or parameter named `{name}` is upstream on every path to this node"));
+                let known = id_of.get(name).is_some_and(|&k| scope_in[k / 64] & (1 << (k % 64)) != 0);
+                if !known {
+                    let message = format!(
+                        "reads `{name}`, but no values node or parameter named `{name}` is upstream on every path to this node"
+                    );
+                    self.error(i, ProblemKind::UnboundValue, message);
                 }
             }
             let mut out = scope_in;
-            if let NodeKind::Values(v) = &node.kind {
-                out.insert(v.variable.clone());
+            if let NodeKind::Values(v) = &node.kind
+                && let Some(&k) = id_of.get(v.variable.as_str())
+            {
+                out[k / 64] |= 1 << (k % 64);
             }
-            scope_out.insert(id, out);
+            scope_out[i] = Some(out);
         }
     }
 
     /// The paper's missing check: a selection that does not suit the shape
     /// of the detail it is placed on.
-    fn check_suitability(&mut self, order: &[&str]) {
-        let graph = self.graph;
-        // For each node, the details it may be placed on within this graph.
-        let mut parents_of: HashMap<&str, Vec<(&str, Shape)>> = HashMap::new();
-        for &id in order {
-            let node = graph.node(id).expect("ordered ids exist");
-            let mut placed_on: Vec<(&str, Shape)> = Vec::new();
-            for p in graph.parents(id) {
-                match graph.node(p).map(|n| &n.kind) {
-                    Some(NodeKind::Detail(d)) => placed_on.push((p, d.shape)),
-                    Some(NodeKind::Values(_) | NodeKind::Random(_)) => {
-                        placed_on.extend(parents_of.get(p).into_iter().flatten().copied())
+    fn check_suitability(&mut self, order: &[usize]) {
+        let index = self.index;
+        // For each node, the shapes it may be placed on within this graph,
+        // each with one detail of that shape (the one named in the warning).
+        let mut placed_on: Vec<Vec<(Shape, usize)>> = vec![Vec::new(); index.len()];
+        for &i in order {
+            let mut shapes: Vec<(Shape, usize)> = Vec::new();
+            for &p in &index.parents[i] {
+                let add = |shapes: &mut Vec<(Shape, usize)>, entry: (Shape, usize)| {
+                    if shapes.len() < MAX_PARENT_SHAPES && !shapes.iter().any(|(s, _)| *s == entry.0) {
+                        shapes.push(entry);
+                    }
+                };
+                match &index.node(p).kind {
+                    NodeKind::Detail(d) => add(&mut shapes, (d.shape, p)),
+                    NodeKind::Values(_) | NodeKind::Random(_) => {
+                        for &entry in &placed_on[p] {
+                            add(&mut shapes, entry);
+                        }
                     }
                     _ => {}
                 }
             }
-            placed_on.dedup();
-            if let NodeKind::Detail(d) = &node.kind
+            if let NodeKind::Detail(d) = &index.node(i).kind
                 && let Some(selection) = selection_for_check(&d.selection)
             {
-                for (parent, shape) in &placed_on {
-                    if !selection.suits(*shape) {
-                        let problem = Problem::warning(
-                            Some(self.at(id)),
-                            format!("its selection does not lie on the surface of its parent `{parent}`, a {shape}"),
-                        )
-                        .with_related(self.at(parent));
+                for &(shape, parent) in &shapes {
+                    if !selection.suits(shape) {
+                        let parent_ref = self.at(parent);
+                        let message = format!(
+                            "its selection does not lie on the surface of its parent `{}`, a {shape}",
+                            parent_ref.node
+                        );
+                        let problem = Problem::warning(ProblemKind::UnsuitedSelection, Some(self.at(i)), message)
+                            .with_related(parent_ref);
                         self.problems.push(problem);
                     }
                 }
             }
-            parents_of.insert(id, placed_on);
+            placed_on[i] = shapes;
         }
     }
 }
@@ -463,48 +544,4 @@ pub fn read_names(kind: &NodeKind) -> BTreeSet<&str> {
         NodeKind::Root | NodeKind::Done | NodeKind::Input | NodeKind::Output => {}
     }
     nums.into_iter().flat_map(|n| n.variables()).map(String::as_str).collect()
-}
-
-/// The node ids in an order where every wire goes forward, or a node on a cycle.
-pub fn topological_order(graph: &Graph) -> Result<Vec<&str>, String> {
-    let mut indegree: HashMap<&str, usize> = graph.nodes.iter().map(|n| (n.id.as_str(), 0)).collect();
-    for w in &graph.wires {
-        if indegree.contains_key(w.from.as_str())
-            && let Some(d) = indegree.get_mut(w.to.as_str())
-        {
-            *d += 1;
-        }
-    }
-    let mut ready: Vec<&str> = graph.nodes.iter().map(|n| n.id.as_str()).filter(|id| indegree[id] == 0).collect();
-    ready.reverse();
-    let mut order = Vec::with_capacity(graph.nodes.len());
-    let mut seen = HashSet::new();
-    while let Some(id) = ready.pop() {
-        if !seen.insert(id) {
-            continue;
-        }
-        order.push(id);
-        for child in graph.children(id) {
-            if let Some(d) = indegree.get_mut(child) {
-                *d -= 1;
-                if *d == 0 {
-                    ready.push(child);
-                }
-            }
-        }
-    }
-    if order.len() < indegree.len() {
-        // Walk back along wires between unordered nodes until a node repeats:
-        // that node is on a cycle (not merely downstream of one).
-        let mut at = graph.nodes.iter().map(|n| n.id.as_str()).find(|id| !seen.contains(id)).unwrap_or_default();
-        let mut visited = HashSet::new();
-        while visited.insert(at) {
-            match graph.parents(at).find(|p| !seen.contains(p) && indegree.contains_key(p)) {
-                Some(parent) => at = parent,
-                None => break,
-            }
-        }
-        return Err(at.to_owned());
-    }
-    Ok(order)
 }

@@ -171,7 +171,8 @@ fn huge_expansions_are_refused_not_exhausting_memory() {
         json!([]),
     );
     let errors = d.compile().unwrap_err();
-    assert!(errors[0].message.contains("expands to more than"), "{errors:?}");
+    assert_eq!(errors[0].kind, greeble_graph::ProblemKind::TooLarge, "{errors:?}");
+    assert_eq!(errors[0].node.as_ref().unwrap().node, "x", "names the node where it stopped");
 }
 
 #[test]

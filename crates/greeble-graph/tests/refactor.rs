@@ -2,7 +2,7 @@
 //! document means: the placements before and after are compared exactly.
 
 use greeble_graph::refactor::{self, Exposed};
-use greeble_graph::{Document, NodeKind, Num};
+use greeble_graph::{Document, NodeKind, Num, RefactorError};
 
 fn example(name: &str) -> Document {
     let path = format!("{}/../../assets/examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
@@ -66,12 +66,13 @@ fn grouping_a_middle_part_keeps_what_follows() {
 fn grouping_refuses_what_a_subgraph_cannot_hold() {
     let doc = example("greebled-tower");
     let err = refactor::group(&doc, &ids(&["root"]), "x", &[]).unwrap_err();
-    assert!(err.contains("root"), "{err}");
+    assert_eq!(err, RefactorError::RootInGroup("root".into()));
     // panels hangs below levels, deck below core: two inputs.
     let err = refactor::group(&doc, &ids(&["panels", "deck"]), "x", &[]).unwrap_err();
-    assert!(err.contains("several nodes"), "{err}");
+    assert!(matches!(&err, RefactorError::SeveralParents(p) if p.len() == 2), "{err}");
+    assert!(err.to_string().contains("several nodes"), "{err}");
     let err = refactor::group(&doc, &ids(&["nothing"]), "x", &[]).unwrap_err();
-    assert!(err.contains("nothing"), "{err}");
+    assert_eq!(err, RefactorError::NoSuchNode("nothing".into()));
     let err = refactor::group(
         &example("paper-fig3"),
         &ids(&["cube-segment"]),
@@ -79,7 +80,7 @@ fn grouping_refuses_what_a_subgraph_cannot_hold() {
         &[Exposed { node: "cube-segment".into(), label: "selection.h".into(), name: "hh".into() }],
     )
     .unwrap_err();
-    assert!(err.contains("expression"), "{err}");
+    assert!(matches!(err, RefactorError::ExposedExpression { .. }), "{err}");
 }
 
 #[test]
@@ -147,7 +148,7 @@ fn substitution_replaces_whole_names_only() {
 
 #[test]
 fn share_links_round_trip_and_refuse_damage() {
-    use greeble_graph::share;
+    use greeble_graph::share::{self, ShareError};
     let doc = example("greebled-tower");
     let link = share::encode(&doc).unwrap();
     assert!(link.starts_with("g1."));
@@ -155,21 +156,24 @@ fn share_links_round_trip_and_refuse_damage() {
     assert!(link.bytes().all(|b| b.is_ascii_alphanumeric() || b"-_.".contains(&b)), "URL-safe");
     assert_eq!(share::decode(&format!("#{link}")).unwrap(), doc);
     let truncated = &link[..link.len() * 2 / 3];
-    assert!(share::decode(truncated).unwrap_err().contains("damaged"));
-    assert!(share::decode("g1.$$$").unwrap_err().contains("damaged"));
-    assert!(share::decode("hello").unwrap_err().contains("does not hold"));
-    assert!(share::decode("g7.AAAA").unwrap_err().contains("newer Greeble"));
-    assert!(share::decode(&"A".repeat(share::MAX_LINK_CHARS + 1)).unwrap_err().contains("too long"));
+    assert!(matches!(share::decode(truncated), Err(ShareError::Damaged | ShareError::NotBase64(_))));
+    assert!(matches!(share::decode("g1.$$$"), Err(ShareError::NotBase64(_))));
+    assert!(share::decode("g1.$$$").unwrap_err().to_string().contains("damaged"));
+    assert_eq!(share::decode("hello").unwrap_err(), ShareError::NotALink);
+    assert_eq!(share::decode("g7.AAAA").unwrap_err(), ShareError::NewerLink("7".into()));
+    assert!(matches!(share::decode(&"A".repeat(share::MAX_LINK_CHARS + 1)), Err(ShareError::LinkTooLong { .. })));
     // A small link that would inflate past the limit.
-    let bomb = miniz_oxide::deflate::compress_to_vec(&vec![b' '; share::MAX_DOCUMENT_BYTES + 10], 9);
+    let bomb = miniz_oxide::deflate::compress_to_vec(&vec![b' '; share::MAX_LINK_DOCUMENT_BYTES + 10], 9);
     use base64::Engine;
     let bomb = format!("g1.{}", base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(bomb));
     assert!(bomb.len() < share::MAX_LINK_CHARS);
-    assert!(share::decode(&bomb).unwrap_err().contains("larger than"));
+    assert_eq!(share::decode(&bomb).unwrap_err(), ShareError::InflatesTooFar);
     // A document of a newer format version inside a well-formed link.
     let newer = miniz_oxide::deflate::compress_to_vec(br#"{"format": "greeble", "version": 99, "nodes": []}"#, 9);
     let newer = format!("g1.{}", base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(newer));
-    assert!(share::decode(&newer).unwrap_err().contains("newer"));
+    let err = share::decode(&newer).unwrap_err();
+    assert!(matches!(&err, ShareError::Document(greeble_graph::LoadError::UnsupportedVersion { .. })), "{err}");
+    assert!(err.to_string().contains("newer"), "{err}");
 }
 
 #[test]
@@ -188,7 +192,7 @@ fn ungrouping_a_broken_or_random_subgraph_is_refused_not_a_panic() {
         .id
         .clone();
     let err = refactor::ungroup(&broken, &instance).unwrap_err();
-    assert!(err.contains("does not hold"), "{err}");
+    assert!(matches!(err, RefactorError::BrokenWire { .. }), "{err}");
 
     // A random pick that leaves the selection towards two nodes.
     let text = r#"{"format": "greeble", "version": 2, "nodes": [
@@ -200,7 +204,7 @@ fn ungrouping_a_broken_or_random_subgraph_is_refused_not_a_panic() {
       "wires": [{"from": "root", "to": "base"}, {"from": "base", "to": "pick"}, {"from": "pick", "to": "a"}, {"from": "pick", "to": "b"}]}"#;
     let doc = Document::from_json(text).unwrap();
     let err = refactor::group(&doc, &ids(&["pick"]), "Pick", &[]).unwrap_err();
-    assert!(err.contains("random"), "{err}");
+    assert_eq!(err, RefactorError::RandomPickLeaves("pick".into()));
 }
 
 #[test]

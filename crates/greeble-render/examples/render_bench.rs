@@ -30,17 +30,17 @@ fn main() {
         let instances = cubes(side);
         let other = cubes(side - 1);
         // Warm up (first upload allocates; first frame compiles pipelines).
-        offscreen.update(&instances);
+        offscreen.update(&instances).expect("the benchmark scene fits the GPU");
         let mut camera = OrbitCamera::default();
         camera.frame(&instances.bounds().expect("not empty"), 1280.0 / 720.0);
         offscreen.render(&camera, 1280, 720, &ViewStyle::default()).expect("rendered");
         let mut update_ms = Vec::new();
         for k in 0..frames.min(5) {
             let start = Instant::now();
-            offscreen.update(if k % 2 == 0 { &other } else { &instances });
+            offscreen.update(if k % 2 == 0 { &other } else { &instances }).expect("the benchmark scene fits the GPU");
             update_ms.push(start.elapsed().as_secs_f64() * 1e3);
         }
-        offscreen.update(&instances);
+        offscreen.update(&instances).expect("the benchmark scene fits the GPU");
         let mut frame_ms = Vec::new();
         for _ in 0..frames {
             let start = Instant::now();

@@ -16,4 +16,4 @@ pub mod renderer;
 pub use camera::OrbitCamera;
 #[cfg(not(target_arch = "wasm32"))]
 pub use offscreen::{Offscreen, RenderError};
-pub use renderer::{BACKGROUND, ColorScheme, Renderer, TargetFormat, UploadStats, ViewStyle};
+pub use renderer::{BACKGROUND, ColorScheme, Renderer, TargetFormat, UploadError, UploadStats, ViewStyle};

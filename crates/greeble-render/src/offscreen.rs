@@ -5,37 +5,23 @@
 use greeble::Instances;
 
 use crate::camera::OrbitCamera;
-use crate::renderer::{Renderer, TargetFormat, UploadStats, ViewStyle};
+use crate::renderer::{Renderer, TargetFormat, UploadError, UploadStats, ViewStyle};
 
-/// Why offscreen rendering could not start.
-#[derive(Debug)]
+/// Why offscreen rendering could not start or finish.
+#[derive(Debug, thiserror::Error)]
 pub enum RenderError {
     /// No GPU or software adapter at all.
+    #[error(
+        "no graphics adapter found ({0}); install a Vulkan or OpenGL driver (Mesa's lavapipe or llvmpipe works without a GPU)"
+    )]
     NoAdapter(String),
+    #[error("the graphics device could not be opened: {0}")]
     Device(String),
-    InvalidSize {
-        width: u32,
-        height: u32,
-        max: u32,
-    },
+    #[error("image size {width}x{height} is outside 1..{max}")]
+    InvalidSize { width: u32, height: u32, max: u32 },
+    #[error(transparent)]
+    Upload(#[from] UploadError),
 }
-
-impl std::fmt::Display for RenderError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            RenderError::NoAdapter(e) => write!(
-                f,
-                "no graphics adapter found ({e}); install a Vulkan or OpenGL driver (Mesa's lavapipe or llvmpipe works without a GPU)"
-            ),
-            RenderError::Device(e) => write!(f, "the graphics device could not be opened: {e}"),
-            RenderError::InvalidSize { width, height, max } => {
-                write!(f, "image size {width}x{height} is outside 1..{max}")
-            }
-        }
-    }
-}
-
-impl std::error::Error for RenderError {}
 
 /// The colour format of offscreen images (sRGB-encoded RGBA8).
 pub const OFFSCREEN_COLOR: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -61,6 +47,8 @@ pub struct Offscreen {
     queue: wgpu::Queue,
     adapter_info: wgpu::AdapterInfo,
     renderer: Renderer,
+    /// The revision of the last instances given to [`Offscreen::update`].
+    revision: u64,
 }
 
 impl Offscreen {
@@ -82,7 +70,7 @@ impl Offscreen {
         let samples =
             if adapter.get_texture_format_features(OFFSCREEN_COLOR).flags.sample_count_supported(4) { 4 } else { 1 };
         let renderer = Renderer::new(&device, TargetFormat { color: OFFSCREEN_COLOR, depth: DEPTH_FORMAT, samples });
-        Ok(Offscreen { device, queue, adapter_info: adapter.get_info(), renderer })
+        Ok(Offscreen { device, queue, adapter_info: adapter.get_info(), renderer, revision: 0 })
     }
 
     /// The adapter's name and backend, for reports.
@@ -94,12 +82,24 @@ impl Offscreen {
         &self.renderer
     }
 
-    /// Uploads instances (see [`Renderer::update_instances`]), waiting for the GPU.
-    pub fn update(&mut self, instances: &Instances) -> UploadStats {
-        let stats = self.renderer.update_instances(&self.device, &self.queue, instances);
+    /// Uploads instances as a new revision, waiting for the GPU.
+    pub fn update(&mut self, instances: &Instances) -> Result<UploadStats, UploadError> {
+        self.revision += 1;
+        self.upload(instances, self.revision)
+    }
+
+    /// Uploads instances under the caller's revision (see
+    /// [`Renderer::update_instances`]), waiting for the GPU.
+    pub fn upload(&mut self, instances: &Instances, revision: u64) -> Result<UploadStats, UploadError> {
+        let stats = self.renderer.update_instances(&self.device, &self.queue, instances, revision)?;
         self.queue.submit([]);
         let _ = self.device.poll(wgpu::PollType::wait_indefinitely());
-        stats
+        Ok(stats)
+    }
+
+    /// The renderer, to change how it uploads.
+    pub fn renderer_mut(&mut self) -> &mut Renderer {
+        &mut self.renderer
     }
 
     /// Renders a frame and reads it back as tightly packed RGBA8 rows (sRGB).

@@ -93,8 +93,6 @@ struct InstanceBuffers {
     /// Capacity in instances.
     capacity: usize,
     count: usize,
-    /// A hash of the uploaded bytes, to skip uploads of unchanged batches.
-    content: u64,
     /// A typical instance's world half-extent, for choosing the level of detail.
     typical_radius: f32,
 }
@@ -104,7 +102,22 @@ struct InstanceBuffers {
 pub struct UploadStats {
     pub uploaded_bytes: u64,
     pub reallocations: u32,
-    pub skipped_shapes: u32,
+    /// The revision was the one uploaded already: nothing was sent.
+    pub skipped: bool,
+}
+
+/// Why instances could not be uploaded. The instances uploaded before stay
+/// (and are what is drawn), so a caller can say so.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum UploadError {
+    #[error(
+        "{count} {shape} instances need a {} buffer, more than this GPU's limit of {}; lower the budget",
+        human_bytes(*.bytes),
+        human_bytes(*.limit)
+    )]
+    TooLarge { shape: Shape, count: usize, bytes: u64, limit: u64 },
+    #[error("the GPU ran out of memory for the instance buffers ({0}); lower the budget")]
+    OutOfMemory(String),
 }
 
 /// The renderer. Create one per device and target format.
@@ -118,6 +131,13 @@ pub struct Renderer {
     /// Per shape, per level of detail (the cube has one).
     meshes: [Vec<GpuMesh>; Shape::COUNT],
     instances: [InstanceBuffers; Shape::COUNT],
+    /// The caller's revision of the instances uploaded last.
+    uploaded: Option<u64>,
+    /// The largest instance buffer allowed, below the device's own limit.
+    buffer_limit: u64,
+    /// An out-of-memory error the GPU reported for the last allocation
+    /// (GPU errors arrive asynchronously in the browser).
+    allocation_error: std::sync::Arc<std::sync::Mutex<Option<String>>>,
     bounds: Option<Aabb>,
     /// The level of detail drawn per shape in the last prepared frame.
     lods: [usize; Shape::COUNT],
@@ -286,9 +306,11 @@ impl Renderer {
                 info: None,
                 capacity: 0,
                 count: 0,
-                content: 0,
                 typical_radius: 0.0,
             }),
+            uploaded: None,
+            buffer_limit: u64::MAX,
+            allocation_error: Default::default(),
             bounds: None,
             lods: [0; Shape::COUNT],
         }
@@ -313,28 +335,41 @@ impl Renderer {
         self.lods
     }
 
-    /// Uploads the instances. Shapes whose bytes did not change are skipped;
-    /// buffers grow geometrically and are reused when they are big enough.
+    /// Uploads the instances, which the caller names by a revision that
+    /// changes whenever they do: the revision already uploaded is skipped.
+    /// Buffers grow geometrically and are reused when they are big enough.
+    /// Instances that do not fit the device's buffer limit are refused
+    /// before anything is touched, so what was drawn before stays drawn.
     pub fn update_instances(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         instances: &Instances,
-    ) -> UploadStats {
+        revision: u64,
+    ) -> Result<UploadStats, UploadError> {
         let mut stats = UploadStats::default();
+        if self.uploaded == Some(revision) {
+            stats.skipped = true;
+            return Ok(stats);
+        }
+        let limit = device.limits().max_buffer_size.min(self.buffer_limit);
+        for shape in Shape::ALL {
+            let count = instances.batch(shape).len();
+            let bytes = count as u64 * 64;
+            if bytes > limit {
+                return Err(UploadError::TooLarge { shape, count, bytes, limit });
+            }
+        }
+        let scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         self.bounds = instances.bounds();
         for shape in Shape::ALL {
             let batch = instances.batch(shape);
             let slot = &mut self.instances[shape.index()];
             let transforms = batch.transform_bytes();
             let info: &[u8] = bytemuck::cast_slice(batch.info());
-            let content = content_hash(transforms, info);
-            if slot.count == batch.len() && slot.content == content && (batch.is_empty() || slot.transforms.is_some()) {
-                stats.skipped_shapes += 1;
-                continue;
-            }
             if batch.len() > slot.capacity {
-                let capacity = batch.len().next_power_of_two().max(1024);
+                // Doubling, but never past the limit (checked above to hold the batch).
+                let capacity = batch.len().next_power_of_two().max(1024).min((limit / 64) as usize).max(batch.len());
                 let buffer = |label, stride: usize| {
                     device.create_buffer(&wgpu::BufferDescriptor {
                         label: Some(label),
@@ -356,10 +391,53 @@ impl Renderer {
                 stats.uploaded_bytes += (transforms.len() + info.len()) as u64;
             }
             slot.count = batch.len();
-            slot.content = content;
             slot.typical_radius = typical_radius(batch.transforms());
         }
-        stats
+        self.uploaded = Some(revision);
+        self.watch_allocation(scope.pop());
+        match self.take_allocation_error() {
+            Some(error) => Err(error),
+            None => Ok(stats),
+        }
+    }
+
+    /// Keeps each instance buffer at most `bytes` large (besides the
+    /// device's own limit), to bound the GPU memory instances take.
+    pub fn set_buffer_limit(&mut self, bytes: u64) {
+        self.buffer_limit = bytes;
+    }
+
+    /// The revision of the instances uploaded last (what is drawn).
+    pub fn uploaded_revision(&self) -> Option<u64> {
+        self.uploaded
+    }
+
+    /// An out-of-memory error the GPU reported after the last upload (in
+    /// the browser it arrives a little later than the upload). The failed
+    /// buffers are dropped then, so nothing half-allocated is drawn.
+    pub fn take_allocation_error(&mut self) -> Option<UploadError> {
+        let message = self.allocation_error.lock().ok()?.take()?;
+        for slot in &mut self.instances {
+            *slot = InstanceBuffers { transforms: None, info: None, capacity: 0, count: 0, typical_radius: 0.0 };
+        }
+        self.uploaded = None;
+        Some(UploadError::OutOfMemory(message))
+    }
+
+    /// Records the allocation's error, when the GPU reports one.
+    fn watch_allocation(&self, error: impl std::future::Future<Output = Option<wgpu::Error>> + 'static) {
+        let slot = self.allocation_error.clone();
+        let record = async move {
+            if let Some(e) = error.await
+                && let Ok(mut slot) = slot.lock()
+            {
+                *slot = Some(e.to_string());
+            }
+        };
+        #[cfg(target_arch = "wasm32")]
+        wasm_bindgen_futures::spawn_local(record);
+        #[cfg(not(target_arch = "wasm32"))]
+        pollster::block_on(record);
     }
 
     /// Uploads the frame's uniforms: camera, style, and the grid under the scene.
@@ -459,21 +537,13 @@ impl Renderer {
     }
 }
 
-/// A fast 64-bit hash of the uploaded bytes (8 bytes per step).
-fn content_hash(a: &[u8], b: &[u8]) -> u64 {
-    let mut h = 0x9E37_79B9_7F4A_7C15u64 ^ (a.len() as u64) ^ ((b.len() as u64) << 32);
-    for bytes in [a, b] {
-        let mut chunks = bytes.chunks_exact(8);
-        for c in &mut chunks {
-            h = (h ^ u64::from_le_bytes(c.try_into().expect("8 bytes")))
-                .wrapping_mul(0x0000_0100_0000_01B3)
-                .rotate_left(29);
-        }
-        for &byte in chunks.remainder() {
-            h = (h ^ byte as u64).wrapping_mul(0x0000_0100_0000_01B3);
-        }
+/// A size for people: `7.6 KB`, `256 MB`.
+fn human_bytes(bytes: u64) -> String {
+    match bytes {
+        b if b < 1 << 20 => format!("{:.1} KB", b as f64 / 1024.0),
+        b if b < 1 << 30 => format!("{:.0} MB", b as f64 / (1 << 20) as f64),
+        b => format!("{:.1} GB", b as f64 / (1 << 30) as f64),
     }
-    h
 }
 
 /// The half-extent that decides a shape's level of detail: the largest over

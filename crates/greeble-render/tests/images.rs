@@ -25,7 +25,7 @@ fn load(name: &str) -> Document {
 /// Renders a document framed from a fixed angle.
 fn render(offscreen: &mut Offscreen, doc: &Document, colors: ColorScheme) -> Vec<u8> {
     let out = doc.compile().unwrap().evaluate();
-    offscreen.update(&out.instances);
+    offscreen.update(&out.instances).unwrap();
     let mut camera = OrbitCamera::new(glam::Vec3::ZERO, 35f32.to_radians(), 25f32.to_radians(), 1.0);
     camera.frame(&out.instances.bounds().unwrap(), WIDTH as f32 / HEIGHT as f32);
     offscreen.render(&camera, WIDTH, HEIGHT, &ViewStyle { colors, ..ViewStyle::default() }).unwrap()
@@ -136,17 +136,40 @@ fn the_same_input_renders_the_same_bytes() {
 }
 
 #[test]
-fn uploads_skip_unchanged_shapes_and_reuse_buffers() {
+fn uploads_skip_the_revision_shown_and_reuse_buffers() {
     let mut offscreen = Offscreen::new().expect("an adapter");
     let fig2 = load("paper-fig2.json").compile().unwrap().evaluate();
-    let first = offscreen.update(&fig2.instances);
+    let first = offscreen.upload(&fig2.instances, 7).unwrap();
     assert_eq!(first.reallocations, 3);
-    let again = offscreen.update(&fig2.instances);
-    assert_eq!(again.skipped_shapes, 3);
+    let again = offscreen.upload(&fig2.instances, 7).unwrap();
+    assert!(again.skipped);
     assert_eq!(again.uploaded_bytes, 0);
     // A smaller scene of the same shapes reuses the buffers.
     let fig3 = load("paper-fig3.json").compile().unwrap().evaluate();
-    let smaller = offscreen.update(&fig3.instances);
+    let smaller = offscreen.upload(&fig3.instances, 8).unwrap();
     assert_eq!(smaller.reallocations, 0);
+    assert!(smaller.uploaded_bytes > 0);
+    assert_eq!(offscreen.renderer().instance_counts(), [12, 1, 0]);
+    assert_eq!(offscreen.renderer().uploaded_revision(), Some(8));
+}
+
+#[test]
+fn instances_past_the_buffer_limit_are_refused_and_the_old_ones_stay() {
+    let mut offscreen = Offscreen::new().expect("an adapter");
+    let fig3 = load("paper-fig3.json").compile().unwrap().evaluate();
+    offscreen.upload(&fig3.instances, 1).unwrap();
+    // Room for 100 matrices: Fig. 2's 121 cylinders do not fit.
+    offscreen.renderer_mut().set_buffer_limit(100 * 64);
+    let fig2 = load("paper-fig2.json").compile().unwrap().evaluate();
+    let error = offscreen.upload(&fig2.instances, 2).unwrap_err();
+    assert!(
+        matches!(error, greeble_render::UploadError::TooLarge { shape: greeble::Shape::Cylinder, count: 121, .. }),
+        "{error}"
+    );
+    assert_eq!(
+        error.to_string(),
+        "121 cylinder instances need a 7.6 KB buffer, more than this GPU's limit of 6.2 KB; lower the budget"
+    );
+    assert_eq!(offscreen.renderer().uploaded_revision(), Some(1), "Fig. 3 is still what is drawn");
     assert_eq!(offscreen.renderer().instance_counts(), [12, 1, 0]);
 }

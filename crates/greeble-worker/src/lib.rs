@@ -11,13 +11,14 @@
 
 use glam::Mat4;
 use greeble::{EvalReport, Evaluation, InstanceInfo, Instances, Shape, ShapeBatch};
-use greeble_graph::{Document, NodeRef, Problem};
+use greeble_graph::{Document, NodeRef, Problem, ProblemKind};
 use serde::{Deserialize, Serialize};
 
 /// What evaluating a document gave.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outcome {
-    /// Every problem of the document (errors when it does not compile, else warnings).
+    /// Every problem of the document (errors when it does not compile, else
+    /// warnings), and what the evaluation itself found (a cut, a deadline).
     pub problems: Vec<Problem>,
     /// The instances, when the document compiled.
     pub evaluated: Option<Evaluated>,
@@ -32,23 +33,77 @@ pub struct Evaluated {
     pub eval_ms: f64,
 }
 
-/// Compiles and evaluates `document`; `now_ms` times it.
-pub fn evaluate(document: &Document, now_ms: impl Fn() -> f64) -> Outcome {
-    let start = now_ms();
-    match document.compile() {
-        Ok(compiled) => {
-            let evaluation = compiled.evaluate();
-            let eval_ms = now_ms() - start;
-            Outcome {
-                problems: compiled.warnings.clone(),
-                evaluated: Some(Evaluated { evaluation, origins: compiled.origins.clone(), eval_ms }),
-            }
-        }
-        Err(mut problems) => {
-            problems.extend(document.validate().into_iter().filter(|p| !p.is_error()));
-            Outcome { problems, evaluated: None }
-        }
+/// The default deadline of an evaluation.
+pub const DEFAULT_DEADLINE_MS: f64 = 10_000.0;
+
+/// How an evaluation is bounded besides the document's own settings.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Limits {
+    /// At most this many instances, whatever the document's budget asks
+    /// (the browser's budget); the document's budget when `None`.
+    pub max_instances: Option<u64>,
+    /// Evaluation stops after this long (milliseconds of `now_ms`).
+    pub deadline_ms: f64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits { max_instances: None, deadline_ms: DEFAULT_DEADLINE_MS }
     }
+}
+
+/// Compiles and evaluates `document` within `limits`; `now_ms` is the
+/// clock, and `cancel` (when given) stops the evaluation when set.
+pub fn evaluate(
+    document: &Document,
+    limits: &Limits,
+    now_ms: impl Fn() -> f64,
+    cancel: Option<&std::sync::atomic::AtomicBool>,
+) -> Outcome {
+    let start = now_ms();
+    let compiled = match document.compile() {
+        Ok(compiled) => compiled,
+        Err(problems) => return Outcome { problems, evaluated: None },
+    };
+    let mut problems = compiled.warnings.clone();
+    let mut options = compiled.options;
+    if let Some(cap) = limits.max_instances
+        && options.budget as u64 > cap
+    {
+        options.budget = cap as usize;
+        let message = format!(
+            "evaluated with at most {cap} instances here (the document asks for {}); raise the budget in the document settings to see more",
+            document.settings.budget
+        );
+        problems.push(Problem::warning(ProblemKind::BudgetCapped, None, message));
+    }
+    let deadline = start + limits.deadline_ms;
+    let mut interrupt = || now_ms() > deadline || cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed));
+    let mut instances = greeble::Instances::new();
+    let report = compiled.program.evaluate_into_interruptible(&options, &mut instances, &mut interrupt);
+    if report.interrupted {
+        let cancelled = cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed));
+        let message = if cancelled {
+            "the evaluation was stopped".to_owned()
+        } else {
+            format!(
+                "the evaluation took longer than {:.0} s and was stopped; the viewport shows the last complete result",
+                limits.deadline_ms / 1000.0
+            )
+        };
+        problems.push(Problem::error(ProblemKind::Evaluation, None, message));
+        return Outcome { problems, evaluated: None };
+    }
+    if let Some(origin) = report.depth_limited_at {
+        let message = format!(
+            "placements below the depth limit ({} levels) are cut here and deeper; raise the depth limit to see more",
+            options.max_depth
+        );
+        problems.push(Problem::warning(ProblemKind::NestingCut, compiled.origin(origin).cloned(), message));
+    }
+    let evaluation = Evaluation { instances, report };
+    let eval_ms = now_ms() - start;
+    Outcome { problems, evaluated: Some(Evaluated { evaluation, origins: compiled.origins, eval_ms }) }
 }
 
 /// The message's JSON header.
@@ -130,21 +185,23 @@ pub fn decode(bytes: &[u8]) -> Result<Outcome, String> {
     Ok(Outcome { problems: header.problems, evaluated })
 }
 
-/// The web worker's entry point: a document's JSON in, a message from [`encode`] out.
+/// The web worker's entry point: a document's JSON and the limits' JSON
+/// in, a message from [`encode`] out.
 #[cfg(target_arch = "wasm32")]
 #[wasm_bindgen::prelude::wasm_bindgen]
-pub fn evaluate_json(document: &str) -> Vec<u8> {
+pub fn evaluate_json(document: &str, limits: &str) -> Vec<u8> {
     #[wasm_bindgen::prelude::wasm_bindgen]
     extern "C" {
         #[wasm_bindgen(js_namespace = performance)]
         fn now() -> f64;
     }
+    let limits: Limits = serde_json::from_str(limits).unwrap_or_default();
     let outcome = match Document::from_json(document) {
-        Ok(doc) => evaluate(&doc, now),
-        Err(e) => Outcome {
-            problems: vec![Problem::error(None, format!("the worker cannot read the document: {e}"))],
-            evaluated: None,
-        },
+        Ok(doc) => evaluate(&doc, &limits, now, None),
+        Err(e) => {
+            let message = format!("the worker cannot read the document: {e}");
+            Outcome { problems: vec![Problem::error(ProblemKind::Evaluation, None, message)], evaluated: None }
+        }
     };
     encode(&outcome)
 }
@@ -161,7 +218,7 @@ mod tests {
     #[test]
     fn an_evaluation_crosses_the_message_unchanged() {
         for name in ["greebled-tower", "paper-fig2", "scifi-panel"] {
-            let outcome = evaluate(&example(name), || 0.0);
+            let outcome = evaluate(&example(name), &Limits::default(), || 0.0, None);
             assert!(outcome.evaluated.as_ref().is_some_and(|e| !e.evaluation.instances.is_empty()), "{name}");
             let bytes = encode(&outcome);
             assert_eq!(decode(&bytes).unwrap(), outcome, "{name}");
@@ -175,7 +232,7 @@ mod tests {
     fn problems_cross_when_nothing_compiles() {
         let mut doc = example("paper-fig3");
         doc.graph.wires.push(greeble_graph::Wire::new("cube-segment", "trunk"));
-        let outcome = evaluate(&doc, || 0.0);
+        let outcome = evaluate(&doc, &Limits::default(), || 0.0, None);
         assert!(outcome.evaluated.is_none());
         assert!(outcome.problems.iter().any(Problem::is_error));
         assert_eq!(decode(&encode(&outcome)).unwrap(), outcome);

@@ -47,6 +47,7 @@ impl Default for EvalOptions {
 
 /// What an evaluation did besides making instances.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
 pub struct EvalReport {
     /// How many instances were made.
     pub instances: usize,
@@ -54,8 +55,13 @@ pub struct EvalReport {
     pub truncated: bool,
     /// Some detail was not placed because it lay at `max_depth`.
     pub depth_limited: bool,
+    /// The `origin` of the first detail the depth limit cut, to name it.
+    pub depth_limited_at: Option<u32>,
     /// How many placements (with their subtrees) the minimum size dropped.
     pub culled_by_size: u64,
+    /// The caller's interrupt stopped the evaluation (a deadline, a cancel);
+    /// the instances made so far are the first placements in canonical order.
+    pub interrupted: bool,
 }
 
 /// Instances together with the report of the evaluation that made them.
@@ -64,6 +70,14 @@ pub struct Evaluation {
     pub instances: Instances,
     pub report: EvalReport,
 }
+
+/// At most this many deterministic local transforms are cached per
+/// evaluation (64 bytes each); past it, points are computed as they are placed.
+const MAX_CACHED_LOCALS: usize = 1 << 20;
+
+/// The interrupt is asked after every this many points looked at (placed or
+/// not), so that even an evaluation that places nothing stays interruptible.
+const INTERRUPT_EVERY: u32 = 1 << 12;
 
 impl Program {
     /// Evaluates into fresh instances.
@@ -76,6 +90,19 @@ impl Program {
     /// Evaluates into `out`, replacing its contents but reusing its
     /// allocations (an editor re-evaluating on every edit should keep one).
     pub fn evaluate_into(&self, options: &EvalOptions, out: &mut Instances) -> EvalReport {
+        self.evaluate_into_interruptible(options, out, &mut || false)
+    }
+
+    /// [`Program::evaluate_into`] that asks `interrupt` every few thousand
+    /// points whether to stop (a deadline passed, the user moved on): work
+    /// not bounded by the budget (points dropped by `keep` or the minimum
+    /// size place nothing) can then still be stopped.
+    pub fn evaluate_into_interruptible(
+        &self,
+        options: &EvalOptions,
+        out: &mut Instances,
+        interrupt: &mut dyn FnMut() -> bool,
+    ) -> EvalReport {
         out.clear();
         let budget = options.budget.min(u32::MAX as usize);
         let max_depth = options.max_depth.min(MAX_DEPTH_LIMIT);
@@ -99,15 +126,13 @@ impl Program {
             cache: vec![Vec::new(); self.nodes().len()],
             cached: Vec::new(),
             scratch: Vec::new(),
-            dynamic: Vec::new(),
+            pending: Vec::new(),
             report: EvalReport::default(),
+            interrupt,
+            until_interrupt: INTERRUPT_EVERY,
         };
         let root = Parent { frame: Affine3A::IDENTITY, size: Vec3::ONE, shape: Shape::Cube, depth: 0, key: 0 };
-        for &id in self.roots() {
-            if evaluator.place(id, &root).is_break() {
-                break;
-            }
-        }
+        let _ = evaluator.place_all(self.roots(), &root);
         let mut report = evaluator.report;
         report.instances = out.len();
         report
@@ -133,14 +158,28 @@ struct Parent {
 struct CacheEntry {
     parent_size: Vec3,
     start: u32,
-    len: u32,
 }
 
 /// A point's local transform and normal (the normal for spin jitter).
 type Local = (Affine3A, Vec3);
 
-/// The budget was reached.
-struct Truncated;
+/// Where a detail's points come from for one parent placement.
+enum Points {
+    /// Deterministic, from the cache.
+    Cached { start: usize },
+    /// Computed as they are placed: random ones drawn in order from their
+    /// stream, deterministic ones when the cache is full. Memory stays the
+    /// same whatever the count.
+    Computed { stream: rand_pcg::Pcg32 },
+}
+
+/// Why the walk stopped early.
+enum Stop {
+    /// The budget was reached.
+    Budget,
+    /// The caller's interrupt asked to stop.
+    Interrupted,
+}
 
 struct Evaluator<'a> {
     program: &'a Program,
@@ -153,108 +192,160 @@ struct Evaluator<'a> {
     cache: Vec<Vec<CacheEntry>>,
     cached: Vec<Local>,
     scratch: Vec<SurfacePoint>,
-    /// Locals of random selections, used as a stack: each placement appends
-    /// its own and removes them when its subtree is done.
-    dynamic: Vec<Local>,
+    /// Groups and choices being expanded (see [`Evaluator::expand`]).
+    pending: Vec<NodeId>,
     report: EvalReport,
+    interrupt: &'a mut dyn FnMut() -> bool,
+    /// Points still to look at before the interrupt is asked again.
+    until_interrupt: u32,
 }
 
 impl Evaluator<'_> {
-    fn place(&mut self, id: NodeId, parent: &Parent) -> ControlFlow<Truncated> {
-        let program = self.program;
-        match program.node(id) {
-            Node::Group { children } => self.place_all(children, parent),
-            Node::Choice { alternatives, key } => {
-                let mut rng = random::stream(self.seed, mix(parent.key, *key));
-                match pick(alternatives, &mut rng) {
-                    Some(alternative) => self.place_all(&alternative.nodes, parent),
-                    None => ControlFlow::Continue(()),
-                }
+    /// Places `nodes` (in order) at one placement of their parent.
+    fn place_all(&mut self, nodes: &[NodeId], parent: &Parent) -> ControlFlow<Stop> {
+        for &id in nodes {
+            match self.program.node(id) {
+                Node::Detail { .. } => self.place_detail(id, parent)?,
+                Node::Group { .. } | Node::Choice { .. } => self.expand(id, parent)?,
             }
-            Node::Detail { step, children, origin, key } => {
-                if parent.depth >= self.max_depth {
-                    self.report.depth_limited = true;
-                    return ControlFlow::Continue(());
-                }
-                let detail = &step.detail;
-                let variation = &step.variation;
-                let node_key = mix(parent.key, *key);
-                let random_points = detail.selection.is_random();
-                let (start, len) = if random_points {
-                    self.random_locals(id, parent, node_key)
-                } else {
-                    self.cached_locals(id, parent.size)
-                };
-                let size = Vec3A::from(detail.size);
-                let shape = detail.shape;
-                let info = InstanceInfo { origin: *origin, depth: parent.depth };
-                let varies = !variation.is_none();
-                let mut flow = ControlFlow::Continue(());
-                for k in 0..len {
-                    let (mut local, normal) =
-                        if random_points { self.dynamic[start + k] } else { self.cached[start + k] };
-                    // The key is only needed for variation rolls and for the children's streams.
-                    let point_key = if varies || !children.is_empty() { mix(node_key, k as u64) } else { 0 };
-                    if varies {
-                        let mut rng = random::stream(self.seed, point_key);
-                        // Always draw all three so that one setting never shifts another's rolls.
-                        let (keep_roll, scale_roll, spin_roll) =
-                            (unit(&mut rng), signed_unit(&mut rng), signed_unit(&mut rng));
-                        if keep_roll >= variation.keep {
-                            continue;
-                        }
-                        if variation.scale_jitter != 0.0 {
-                            local.matrix3 *= 1.0 + variation.scale_jitter * scale_roll;
-                        }
-                        if variation.spin_jitter != 0.0 {
-                            local = spin_about_normal(local, normal, variation.spin_jitter * spin_roll);
-                        }
-                    }
-                    let frame = parent.frame * local;
-                    let mesh = mesh_transform(&frame, size);
-                    if self.min_size_squared > 0.0 && world_half_extent_squared(&mesh) < self.min_size_squared {
-                        self.report.culled_by_size += 1;
-                        continue;
-                    }
-                    let sequence = self.out.len();
-                    if sequence >= self.budget {
-                        self.report.truncated = true;
-                        flow = ControlFlow::Break(Truncated);
-                        break;
-                    }
-                    self.out.batch_mut(shape).push(Mat4::from(mesh), info, sequence as u32);
-                    if !children.is_empty() {
-                        let here = Parent { frame, size: detail.size, shape, depth: parent.depth + 1, key: point_key };
-                        if self.place_all(children, &here).is_break() {
-                            flow = ControlFlow::Break(Truncated);
-                            break;
-                        }
-                    }
-                }
-                if random_points {
-                    self.dynamic.truncate(start);
-                }
-                flow
-            }
-        }
-    }
-
-    fn place_all(&mut self, nodes: &[NodeId], parent: &Parent) -> ControlFlow<Truncated> {
-        for &child in nodes {
-            self.place(child, parent)?;
         }
         ControlFlow::Continue(())
     }
 
-    /// The locals of a deterministic selection under a parent of this size,
-    /// computed on first use.
-    fn cached_locals(&mut self, id: NodeId, parent_size: Vec3) -> (usize, usize) {
+    /// Places a group or choice: its groups and choices are expanded on the
+    /// `pending` stack, not by recursion, so the walk recurses once per
+    /// level of detail only (at most `max_depth` levels).
+    fn expand(&mut self, id: NodeId, parent: &Parent) -> ControlFlow<Stop> {
+        let program = self.program;
+        let base = self.pending.len();
+        self.pending.push(id);
+        while self.pending.len() > base {
+            let Some(id) = self.pending.pop() else { break };
+            let flow = match program.node(id) {
+                Node::Group { children } => {
+                    self.pending.extend(children.iter().rev());
+                    self.tick()
+                }
+                Node::Choice { alternatives, key } => {
+                    let mut rng = random::stream(self.seed, mix(parent.key, *key));
+                    if let Some(alternative) = pick(alternatives, &mut rng) {
+                        self.pending.extend(alternative.nodes.iter().rev());
+                    }
+                    self.tick()
+                }
+                Node::Detail { .. } => self.place_detail(id, parent),
+            };
+            if flow.is_break() {
+                self.pending.truncate(base);
+                return flow;
+            }
+        }
+        ControlFlow::Continue(())
+    }
+
+    /// Counts one point or node looked at, and asks the interrupt now and then.
+    #[inline]
+    fn tick(&mut self) -> ControlFlow<Stop> {
+        self.until_interrupt -= 1;
+        if self.until_interrupt == 0 {
+            return self.ask_interrupt();
+        }
+        ControlFlow::Continue(())
+    }
+
+    #[cold]
+    fn ask_interrupt(&mut self) -> ControlFlow<Stop> {
+        self.until_interrupt = INTERRUPT_EVERY;
+        if (self.interrupt)() {
+            self.report.interrupted = true;
+            return ControlFlow::Break(Stop::Interrupted);
+        }
+        ControlFlow::Continue(())
+    }
+
+    fn place_detail(&mut self, id: NodeId, parent: &Parent) -> ControlFlow<Stop> {
+        let program = self.program;
+        let Node::Detail { step, children, origin, key } = program.node(id) else { return ControlFlow::Continue(()) };
+        if parent.depth >= self.max_depth {
+            self.report.depth_limited = true;
+            self.report.depth_limited_at.get_or_insert(*origin);
+            return ControlFlow::Continue(());
+        }
+        let detail = &step.detail;
+        let variation = &step.variation;
+        let node_key = mix(parent.key, *key);
+        let len = detail.selection.point_count() as usize;
+        let mut points = if detail.selection.is_random() {
+            Points::Computed { stream: random::stream(self.seed, mix(node_key, u64::MAX)) }
+        } else {
+            match self.cached_locals(id, parent.size) {
+                Some(start) => Points::Cached { start },
+                None => Points::Computed { stream: random::stream(0, 0) },
+            }
+        };
+        let size = Vec3A::from(detail.size);
+        let shape = detail.shape;
+        let info = InstanceInfo { origin: *origin, depth: parent.depth };
+        let varies = !variation.is_none();
+        for k in 0..len {
+            self.tick()?;
+            let (mut local, normal) = match &mut points {
+                Points::Cached { start } => self.cached[*start + k],
+                Points::Computed { stream } => {
+                    let p = detail.selection.point(k as u32, parent.shape, stream);
+                    (local_transform(&p, parent.size, &detail.selection, detail.up, detail.scale), p.normal)
+                }
+            };
+            // The key is only needed for variation rolls and for the children's streams.
+            let point_key = if varies || !children.is_empty() { mix(node_key, k as u64) } else { 0 };
+            if varies {
+                let mut rng = random::stream(self.seed, point_key);
+                // Always draw all three so that one setting never shifts another's rolls.
+                let (keep_roll, scale_roll, spin_roll) = (unit(&mut rng), signed_unit(&mut rng), signed_unit(&mut rng));
+                if keep_roll >= variation.keep {
+                    continue;
+                }
+                if variation.scale_jitter != 0.0 {
+                    local.matrix3 *= 1.0 + variation.scale_jitter * scale_roll;
+                }
+                if variation.spin_jitter != 0.0 {
+                    local = spin_about_normal(local, normal, variation.spin_jitter * spin_roll);
+                }
+            }
+            let frame = parent.frame * local;
+            let mesh = mesh_transform(&frame, size);
+            if self.min_size_squared > 0.0 && world_half_extent_squared(&mesh) < self.min_size_squared {
+                self.report.culled_by_size += 1;
+                continue;
+            }
+            let sequence = self.out.len();
+            if sequence >= self.budget {
+                self.report.truncated = true;
+                return ControlFlow::Break(Stop::Budget);
+            }
+            self.out.batch_mut(shape).push(Mat4::from(mesh), info, sequence as u32);
+            if !children.is_empty() {
+                let here = Parent { frame, size: detail.size, shape, depth: parent.depth + 1, key: point_key };
+                self.place_all(children, &here)?;
+            }
+        }
+        ControlFlow::Continue(())
+    }
+
+    /// Where the locals of a deterministic selection under a parent of this
+    /// size start in the cache, computed on first use; `None` when the cache
+    /// is full (the points are then computed as they are placed).
+    fn cached_locals(&mut self, id: NodeId, parent_size: Vec3) -> Option<usize> {
         let entries = &mut self.cache[id.index()];
         if let Some(e) = entries.iter().find(|e| e.parent_size == parent_size) {
-            return (e.start as usize, e.len as usize);
+            return Some(e.start as usize);
         }
-        let Node::Detail { step, .. } = self.program.node(id) else { unreachable!("locals of a detail node") };
+        let Node::Detail { step, .. } = self.program.node(id) else { return None };
         let detail = &step.detail;
+        let count = detail.selection.point_count() as usize;
+        if self.cached.len() + count > MAX_CACHED_LOCALS {
+            return None;
+        }
         let start = self.cached.len();
         self.scratch.clear();
         // Deterministic selections never draw from the stream.
@@ -264,25 +355,8 @@ impl Evaluator<'_> {
                 .iter()
                 .map(|p| (local_transform(p, parent_size, &detail.selection, detail.up, detail.scale), p.normal)),
         );
-        let len = self.cached.len() - start;
-        entries.push(CacheEntry { parent_size, start: start as u32, len: len as u32 });
-        (start, len)
-    }
-
-    /// The locals of a random selection for this one parent placement.
-    fn random_locals(&mut self, id: NodeId, parent: &Parent, node_key: u64) -> (usize, usize) {
-        let Node::Detail { step, .. } = self.program.node(id) else { unreachable!("locals of a detail node") };
-        let detail = &step.detail;
-        let mut rng = random::stream(self.seed, mix(node_key, u64::MAX));
-        self.scratch.clear();
-        detail.selection.points_into(parent.shape, &mut rng, &mut self.scratch);
-        let start = self.dynamic.len();
-        self.dynamic.extend(
-            self.scratch
-                .iter()
-                .map(|p| (local_transform(p, parent.size, &detail.selection, detail.up, detail.scale), p.normal)),
-        );
-        (start, self.dynamic.len() - start)
+        entries.push(CacheEntry { parent_size, start: start as u32 });
+        Some(start)
     }
 }
 

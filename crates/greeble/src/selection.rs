@@ -253,38 +253,37 @@ impl Selection {
     /// Appends the selection's points on `parent` to `out`, drawing from
     /// `rng` only for random selections.
     pub fn points_into(&self, parent: Shape, rng: &mut impl Rng, out: &mut Vec<SurfacePoint>) {
-        let count = self.point_count() as usize;
-        out.reserve(count);
+        let count = self.point_count();
+        out.reserve(count as usize);
+        out.extend((0..count).map(|k| self.point(k as u32, parent, rng)));
+    }
+
+    /// The selection's point `k` (of [`Selection::point_count`]) on `parent`.
+    /// Deterministic selections compute it directly; a random one draws the
+    /// next point from `rng`, so its points must be asked for in order.
+    pub fn point(&self, k: u32, parent: Shape, rng: &mut impl Rng) -> SurfacePoint {
         match *self {
-            Selection::Centre => out.push(SurfacePoint { location: Vec3::ZERO, normal: Vec3::Y }),
-            Selection::Face { face } => out.push(face_point(face)),
-            Selection::CubeFaces { axes } => out.extend(axes.faces().map(face_point)),
-            Selection::CylinderLoop { n, h } => out.extend((0..n).map(|k| {
+            Selection::Centre => SurfacePoint { location: Vec3::ZERO, normal: Vec3::Y },
+            Selection::Face { face } => face_point(face),
+            Selection::CubeFaces { axes } => face_point(axes.faces().nth(k as usize).unwrap_or(Face::Right)),
+            Selection::CylinderLoop { n, h } => {
                 let (sin, cos) = loop_angle(k, n).sin_cos();
                 SurfacePoint { location: Vec3::new(cos, h, sin), normal: Vec3::new(cos, 0.0, sin) }
-            })),
+            }
             Selection::SphereLoop { n, p } => {
                 let (sin_t, cos_t) = (p + FRAC_PI_2).sin_cos();
-                out.extend((0..n).map(|k| {
-                    let (sin_a, cos_a) = loop_angle(k, n).sin_cos();
-                    let location = Vec3::new(sin_t * cos_a, sin_t * sin_a, cos_t);
-                    SurfacePoint { location, normal: location }
-                }))
+                let (sin_a, cos_a) = loop_angle(k, n).sin_cos();
+                let location = Vec3::new(sin_t * cos_a, sin_t * sin_a, cos_t);
+                SurfacePoint { location, normal: location }
             }
             Selection::Grid { face, n, m } => {
                 let (u, v) = face.tangents();
                 let normal = face.normal();
-                for j in 0..m {
-                    for i in 0..n {
-                        let location = normal + u * cell_centre(i, n) + v * cell_centre(j, m);
-                        out.push(SurfacePoint { location, normal });
-                    }
-                }
+                let (i, j) = (k % n.max(1), k / n.max(1));
+                SurfacePoint { location: normal + u * cell_centre(i, n) + v * cell_centre(j, m), normal }
             }
-            Selection::Row { axis, n } => {
-                out.extend((0..n).map(|i| SurfacePoint { location: axis.unit() * cell_centre(i, n), normal: Vec3::Y }))
-            }
-            Selection::Scatter { n } => out.extend((0..n).map(|_| scatter_point(parent, rng))),
+            Selection::Row { axis, n } => SurfacePoint { location: axis.unit() * cell_centre(k, n), normal: Vec3::Y },
+            Selection::Scatter { .. } => scatter_point(parent, rng),
         }
     }
 }

@@ -1,0 +1,111 @@
+//! The menu bar: File, Examples, Edit, the view options, and the
+//! document's name.
+
+use eframe::egui::{self, Ui};
+
+use super::App;
+use crate::examples::EXAMPLES;
+use crate::layout;
+
+/// A menu entry, recorded in the layout as `menu/<path>`.
+fn item(ui: &mut Ui, path: &str, button: egui::Button<'_>) -> egui::Response {
+    let response = ui.add(button);
+    layout::record(ui.ctx(), format!("menu/{path}"), response.rect);
+    response
+}
+#[cfg(target_arch = "wasm32")]
+use crate::files;
+
+impl App {
+    pub(super) fn menu_bar(&mut self, ui: &mut Ui) {
+        egui::MenuBar::new().ui(ui, |ui| {
+            let file = ui.menu_button("File", |ui| self.file_menu(ui));
+            layout::record(ui.ctx(), "menu/File", file.response.rect);
+            let examples = ui.menu_button("Examples", |ui| {
+                for (name, text) in EXAMPLES {
+                    let stem = name.trim_end_matches(".json");
+                    if item(ui, &format!("Examples/{stem}"), egui::Button::new(stem)).clicked() {
+                        self.open(name, text.as_bytes());
+                        ui.close();
+                    }
+                }
+            });
+            layout::record(ui.ctx(), "menu/Examples", examples.response.rect);
+            let edit = ui.menu_button("Edit", |ui| self.edit_menu(ui));
+            layout::record(ui.ctx(), "menu/Edit", edit.response.rect);
+            ui.separator();
+            self.viewport.options(ui);
+            ui.separator();
+            ui.label(egui::RichText::new(&self.editor.document().name).strong());
+        });
+    }
+
+    fn file_menu(&mut self, ui: &mut Ui) {
+        if item(ui, "File/New", egui::Button::new("New")).clicked() {
+            self.editor.replace(greeble_graph::Document::new("Untitled"), "new document");
+            self.viewport.frame_next_evaluation();
+            ui.close();
+        }
+        if item(ui, "File/Open", egui::Button::new("Open…")).clicked() {
+            #[cfg(target_arch = "wasm32")]
+            files::pick(&self.inbox, ui.ctx());
+            #[cfg(not(target_arch = "wasm32"))]
+            {
+                self.open_path = Some(String::new());
+            }
+            ui.close();
+        }
+        if item(ui, "File/Save", egui::Button::new("Save")).clicked() {
+            self.save();
+            ui.close();
+        }
+        if item(ui, "File/Export", egui::Button::new("Export glTF (.glb)")).clicked() {
+            self.export(&Default::default());
+            ui.close();
+        }
+        ui.separator();
+        #[cfg(target_arch = "wasm32")]
+        {
+            let import = item(ui, "File/Import", egui::Button::new("Import subgraphs…"));
+            if import.on_hover_text("add another Greeble file's subgraphs to the library").clicked() {
+                files::pick(&self.imports, ui.ctx());
+                ui.close();
+            }
+        }
+        if item(ui, "File/Share", egui::Button::new("Copy share link")).clicked() {
+            self.copy_share_link(ui.ctx());
+            ui.close();
+        }
+    }
+
+    fn edit_menu(&mut self, ui: &mut Ui) {
+        let undo = self.editor.history().undo_label().map(|l| format!("Undo {l}"));
+        if ui
+            .add_enabled(undo.is_some(), egui::Button::new(undo.unwrap_or("Undo".into())).shortcut_text("Ctrl+Z"))
+            .clicked()
+        {
+            self.editor.undo();
+            ui.close();
+        }
+        let redo = self.editor.history().redo_label().map(|l| format!("Redo {l}"));
+        let redo_button = egui::Button::new(redo.clone().unwrap_or("Redo".into())).shortcut_text("Ctrl+Shift+Z");
+        if ui.add_enabled(redo.is_some(), redo_button).clicked() {
+            self.editor.redo();
+            ui.close();
+        }
+        ui.separator();
+        if ui.add(egui::Button::new("Copy nodes").shortcut_text("Ctrl+C; paste with Ctrl+V")).clicked() {
+            self.copy_nodes(ui.ctx(), false);
+            ui.close();
+        }
+        ui.separator();
+        if ui.add(egui::Button::new("Group into subgraph…").shortcut_text("Ctrl+G")).clicked() {
+            self.open_group_dialog();
+            ui.close();
+        }
+        if ui.add(egui::Button::new("Ungroup").shortcut_text("Ctrl+Shift+G")).clicked() {
+            self.ungroup();
+            ui.close();
+        }
+    }
+}

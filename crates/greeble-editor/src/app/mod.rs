@@ -1,0 +1,205 @@
+//! The eframe app: a thin shell that owns the editor's parts and, each
+//! frame, runs the background work once ([`App::logic`]: arriving files and
+//! links, evaluation scheduling, thumbnails, autosave) and then draws each
+//! area with a function of its own (menus, status, panels, dialogs).
+//! What each area does lives in its module; the document changes only
+//! through the [`Editor`].
+
+mod documents;
+mod group_dialog;
+mod logic;
+mod menu;
+mod panels;
+mod shortcuts;
+mod status;
+
+use eframe::egui::{self, Ui};
+
+use crate::editor::Editor;
+use crate::evaluation::EvalClient;
+use crate::files::{Inbox, now_ms};
+use crate::graph_view::GraphView;
+use crate::thumbnails::Thumbnails;
+use crate::viewport::{self, Viewport};
+
+pub use status::Status;
+
+/// Frame and edit-to-frame times, for the status bar and benchmarks.
+#[derive(Default)]
+struct Timing {
+    last_frame_at: f64,
+    frame_ms: f64,
+    /// When the first edit not yet on screen was made.
+    edit_at: Option<f64>,
+    edit_to_frame_ms: Option<f64>,
+}
+
+/// Autosave, share links arriving in the URL, in the browser.
+#[cfg(target_arch = "wasm32")]
+struct Browser {
+    autosave: crate::autosave::Autosave,
+    store: crate::web::LocalStore,
+    fragments: crate::web::FragmentInbox,
+}
+
+pub struct App {
+    editor: Editor,
+    graph: GraphView,
+    viewport: Viewport,
+    evaluation: EvalClient,
+    thumbnails: Thumbnails,
+    /// Documents picked or dropped onto the window.
+    inbox: Inbox,
+    /// Libraries picked through File > Import subgraphs.
+    imports: Inbox,
+    group_dialog: Option<group_dialog::GroupDialog>,
+    /// An export asked for while the document was still evaluating.
+    pending_export: Option<crate::export::ExportOptions>,
+    /// Native only: the path typed into the Open dialog.
+    open_path: Option<String>,
+    /// A notice across the top (what autosave restored) until dismissed or the first edit.
+    banner: Option<String>,
+    /// The node name under the pointer in the viewport.
+    hover: Option<String>,
+    timing: Timing,
+    has_renderer: bool,
+    /// The GPU device and egui's renderer (for thumbnails), when there is a GPU.
+    render_state: Option<eframe::egui_wgpu::RenderState>,
+    /// The graphics API the viewport draws with ("WebGPU", "WebGL2", "Vulkan", …).
+    backend: &'static str,
+    #[cfg(target_arch = "wasm32")]
+    browser: Browser,
+}
+
+impl App {
+    pub fn new(cc: &eframe::CreationContext<'_>) -> App {
+        let (has_renderer, backend) = match cc.wgpu_render_state.as_ref() {
+            Some(render_state) => {
+                viewport::install(render_state);
+                (true, backend_name(render_state.adapter.get_info().backend))
+            }
+            None => (false, "no GPU"),
+        };
+        log::info!("drawing with {backend}");
+        cc.egui_ctx.set_theme(egui::Theme::Dark);
+        // Labels are not text to select: Ctrl+C copies nodes.
+        cc.egui_ctx.all_styles_mut(|style| style.interaction.selectable_labels = false);
+        #[cfg(not(target_arch = "wasm32"))]
+        let (document, banner) = (crate::examples::startup(), None);
+        // In the browser, the autosaved work (if any) opens instead of the example.
+        #[cfg(target_arch = "wasm32")]
+        let (document, banner, browser) = {
+            let (mut document, mut banner) = (crate::examples::startup(), None);
+            let store = crate::web::LocalStore::default();
+            let (previous, tab) = crate::web::tab_ids();
+            let autosave = crate::autosave::Autosave::new(&tab);
+            if let Some(restored) = crate::autosave::restore(&store, previous.as_deref()) {
+                let age_s = ((js_sys::Date::now() - restored.saved_at_ms) / 1000.0).max(0.0);
+                let whence = if restored.own { "this tab's autosave" } else { "the last autosave" };
+                banner = Some(format!("Restored \"{}\" from {whence} ({} ago).", restored.document.name, age(age_s)));
+                document = restored.document;
+            }
+            (document, banner, Browser { autosave, store, fragments: crate::web::FragmentInbox::listen(&cc.egui_ctx) })
+        };
+        #[allow(unused_mut, reason = "the browser opens a share link before the first frame")]
+        let mut app = App {
+            editor: Editor::new(document),
+            graph: GraphView::default(),
+            viewport: Viewport::default(),
+            evaluation: EvalClient::new(&cc.egui_ctx),
+            thumbnails: Thumbnails::default(),
+            inbox: Inbox::default(),
+            imports: Inbox::default(),
+            group_dialog: None,
+            pending_export: None,
+            open_path: None,
+            banner,
+            hover: None,
+            timing: Timing { last_frame_at: now_ms(), ..Timing::default() },
+            has_renderer,
+            render_state: cc.wgpu_render_state.clone(),
+            backend,
+            #[cfg(target_arch = "wasm32")]
+            browser,
+        };
+        // The restored document is stored already; a share link in the URL opens over it.
+        #[cfg(target_arch = "wasm32")]
+        {
+            let revision = app.editor.revisions().document;
+            app.browser.autosave.mark_written(revision);
+            if let Some(fragment) = crate::web::take_fragment() {
+                app.open_link(&fragment);
+            }
+        }
+        app
+    }
+}
+
+/// How the status bar names a wgpu backend.
+fn backend_name(backend: wgpu::Backend) -> &'static str {
+    match backend {
+        wgpu::Backend::BrowserWebGpu => "WebGPU",
+        wgpu::Backend::Gl if cfg!(target_arch = "wasm32") => "WebGL2",
+        wgpu::Backend::Gl => "OpenGL",
+        wgpu::Backend::Vulkan => "Vulkan",
+        wgpu::Backend::Metal => "Metal",
+        wgpu::Backend::Dx12 => "Direct3D 12",
+        wgpu::Backend::Noop => "no GPU",
+    }
+}
+
+/// A duration for people: "5 s", "3 min", "2 h".
+#[cfg(target_arch = "wasm32")]
+fn age(seconds: f64) -> String {
+    match seconds {
+        s if s < 90.0 => format!("{s:.0} s"),
+        s if s < 5400.0 => format!("{:.0} min", s / 60.0),
+        s => format!("{:.0} h", s / 3600.0),
+    }
+}
+
+impl eframe::App for App {
+    fn ui(&mut self, ui: &mut Ui, _frame: &mut eframe::Frame) {
+        let now = now_ms();
+        self.timing.frame_ms = now - self.timing.last_frame_at;
+        self.timing.last_frame_at = now;
+        let revisions_before = self.editor.revisions();
+        // Where things were drawn last frame (for automation), before this frame records anew.
+        let layout = crate::layout::take(ui.ctx());
+        self.logic(ui.ctx(), now);
+        let status = Status::gather(self);
+        egui::Panel::top("menu").show(ui, |ui| self.menu_bar(ui));
+        self.banner(ui.ctx());
+        egui::Panel::bottom("status").show(ui, |ui| status.show(ui));
+        #[cfg(target_arch = "wasm32")]
+        status.mirror_to_page(self.editor.document(), &crate::layout::to_json(&layout));
+        #[cfg(not(target_arch = "wasm32"))]
+        drop(layout);
+        egui::Panel::right("properties").default_size(300.0).show(ui, |ui| self.side_panel(ui));
+        let graph_width = ui.available_width() * 0.45;
+        egui::Panel::left("graph").default_size(graph_width).resizable(true).show(ui, |ui| self.graph_panel(ui));
+        egui::CentralPanel::default().show(ui, |ui| self.viewport_panel(ui));
+        self.dialogs(ui.ctx());
+        // After the panels, so that the document's copy wins over any widget's.
+        self.shortcuts(ui.ctx());
+        self.end_of_frame(ui, revisions_before, now);
+    }
+}
+
+impl App {
+    /// Ends a gesture when nothing is held, and keeps painting until an edit is on screen.
+    fn end_of_frame(&mut self, ui: &Ui, before: crate::editor::Revisions, now: f64) {
+        // A gesture (drag, typing in a field) ends when the pointer is up and
+        // no field has focus: the next edit is a new undo step.
+        if !ui.input(|i| i.pointer.any_down()) && ui.ctx().memory(|m| m.focused().is_none()) {
+            self.editor.seal_history();
+        }
+        let changed = self.editor.revisions() != before;
+        if self.editor.is_stale() || changed {
+            self.timing.edit_at.get_or_insert(now);
+            ui.ctx().request_repaint();
+        } else if let Some(at) = self.timing.edit_at.take() {
+            self.timing.edit_to_frame_ms = Some(now_ms() - at);
+        }
+    }
+}

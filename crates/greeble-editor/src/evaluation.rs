@@ -1,0 +1,205 @@
+//! The one client of evaluation: it runs jobs off the UI thread (natively
+//! in a thread, in the browser in a web worker, with the UI thread as the
+//! fall-back when the browser gives no worker), one at a time, and keeps a
+//! watchdog on each: a job past its deadline is stopped (natively through
+//! its cancel flag; in the browser the worker is terminated and started
+//! again) and answered with the problem, so the editor never waits forever.
+//! The document's evaluations and the library's thumbnails both go through
+//! it.
+
+use greeble_graph::{Document, Problem, ProblemKind};
+use greeble_worker::{Limits, Outcome};
+
+/// What a job is for, so its answer goes to the right place.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Purpose {
+    /// The document at this evaluation revision.
+    Document(u64),
+    /// A library thumbnail: the subgraph, and the library revision it was drawn for.
+    Thumbnail { subgraph: String, revision: u64 },
+}
+
+/// A document to evaluate, within limits.
+pub struct Job {
+    pub purpose: Purpose,
+    pub document: Document,
+    pub limits: Limits,
+}
+
+/// A finished job.
+pub struct Answer {
+    pub purpose: Purpose,
+    pub outcome: Outcome,
+}
+
+/// How long past its deadline a job may take to stop by itself before it is
+/// abandoned (natively) or its worker terminated (in the browser).
+const GRACE_MS: f64 = 2_000.0;
+
+/// The job being run.
+struct Running {
+    purpose: Purpose,
+    started_ms: f64,
+    deadline_ms: f64,
+    #[cfg(not(target_arch = "wasm32"))]
+    answer: std::sync::mpsc::Receiver<Outcome>,
+    #[cfg(not(target_arch = "wasm32"))]
+    cancel: std::sync::Arc<std::sync::atomic::AtomicBool>,
+}
+
+/// Runs evaluations off the UI thread, one at a time.
+pub struct EvalClient {
+    running: Option<Running>,
+    /// In the browser: the worker, or `None` once it failed (then jobs run here).
+    #[cfg(target_arch = "wasm32")]
+    worker: Option<crate::web::EvalWorker>,
+    /// Why jobs run on the UI thread, when they do.
+    fallback: Option<String>,
+    repaint: eframe::egui::Context,
+}
+
+impl EvalClient {
+    pub fn new(ctx: &eframe::egui::Context) -> EvalClient {
+        #[cfg(target_arch = "wasm32")]
+        {
+            let worker = crate::web::EvalWorker::start(ctx);
+            let fallback = worker.is_none().then(|| "this browser gave no web worker".to_owned());
+            EvalClient { running: None, worker, fallback, repaint: ctx.clone() }
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        EvalClient { running: None, fallback: None, repaint: ctx.clone() }
+    }
+
+    /// Whether a job is running (a new one waits until it is answered).
+    pub fn is_busy(&self) -> bool {
+        self.running.is_some()
+    }
+
+    /// Whether jobs run off the UI thread (false after the worker failed).
+    pub fn off_the_ui_thread(&self) -> bool {
+        self.fallback.is_none()
+    }
+
+    /// Why jobs run on the UI thread, when they do.
+    pub fn fallback_reason(&self) -> Option<&str> {
+        self.fallback.as_deref()
+    }
+
+    /// Starts a job; the answer comes from [`EvalClient::poll`]. A job
+    /// started while another runs is answered with an error at once.
+    pub fn start(&mut self, job: Job, now_ms: f64) -> Option<Answer> {
+        if self.running.is_some() {
+            let problem = Problem::error(ProblemKind::Evaluation, None, "another evaluation is running".into());
+            return Some(Answer {
+                purpose: job.purpose,
+                outcome: Outcome { problems: vec![problem], evaluated: None },
+            });
+        }
+        let deadline_ms = job.limits.deadline_ms;
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let (send, answer) = std::sync::mpsc::channel();
+            let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+            let (flag, repaint) = (cancel.clone(), self.repaint.clone());
+            let Job { purpose, document, limits } = job;
+            std::thread::spawn(move || {
+                let outcome = greeble_worker::evaluate(&document, &limits, crate::files::now_ms, Some(&flag));
+                let _ = send.send(outcome);
+                repaint.request_repaint();
+            });
+            self.running = Some(Running { purpose, started_ms: now_ms, deadline_ms, answer, cancel });
+            None
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            if let Some(worker) = &mut self.worker {
+                let limits = serde_json::to_string(&job.limits).unwrap_or_default();
+                match worker.post(&job.document.to_json(), &limits) {
+                    Ok(()) => {
+                        self.running = Some(Running { purpose: job.purpose, started_ms: now_ms, deadline_ms });
+                        return None;
+                    }
+                    Err(e) => self.fail_worker(format!("cannot post to the worker ({e})")),
+                }
+            }
+            // No worker: here, on the UI thread, still within the deadline.
+            let outcome = greeble_worker::evaluate(&job.document, &job.limits, crate::files::now_ms, None);
+            Some(Answer { purpose: job.purpose, outcome })
+        }
+    }
+
+    /// The answer of the running job, once it arrived; or, past its deadline
+    /// and grace, the problem that it was stopped.
+    pub fn poll(&mut self, now_ms: f64) -> Option<Answer> {
+        let running = self.running.as_ref()?;
+        let overdue = now_ms - running.started_ms > running.deadline_ms + GRACE_MS;
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            use std::sync::mpsc::TryRecvError;
+            match running.answer.try_recv() {
+                Ok(outcome) => return self.finish(outcome),
+                Err(TryRecvError::Disconnected) => {
+                    return self.finish(stopped("the evaluation failed (its thread ended)"));
+                }
+                Err(TryRecvError::Empty) => {}
+            }
+            if now_ms - running.started_ms > running.deadline_ms {
+                running.cancel.store(true, std::sync::atomic::Ordering::Relaxed);
+            }
+            if overdue {
+                // It did not stop when asked: leave the thread, answer without it.
+                return self.finish(stopped(&deadline_message(running.deadline_ms)));
+            }
+            self.repaint.request_repaint_after(std::time::Duration::from_millis(100));
+            None
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            let Some(worker) = &mut self.worker else {
+                return self.finish(stopped("the worker stopped"));
+            };
+            if let Some(bytes) = worker.take() {
+                return match greeble_worker::decode(&bytes) {
+                    Ok(outcome) => self.finish(outcome),
+                    Err(e) => self.finish(stopped(&format!("the worker's answer cannot be read: {e}"))),
+                };
+            }
+            if let Some(reason) = worker.failure() {
+                self.fail_worker(reason);
+                return self.finish(stopped("the worker failed; evaluating on the UI thread from now on"));
+            }
+            if overdue {
+                // Stuck (or busy past its own deadline): a fresh worker for the next job.
+                worker.restart(&self.repaint);
+                let deadline = running.deadline_ms;
+                return self.finish(stopped(&deadline_message(deadline)));
+            }
+            self.repaint.request_repaint_after(std::time::Duration::from_millis(100));
+            None
+        }
+    }
+
+    fn finish(&mut self, outcome: Outcome) -> Option<Answer> {
+        let running = self.running.take()?;
+        Some(Answer { purpose: running.purpose, outcome })
+    }
+
+    #[cfg(target_arch = "wasm32")]
+    fn fail_worker(&mut self, reason: String) {
+        log::warn!("evaluating on the UI thread: {reason}");
+        self.worker = None;
+        self.fallback = Some(reason);
+    }
+}
+
+fn deadline_message(deadline_ms: f64) -> String {
+    format!(
+        "the evaluation took longer than {:.0} s and was stopped; the viewport shows the last complete result",
+        deadline_ms / 1000.0
+    )
+}
+
+/// An outcome saying the job was stopped (the last good result stays).
+fn stopped(message: &str) -> Outcome {
+    Outcome { problems: vec![Problem::error(ProblemKind::Evaluation, None, message.to_owned())], evaluated: None }
+}

@@ -1,0 +1,103 @@
+//! Exporting what the viewport shows: the current evaluation written as
+//! glTF (GLB, or `.gltf` with its `.bin`) or the paper's Maya script, as the
+//! CLI's `greeble export` writes them, named after the document. Exported
+//! nodes carry the artist's node names.
+
+use greeble_gltf::gltf::{Layout, Materials, Options};
+
+use crate::editor::Editor;
+
+/// The file formats an export can write.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Format {
+    /// One binary file: what most readers (three.js, Blender, Godot) open.
+    #[default]
+    Glb,
+    /// A JSON `.gltf` and its `.bin`: readable and diffable.
+    Gltf,
+    /// The paper's own output: a Python script for Maya's Script Editor.
+    Maya,
+}
+
+/// What to export and how.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct ExportOptions {
+    pub format: Format,
+    pub layout: Layout,
+    pub materials: Materials,
+}
+
+/// One file to offer the artist.
+pub struct ExportFile {
+    pub name: String,
+    pub mime: &'static str,
+    pub bytes: Vec<u8>,
+}
+
+/// Why nothing was exported.
+#[derive(Debug, thiserror::Error)]
+pub enum ExportError {
+    #[error("the document changed since it was last evaluated; wait for the evaluation to finish")]
+    NotEvaluated,
+    #[error("the document has errors; fix them before exporting (see Problems)")]
+    HasErrors,
+    #[error("cannot write the export: {0}")]
+    Write(#[from] std::io::Error),
+}
+
+/// A file name for the document: lower case, letters, digits and dashes.
+pub fn file_stem(name: &str) -> String {
+    let stem: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '-' { c.to_ascii_lowercase() } else { '-' })
+        .collect();
+    let stem = stem.split('-').filter(|p| !p.is_empty()).collect::<Vec<_>>().join("-");
+    if stem.is_empty() { "greeble".into() } else { stem }
+}
+
+/// The files of an export of the current evaluation.
+pub fn export(editor: &Editor, options: &ExportOptions) -> Result<Vec<ExportFile>, ExportError> {
+    let snapshot = editor.current_evaluation().ok_or(ExportError::NotEvaluated)?;
+    if editor.problems().iter().any(greeble_graph::Problem::is_error) {
+        return Err(ExportError::HasErrors);
+    }
+    let doc = editor.document();
+    // The artist's names for the nodes (their ids where they have none).
+    let names: Vec<String> = snapshot
+        .origins
+        .iter()
+        .map(|node| {
+            let graph = doc.graph_of(node.subgraph.as_deref());
+            let label = graph.and_then(|g| g.node(&node.node)).map_or(node.node.as_str(), |n| n.label());
+            match &node.subgraph {
+                Some(s) => format!("{s}/{label}"),
+                None => label.to_owned(),
+            }
+        })
+        .collect();
+    let scene =
+        greeble_gltf::Scene { name: &doc.name, instances: &snapshot.evaluation.instances, origin_names: &names };
+    let gltf_options = Options { layout: options.layout, materials: options.materials, ..Options::default() };
+    let stem = file_stem(&doc.name);
+    let mut files = Vec::new();
+    match options.format {
+        Format::Glb => {
+            let mut bytes = Vec::new();
+            greeble_gltf::gltf::write_glb(&scene, &gltf_options, &mut bytes)?;
+            files.push(ExportFile { name: format!("{stem}.glb"), mime: "model/gltf-binary", bytes });
+        }
+        Format::Gltf => {
+            let (mut json, mut bin) = (Vec::new(), Vec::new());
+            let bin_name = format!("{stem}.bin");
+            greeble_gltf::gltf::write_gltf(&scene, &gltf_options, &mut json, &mut bin, &bin_name)?;
+            files.push(ExportFile { name: format!("{stem}.gltf"), mime: "model/gltf+json", bytes: json });
+            files.push(ExportFile { name: bin_name, mime: "application/octet-stream", bytes: bin });
+        }
+        Format::Maya => {
+            let mut bytes = Vec::new();
+            greeble_gltf::maya::write_script(&scene, &mut bytes)?;
+            files.push(ExportFile { name: format!("{stem}.py"), mime: "text/x-python", bytes });
+        }
+    }
+    Ok(files)
+}

@@ -1,0 +1,200 @@
+//! The nodes the add menu offers: each with a label, a one-line description
+//! in the artist's words, and what a search finds it by. Detail nodes come
+//! in one entry per shape and, for searches, one per shape and selection
+//! ("scatter" finds "Cube on scatter"). New details get the paper's up (+X,
+//! its "fwd"), written explicitly (docs/semantics.md §2).
+
+use greeble::{Axis, Face, Shape};
+use greeble_graph::{DetailNode, Node, NodeKind, Num, RandomNode, SelectionParam, ValueList, ValuesNode, Vec3Param};
+
+/// What a template makes.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TemplateKind {
+    Detail { shape: Shape, selection: SelectionParam },
+    Values,
+    Random,
+    Done,
+}
+
+/// One entry of the add menu.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Template {
+    pub label: String,
+    pub description: String,
+    /// Words a search matches besides the label.
+    keywords: String,
+    pub kind: TemplateKind,
+}
+
+/// Every selection, with its document name and what it does.
+pub fn selections() -> [(SelectionParam, &'static str); 13] {
+    let n = |v: f64| Num::Const(v);
+    [
+        (SelectionParam::Centre, "one point at the parent's centre, pointing up"),
+        (SelectionParam::FaceUp, "the centre of the parent's top face"),
+        (SelectionParam::FaceDown, "the centre of the parent's bottom face"),
+        (SelectionParam::FaceRight, "the centre of the parent's +X face"),
+        (SelectionParam::FaceLeft, "the centre of the parent's -X face"),
+        (SelectionParam::FaceFront, "the centre of the parent's +Z face"),
+        (SelectionParam::FaceBack, "the centre of the parent's -Z face"),
+        (SelectionParam::CubeFaces { axes: "xz".into() }, "both faces of each chosen axis"),
+        (SelectionParam::CylinderLoop { n: n(6.0), h: n(0.0) }, "n points around a cylinder at height h"),
+        (SelectionParam::SphereLoop { n: n(8.0), p: n(0.0) }, "n points around a sphere at latitude p"),
+        (SelectionParam::Grid { face: Face::Up, n: n(3.0), m: n(3.0) }, "an n by m grid of cells on one face"),
+        (SelectionParam::Row { axis: Axis::X, n: n(5.0) }, "n evenly spaced points along an axis"),
+        (SelectionParam::Scatter { n: n(10.0) }, "n random points over the parent's surface"),
+    ]
+}
+
+/// The document name of a selection (`face_up`, `cylinder_loop`).
+pub fn selection_name(s: &SelectionParam) -> &'static str {
+    match s {
+        SelectionParam::Centre => "centre",
+        SelectionParam::FaceRight => "face_right",
+        SelectionParam::FaceLeft => "face_left",
+        SelectionParam::FaceUp => "face_up",
+        SelectionParam::FaceDown => "face_down",
+        SelectionParam::FaceFront => "face_front",
+        SelectionParam::FaceBack => "face_back",
+        SelectionParam::CubeFaces { .. } => "cube_faces",
+        SelectionParam::CylinderLoop { .. } => "cylinder_loop",
+        SelectionParam::SphereLoop { .. } => "sphere_loop",
+        SelectionParam::Grid { .. } => "grid",
+        SelectionParam::Row { .. } => "row",
+        SelectionParam::Scatter { .. } => "scatter",
+    }
+}
+
+fn capitalised(shape: Shape) -> String {
+    let name = shape.name();
+    name[..1].to_uppercase() + &name[1..]
+}
+
+impl Template {
+    /// A detail of `shape` on its parent's top face (the menu's first entries).
+    pub fn detail(shape: Shape) -> Template {
+        Template {
+            label: capitalised(shape),
+            description: format!(
+                "places a {shape} on each placement of its parent (on the top face; change the selection below)"
+            ),
+            keywords: format!("detail {shape} shape primitive"),
+            kind: TemplateKind::Detail { shape, selection: SelectionParam::FaceUp },
+        }
+    }
+
+    /// A detail of `shape` with a given selection (found by searching).
+    pub fn detail_on(shape: Shape, selection: SelectionParam, what: &str) -> Template {
+        let name = selection_name(&selection);
+        Template {
+            label: format!("{} on {name}", capitalised(shape)),
+            description: format!("a {shape} at each of {what}"),
+            keywords: format!("detail {shape} {name} {}", name.replace('_', " ")),
+            kind: TemplateKind::Detail { shape, selection },
+        }
+    }
+
+    pub fn values() -> Template {
+        Template {
+            label: "Values".into(),
+            description:
+                "places what follows once per value, which its expressions read by name (the paper's pure_branch)"
+                    .into(),
+            keywords: "values pure_branch list range variable repeat each".into(),
+            kind: TemplateKind::Values,
+        }
+    }
+
+    pub fn random() -> Template {
+        Template {
+            label: "Random pick".into(),
+            description: "places one of the nodes it is wired to, picked at random per placement by weight".into(),
+            keywords: "random choice choose pick weight variation".into(),
+            kind: TemplateKind::Random,
+        }
+    }
+
+    pub fn done() -> Template {
+        Template {
+            label: "Done".into(),
+            description: "places nothing: ends a branch so nothing more is grafted below it".into(),
+            keywords: "done end stop nothing close".into(),
+            kind: TemplateKind::Done,
+        }
+    }
+
+    /// The entries shown before anything is typed.
+    pub fn menu() -> Vec<Template> {
+        let mut all: Vec<Template> = Shape::ALL.into_iter().map(Template::detail).collect();
+        all.extend([Template::values(), Template::random(), Template::done()]);
+        all
+    }
+
+    /// The entries a search looks through: the menu, and every shape on every selection.
+    pub fn searchable() -> Vec<Template> {
+        let mut all = Template::menu();
+        for shape in Shape::ALL {
+            for (selection, what) in selections() {
+                all.push(Template::detail_on(shape, selection, what));
+            }
+        }
+        all
+    }
+
+    /// Whether every word of `query` is in the label, description or keywords.
+    pub fn matches(&self, query: &str) -> bool {
+        let haystack = format!("{} {} {}", self.label, self.description, self.keywords).to_lowercase();
+        query.to_lowercase().split_whitespace().all(|word| haystack.contains(word))
+    }
+
+    /// The stem of the new node's id (`cube`, `values`).
+    pub fn id_stem(&self) -> &'static str {
+        match &self.kind {
+            TemplateKind::Detail { shape, .. } => shape.name(),
+            TemplateKind::Values => "values",
+            TemplateKind::Random => "random",
+            TemplateKind::Done => "done",
+        }
+    }
+
+    /// A new node of this template with the id `id`.
+    pub fn node(&self, id: String, position: [f32; 2]) -> Node {
+        let kind = match &self.kind {
+            TemplateKind::Detail { shape, selection } => {
+                let mut d = DetailNode::new(*shape, selection.clone());
+                d.scale = Vec3Param::splat(0.3);
+                // The paper's "fwd", which keeps "up" up below the root.
+                d.up = Vec3Param::new(1.0, 0.0, 0.0);
+                NodeKind::Detail(d)
+            }
+            TemplateKind::Values => NodeKind::Values(ValuesNode {
+                variable: "v".into(),
+                values: ValueList::List(vec![0.0.into(), 0.5.into()]),
+            }),
+            TemplateKind::Random => NodeKind::Random(RandomNode::default()),
+            TemplateKind::Done => NodeKind::Done,
+        };
+        Node { id, name: None, position, kind }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_search_finds_nodes_by_what_they_do() {
+        let found: Vec<String> =
+            Template::searchable().into_iter().filter(|t| t.matches("scatter")).map(|t| t.label).collect();
+        assert_eq!(found, ["Cube on scatter", "Cylinder on scatter", "Sphere on scatter"]);
+        assert!(Template::searchable().iter().any(|t| t.matches("pure_branch") && t.kind == TemplateKind::Values));
+        assert!(Template::menu().iter().all(|t| !t.description.is_empty()));
+    }
+
+    #[test]
+    fn new_details_stand_with_the_papers_up() {
+        let node = Template::detail(Shape::Cube).node("cube-1".into(), [0.0, 0.0]);
+        let NodeKind::Detail(d) = node.kind else { panic!("a detail") };
+        assert_eq!(d.up, Vec3Param::new(1.0, 0.0, 0.0));
+    }
+}

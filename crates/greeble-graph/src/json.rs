@@ -1,0 +1,384 @@
+//! The document's JSON form (`docs/format.md`): reading, with every problem
+//! collected and named by its node, and writing, pretty and diff-friendly.
+//!
+//! Reading is bounded: a text longer than [`MAX_DOCUMENT_BYTES`] is refused
+//! before it is parsed, serde_json refuses nesting deeper than 128 levels,
+//! and at most [`MAX_LOAD_PROBLEMS`] problems are collected. Everything read
+//! can be written back, and what is written reads back equal (numbers and
+//! positions are finite; see the round-trip tests and fuzz target).
+
+use serde_json::{Map, Value};
+
+use crate::document::{Document, FORMAT_NAME, FORMAT_VERSION, Graph, Node, NodeKind, Settings, Subgraph};
+use crate::migrate;
+use crate::problem::{NodeRef, Problem, ProblemKind};
+
+/// The largest document text read (a document holds its meshes, so it may
+/// be large; a larger one is refused before parsing).
+pub const MAX_DOCUMENT_BYTES: usize = 64 * 1024 * 1024;
+/// Loading stops collecting problems after this many (and says how many more there were).
+pub const MAX_LOAD_PROBLEMS: usize = 1000;
+
+/// Why a document could not be loaded. Loading never changes anything the
+/// caller already has; it either returns a whole document or this.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum LoadError {
+    /// Larger than [`MAX_DOCUMENT_BYTES`].
+    #[error("the document is {} MB, more than the {} MB Greeble opens", .bytes / (1024 * 1024), MAX_DOCUMENT_BYTES / (1024 * 1024))]
+    TooLarge { bytes: usize },
+    /// The text is not JSON at all.
+    #[error("not valid JSON: {0}")]
+    Syntax(String),
+    /// Not a Greeble document (no or another `"format"`).
+    #[error("not a Greeble document: {0}")]
+    NotGreeble(String),
+    /// A version this build cannot read.
+    #[error("{}", version_message(found))]
+    UnsupportedVersion { found: Value },
+    /// The JSON is a Greeble document, but parts of it are malformed.
+    #[error("{}", problems_message(.0))]
+    Invalid(Vec<Problem>),
+}
+
+fn version_message(found: &Value) -> String {
+    match found.as_u64() {
+        Some(v) if v > FORMAT_VERSION => format!(
+            "this document is format version {v}, newer than this Greeble reads (up to {FORMAT_VERSION}); update Greeble to open it"
+        ),
+        _ => format!("unknown format version {found}; this Greeble reads versions 1 to {FORMAT_VERSION}"),
+    }
+}
+
+fn problems_message(problems: &[Problem]) -> String {
+    let list: Vec<String> = problems.iter().map(ToString::to_string).collect();
+    format!("{} problem(s): {}", problems.len(), list.join("; "))
+}
+
+/// Problems found while reading, capped at [`MAX_LOAD_PROBLEMS`].
+#[derive(Default)]
+struct Problems {
+    list: Vec<Problem>,
+    more: usize,
+}
+
+impl Problems {
+    fn push(&mut self, problem: Problem) {
+        if self.list.len() < MAX_LOAD_PROBLEMS {
+            self.list.push(problem);
+        } else {
+            self.more += 1;
+        }
+    }
+    fn malformed(&mut self, node: Option<NodeRef>, message: String) {
+        self.push(Problem::error(ProblemKind::Malformed, node, message));
+    }
+    fn unknown_field(&mut self, message: String) {
+        self.push(Problem::error(ProblemKind::UnknownField, None, message));
+    }
+    fn finish(mut self) -> Vec<Problem> {
+        if self.more > 0 {
+            let message = format!("…and {} more problems", self.more);
+            self.list.push(Problem::error(ProblemKind::Malformed, None, message));
+        }
+        self.list
+    }
+}
+
+impl Document {
+    /// Reads a document, migrating older versions.
+    pub fn from_json(text: &str) -> Result<Document, LoadError> {
+        if text.len() > MAX_DOCUMENT_BYTES {
+            return Err(LoadError::TooLarge { bytes: text.len() });
+        }
+        let value: Value = serde_json::from_str(text).map_err(|e| LoadError::Syntax(e.to_string()))?;
+        let value = migrate::to_current(value)?;
+        read_document(value)
+    }
+
+    /// Writes the document as pretty, diff-friendly JSON (one field per line,
+    /// nodes and wires in document order).
+    #[allow(clippy::expect_used, reason = "a JSON value with string keys always serialises")]
+    pub fn to_json(&self) -> String {
+        let pretty = serde_json::to_string_pretty(&self.to_value()).expect("documents always serialise");
+        let mut text = compact_scalar_arrays(&pretty);
+        text.push('\n');
+        text
+    }
+
+    /// The document as a JSON value.
+    #[allow(clippy::expect_used, reason = "the document's parts are plain data with string keys")]
+    pub fn to_value(&self) -> Value {
+        let mut doc = Map::new();
+        doc.insert("format".into(), FORMAT_NAME.into());
+        doc.insert("version".into(), FORMAT_VERSION.into());
+        doc.insert("name".into(), self.name.clone().into());
+        doc.insert("settings".into(), serde_json::to_value(&self.settings).expect("settings serialise"));
+        write_graph(&self.graph, &mut doc);
+        if !self.subgraphs.is_empty() {
+            let subgraphs = self.subgraphs.iter().map(|s| {
+                let mut sub = Map::new();
+                sub.insert("id".into(), s.id.clone().into());
+                sub.insert("name".into(), s.name.clone().into());
+                sub.insert("params".into(), serde_json::to_value(&s.params).expect("params serialise"));
+                write_graph(&s.graph, &mut sub);
+                Value::Object(sub)
+            });
+            doc.insert("subgraphs".into(), Value::Array(subgraphs.collect()));
+        }
+        Value::Object(doc)
+    }
+}
+
+/// Puts arrays that hold only numbers and strings (positions, vectors,
+/// value lists) on one line: `[0, 1, 0]` reads better than five lines.
+fn compact_scalar_arrays(pretty: &str) -> String {
+    let bytes = pretty.as_bytes();
+    let mut out = String::with_capacity(pretty.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'"' => {
+                let end = string_end(bytes, i);
+                out.push_str(&pretty[i..end]);
+                i = end;
+            }
+            b'[' => {
+                // Find the matching bracket; give up on nesting.
+                let mut j = i + 1;
+                let mut scalar = true;
+                while j < bytes.len() && bytes[j] != b']' {
+                    match bytes[j] {
+                        b'"' => j = string_end(bytes, j),
+                        b'[' | b'{' => {
+                            scalar = false;
+                            break;
+                        }
+                        _ => j += 1,
+                    }
+                }
+                if scalar && j < bytes.len() {
+                    let items: Vec<&str> =
+                        pretty[i + 1..j].split(",\n").map(str::trim).filter(|s| !s.is_empty()).collect();
+                    out.push('[');
+                    out.push_str(&items.join(", "));
+                    out.push(']');
+                    i = j + 1;
+                } else {
+                    out.push('[');
+                    i += 1;
+                }
+            }
+            _ => {
+                let next = pretty[i..].find(['"', '[']).map_or(bytes.len(), |k| i + k);
+                out.push_str(&pretty[i..next]);
+                i = next;
+            }
+        }
+    }
+    out
+}
+
+/// The index just past the JSON string starting at `start` (a quote).
+fn string_end(bytes: &[u8], start: usize) -> usize {
+    let mut j = start + 1;
+    while j < bytes.len() {
+        match bytes[j] {
+            b'\\' => j += 2,
+            b'"' => return j + 1,
+            _ => j += 1,
+        }
+    }
+    bytes.len()
+}
+
+#[allow(clippy::expect_used, reason = "wires are two strings")]
+fn write_graph(graph: &Graph, into: &mut Map<String, Value>) {
+    into.insert("nodes".into(), Value::Array(graph.nodes.iter().map(node_to_value).collect()));
+    into.insert("wires".into(), serde_json::to_value(&graph.wires).expect("wires serialise"));
+}
+
+#[allow(clippy::expect_used, reason = "node bodies are plain data with string keys")]
+fn node_to_value(node: &Node) -> Value {
+    let mut map = Map::new();
+    map.insert("id".into(), node.id.clone().into());
+    map.insert("kind".into(), node.kind.name().into());
+    if let Some(name) = &node.name {
+        map.insert("name".into(), name.clone().into());
+    }
+    map.insert("position".into(), serde_json::json!(node.position));
+    let body = match &node.kind {
+        NodeKind::Detail(d) => serde_json::to_value(d),
+        NodeKind::Values(v) => serde_json::to_value(v),
+        NodeKind::Random(r) => serde_json::to_value(r),
+        NodeKind::Instance(i) => serde_json::to_value(i),
+        NodeKind::Root | NodeKind::Done | NodeKind::Input | NodeKind::Output => Ok(Value::Object(Map::new())),
+    }
+    .expect("node bodies serialise");
+    if let Value::Object(body) = body {
+        map.extend(body);
+    }
+    Value::Object(map)
+}
+
+/// Reads a current-version document value, collecting every problem.
+fn read_document(value: Value) -> Result<Document, LoadError> {
+    let Value::Object(mut doc) = value else {
+        return Err(LoadError::NotGreeble("the top level is not a JSON object".into()));
+    };
+    let mut problems = Problems::default();
+    doc.remove("format");
+    doc.remove("version");
+    let name = match doc.remove("name") {
+        None => String::new(),
+        Some(Value::String(s)) => s,
+        Some(other) => {
+            problems.malformed(None, format!("document name must be a string, not {other}"));
+            String::new()
+        }
+    };
+    let settings = match doc.remove("settings") {
+        None => Settings::default(),
+        Some(v) => serde_json::from_value(v).unwrap_or_else(|e| {
+            problems.malformed(None, format!("settings: {e}"));
+            Settings::default()
+        }),
+    };
+    let graph = read_graph(&mut doc, None, &mut problems);
+    let mut subgraphs = Vec::new();
+    match doc.remove("subgraphs") {
+        None => {}
+        Some(Value::Array(items)) => {
+            for (index, item) in items.into_iter().enumerate() {
+                if let Some(s) = read_subgraph(item, index, &mut problems) {
+                    subgraphs.push(s);
+                }
+            }
+        }
+        Some(_) => problems.malformed(None, "subgraphs must be a list".into()),
+    }
+    for key in doc.keys() {
+        problems.unknown_field(format!("unknown document field `{key}`"));
+    }
+    let problems = problems.finish();
+    if problems.is_empty() {
+        Ok(Document { name, settings, graph, subgraphs })
+    } else {
+        Err(LoadError::Invalid(problems))
+    }
+}
+
+fn read_subgraph(value: Value, index: usize, problems: &mut Problems) -> Option<Subgraph> {
+    let Value::Object(mut map) = value else {
+        problems.malformed(None, format!("subgraph {index} is not an object"));
+        return None;
+    };
+    let id = match map.remove("id") {
+        Some(Value::String(id)) if !id.is_empty() => id,
+        _ => {
+            problems.malformed(None, format!("subgraph {index} has no string `id`"));
+            return None;
+        }
+    };
+    let name = match map.remove("name") {
+        Some(Value::String(s)) => s,
+        _ => id.clone(),
+    };
+    let params = match map.remove("params") {
+        None => Vec::new(),
+        Some(v) => serde_json::from_value(v).unwrap_or_else(|e| {
+            problems.malformed(None, format!("subgraph `{id}` params: {e}"));
+            Vec::new()
+        }),
+    };
+    let graph = read_graph(&mut map, Some(&id), problems);
+    for key in map.keys() {
+        problems.unknown_field(format!("subgraph `{id}`: unknown field `{key}`"));
+    }
+    Some(Subgraph { id, name, params, graph })
+}
+
+fn read_graph(map: &mut Map<String, Value>, subgraph: Option<&str>, problems: &mut Problems) -> Graph {
+    let mut graph = Graph::default();
+    let place = subgraph.map_or(String::new(), |s| format!("subgraph `{s}`: "));
+    match map.remove("nodes") {
+        Some(Value::Array(items)) => {
+            for (index, item) in items.into_iter().enumerate() {
+                match read_node(item, index, subgraph) {
+                    Ok(node) => graph.nodes.push(node),
+                    Err(problem) => problems.push(problem),
+                }
+            }
+        }
+        None => problems.malformed(None, format!("{place}no `nodes` list")),
+        Some(_) => problems.malformed(None, format!("{place}`nodes` must be a list")),
+    }
+    match map.remove("wires") {
+        None => {}
+        Some(v) => match serde_json::from_value(v) {
+            Ok(wires) => graph.wires = wires,
+            Err(e) => problems.malformed(None, format!("{place}wires: {e}")),
+        },
+    }
+    graph
+}
+
+fn read_node(value: Value, index: usize, subgraph: Option<&str>) -> Result<Node, Problem> {
+    let at_index = || NodeRef::new(subgraph, &format!("#{index}"));
+    let Value::Object(mut map) = value else {
+        return Err(Problem::error(ProblemKind::Malformed, Some(at_index()), "a node must be an object".into()));
+    };
+    let id = match map.remove("id") {
+        Some(Value::String(id)) if !id.is_empty() => id,
+        _ => {
+            return Err(Problem::error(ProblemKind::Malformed, Some(at_index()), "the node has no string `id`".into()));
+        }
+    };
+    let here = NodeRef::new(subgraph, &id);
+    let fail = |message: String| Problem::error(ProblemKind::Malformed, Some(here.clone()), message);
+    let kind_name = match map.remove("kind") {
+        Some(Value::String(k)) => k,
+        _ => return Err(fail("the node has no string `kind`".into())),
+    };
+    let name = match map.remove("name") {
+        None | Some(Value::Null) => None,
+        Some(Value::String(s)) => Some(s),
+        Some(_) => return Err(fail("`name` must be a string".into())),
+    };
+    let position = match map.remove("position") {
+        None => [0.0, 0.0],
+        Some(v) => serde_json::from_value::<[f32; 2]>(v).map_err(|e| fail(format!("position: {e}")))?,
+    };
+    // A coordinate too large for an f32 reads as infinity, which could not be written back.
+    if !position.iter().all(|c| c.is_finite()) {
+        return Err(fail("position: the coordinates must be finite numbers within ±3.4e38".into()));
+    }
+    let body = Value::Object(map);
+    let parse = |body: Value| -> Result<NodeKind, serde_json::Error> {
+        Ok(match kind_name.as_str() {
+            "detail" => NodeKind::Detail(serde_json::from_value(body)?),
+            "values" => NodeKind::Values(serde_json::from_value(body)?),
+            "random" => NodeKind::Random(serde_json::from_value(body)?),
+            "instance" => NodeKind::Instance(serde_json::from_value(body)?),
+            "root" | "done" | "input" | "output" => {
+                if let Some(key) = body.as_object().and_then(|m| m.keys().next()) {
+                    return Err(serde::de::Error::custom(format!(
+                        "unknown field `{key}` (a {kind_name} node has none)"
+                    )));
+                }
+                match kind_name.as_str() {
+                    "root" => NodeKind::Root,
+                    "done" => NodeKind::Done,
+                    "input" => NodeKind::Input,
+                    _ => NodeKind::Output,
+                }
+            }
+            other => {
+                return Err(serde::de::Error::custom(format!(
+                    "unknown kind `{other}` (expected root, detail, values, random, done, instance, input or output)"
+                )));
+            }
+        })
+    };
+    let kind = parse(body).map_err(|e| fail(format!("{kind_name} node: {e}")))?;
+    Ok(Node { id, name, position, kind })
+}
