@@ -170,7 +170,7 @@ browserTest('share links open in a fresh browser; autosave survives a reload; a 
   await waitForStatus(page, /^129 instances/);
   await clickOn(page, 'node/rivets');
   await page.keyboard.press('Delete');
-  const edited = await waitForStatus(page, /instances/);
+  const edited = await waitForStatus(page, /instances.*deleted/);
   const count = /^(\d+) instances/.exec(edited)[1];
 
   await menu(page, 'File', 'Share');

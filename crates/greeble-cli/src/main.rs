@@ -97,6 +97,9 @@ enum ColorsArg {
     Depth,
 }
 
+/// `greeble check` stops evaluating after this long.
+const CHECK_DEADLINE_S: u64 = 10;
+
 /// A failure to report: one line, then exit 1.
 struct Failure(String);
 
@@ -153,7 +156,24 @@ fn check(path: &Path) -> Result<ExitCode, Failure> {
     // Compiling validates, and checks what only values show (an expression
     // giving a negative count); either way every problem comes back.
     let problems = match doc.compile() {
-        Ok(compiled) => compiled.warnings,
+        Ok(compiled) => {
+            let mut problems = compiled.warnings.clone();
+            // Evaluating shows what only evaluation sees (parts cut by the
+            // limits), within a deadline so that check always answers.
+            let deadline = Instant::now() + std::time::Duration::from_secs(CHECK_DEADLINE_S);
+            let mut instances = greeble::Instances::new();
+            let report = compiled
+                .program
+                .evaluate_into_interruptible(&compiled.options, &mut instances, &mut || Instant::now() > deadline);
+            problems.extend(compiled.evaluation_problems(&report));
+            if report.interrupted {
+                let message = format!(
+                    "the evaluation took longer than {CHECK_DEADLINE_S} s and was stopped; what comes later was not checked"
+                );
+                problems.push(greeble_graph::Problem::warning(greeble_graph::ProblemKind::Evaluation, None, message));
+            }
+            problems
+        }
         Err(problems) => problems,
     };
     for p in &problems {

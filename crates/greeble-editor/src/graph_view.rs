@@ -35,8 +35,10 @@ pub struct GraphView {
     add_menu: Option<(Pos2, String)>,
     /// A node to bring to the middle of the canvas next frame (a problem or a pick).
     pub frame_node: Option<String>,
-    /// Fit every node into the canvas next frame (Home).
+    /// Fit every node into the canvas next frame (Home, opening a document).
     pub frame_all: bool,
+    /// Pan to bring a node into view next frame (a node just added).
+    pub reveal: Option<String>,
     /// Graph space to screen, as snarl drew the last frame.
     to_global: egui::emath::TSTransform,
     /// Each node's rect on screen in the last frame (for clicks and boxes).
@@ -68,6 +70,7 @@ impl Default for GraphView {
             add_menu: None,
             frame_node: None,
             frame_all: false,
+            reveal: None,
             to_global: Default::default(),
             node_rects: Vec::new(),
             box_from: None,
@@ -234,23 +237,40 @@ impl GraphView {
         (!moves.is_empty()).then_some(Edit::MoveNodes(moves))
     }
 
-    /// Where to move the view this frame: (graph-space rect to show, the
-    /// canvas's screen rect, a fixed zoom or `None` to fit).
-    fn frame_target(&mut self, editor: &Editor, screen: egui::Rect) -> Option<(egui::Rect, egui::Rect, Option<f32>)> {
+    /// Where to move the view this frame, as the new graph-to-screen transform.
+    fn frame_target(&mut self, editor: &Editor, screen: egui::Rect) -> Option<egui::emath::TSTransform> {
+        use egui::emath::TSTransform;
         /// About the size of a node in graph space.
         const NODE: egui::Vec2 = egui::vec2(160.0, 80.0);
+        let fit = |target: egui::Rect, zoom: Option<f32>| {
+            let fit = (screen.width() / target.width()).min(screen.height() / target.height());
+            let scaling = zoom.unwrap_or(fit).clamp(0.2, 2.0);
+            TSTransform::new(screen.center().to_vec2() - scaling * target.center().to_vec2(), scaling)
+        };
+        let node_rect = |id: &str| {
+            editor.graph().node(id).map(|n| egui::Rect::from_min_size(Pos2::new(n.position[0], n.position[1]), NODE))
+        };
         if let Some(id) = self.frame_node.take() {
-            let node = editor.graph().node(&id)?;
-            let at = Pos2::new(node.position[0], node.position[1]) + NODE / 2.0;
-            return Some((egui::Rect::from_center_size(at, NODE), screen, Some(1.0)));
+            return Some(fit(node_rect(&id)?, Some(1.0)));
         }
         if std::mem::take(&mut self.frame_all) {
-            let mut bounds = egui::Rect::NOTHING;
-            for n in &editor.graph().nodes {
-                let at = Pos2::new(n.position[0], n.position[1]);
-                bounds = bounds.union(egui::Rect::from_min_size(at, NODE));
+            let bounds = editor
+                .graph()
+                .nodes
+                .iter()
+                .filter_map(|n| node_rect(&n.id))
+                .fold(egui::Rect::NOTHING, |a, b| a.union(b));
+            return bounds.is_positive().then(|| fit(bounds.expand(40.0), None));
+        }
+        if let Some(id) = self.reveal.take() {
+            // Pan (keeping the zoom) just enough to bring the node into view.
+            let on_screen = self.to_global * node_rect(&id)?;
+            let room = screen.shrink(16.0);
+            let dx = (room.left() - on_screen.left()).max(0.0) + (room.right() - on_screen.right()).min(0.0);
+            let dy = (room.top() - on_screen.top()).max(0.0) + (room.bottom() - on_screen.bottom()).min(0.0);
+            if dx != 0.0 || dy != 0.0 {
+                return Some(TSTransform::new(self.to_global.translation + egui::vec2(dx, dy), self.to_global.scaling));
             }
-            return bounds.is_positive().then_some((bounds.expand(40.0), screen, None));
         }
         None
     }
@@ -318,7 +338,10 @@ impl GraphView {
                 Choice::Subgraph(id) => editor.instance_node(&id, position),
             };
             if let Some(node) = node {
-                editor.apply_or_report(Edit::AddNode { node, from: parent.map(|p| p.id) });
+                let id = node.id.clone();
+                if editor.apply_or_report(Edit::AddNode { node, from: parent.map(|p| p.id) }) {
+                    self.reveal = Some(id);
+                }
             }
         } else if !close {
             self.add_menu = Some((pos, search));
@@ -337,7 +360,7 @@ struct Viewer<'e> {
     editor: &'e mut Editor,
     edits: Vec<Edit>,
     open_menu: Option<Pos2>,
-    frame: Option<(egui::Rect, egui::Rect, Option<f32>)>,
+    frame: Option<egui::emath::TSTransform>,
     to_global: egui::emath::TSTransform,
     /// Each node's rect on screen, in drawing order.
     rects: Vec<(String, egui::Rect)>,
@@ -368,13 +391,9 @@ const VALUE_FLOW: Color32 = Color32::from_rgb(230, 190, 90);
 
 impl SnarlViewer<String> for Viewer<'_> {
     fn current_transform(&mut self, to_global: &mut egui::emath::TSTransform, _snarl: &mut Snarl<String>) {
-        // `to_global` maps graph space to the screen: put the target's centre
-        // at the canvas's centre, at a zoom that fits it (or the fixed one).
-        if let Some((target, screen, zoom)) = self.frame.take() {
-            let fit = (screen.width() / target.width()).min(screen.height() / target.height());
-            let scaling = zoom.unwrap_or(fit).clamp(0.2, 2.0);
-            *to_global =
-                egui::emath::TSTransform::new(screen.center().to_vec2() - scaling * target.center().to_vec2(), scaling);
+        // `to_global` maps graph space to the screen.
+        if let Some(target) = self.frame.take() {
+            *to_global = target;
         }
         self.to_global = *to_global;
     }

@@ -8,8 +8,9 @@
 //! memoised on (node, bound values, instance context, nesting depth), so a
 //! node wired below several parents is compiled once and shared.
 //! Recursive subgraphs unfold to the document's `max_depth` levels of
-//! nesting (deeper instances are cut, with a warning naming the instance);
-//! the evaluator's depth and size limits then trim the tree.
+//! nesting; deeper instances become cuts that an evaluation reaching them
+//! reports ([`Compiled::evaluation_problems`] names the instance). The
+//! evaluator's depth and size limits then trim the tree.
 //!
 //! The walk uses an explicit stack (no recursion, so no graph is too deep
 //! for it) and is bounded: at most [`MAX_VISITS`] node visits,
@@ -58,6 +59,27 @@ impl Compiled {
     pub fn origin(&self, origin: u32) -> Option<&NodeRef> {
         self.origins.get(origin as usize)
     }
+
+    /// What an evaluation with `report` cut, as warnings naming the node
+    /// where the cut happened (nothing is cut silently).
+    pub fn evaluation_problems(&self, report: &greeble::EvalReport) -> Vec<Problem> {
+        let mut problems = Vec::new();
+        if let Some(origin) = report.cut_at {
+            let message = format!(
+                "subgraph instances nest {} deep here, the depth limit: deeper ones are cut (raise the depth limit to see more)",
+                self.options.max_depth.min(greeble::eval::MAX_DEPTH_LIMIT)
+            );
+            problems.push(Problem::warning(ProblemKind::NestingCut, self.origin(origin).cloned(), message));
+        }
+        if let Some(origin) = report.depth_limited_at {
+            let message = format!(
+                "placements {} levels deep, the depth limit, are cut below this node; raise the depth limit to see more",
+                self.options.max_depth.min(greeble::eval::MAX_DEPTH_LIMIT)
+            );
+            problems.push(Problem::warning(ProblemKind::DepthCut, self.origin(origin).cloned(), message));
+        }
+        problems
+    }
 }
 
 impl Document {
@@ -66,7 +88,7 @@ impl Document {
     /// compilation sees (an expression giving a negative count), each naming
     /// its node: nothing needs validating again.
     pub fn compile(&self) -> Result<Compiled, Vec<Problem>> {
-        let mut problems = self.validate();
+        let problems = self.validate();
         if problems.iter().any(Problem::is_error) {
             return Err(problems);
         }
@@ -87,7 +109,6 @@ impl Document {
             envs: Interner::default(),
             frames: Interner::default(),
             errors: Vec::new(),
-            warnings: Vec::new(),
             max_nesting: self.settings.max_depth.min(greeble::eval::MAX_DEPTH_LIMIT),
             visits: 0,
         };
@@ -97,8 +118,7 @@ impl Document {
             return Err(problems); // validation reports the missing root
         };
         let roots = compiler.run(Key { graph: 0, node: root, env: empty, frame: top, nesting: 0 });
-        let Compiler { errors, warnings, origins, builder, .. } = compiler;
-        problems.extend(warnings);
+        let Compiler { errors, origins, builder, .. } = compiler;
         if !errors.is_empty() {
             let mut all = errors;
             all.extend(problems);
@@ -235,7 +255,6 @@ struct Compiler<'d> {
     envs: Interner<Env>,
     frames: Interner<Frame>,
     errors: Vec<Problem>,
-    warnings: Vec<Problem>,
     max_nesting: u32,
     visits: usize,
 }
@@ -381,16 +400,12 @@ impl Compiler<'_> {
             }
             NodeKind::Instance(inst) => {
                 if key.nesting >= self.max_nesting {
+                    // Not built; an evaluation that reaches it says so (Compiled::evaluation_problems).
                     let here = self.node_ref(key.graph, key.node);
-                    if !self.warnings.iter().any(|w| w.node.as_ref() == Some(&here)) {
-                        let message = format!(
-                            "subgraph instances nest {} deep here, the depth limit: deeper ones are cut (raise the depth limit to see more)",
-                            self.max_nesting
-                        );
-                        self.warnings.push(Problem::warning(ProblemKind::NestingCut, Some(here), message));
-                    }
-                    self.memo.insert(key, Vec::new());
-                    results.push(Vec::new());
+                    let origin = self.origin(&here);
+                    let cut = vec![self.builder.cut(origin)];
+                    self.memo.insert(key, cut.clone());
+                    results.push(cut);
                     return Ok(());
                 }
                 let inner_env = self.instance_env(inst, key.env)?;

@@ -109,6 +109,8 @@ pub enum ProblemKind {
     TooDeep,
     /// Subgraph instances nest deeper than the depth limit; the deeper ones are cut (a warning).
     NestingCut,
+    /// Placements reach the depth limit; the deeper ones are cut (a warning).
+    DepthCut,
     /// The evaluation failed or was stopped (it took too long, or ran out of memory).
     Evaluation,
 }

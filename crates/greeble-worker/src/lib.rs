@@ -94,13 +94,7 @@ pub fn evaluate(
         problems.push(Problem::error(ProblemKind::Evaluation, None, message));
         return Outcome { problems, evaluated: None };
     }
-    if let Some(origin) = report.depth_limited_at {
-        let message = format!(
-            "placements below the depth limit ({} levels) are cut here and deeper; raise the depth limit to see more",
-            options.max_depth
-        );
-        problems.push(Problem::warning(ProblemKind::NestingCut, compiled.origin(origin).cloned(), message));
-    }
+    problems.extend(compiled.evaluation_problems(&report));
     let evaluation = Evaluation { instances, report };
     let eval_ms = now_ms() - start;
     Outcome { problems, evaluated: Some(Evaluated { evaluation, origins: compiled.origins, eval_ms }) }

@@ -62,6 +62,9 @@ pub struct EvalReport {
     /// The caller's interrupt stopped the evaluation (a deadline, a cancel);
     /// the instances made so far are the first placements in canonical order.
     pub interrupted: bool,
+    /// The `origin` of the first [`crate::Node::Cut`] placed: a part the
+    /// front end did not build was reached.
+    pub cut_at: Option<u32>,
 }
 
 /// Instances together with the report of the evaluation that made them.
@@ -206,7 +209,7 @@ impl Evaluator<'_> {
         for &id in nodes {
             match self.program.node(id) {
                 Node::Detail { .. } => self.place_detail(id, parent)?,
-                Node::Group { .. } | Node::Choice { .. } => self.expand(id, parent)?,
+                Node::Group { .. } | Node::Choice { .. } | Node::Cut { .. } => self.expand(id, parent)?,
             }
         }
         ControlFlow::Continue(())
@@ -232,6 +235,10 @@ impl Evaluator<'_> {
                         self.pending.extend(alternative.nodes.iter().rev());
                     }
                     self.tick()
+                }
+                Node::Cut { origin } => {
+                    self.report.cut_at.get_or_insert(*origin);
+                    ControlFlow::Continue(())
                 }
                 Node::Detail { .. } => self.place_detail(id, parent),
             };
@@ -402,6 +409,7 @@ fn exact_counts(program: &Program, max_depth: u32) -> Option<[f64; Shape::COUNT]
         };
         let result = match program.node(id) {
             Node::Choice { .. } => None,
+            Node::Cut { .. } => Some([0.0; Shape::COUNT]),
             Node::Group { children } => sum(children, depth, memo),
             Node::Detail { .. } if depth >= max_depth => Some([0.0; Shape::COUNT]),
             Node::Detail { step, children, .. } => {

@@ -46,6 +46,10 @@ pub enum Node {
     Group { children: Vec<NodeId> },
     /// Places one alternative, picked per parent placement by weight.
     Choice { alternatives: Vec<Alternative>, key: u64 },
+    /// What a front end did not build because a limit cut it (a subgraph
+    /// nested past the depth limit). It places nothing; placing it reports
+    /// that the cut mattered, naming `origin` ([`crate::EvalReport::cut_at`]).
+    Cut { origin: u32 },
 }
 
 impl Node {
@@ -53,6 +57,7 @@ impl Node {
         let (single, alternatives): (Option<&[NodeId]>, &[Alternative]) = match self {
             Node::Detail { children, .. } | Node::Group { children } => (Some(children), &[]),
             Node::Choice { alternatives, .. } => (None, alternatives),
+            Node::Cut { .. } => (None, &[]),
         };
         single.into_iter().chain(alternatives.iter().map(|a| a.nodes.as_slice()))
     }
@@ -133,6 +138,14 @@ impl ProgramBuilder {
         id
     }
 
+    /// Adds a cut: the place where a front end stopped building, reported
+    /// with `origin` when an evaluation reaches it.
+    pub fn cut(&mut self, origin: u32) -> NodeId {
+        let id = self.next_id();
+        self.nodes.push(Node::Cut { origin });
+        id
+    }
+
     /// Adds a choice without alternatives; `key` names its random stream.
     pub fn choice(&mut self, key: u64) -> NodeId {
         let id = self.next_id();
@@ -147,7 +160,7 @@ impl ProgramBuilder {
     pub fn set_children(&mut self, id: NodeId, new_children: Vec<NodeId>) {
         match &mut self.nodes[id.index()] {
             Node::Detail { children, .. } | Node::Group { children } => *children = new_children,
-            Node::Choice { .. } => panic!("set_children on a choice node; use set_alternatives"),
+            Node::Choice { .. } | Node::Cut { .. } => panic!("set_children on a choice or cut; use set_alternatives"),
         }
     }
 
@@ -250,7 +263,7 @@ fn check_node(id: NodeId, node: &Node) -> Result<(), ProgramError> {
                 return fail(origin, "spin jitter is not a finite number".into());
             }
         }
-        Node::Group { .. } => {}
+        Node::Group { .. } | Node::Cut { .. } => {}
         Node::Choice { alternatives, .. } => {
             if let Some(a) = alternatives.iter().find(|a| !(a.weight.is_finite() && a.weight >= 0.0)) {
                 return fail(None, format!("alternative weight {} is not a finite number >= 0", a.weight));
