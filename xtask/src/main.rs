@@ -9,6 +9,12 @@
 //! - `cargo xtask bench-wasm`: the evaluation benchmark compiled to
 //!   WebAssembly (wasm32-wasip1) and run under Node, beside the native run.
 
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    reason = "automation: a broken invariant fails the task with its message"
+)]
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
@@ -92,6 +98,25 @@ fn test() -> Result {
     ensure_target("wasm32-unknown-unknown")?;
     // The renderer's tests draw on Mesa's software Vulkan (lavapipe) and GL (llvmpipe).
     ensure_apt_packages(&["mesa-vulkan-drivers", "libvulkan1", "libegl1", "libgl1-mesa-dri"])?;
+    house_rules()?;
+    run(&cargo, &["fmt", "--all", "--check"])?;
+    run(&cargo, &["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
+    // The browser-only code of the editor and the worker.
+    run(
+        &cargo,
+        &[
+            "clippy",
+            "--target",
+            "wasm32-unknown-unknown",
+            "-p",
+            "greeble-editor",
+            "-p",
+            "greeble-worker",
+            "--",
+            "-D",
+            "warnings",
+        ],
+    )?;
     run(&cargo, &["test", "--workspace", "--all-targets"])?;
     run(&cargo, &["test", "--workspace", "--doc"])?;
     // The web editor runs the core and the document in the browser.
@@ -100,6 +125,36 @@ fn test() -> Result {
     browser_tests()?;
     eprintln!("xtask: all tests passed");
     Ok(())
+}
+
+/// Checks what no compiler checks: every Rust file starts with a module doc
+/// (`//!`) saying what it owns.
+fn house_rules() -> Result {
+    fn visit(dir: &Path, missing: &mut Vec<String>) {
+        let Ok(entries) = std::fs::read_dir(dir) else { return };
+        for entry in entries.flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                if path.file_name().is_some_and(|n| n != "target" && n != "node_modules") {
+                    visit(&path, missing);
+                }
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                let text = std::fs::read_to_string(&path).unwrap_or_default();
+                if !text.starts_with("//!") {
+                    missing.push(path.display().to_string());
+                }
+            }
+        }
+    }
+    let mut missing = Vec::new();
+    for dir in ["crates", "xtask", "fuzz"] {
+        visit(&root().join(dir), &mut missing);
+    }
+    if missing.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("these files lack a module doc (`//!` saying what the file owns): {}", missing.join(", ")))
+    }
 }
 
 /// The tests in `tests/js`: glTF validation and read-back by independent

@@ -13,7 +13,11 @@ use greeble_graph::{Compiled, Document};
 use serde_json::json;
 
 #[derive(Parser)]
-#[command(name = "greeble", version, about = "Procedural incidental detail: check, measure and list Greeble documents")]
+#[command(
+    name = "greeble",
+    version,
+    about = "Procedural incidental detail: check, measure, list, export, render and share Greeble documents"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -100,8 +104,30 @@ enum ColorsArg {
 /// `greeble check` stops evaluating after this long.
 const CHECK_DEADLINE_S: u64 = 10;
 
-/// A failure to report: one line, then exit 1.
-struct Failure(String);
+/// Why a command stops early.
+enum Failure {
+    /// Report one line, then exit 1.
+    Message(String),
+    /// Standard output was closed (`| head`): end quietly, as Unix tools do.
+    ClosedOutput,
+}
+
+impl From<std::io::Error> for Failure {
+    fn from(e: std::io::Error) -> Failure {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            Failure::ClosedOutput
+        } else {
+            Failure::Message(format!("cannot write the output: {e}"))
+        }
+    }
+}
+
+/// `println!` that returns a write error instead of panicking (a closed pipe ends the command quietly).
+macro_rules! say {
+    ($($arg:tt)*) => {
+        writeln!(std::io::stdout().lock(), $($arg)*)?
+    };
+}
 
 fn main() -> ExitCode {
     // A bug must still end in one line, not a backtrace.
@@ -121,16 +147,18 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(code) => code,
-        Err(Failure(message)) => {
+        Err(Failure::Message(message)) => {
             eprintln!("greeble: {message}");
             ExitCode::FAILURE
         }
+        Err(Failure::ClosedOutput) => ExitCode::SUCCESS,
     }
 }
 
 fn load(path: &Path) -> Result<Document, Failure> {
-    let text = std::fs::read_to_string(path).map_err(|e| Failure(format!("cannot read {}: {e}", path.display())))?;
-    Document::from_json(&text).map_err(|e| Failure(format!("{}: {e}", path.display())))
+    let text =
+        std::fs::read_to_string(path).map_err(|e| Failure::Message(format!("cannot read {}: {e}", path.display())))?;
+    Document::from_json(&text).map_err(|e| Failure::Message(format!("{}: {e}", path.display())))
 }
 
 fn compile(path: &Path) -> Result<Compiled, Failure> {
@@ -140,14 +168,14 @@ fn compile(path: &Path) -> Result<Compiled, Failure> {
 fn compile_document(path: &Path, doc: &Document) -> Result<Compiled, Failure> {
     doc.compile().map_err(|problems| {
         let list: Vec<String> = problems.iter().map(ToString::to_string).collect();
-        Failure(format!("{}: invalid document: {}", path.display(), list.join("; ")))
+        Failure::Message(format!("{}: invalid document: {}", path.display(), list.join("; ")))
     })
 }
 
 fn link(path: &Path, base: &str) -> Result<ExitCode, Failure> {
     let fragment =
-        greeble_graph::share::encode(&load(path)?).map_err(|e| Failure(format!("{}: {e}", path.display())))?;
-    println!("{}#{fragment}", base.split('#').next().unwrap_or(base));
+        greeble_graph::share::encode(&load(path)?).map_err(|e| Failure::Message(format!("{}: {e}", path.display())))?;
+    say!("{}#{fragment}", base.split('#').next().unwrap_or(base));
     Ok(ExitCode::SUCCESS)
 }
 
@@ -177,14 +205,14 @@ fn check(path: &Path) -> Result<ExitCode, Failure> {
         Err(problems) => problems,
     };
     for p in &problems {
-        println!("{}: {p}", path.display());
+        say!("{}: {p}", path.display());
     }
     let errors = problems.iter().filter(|p| p.is_error()).count();
     if errors > 0 {
-        println!("{}: {errors} error(s)", path.display());
+        say!("{}: {errors} error(s)", path.display());
         Ok(ExitCode::FAILURE)
     } else {
-        println!("{}: ok ({} warning(s))", path.display(), problems.len());
+        say!("{}: ok ({} warning(s))", path.display(), problems.len());
         Ok(ExitCode::SUCCESS)
     }
 }
@@ -217,30 +245,30 @@ fn stats(path: &Path, as_json: bool) -> Result<ExitCode, Failure> {
             "compile_ms": compile_ms,
             "eval_ms": eval_ms,
         });
-        println!("{report}");
+        say!("{report}");
         return Ok(ExitCode::SUCCESS);
     }
-    println!("instances: {}", instances.len());
+    say!("instances: {}", instances.len());
     for shape in Shape::ALL {
-        println!("  {:<9} {}", shape.name(), instances.batch(shape).len());
+        say!("  {:<9} {}", shape.name(), instances.batch(shape).len());
     }
-    println!("by depth:  {by_depth:?}");
+    say!("by depth:  {by_depth:?}");
     match bounds {
-        Some(b) => println!("bounds:    min {:?} max {:?}", b.min.to_array(), b.max.to_array()),
-        None => println!("bounds:    (empty)"),
+        Some(b) => say!("bounds:    min {:?} max {:?}", b.min.to_array(), b.max.to_array()),
+        None => say!("bounds:    (empty)"),
     }
     if out.report.truncated {
-        println!("truncated: yes, the budget of {} instances was reached", compiled.options.budget);
+        say!("truncated: yes, the budget of {} instances was reached", compiled.options.budget);
     } else {
-        println!("truncated: no");
+        say!("truncated: no");
     }
     if out.report.depth_limited {
-        println!("depth:     limited to {} levels", compiled.options.max_depth);
+        say!("depth:     limited to {} levels", compiled.options.max_depth);
     }
     if out.report.culled_by_size > 0 {
-        println!("size:      {} placements below {} dropped", out.report.culled_by_size, compiled.options.min_size);
+        say!("size:      {} placements below {} dropped", out.report.culled_by_size, compiled.options.min_size);
     }
-    println!("time:      compile {compile_ms:.2} ms, evaluate {eval_ms:.2} ms");
+    say!("time:      compile {compile_ms:.2} ms, evaluate {eval_ms:.2} ms");
     Ok(ExitCode::SUCCESS)
 }
 
@@ -248,7 +276,7 @@ fn stats(path: &Path, as_json: bool) -> Result<ExitCode, Failure> {
 /// f64 widening `0.20000000298023224`); parsing them as f32 gives the same bits.
 fn floats(values: &[f32]) -> serde_json::Value {
     let numbers = values.iter().map(|v| {
-        let shortest: f64 = v.to_string().parse().expect("a float's display parses");
+        let shortest: f64 = v.to_string().parse().unwrap_or(f64::from(*v));
         serde_json::Number::from_f64(shortest).map_or(serde_json::Value::Null, serde_json::Value::Number)
     });
     serde_json::Value::Array(numbers.collect())
@@ -285,9 +313,8 @@ fn placements(path: &Path, as_json: bool) -> Result<ExitCode, Failure> {
     };
     match write(&mut w) {
         Ok(()) => Ok(ExitCode::SUCCESS),
-        // A closed pipe (`| head`) is not an error worth a message.
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(ExitCode::SUCCESS),
-        Err(e) => Err(Failure(format!("cannot write the placements: {e}"))),
+        // A closed pipe (`| head`) ends quietly.
+        Err(e) => Err(e.into()),
     }
 }
 
@@ -305,7 +332,7 @@ fn export(
             Some("gltf") => Format::Gltf,
             Some("py") => Format::Maya,
             _ => {
-                return Err(Failure(format!(
+                return Err(Failure::Message(format!(
                     "cannot tell the format of {} from its extension; use --format glb|gltf|maya",
                     output.display()
                 )));
@@ -347,7 +374,10 @@ fn export(
                 atomic_write(output, |json| {
                     greeble_gltf::gltf::write_gltf(&scene, &options, json, &mut *bin, &bin_uri).map(|s| s.placements)
                 })
-                .map_err(|Failure(m)| std::io::Error::other(m))
+                .map_err(|f| match f {
+                    Failure::Message(m) => std::io::Error::other(m),
+                    Failure::ClosedOutput => std::io::Error::from(std::io::ErrorKind::BrokenPipe),
+                })
             })
         }
     }?;
@@ -364,7 +394,8 @@ fn export(
 /// so that a failure never leaves a half-written file at `path`.
 fn atomic_write<T>(path: &Path, write: impl FnOnce(&mut std::fs::File) -> std::io::Result<T>) -> Result<T, Failure> {
     let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let file_name = path.file_name().ok_or_else(|| Failure(format!("{} is not a file path", path.display())))?;
+    let file_name =
+        path.file_name().ok_or_else(|| Failure::Message(format!("{} is not a file path", path.display())))?;
     let temp = dir.join(format!(".{}.greeble-{}.tmp", file_name.to_string_lossy(), std::process::id()));
     let result = std::fs::File::create(&temp)
         .and_then(|mut file| {
@@ -375,7 +406,7 @@ fn atomic_write<T>(path: &Path, write: impl FnOnce(&mut std::fs::File) -> std::i
         .and_then(|value| std::fs::rename(&temp, path).map(|()| value));
     result.map_err(|e| {
         let _ = std::fs::remove_file(&temp);
-        Failure(format!("cannot write {}: {e}", path.display()))
+        Failure::Message(format!("cannot write {}: {e}", path.display()))
     })
 }
 
@@ -400,8 +431,8 @@ fn render(
     use greeble_render::{ColorScheme, Offscreen, OrbitCamera, ViewStyle};
     let compiled = compile(path)?;
     let (out, _) = evaluate(&compiled);
-    let mut offscreen = Offscreen::new().map_err(|e| Failure(e.to_string()))?;
-    offscreen.update(&out.instances).map_err(|e| Failure(e.to_string()))?;
+    let mut offscreen = Offscreen::new().map_err(|e| Failure::Message(e.to_string()))?;
+    offscreen.update(&out.instances).map_err(|e| Failure::Message(e.to_string()))?;
     let bounds =
         out.instances.bounds().unwrap_or(greeble::Aabb { min: glam::Vec3::splat(-1.0), max: glam::Vec3::splat(1.0) });
     let aspect = size[0] as f32 / size[1].max(1) as f32;
@@ -422,7 +453,7 @@ fn render(
         },
         ..ViewStyle::default()
     };
-    let pixels = offscreen.render(&view, size[0], size[1], &style).map_err(|e| Failure(e.to_string()))?;
+    let pixels = offscreen.render(&view, size[0], size[1], &style).map_err(|e| Failure::Message(e.to_string()))?;
     atomic_write(output, |file| {
         let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), size[0], size[1]);
         encoder.set_color(png::ColorType::Rgba);

@@ -1,5 +1,7 @@
 //! The `greeble` command as a pipeline would run it.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -253,4 +255,22 @@ fn link_prints_a_share_link_that_holds_the_document() {
     let missing = greeble(&["link", "no-such-file.json"]);
     assert!(!missing.status.success());
     assert!(stderr(&missing).contains("no-such-file.json"));
+}
+
+#[test]
+fn a_closed_output_ends_the_command_quietly() {
+    // As `greeble placements FILE --json | head` does: the reader stops reading.
+    for args in [vec!["placements", "--json"], vec!["check"], vec!["stats"]] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_greeble"))
+            .args(&args)
+            .arg(example("greebled-tower.json"))
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        assert!(out.status.success(), "{args:?}: {}", stderr(&out));
+        assert_eq!(stderr(&out), "", "{args:?}: no message for a closed pipe");
+    }
 }

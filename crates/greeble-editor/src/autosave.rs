@@ -109,7 +109,8 @@ impl Autosave {
                 return Ok(false);
             }
         }
-        let slot = serde_json::to_string(&Slot { saved_at_ms: now_ms, document: document() }).expect("slots serialise");
+        let slot = serde_json::to_string(&Slot { saved_at_ms: now_ms, document: document() })
+            .map_err(|e| format!("autosave failed ({e}); save the document to keep it"))?;
         self.pending_since = None;
         // Storage full: drop other tabs' older slots and try once more.
         let written = store.set(&self.key(), &slot).or_else(|_| {

@@ -12,5 +12,6 @@ pub const EXAMPLES: [(&str, &str); 5] = [
 
 /// The example the app opens on.
 pub fn startup() -> greeble_graph::Document {
-    greeble_graph::Document::from_json(EXAMPLES[0].1).expect("the built-in examples are valid (tested)")
+    // The built-in examples are valid (a test says so); an empty document is the fallback.
+    greeble_graph::Document::from_json(EXAMPLES[0].1).unwrap_or_else(|_| greeble_graph::Document::new("Untitled"))
 }

@@ -217,7 +217,7 @@ impl GraphView {
         }
         let delta = delta?;
         let dragged = self.pressed_node.clone().filter(|n| moved.iter().any(|(_, m)| m == n));
-        let Some(dragged) = dragged.or_else(|| moved.first().map(|(_, m)| m.clone())) else { return None };
+        let dragged = dragged.or_else(|| moved.first().map(|(_, m)| m.clone()))?;
         let group: Vec<String> =
             if editor.selection().contains(&dragged) { editor.selection().nodes().to_vec() } else { vec![dragged] };
         // Put every node where the document (plus this move) has it.

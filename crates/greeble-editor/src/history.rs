@@ -128,8 +128,7 @@ impl History {
     pub fn record(&mut self, before: &Document, after: &Document, label: &str, merge: Option<String>) {
         self.undone.clear();
         let continues = !self.sealed && merge.is_some() && self.done.last().is_some_and(|s| s.merge == merge);
-        if continues {
-            let last = self.done.pop().expect("checked");
+        if let Some(last) = self.done.pop_if(|_| continues) {
             self.items -= last.change.items();
             let mut start = before.clone();
             last.change.apply(&mut start, false);

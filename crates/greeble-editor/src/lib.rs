@@ -36,11 +36,16 @@ pub fn start() {
     console_error_panic_hook::set_once();
     let _ = eframe::WebLogger::init(log::LevelFilter::Info);
     wasm_bindgen_futures::spawn_local(async {
-        let document = web_sys::window().and_then(|w| w.document()).expect("a document");
-        let canvas = document
-            .get_element_by_id("greeble-canvas")
-            .and_then(|c| c.dyn_into::<web_sys::HtmlCanvasElement>().ok())
-            .expect("the page has #greeble-canvas");
+        let Some(document) = web_sys::window().and_then(|w| w.document()) else {
+            log::error!("Greeble runs in a page with a document");
+            return;
+        };
+        let canvas =
+            document.get_element_by_id("greeble-canvas").and_then(|c| c.dyn_into::<web_sys::HtmlCanvasElement>().ok());
+        let Some(canvas) = canvas else {
+            log::error!("the page has no canvas #greeble-canvas to draw on");
+            return;
+        };
         let options = eframe::WebOptions { depth_buffer: 24, ..Default::default() };
         let result =
             eframe::WebRunner::new().start(canvas, options, Box::new(|cc| Ok(Box::new(app::App::new(cc))))).await;

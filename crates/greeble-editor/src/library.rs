@@ -109,10 +109,11 @@ pub fn show(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui:
                 });
             }
             if ui.small_button("+ parameter").clicked() {
-                let name = (1..)
+                // Of n + 1 names, at least one is not among n parameters.
+                let name = (1..=sub.params.len() + 1)
                     .map(|i| format!("p{i}"))
                     .find(|n| sub.params.iter().all(|p| &p.name != n))
-                    .expect("a free name");
+                    .unwrap_or_default();
                 editor.apply_or_report(Edit::AddParam { subgraph: id.clone(), name, default: 0.0 });
             }
         });

@@ -1,6 +1,8 @@
 //! The editor's logic, natively: edits change the one document, invalid
 //! ones are refused with a reason, bad files leave the document alone.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use greeble_editor::editor::Editor;
 use greeble_editor::examples::EXAMPLES;
 use greeble_editor::templates::Template;

@@ -2,6 +2,8 @@
 //! keys, clicks and typing into widgets found by their labels, and the
 //! document checked afterwards.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use eframe::egui;
 use eframe::egui::accesskit::Role;
 use egui_kittest::Harness;

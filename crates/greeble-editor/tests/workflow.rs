@@ -2,6 +2,8 @@
 //! memory stays bounded), grouping, subgraphs edited in place, the library's
 //! parameters, and pasting.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use greeble_editor::editor::Editor;
 use greeble_editor::examples::EXAMPLES;
 use greeble_editor::history::{MAX_ITEMS, MAX_STEPS};

@@ -7,6 +7,8 @@
 //! Formats: `glb` (instanced), `glb-nodes`, `maya`, or `none` (evaluate only,
 //! the memory baseline).
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "an example: a failure is a bug to see, with its message")]
+
 use std::time::Instant;
 
 use greeble::{EvalOptions, paper};

@@ -8,7 +8,7 @@
 //! U and Vt, so a sheared placement becomes a TRS `(t, U, sigma)` applied to
 //! the mesh turned by `Vt` — exact, and expressible in glTF.
 
-use glam::{DMat3, DVec3, Mat3, Mat4, Quat, Vec3};
+use glam::{DMat3, DVec3, Mat4, Quat, Vec3};
 
 /// Columns count as orthogonal when |ci . cj| <= this * |ci| |cj|.
 const ORTHOGONAL: f64 = 1e-5;
@@ -54,7 +54,7 @@ pub fn decompose(m: &Mat4) -> Decomposed {
     let (u, sigma, v) = svd(a);
     Decomposed::Sheared {
         translation,
-        rotation: Quat::from_mat3(&Mat3::from(u.as_mat3())).normalize(),
+        rotation: Quat::from_mat3(&u.as_mat3()).normalize(),
         scale: sigma.as_vec3(),
         pre_rotation: Quat::from_mat3(&v.transpose().as_mat3()).normalize(),
     }
@@ -146,15 +146,15 @@ fn symmetric_eigen(m: DMat3) -> (DVec3, DMat3) {
             let c = 1.0 / (t * t + 1.0).sqrt();
             let s = t * c;
             // a <- J^T a J, v <- v J (column-major: a[col][row], symmetric anyway).
-            for k in 0..3 {
-                let (akp, akq) = (a[k][p], a[k][q]);
-                a[k][p] = c * akp - s * akq;
-                a[k][q] = s * akp + c * akq;
+            for column in &mut a {
+                let (akp, akq) = (column[p], column[q]);
+                column[p] = c * akp - s * akq;
+                column[q] = s * akp + c * akq;
             }
+            let (column_p, column_q) = (a[p], a[q]);
             for k in 0..3 {
-                let (apk, aqk) = (a[p][k], a[q][k]);
-                a[p][k] = c * apk - s * aqk;
-                a[q][k] = s * apk + c * aqk;
+                a[p][k] = c * column_p[k] - s * column_q[k];
+                a[q][k] = s * column_p[k] + c * column_q[k];
             }
             for row in &mut v {
                 let (vp, vq) = (row[p], row[q]);

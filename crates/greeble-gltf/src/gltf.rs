@@ -79,7 +79,7 @@ pub struct Summary {
 pub const INSTANCING: &str = "EXT_mesh_gpu_instancing";
 
 /// Writes a binary glTF (GLB).
-pub fn write_glb(scene: &Scene, options: &Options, mut out: impl Write) -> io::Result<Summary> {
+pub fn write_glb(scene: &Scene<'_>, options: &Options, mut out: impl Write) -> io::Result<Summary> {
     let plan = Plan::new(scene, options);
     let root = plan.root(None);
     let json_len = {
@@ -111,7 +111,7 @@ pub fn write_glb(scene: &Scene, options: &Options, mut out: impl Write) -> io::R
 
 /// Writes a `.gltf` JSON file whose buffer is the file `bin_uri` (written to `bin`).
 pub fn write_gltf(
-    scene: &Scene,
+    scene: &Scene<'_>,
     options: &Options,
     mut json_out: impl Write,
     mut bin: impl Write,
@@ -303,7 +303,8 @@ impl<'a> Plan<'a> {
 
     fn plan_instanced(&mut self) {
         // (shape, origin, depth?, turn) -> group index
-        let mut index: HashMap<(Shape, u32, Option<u32>, Option<[i32; 4]>), usize> = HashMap::new();
+        type GroupKey = (Shape, u32, Option<u32>, Option<[i32; 4]>);
+        let mut index: HashMap<GroupKey, usize> = HashMap::new();
         let mut turned_per_group: HashMap<(Shape, u32, Option<u32>), usize> = HashMap::new();
         let mut fallbacks: Vec<(u32, Shape, u32)> = Vec::new();
         for shape in Shape::ALL {
@@ -601,11 +602,15 @@ impl<'a> Plan<'a> {
             let trs = |i: &u32| -> (Vec3, Quat, Vec3) {
                 let m = &batch.transforms()[*i as usize];
                 match group.pre_rotation {
+                    // Planning put only exact TRS placements in a group without a turn, and
+                    // only exact ones on a turned mesh; the fall-back keeps the translation.
                     None => match decompose(m) {
                         Decomposed::Trs { translation, rotation, scale } => (translation, rotation, scale),
-                        Decomposed::Sheared { .. } => unreachable!("planned as TRS"),
+                        Decomposed::Sheared { translation, .. } => (translation, Quat::IDENTITY, Vec3::ONE),
                     },
-                    Some(q) => trs_on_turned_mesh(m, q).expect("planned as exact"),
+                    Some(q) => {
+                        trs_on_turned_mesh(m, q).unwrap_or_else(|| (m.w_axis.truncate(), Quat::IDENTITY, Vec3::ONE))
+                    }
                 }
             };
             for i in &group.members {
@@ -622,6 +627,7 @@ impl<'a> Plan<'a> {
     }
 }
 
+#[allow(clippy::too_many_arguments, reason = "an accessor has this many parts; a struct would only rename them")]
 fn add_accessor(
     root: &mut json::Root,
     byte_offset: u64,
@@ -772,7 +778,8 @@ impl<W: Write> NodeWriter<'_, '_, W> {
                         && plan.geometries[g].pre_rotation.is_none()
                         && plan.materials[m] == plan.material_key(shape, info.depth)
                 })
-                .expect("planned") as u32;
+                .ok_or_else(|| std::io::Error::other("no mesh planned for a placement (an exporter bug)"))?
+                as u32;
             let mut node = named_node(format!("{origin} #{sequence}"));
             node.extras = extras(
                 json!({ "greeble_node": origin, "shape": shape.name(), "depth": info.depth, "index": sequence }),
@@ -816,5 +823,6 @@ fn set_trs(node: &mut json::Node, translation: Vec3, rotation: Quat, scale: Vec3
 }
 
 fn extras(value: Value) -> json::Extras {
-    Some(serde_json::value::to_raw_value(&value).expect("JSON values serialise"))
+    // A JSON value always writes as JSON; a failure would only lose the extras.
+    serde_json::value::to_raw_value(&value).ok()
 }

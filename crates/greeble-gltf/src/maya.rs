@@ -18,7 +18,7 @@ use greeble::Shape;
 use crate::Scene;
 
 /// Writes the script; returns how many placements it builds.
-pub fn write_script(scene: &Scene, out: impl Write) -> io::Result<usize> {
+pub fn write_script(scene: &Scene<'_>, out: impl Write) -> io::Result<usize> {
     let mut w = io::BufWriter::with_capacity(1 << 16, out);
     let instances = scene.instances;
     let depths = instances.count_by_depth();

@@ -2,6 +2,8 @@
 //! the core put it (sheared ones included), names and extras trace back to
 //! graph nodes, and the Maya script carries the core's matrices.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use glam::{Mat4, Quat, Vec3};
 use greeble::{Mesh, Shape, Tessellation};
 use greeble_gltf::Scene;

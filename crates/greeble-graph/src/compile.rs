@@ -92,7 +92,7 @@ impl Document {
         if problems.iter().any(Problem::is_error) {
             return Err(problems);
         }
-        let graphs: Vec<(Option<&str>, GraphIndex)> = std::iter::once((None, &self.graph))
+        let graphs: Vec<(Option<&str>, GraphIndex<'_>)> = std::iter::once((None, &self.graph))
             .chain(self.subgraphs.iter().map(|s| (Some(s.id.as_str()), &s.graph)))
             .map(|(name, graph)| (name, GraphIndex::new(graph)))
             .collect();

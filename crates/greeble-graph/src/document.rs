@@ -157,6 +157,7 @@ impl Node {
 
 /// What a node does.
 #[derive(Clone, Debug, PartialEq)]
+#[allow(clippy::large_enum_variant, reason = "details are most nodes; boxing them would add an allocation to each")]
 pub enum NodeKind {
     /// The implicit root (world frame, size 1): what it is wired to stands on the world.
     Root,

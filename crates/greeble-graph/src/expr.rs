@@ -85,8 +85,13 @@ impl fmt::Display for SyntaxReason {
     }
 }
 
+/// A function of one number.
+type Function = fn(f64) -> f64;
+/// A function of two numbers.
+type PairFunction = fn(f64, f64) -> f64;
+
 /// One-argument functions, by name.
-const FUNCTIONS: [(&str, fn(f64) -> f64); 26] = [
+const FUNCTIONS: [(&str, Function); 26] = [
     ("abs", f64::abs),
     ("signum", f64::signum),
     ("sin", f64::sin),
@@ -116,7 +121,7 @@ const FUNCTIONS: [(&str, fn(f64) -> f64); 26] = [
 ];
 
 /// Two-argument functions, written `name(a, b)`.
-const PAIR_FUNCTIONS: [(&str, fn(f64, f64) -> f64); 3] = [("min", f64::min), ("max", f64::max), ("atan2", f64::atan2)];
+const PAIR_FUNCTIONS: [(&str, PairFunction); 3] = [("min", f64::min), ("max", f64::max), ("atan2", f64::atan2)];
 
 /// Named constants.
 const CONSTANTS: [(&str, f64); 6] = [

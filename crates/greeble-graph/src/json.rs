@@ -322,6 +322,7 @@ fn read_graph(map: &mut Map<String, Value>, subgraph: Option<&str>, problems: &m
     graph
 }
 
+#[allow(clippy::result_large_err, reason = "a problem is the error, read once per malformed node")]
 fn read_node(value: Value, index: usize, subgraph: Option<&str>) -> Result<Node, Problem> {
     let at_index = || NodeRef::new(subgraph, &format!("#{index}"));
     let Value::Object(mut map) = value else {

@@ -234,7 +234,7 @@ pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) ->
         position,
         kind: NodeKind::Instance(InstanceNode { subgraph: subgraph_id.clone(), params: instance_params }),
     };
-    let first_index = graph.nodes.iter().position(|n| is_in(&n.id)).expect("checked: not empty");
+    let first_index = graph.nodes.iter().position(|n| is_in(&n.id)).unwrap_or(graph.nodes.len());
     next.graph.nodes.retain(|n| !is_in(&n.id));
     next.graph.nodes.insert(first_index.min(next.graph.nodes.len()), instance);
     let mut wires = Vec::new();
@@ -360,7 +360,8 @@ pub fn ungroup(doc: &Document, id: &str) -> Result<Document, RefactorError> {
     let entries: Vec<String> = sub.graph.children(&input.id).filter_map(|c| renamed.get(c).cloned()).collect();
 
     let mut next = doc.clone();
-    let index = graph.nodes.iter().position(|n| n.id == id).expect("found above");
+    let index =
+        graph.nodes.iter().position(|n| n.id == id).ok_or_else(|| RefactorError::NotAnInstance(id.to_owned()))?;
     next.graph.nodes.splice(index..index + 1, inlined);
     let mut wires = Vec::new();
     for w in &graph.wires {
@@ -583,7 +584,8 @@ pub fn copy_fragment(doc: &Document, graph: &Graph, ids: &[String]) -> Option<St
         map.insert("format".into(), FRAGMENT_FORMAT.into());
         map.remove("settings");
     }
-    Some(serde_json::to_string_pretty(&value).expect("fragments serialise"))
+    // A JSON value always writes as JSON.
+    serde_json::to_string_pretty(&value).ok()
 }
 
 /// Reads fragment JSON (from [`copy_fragment`]); the error says why the text is not one.

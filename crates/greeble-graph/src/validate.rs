@@ -339,11 +339,9 @@ impl GraphCheck<'_> {
     fn check_selection(&mut self, i: usize, selection: &SelectionParam) {
         let max = MAX_SELECTION_POINTS;
         match selection {
-            SelectionParam::CubeFaces { axes } => {
-                if Axes::parse(axes).is_none() {
-                    let message = format!("cube_faces axes `{axes}` must be distinct letters from `xyz`");
-                    self.error(i, ProblemKind::BadAxes, message);
-                }
+            SelectionParam::CubeFaces { axes } if Axes::parse(axes).is_none() => {
+                let message = format!("cube_faces axes `{axes}` must be distinct letters from `xyz`");
+                self.error(i, ProblemKind::BadAxes, message);
             }
             SelectionParam::CylinderLoop { n, h } => {
                 self.check_count(i, "n", n, max);

@@ -1,6 +1,8 @@
 //! What compiled documents place: shared continuations, values, random
 //! nodes, subgraphs, and the stability of randomness across edits.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use greeble::Shape;
 use greeble_graph::{Document, NodeKind, Num};
 use serde_json::{Value, json};

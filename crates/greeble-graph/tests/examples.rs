@@ -2,6 +2,8 @@
 //! and survives a save/load round trip; the paper's figures give exactly
 //! the placements of the DSL programs in `greeble::paper`.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use std::path::PathBuf;
 
 use greeble::{EvalOptions, Shape, paper};

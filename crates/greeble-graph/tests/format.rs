@@ -1,5 +1,7 @@
 //! The JSON format: versions, migration, refusals with clear messages.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use greeble_graph::{Document, FORMAT_VERSION, LoadError};
 use serde_json::json;
 

@@ -1,6 +1,8 @@
 //! Grouping, ungrouping, parameters, import and fragments keep what a
 //! document means: the placements before and after are compared exactly.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use greeble_graph::refactor::{self, Exposed};
 use greeble_graph::{Document, NodeKind, Num, RefactorError};
 

@@ -1,5 +1,7 @@
 //! Validation: every kind of problem is found, each naming its node.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use greeble_graph::{Document, LoadError, Problem, Severity};
 use serde_json::{Value, json};
 

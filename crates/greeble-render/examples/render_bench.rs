@@ -8,6 +8,8 @@
 //! drawing and reading back one frame (the read-back waits for the GPU, so
 //! it measures the whole frame).
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "an example: a failure is a bug to see, with its message")]
+
 use std::time::Instant;
 
 use greeble::prelude::*;

@@ -6,6 +6,8 @@
 //! `UPDATE_REFERENCES=1 cargo test -p greeble-render --test images` rewrites
 //! the references; look at them before committing.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use std::path::{Path, PathBuf};
 
 use greeble_graph::Document;

@@ -1,5 +1,7 @@
 //! The WGSL is parsed and validated by naga in a plain `cargo test`, without a GPU.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 #[test]
 fn the_shader_validates() {
     let module = naga::front::wgsl::parse_str(greeble_render::renderer::SHADER_SOURCE).expect("WGSL parses");

@@ -127,7 +127,8 @@ pub fn encode(outcome: &Outcome) -> Vec<u8> {
             counts: Shape::ALL.iter().map(|&s| e.evaluation.instances.batch(s).len()).collect(),
         }),
     };
-    let json = serde_json::to_vec(&header).expect("headers serialise");
+    // The header is plain data with string keys: it always writes as JSON.
+    let json = serde_json::to_vec(&header).unwrap_or_default();
     let payload: usize = outcome.evaluated.as_ref().map_or(0, |e| e.evaluation.instances.len() * (64 + 8 + 4));
     let mut bytes = Vec::with_capacity(4 + json.len() + payload);
     bytes.extend_from_slice(&(json.len() as u32).to_le_bytes());
@@ -152,7 +153,9 @@ pub fn decode(bytes: &[u8]) -> Result<Outcome, String> {
         Ok(slice)
     };
     let mut at = 0;
-    let len = u32::from_le_bytes(take(&mut at, 4)?.try_into().expect("four bytes")) as usize;
+    let mut four = [0u8; 4];
+    four.copy_from_slice(take(&mut at, 4)?);
+    let len = u32::from_le_bytes(four) as usize;
     let header: Header = serde_json::from_slice(take(&mut at, len)?)
         .map_err(|e| format!("the evaluation message's header is damaged: {e}"))?;
     let evaluated = match header.evaluated {
@@ -167,7 +170,8 @@ pub fn decode(bytes: &[u8]) -> Result<Outcome, String> {
                 let transforms: Vec<Mat4> = bytemuck::pod_collect_to_vec(take(&mut at, sizes)?);
                 let info: Vec<InstanceInfo> = bytemuck::pod_collect_to_vec(take(&mut at, count * 8)?);
                 let sequence: Vec<u32> = bytemuck::pod_collect_to_vec(take(&mut at, count * 4)?);
-                *batch = ShapeBatch::from_parts(transforms, info, sequence).expect("lengths from one count");
+                *batch = ShapeBatch::from_parts(transforms, info, sequence)
+                    .ok_or("the evaluation message's lists differ in length")?;
             }
             let evaluation = Evaluation { instances: Instances::from_batches(batches), report: h.report };
             Some(Evaluated { evaluation, origins: h.origins, eval_ms: h.eval_ms })

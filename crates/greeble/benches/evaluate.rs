@@ -2,6 +2,8 @@
 //! placements, against the memory floor of writing that many matrices.
 //! Results and the machine are recorded in `docs/performance.md`.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a benchmark: a failure is a bug to see, with its message")]
+
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use glam::Mat4;
 use greeble::{EvalOptions, Instances, paper};

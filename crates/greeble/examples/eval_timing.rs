@@ -3,6 +3,8 @@
 //! and as WebAssembly under Node (`cargo xtask bench-wasm`). The criterion
 //! benchmarks (`cargo bench`) are the native reference.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "an example: a failure is a bug to see, with its message")]
+
 use std::time::Instant;
 
 use greeble::{EvalOptions, Instances, paper};

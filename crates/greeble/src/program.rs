@@ -210,6 +210,7 @@ impl ProgramBuilder {
         Ok(Program { nodes: self.nodes, roots, acyclic })
     }
 
+    #[allow(clippy::expect_used, reason = "2^32 program nodes would need hundreds of GB; front ends cap far below")]
     fn next_id(&self) -> NodeId {
         NodeId(u32::try_from(self.nodes.len()).expect("more than 2^32 program nodes"))
     }

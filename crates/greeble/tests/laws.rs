@@ -1,5 +1,7 @@
 //! The monad and branch laws of the DSL, and property tests for counts.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use glam::Mat4;
 use greeble::prelude::*;
 use proptest::prelude::*;

@@ -1,5 +1,7 @@
 //! Recursion, depth and size limits, the instance budget, and bad input.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use glam::Vec3;
 use greeble::prelude::*;
 use greeble::{ProgramBuilder, eval::DEFAULT_BUDGET};

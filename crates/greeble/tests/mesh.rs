@@ -1,6 +1,8 @@
 //! The primitive meshes: inside their unit boxes, on their surfaces, unit
 //! normals, outward counter-clockwise triangles, closed surfaces.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use glam::Vec3;
 use greeble::{Mesh, Shape, Tessellation};
 use std::collections::HashMap;

@@ -1,5 +1,7 @@
 //! The placement formula on hand-checked cases, and the half-turn rule.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use glam::{Mat4, Quat, Vec3, vec3};
 use greeble::placement::rotation_between;
 use greeble::prelude::*;

@@ -1,6 +1,8 @@
 //! Every selection on every shape: point count, locations and normals, as
 //! `docs/semantics.md` defines them.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use glam::{Vec3, vec3};
 use greeble::random::stream;
 use greeble::{Axes, Axis, Face, Selection, Shape, SurfacePoint};

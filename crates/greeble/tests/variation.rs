@@ -1,6 +1,8 @@
 //! Seeded randomness: determinism, independence of unrelated subtrees, and
 //! the distributions of keep, jitter, choice and scatter.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use glam::{Mat4, Vec3};
 use greeble::prelude::*;
 
