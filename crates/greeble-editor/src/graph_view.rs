@@ -133,8 +133,16 @@ impl GraphView {
             let dragged = ui.input(|i| i.pointer.press_origin()).zip(pointer).is_some_and(|(a, b)| a.distance(b) > 4.0);
             if let (Some(from), Some(to)) = (self.box_from.take(), pointer) {
                 let area = egui::Rect::from_two_pos(from, to);
-                let boxed: Vec<String> =
-                    self.node_rects.iter().filter(|(_, r)| area.intersects(*r)).map(|(n, _)| n.clone()).collect();
+                let inside: std::collections::HashSet<&str> =
+                    self.node_rects.iter().filter(|(_, r)| area.intersects(*r)).map(|(n, _)| n.as_str()).collect();
+                // In document order (drawing order changes as nodes are brought to the top).
+                let boxed: Vec<String> = editor
+                    .graph()
+                    .nodes
+                    .iter()
+                    .filter(|n| inside.contains(n.id.as_str()))
+                    .map(|n| n.id.clone())
+                    .collect();
                 if modifiers.command {
                     editor.selection_mut().remove_all(&boxed);
                 } else {

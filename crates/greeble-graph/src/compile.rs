@@ -106,13 +106,13 @@ impl Document {
             origins: Vec::new(),
             origin_index: HashMap::new(),
             memo: HashMap::new(),
-            envs: Interner::default(),
+            envs: Envs::new(),
             frames: Interner::default(),
             errors: Vec::new(),
             max_nesting: self.settings.max_depth.min(greeble::eval::MAX_DEPTH_LIMIT),
             visits: 0,
         };
-        let empty = compiler.envs.intern(Env::default());
+        let empty = Envs::EMPTY;
         let top = compiler.frames.intern(Frame { graph: 0, instance: usize::MAX, env: empty, parent: 0, key: 0 });
         let Some(root) = graphs[0].1.entry else {
             return Err(problems); // validation reports the missing root
@@ -143,26 +143,81 @@ impl Document {
     }
 }
 
-/// Bound values, in binding order; a later binding shadows an earlier one.
-/// Values are kept as bits so that environments can be hashed.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
-struct Env(Vec<(String, u64)>);
+/// Bound values as persistent lists: each environment is its parent plus
+/// one binding, stored once and named by its index (0 is the empty one), so
+/// that memory grows by one entry per binding made, whatever the nesting.
+/// A later binding shadows an earlier one. Each keeps its random key, which
+/// folds the bindings' words in binding order (as `key_of_words` over them).
+struct Envs {
+    entries: Vec<EnvEntry>,
+    names: Vec<String>,
+    name_ids: HashMap<String, u32>,
+    index: HashMap<(u32, u32, u64), u32>,
+}
 
-impl Env {
-    fn get(&self, name: &str) -> Option<f64> {
-        self.0.iter().rev().find(|(n, _)| n == name).map(|(_, bits)| f64::from_bits(*bits))
+#[derive(Clone, Copy)]
+struct EnvEntry {
+    parent: u32,
+    name: u32,
+    bits: u64,
+    key: u64,
+    /// How many bindings the environment holds.
+    len: u32,
+}
+
+impl Envs {
+    /// The empty environment.
+    const EMPTY: u32 = 0;
+
+    fn new() -> Envs {
+        let empty = EnvEntry { parent: 0, name: u32::MAX, bits: 0, key: key_of_words(std::iter::empty()), len: 0 };
+        Envs { entries: vec![empty], names: Vec::new(), name_ids: HashMap::new(), index: HashMap::new() }
     }
-    fn with(&self, name: &str, value: f64) -> Env {
-        let mut env = self.clone();
-        env.0.push((name.to_owned(), value.to_bits()));
-        env
+
+    /// `env` with `name` bound to `value`.
+    fn with(&mut self, env: u32, name: &str, value: f64) -> u32 {
+        let name_id = match self.name_ids.get(name) {
+            Some(&id) => id,
+            None => {
+                let id = self.names.len() as u32;
+                self.names.push(name.to_owned());
+                self.name_ids.insert(name.to_owned(), id);
+                id
+            }
+        };
+        let bits = value.to_bits();
+        if let Some(&known) = self.index.get(&(env, name_id, bits)) {
+            return known;
+        }
+        let parent = self.entries[env as usize];
+        let words = name.bytes().map(u32::from).chain([bits as u32, (bits >> 32) as u32, u32::MAX]);
+        let key = words.fold(parent.key, |k, w| mix(k, w as u64));
+        let id = self.entries.len() as u32;
+        self.entries.push(EnvEntry { parent: env, name: name_id, bits, key, len: parent.len + 1 });
+        self.index.insert((env, name_id, bits), id);
+        id
     }
-    fn key(&self) -> u64 {
-        key_of_words(
-            self.0
-                .iter()
-                .flat_map(|(n, bits)| n.bytes().map(u32::from).chain([*bits as u32, (*bits >> 32) as u32, u32::MAX])),
-        )
+
+    /// The value bound to `name` in `env` (the latest binding).
+    fn get(&self, env: u32, name: &str) -> Option<f64> {
+        let name = *self.name_ids.get(name)?;
+        let mut at = env;
+        while at != Self::EMPTY {
+            let entry = &self.entries[at as usize];
+            if entry.name == name {
+                return Some(f64::from_bits(entry.bits));
+            }
+            at = entry.parent;
+        }
+        None
+    }
+
+    fn key(&self, env: u32) -> u64 {
+        self.entries[env as usize].key
+    }
+
+    fn len(&self, env: u32) -> u32 {
+        self.entries[env as usize].len
     }
 }
 
@@ -252,7 +307,7 @@ struct Compiler<'d> {
     origins: Vec<NodeRef>,
     origin_index: HashMap<NodeRef, u32>,
     memo: HashMap<Key, Vec<NodeId>>,
-    envs: Interner<Env>,
+    envs: Envs,
     frames: Interner<Frame>,
     errors: Vec<Problem>,
     max_nesting: u32,
@@ -356,11 +411,10 @@ impl Compiler<'_> {
                 push_all(tasks, Task::Detail { key, id, count: visits.len() }, visits);
             }
             NodeKind::Values(v) => {
-                let env = self.envs.get(key.env).clone();
-                if env.0.len() >= MAX_BINDINGS {
+                if self.envs.len(key.env) as usize >= MAX_BINDINGS {
                     return Err((ProblemKind::TooDeep, format!("more than {MAX_BINDINGS} values are nested here")));
                 }
-                let list = values(&v.values, &env)?;
+                let list = values(&v.values, &self.envs, key.env)?;
                 let children = index.children[key.node].len();
                 if self.visits + list.len().saturating_mul(children) > MAX_VISITS {
                     let message =
@@ -369,20 +423,19 @@ impl Compiler<'_> {
                 }
                 let mut visits = Vec::with_capacity(list.len() * children);
                 for value in list {
-                    let bound = self.envs.intern(env.with(&v.variable, value));
+                    let bound = self.envs.with(key.env, &v.variable, value);
                     visits.extend(child_keys(bound));
                 }
                 push_all(tasks, Task::Concat { key, count: visits.len() }, visits);
             }
             NodeKind::Random(r) => {
                 let here = self.node_ref(key.graph, key.node);
-                let env = self.envs.get(key.env);
                 let frame_key = self.frames.get(key.frame).key;
-                let stream = mix(key_of_str(r.key.as_deref().unwrap_or(&here.to_string())), mix(env.key(), frame_key));
+                let stream = mix(key_of_str(r.key.as_deref().unwrap_or(&here.to_string())), mix(self.envs.key(key.env), frame_key));
                 let mut weights = Vec::with_capacity(index.children[key.node].len());
                 for i in 0..index.children[key.node].len() {
                     let weight = match r.weights.get(i) {
-                        Some(w) => eval(w, env)?,
+                        Some(w) => eval(w, &self.envs, key.env)?,
                         None => 1.0,
                     };
                     if !(weight.is_finite() && weight >= 0.0) {
@@ -408,7 +461,7 @@ impl Compiler<'_> {
                     results.push(cut);
                     return Ok(());
                 }
-                let inner_env = self.instance_env(inst, key.env)?;
+                let env = self.instance_env(inst, key.env)?;
                 let Some(&sub) = self.subgraph_index.get(inst.subgraph.as_str()) else {
                     return Err((ProblemKind::MissingSubgraph, format!("no subgraph `{}`", inst.subgraph)));
                 };
@@ -424,7 +477,6 @@ impl Compiler<'_> {
                     parent: key.frame,
                     key: mix(parent_key, key_of_str(&here.to_string())),
                 });
-                let env = self.envs.intern(inner_env);
                 let inner = Key { graph: sub, node: entry, env, frame, nesting: key.nesting + 1 };
                 push_all(tasks, Task::Concat { key, count: 1 }, vec![inner]);
             }
@@ -457,39 +509,37 @@ impl Compiler<'_> {
         o
     }
 
-    fn instance_env(&self, inst: &InstanceNode, env: u32) -> Result<Env, Fail> {
+    /// The environment inside an instance: its subgraph's parameters, bound in order.
+    fn instance_env(&mut self, inst: &InstanceNode, env: u32) -> Result<u32, Fail> {
         let Some(sub) = self.doc.subgraph(&inst.subgraph) else {
             return Err((ProblemKind::MissingSubgraph, format!("no subgraph `{}`", inst.subgraph)));
         };
-        let outer = self.envs.get(env);
-        let mut inner = Env::default();
+        let mut inner = Envs::EMPTY;
         for p in &sub.params {
             let value = match inst.params.get(&p.name) {
-                Some(n) => eval(n, outer)?,
+                Some(n) => eval(n, &self.envs, env)?,
                 None => p.default,
             };
             if !value.is_finite() {
-                return Err((
-                    ProblemKind::NotFinite,
-                    format!("parameter `{}` is {value}, not a finite number", p.name),
-                ));
+                return Err((ProblemKind::NotFinite, format!("parameter `{}` is {value}, not a finite number", p.name)));
             }
-            inner = inner.with(&p.name, value);
+            inner = self.envs.with(inner, &p.name, value);
         }
         Ok(inner)
     }
 
+
     fn step(&self, d: &DetailNode, here: &NodeRef, key: Key) -> Result<Step, Fail> {
-        let env = self.envs.get(key.env);
-        let selection = resolve(&d.selection, |n| eval(n, env))?;
-        let scale = vec3(&d.scale, "scale", env)?;
-        let size = vec3(&d.size, "size", env)?;
-        let up = vec3(&d.up, "up", env)?;
+        let (envs, env) = (&self.envs, key.env);
+        let selection = resolve(&d.selection, |n| eval(n, envs, env))?;
+        let scale = vec3(&d.scale, "scale", envs, env)?;
+        let size = vec3(&d.size, "size", envs, env)?;
+        let up = vec3(&d.up, "up", envs, env)?;
         if up == Vec3::ZERO {
             return Err((ProblemKind::ZeroUp, "up is the zero vector".into()));
         }
         let scalar = |n: &Num, what: &str| -> Result<f32, Fail> {
-            let v = eval(n, env)?;
+            let v = eval(n, envs, env)?;
             if v.is_finite() {
                 Ok(v as f32)
             } else {
@@ -508,7 +558,7 @@ impl Compiler<'_> {
             return Err((ProblemKind::OutOfRange, format!("scale_jitter {} is not in [0, 1)", variation.scale_jitter)));
         }
         let name = d.key.clone().unwrap_or_else(|| here.to_string());
-        let key = mix(key_of_str(&name), mix(env.key(), self.frames.get(key.frame).key));
+        let key = mix(key_of_str(&name), mix(envs.key(env), self.frames.get(key.frame).key));
         let detail = Detail { shape: d.shape, selection, scale, size, up };
         Ok(Step { detail, variation, key: Some(key) })
     }
@@ -516,12 +566,12 @@ impl Compiler<'_> {
 
 /// A parameter's value in `env`; an unbound name (which validation rules
 /// out) is reported like validation reports it.
-fn eval(n: &Num, env: &Env) -> Result<f64, Fail> {
-    n.eval(|name| env.get(name)).map_err(|e| (ProblemKind::UnboundValue, e.to_string()))
+fn eval(n: &Num, envs: &Envs, env: u32) -> Result<f64, Fail> {
+    n.eval(|name| envs.get(env, name)).map_err(|e| (ProblemKind::UnboundValue, e.to_string()))
 }
 
-fn vec3(v: &Vec3Param, what: &str, env: &Env) -> Result<Vec3, Fail> {
-    let [x, y, z] = v.components().map(|c| eval(c, env));
+fn vec3(v: &Vec3Param, what: &str, envs: &Envs, env: u32) -> Result<Vec3, Fail> {
+    let [x, y, z] = v.components().map(|c| eval(c, envs, env));
     let out = Vec3::new(x? as f32, y? as f32, z? as f32);
     if out.is_finite() {
         Ok(out)
@@ -531,12 +581,12 @@ fn vec3(v: &Vec3Param, what: &str, env: &Env) -> Result<Vec3, Fail> {
 }
 
 /// The values of a values node, in order.
-fn values(list: &ValueList, env: &Env) -> Result<Vec<f64>, Fail> {
+fn values(list: &ValueList, envs: &Envs, env: u32) -> Result<Vec<f64>, Fail> {
     let out = match list {
-        ValueList::List(items) => items.iter().map(|n| eval(n, env)).collect::<Result<Vec<_>, _>>()?,
+        ValueList::List(items) => items.iter().map(|n| eval(n, envs, env)).collect::<Result<Vec<_>, _>>()?,
         ValueList::Range(r) => {
-            let (from, to) = (eval(&r.from, env)?, eval(&r.to, env)?);
-            let count = count_from(eval(&r.count, env)?, greeble::MAX_SELECTION_POINTS)
+            let (from, to) = (eval(&r.from, envs, env)?, eval(&r.to, envs, env)?);
+            let count = count_from(eval(&r.count, envs, env)?, greeble::MAX_SELECTION_POINTS)
                 .map_err(|e| (ProblemKind::BadCount, format!("count: {e}")))?;
             match count {
                 0 => Vec::new(),
