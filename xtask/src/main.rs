@@ -8,6 +8,9 @@
 //!   `cargo xtask dist` only writes the static site to `dist/`.
 //! - `cargo xtask bench-wasm`: the evaluation benchmark compiled to
 //!   WebAssembly (wasm32-wasip1) and run under Node, beside the native run.
+//! - `cargo xtask fuzz [SECONDS]`: every fuzz target (`fuzz/`) under
+//!   cargo-fuzz on the nightly toolchain for SECONDS each (default 60),
+//!   starting from the seed corpus; findings are reported, never hidden.
 
 #![allow(
     clippy::unwrap_used,
@@ -24,10 +27,11 @@ fn main() -> ExitCode {
         Some("test") => test(),
         Some("bench-wasm") => bench_wasm(),
         Some("bench-web") => bench_web(),
+        Some("fuzz") => fuzz(args.get(1).and_then(|s| s.parse().ok()).unwrap_or(60)),
         Some("dist") => dist(&root().join("dist")).map(|_| ()),
         Some("serve") => dist(&root().join("dist")).and_then(|dir| serve(&dir)),
         _ => {
-            eprintln!("usage: cargo xtask <test | bench-wasm | bench-web | serve | dist>");
+            eprintln!("usage: cargo xtask <test | bench-wasm | bench-web | fuzz [SECONDS] | serve | dist>");
             return ExitCode::from(2);
         }
     };
@@ -216,6 +220,74 @@ fn browser_tests() -> Result {
 fn bench_web() -> Result {
     let url = serve_for_tests()?;
     node_with_app(&url, &["bench-web.mjs"])
+}
+
+/// The fuzz targets of `fuzz/` (see `crates/greeble-fuzz`).
+const FUZZ_TARGETS: [&str; 4] = ["document", "graph", "link", "expression"];
+
+/// Runs every fuzz target for `seconds`, from the committed seeds, with
+/// libFuzzer's limits: an input over 1 s or 2 GB is a finding. Prints each
+/// target's executions; fails on any finding.
+fn fuzz(seconds: u64) -> Result {
+    let has_nightly = Command::new("rustup")
+        .args(["toolchain", "list"])
+        .output()
+        .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).lines().any(|l| l.starts_with("nightly")));
+    if !has_nightly {
+        run("rustup", &["toolchain", "install", "nightly", "--profile", "minimal"])?;
+    }
+    if Command::new("cargo").args(["fuzz", "--version"]).output().map_or(true, |o| !o.status.success()) {
+        run(&cargo(), &["install", "cargo-fuzz", "--version", "0.13.2"])?;
+    }
+    let dir = root().join("fuzz");
+    let mut findings = Vec::new();
+    for target in FUZZ_TARGETS {
+        let corpus = format!("corpus/{target}");
+        std::fs::create_dir_all(dir.join(&corpus)).map_err(|e| e.to_string())?;
+        let seeds = format!("seeds/{target}");
+        let time = format!("-max_total_time={seconds}");
+        // No sanitizer: the project has no unsafe code, and what fuzzing looks for here
+        // (panics, hangs, memory) needs none; it runs about eight times faster.
+        let args = [
+            "+nightly",
+            "fuzz",
+            "run",
+            "-s",
+            "none",
+            target,
+            &corpus,
+            &seeds,
+            "--",
+            &time,
+            "-timeout=1",
+            "-rss_limit_mb=2048",
+            "-print_final_stats=1",
+        ];
+        eprintln!("xtask: $ cargo {} (fuzz/)", args.join(" "));
+        let out = Command::new("cargo")
+            .args(args)
+            .current_dir(&dir)
+            .output()
+            .map_err(|e| format!("cannot start cargo fuzz: {e}"))?;
+        let log = String::from_utf8_lossy(&out.stderr);
+        let executions =
+            log.lines().find_map(|l| l.strip_prefix("stat::number_of_executed_units:")).map_or("?", str::trim);
+        let slowest = log.lines().find_map(|l| l.strip_prefix("stat::slowest_unit_time_sec:")).map_or("?", str::trim);
+        eprintln!("xtask: fuzz {target}: {executions} executions in {seconds} s, slowest input {slowest} s");
+        if !out.status.success() {
+            let tail: Vec<&str> = log.lines().rev().take(30).collect::<Vec<_>>().into_iter().rev().collect();
+            eprintln!("{}", tail.join("\n"));
+            findings.push(target);
+        }
+    }
+    if findings.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "fuzzing found failing inputs for {} (in fuzz/artifacts/); fix them and copy each into fuzz/seeds/<target>/ so it stays fixed",
+            findings.join(", ")
+        ))
+    }
 }
 
 fn bench_wasm() -> Result {

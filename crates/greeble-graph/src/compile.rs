@@ -34,7 +34,7 @@ use crate::validate::count_from;
 pub const MAX_PROGRAM_NODES: usize = 1 << 18;
 /// The most node visits one compilation makes (values multiplied by values
 /// multiply the visits even where they place nothing).
-pub const MAX_VISITS: usize = 1 << 20;
+pub const MAX_VISITS: usize = 1 << 18;
 /// The most values bound at once along one path (values nodes nested in values nodes).
 pub const MAX_BINDINGS: usize = 256;
 
@@ -105,7 +105,7 @@ impl Document {
             builder: ProgramBuilder::new(),
             origins: Vec::new(),
             origin_index: HashMap::new(),
-            memo: HashMap::new(),
+            memo: IndexMap::default(),
             envs: Envs::new(),
             frames: Interner::default(),
             errors: Vec::new(),
@@ -152,7 +152,7 @@ struct Envs {
     entries: Vec<EnvEntry>,
     names: Vec<String>,
     name_ids: HashMap<String, u32>,
-    index: HashMap<(u32, u32, u64), u32>,
+    index: IndexMap<(u32, u32, u64), u32>,
 }
 
 #[derive(Clone, Copy)]
@@ -171,7 +171,7 @@ impl Envs {
 
     fn new() -> Envs {
         let empty = EnvEntry { parent: 0, name: u32::MAX, bits: 0, key: key_of_words(std::iter::empty()), len: 0 };
-        Envs { entries: vec![empty], names: Vec::new(), name_ids: HashMap::new(), index: HashMap::new() }
+        Envs { entries: vec![empty], names: Vec::new(), name_ids: HashMap::new(), index: IndexMap::default() }
     }
 
     /// `env` with `name` bound to `value`.
@@ -271,6 +271,36 @@ struct Key {
     nesting: u32,
 }
 
+/// A fast hasher for the compiler's own small integer keys (indices it made
+/// itself, so no input can pick colliding ones): a multiply and a rotate per
+/// word, as rustc's FxHasher.
+#[derive(Default)]
+struct IndexHasher(u64);
+
+impl std::hash::Hasher for IndexHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(word));
+        }
+    }
+    fn write_u32(&mut self, v: u32) {
+        self.write_u64(v as u64);
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_usize(&mut self, v: usize) {
+        self.write_u64(v as u64);
+    }
+}
+
+type IndexMap<K, V> = HashMap<K, V, std::hash::BuildHasherDefault<IndexHasher>>;
+
 /// Work on the explicit stack. Each `Visit` leaves exactly one result (the
 /// program nodes its node places at one point of its parent) on the result
 /// stack; each `Finish` takes the results of the visits it was pushed with.
@@ -306,7 +336,7 @@ struct Compiler<'d> {
     builder: ProgramBuilder,
     origins: Vec<NodeRef>,
     origin_index: HashMap<NodeRef, u32>,
-    memo: HashMap<Key, Vec<NodeId>>,
+    memo: IndexMap<Key, Vec<NodeId>>,
     envs: Envs,
     frames: Interner<Frame>,
     errors: Vec<Problem>,
@@ -431,7 +461,10 @@ impl Compiler<'_> {
             NodeKind::Random(r) => {
                 let here = self.node_ref(key.graph, key.node);
                 let frame_key = self.frames.get(key.frame).key;
-                let stream = mix(key_of_str(r.key.as_deref().unwrap_or(&here.to_string())), mix(self.envs.key(key.env), frame_key));
+                let stream = mix(
+                    key_of_str(r.key.as_deref().unwrap_or(&here.to_string())),
+                    mix(self.envs.key(key.env), frame_key),
+                );
                 let mut weights = Vec::with_capacity(index.children[key.node].len());
                 for i in 0..index.children[key.node].len() {
                     let weight = match r.weights.get(i) {
@@ -521,13 +554,15 @@ impl Compiler<'_> {
                 None => p.default,
             };
             if !value.is_finite() {
-                return Err((ProblemKind::NotFinite, format!("parameter `{}` is {value}, not a finite number", p.name)));
+                return Err((
+                    ProblemKind::NotFinite,
+                    format!("parameter `{}` is {value}, not a finite number", p.name),
+                ));
             }
             inner = self.envs.with(inner, &p.name, value);
         }
         Ok(inner)
     }
-
 
     fn step(&self, d: &DetailNode, here: &NodeRef, key: Key) -> Result<Step, Fail> {
         let (envs, env) = (&self.envs, key.env);

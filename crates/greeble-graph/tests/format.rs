@@ -75,3 +75,20 @@ fn unknown_document_fields_are_reported() {
     assert!(p.iter().any(|p| p.message.contains("unknown document field `extra`")), "{p:?}");
     assert!(p.iter().any(|p| p.message.contains("speed")));
 }
+
+#[test]
+fn every_number_reads_back_exactly() {
+    // Found by fuzzing: without exact float parsing the last bit changed on load.
+    for value in [-4.590_054_263_841_816_3e-213, 0.1, 1.0 / 3.0, f64::MAX, f64::MIN_POSITIVE, 5e-324] {
+        let text = format!(
+            r#"{{"format": "greeble", "version": 2, "nodes": [{{"id": "root", "kind": "root"}},
+                {{"id": "v", "kind": "values", "variable": "x", "values": [{value:e}]}}]}}"#
+        );
+        let doc = Document::from_json(&text).unwrap();
+        let again = Document::from_json(&doc.to_json()).unwrap();
+        assert_eq!(again, doc, "{value:e}");
+        let greeble_graph::NodeKind::Values(v) = &doc.graph.nodes[1].kind else { panic!() };
+        let greeble_graph::ValueList::List(list) = &v.values else { panic!() };
+        assert_eq!(list[0].as_const().map(f64::to_bits), Some(value.to_bits()), "{value:e}");
+    }
+}

@@ -1,0 +1,289 @@
+//! A structure-aware generator of plausible documents: fuzzer bytes become
+//! a [`GraphSpec`] (through `arbitrary`), and that a document with a root,
+//! nodes of every kind, wires that mostly run forward (some backward, which
+//! validation must refuse), subgraphs with parameters that instance each
+//! other, and expressions over a few value names. Random bytes alone would
+//! rarely get past the JSON parser; these reach validation, compilation and
+//! evaluation.
+
+use std::collections::BTreeMap;
+
+use arbitrary::Arbitrary;
+use greeble::{Axis, Face, Shape};
+use greeble_graph::{
+    DetailNode, Document, Expr, Graph, InstanceNode, Node, NodeKind, Num, ParamDef, RandomNode, SelectionParam,
+    Settings, Subgraph, ValueList, ValueRange, ValuesNode, VariationParam, Vec3Param, Wire,
+};
+
+/// The value and parameter names expressions read.
+const NAMES: [&str; 5] = ["a", "b", "h", "t", "x"];
+/// At most this many nodes per graph and subgraphs per document.
+const MAX_NODES: usize = 40;
+const MAX_SUBGRAPHS: usize = 3;
+
+#[derive(Arbitrary, Debug)]
+pub struct GraphSpec {
+    settings: SettingsSpec,
+    main: PartSpec,
+    subgraphs: Vec<PartSpec>,
+}
+
+#[derive(Arbitrary, Debug)]
+struct SettingsSpec {
+    seed: u8,
+    max_depth: u8,
+    min_size: u8,
+    budget: u16,
+}
+
+#[derive(Arbitrary, Debug)]
+struct PartSpec {
+    nodes: Vec<NodeSpec>,
+    wires: Vec<(u8, u8)>,
+    params: Vec<(u8, i8)>,
+}
+
+#[derive(Arbitrary, Debug)]
+enum NodeSpec {
+    Detail {
+        shape: u8,
+        selection: SelectionSpec,
+        scale: NumSpec,
+        size: Option<[NumSpec; 3]>,
+        up: u8,
+        variation: Option<[NumSpec; 3]>,
+    },
+    Values {
+        name: u8,
+        values: Vec<NumSpec>,
+    },
+    Range {
+        name: u8,
+        from: NumSpec,
+        to: NumSpec,
+        count: NumSpec,
+    },
+    Random {
+        weights: Vec<NumSpec>,
+    },
+    Done,
+    Instance {
+        subgraph: u8,
+        params: Vec<(u8, NumSpec)>,
+    },
+}
+
+#[derive(Arbitrary, Debug)]
+enum SelectionSpec {
+    Centre,
+    Face(u8),
+    CubeFaces(u8),
+    CylinderLoop(NumSpec, NumSpec),
+    SphereLoop(NumSpec, NumSpec),
+    Grid(u8, NumSpec, NumSpec),
+    Row(u8, NumSpec),
+    Scatter(NumSpec),
+}
+
+#[derive(Arbitrary, Debug)]
+enum NumSpec {
+    Small(i8),
+    Fraction(u8),
+    Float(f64),
+    Expr(ExprSpec),
+}
+
+#[derive(Arbitrary, Debug)]
+enum ExprSpec {
+    Number(i8),
+    Name(u8),
+    Add(Box<ExprSpec>, Box<ExprSpec>),
+    Subtract(Box<ExprSpec>, Box<ExprSpec>),
+    Multiply(Box<ExprSpec>, Box<ExprSpec>),
+    Divide(Box<ExprSpec>, Box<ExprSpec>),
+    Power(Box<ExprSpec>, Box<ExprSpec>),
+    Negate(Box<ExprSpec>),
+    Function(u8, Box<ExprSpec>),
+    Pair(u8, Box<ExprSpec>, Box<ExprSpec>),
+}
+
+impl ExprSpec {
+    /// The expression's text, nested at most `depth` deep.
+    fn text(&self, depth: u32) -> String {
+        const FUNCTIONS: [&str; 6] = ["sin", "cos", "abs", "sqrt", "floor", "exp"];
+        const PAIRS: [&str; 3] = ["min", "max", "atan2"];
+        if depth == 0 {
+            return "1".into();
+        }
+        let d = depth - 1;
+        match self {
+            ExprSpec::Number(v) => format!("{}", *v as f64 / 8.0),
+            ExprSpec::Name(i) => NAMES[*i as usize % NAMES.len()].into(),
+            ExprSpec::Add(a, b) => format!("{} + {}", a.text(d), b.text(d)),
+            ExprSpec::Subtract(a, b) => format!("{} - ({})", a.text(d), b.text(d)),
+            ExprSpec::Multiply(a, b) => format!("({}) * ({})", a.text(d), b.text(d)),
+            ExprSpec::Divide(a, b) => format!("({}) / ({})", a.text(d), b.text(d)),
+            ExprSpec::Power(a, b) => format!("({}) ^ ({})", a.text(d), b.text(d)),
+            ExprSpec::Negate(a) => format!("-({})", a.text(d)),
+            ExprSpec::Function(f, a) => format!("{}({})", FUNCTIONS[*f as usize % FUNCTIONS.len()], a.text(d)),
+            ExprSpec::Pair(f, a, b) => format!("{}({}, {})", PAIRS[*f as usize % PAIRS.len()], a.text(d), b.text(d)),
+        }
+    }
+}
+
+impl NumSpec {
+    fn num(&self) -> Num {
+        match self {
+            NumSpec::Small(v) => Num::Const(*v as f64),
+            NumSpec::Fraction(v) => Num::Const(*v as f64 / 255.0),
+            // Documents only ever hold finite numbers (JSON has no others).
+            NumSpec::Float(v) => Num::Const(if v.is_finite() { *v } else { 0.0 }),
+            NumSpec::Expr(e) => Expr::parse(&e.text(5)).map_or(Num::Const(1.0), Num::Expr),
+        }
+    }
+}
+
+impl SelectionSpec {
+    fn selection(&self) -> SelectionParam {
+        let face = |f: &u8| Face::ALL[*f as usize % 6];
+        match self {
+            SelectionSpec::Centre => SelectionParam::Centre,
+            SelectionSpec::Face(f) => match face(f) {
+                Face::Right => SelectionParam::FaceRight,
+                Face::Left => SelectionParam::FaceLeft,
+                Face::Up => SelectionParam::FaceUp,
+                Face::Down => SelectionParam::FaceDown,
+                Face::Front => SelectionParam::FaceFront,
+                Face::Back => SelectionParam::FaceBack,
+            },
+            SelectionSpec::CubeFaces(a) => {
+                const AXES: [&str; 8] = ["x", "y", "z", "xy", "xz", "yz", "xyz", "xx"];
+                SelectionParam::CubeFaces { axes: AXES[*a as usize % AXES.len()].into() }
+            }
+            SelectionSpec::CylinderLoop(n, h) => SelectionParam::CylinderLoop { n: n.num(), h: h.num() },
+            SelectionSpec::SphereLoop(n, p) => SelectionParam::SphereLoop { n: n.num(), p: p.num() },
+            SelectionSpec::Grid(f, n, m) => SelectionParam::Grid { face: face(f), n: n.num(), m: m.num() },
+            SelectionSpec::Row(a, n) => {
+                SelectionParam::Row { axis: [Axis::X, Axis::Y, Axis::Z][*a as usize % 3], n: n.num() }
+            }
+            SelectionSpec::Scatter(n) => SelectionParam::Scatter { n: n.num() },
+        }
+    }
+}
+
+impl NodeSpec {
+    fn kind(&self, subgraphs: usize) -> NodeKind {
+        match self {
+            NodeSpec::Detail { shape, selection, scale, size, up, variation } => {
+                let ups = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0]];
+                let [x, y, z] = ups[*up as usize % ups.len()];
+                let mut d = DetailNode::new(Shape::ALL[*shape as usize % 3], selection.selection());
+                d.scale = Vec3Param::Uniform(scale.num());
+                if let Some([x, y, z]) = size {
+                    d.size = Vec3Param::PerAxis([x.num(), y.num(), z.num()]);
+                }
+                d.up = Vec3Param::new(x, y, z);
+                if let Some([keep, scale_jitter, spin_jitter]) = variation {
+                    d.variation = VariationParam {
+                        keep: keep.num(),
+                        scale_jitter: scale_jitter.num(),
+                        spin_jitter: spin_jitter.num(),
+                    };
+                }
+                NodeKind::Detail(d)
+            }
+            NodeSpec::Values { name, values } => NodeKind::Values(ValuesNode {
+                variable: NAMES[*name as usize % NAMES.len()].into(),
+                values: ValueList::List(values.iter().take(6).map(NumSpec::num).collect()),
+            }),
+            NodeSpec::Range { name, from, to, count } => NodeKind::Values(ValuesNode {
+                variable: NAMES[*name as usize % NAMES.len()].into(),
+                values: ValueList::Range(ValueRange { from: from.num(), to: to.num(), count: count.num() }),
+            }),
+            NodeSpec::Random { weights } => {
+                NodeKind::Random(RandomNode { weights: weights.iter().take(8).map(NumSpec::num).collect(), key: None })
+            }
+            NodeSpec::Done => NodeKind::Done,
+            NodeSpec::Instance { subgraph, params } => {
+                // Now and then an instance of a subgraph that does not exist.
+                let id = if subgraphs == 0 || *subgraph == u8::MAX {
+                    "missing".to_owned()
+                } else {
+                    format!("s{}", *subgraph as usize % subgraphs)
+                };
+                let params: BTreeMap<String, Num> = params
+                    .iter()
+                    .take(4)
+                    .map(|(n, v)| (NAMES[*n as usize % NAMES.len()].to_owned(), v.num()))
+                    .collect();
+                NodeKind::Instance(InstanceNode { subgraph: id, params })
+            }
+        }
+    }
+}
+
+impl PartSpec {
+    /// The graph: `first` (root or input) first, the nodes, then (in a
+    /// subgraph) an output; wires mostly forward.
+    fn graph(&self, first: NodeKind, output: bool, subgraphs: usize) -> Graph {
+        let mut nodes = vec![Node::new(first.name(), first)];
+        for (i, spec) in self.nodes.iter().take(MAX_NODES).enumerate() {
+            let mut node = Node::new(&format!("n{i}"), spec.kind(subgraphs));
+            node.position = [i as f32 * 160.0, (i % 4) as f32 * 90.0];
+            nodes.push(node);
+        }
+        if output {
+            nodes.push(Node::new("out", NodeKind::Output));
+        }
+        let n = nodes.len();
+        let wires = self
+            .wires
+            .iter()
+            .take(MAX_NODES * 2)
+            .map(|&(a, b)| {
+                let (from, to) = (a as usize % n, b as usize % n);
+                // Backward only when the high bit says so (cycles, which must be refused).
+                let (from, to) = if from > to && a & 0x80 == 0 { (to, from) } else { (from, to) };
+                Wire::new(&nodes[from].id, &nodes[to].id)
+            })
+            .collect();
+        Graph { nodes, wires }
+    }
+}
+
+impl GraphSpec {
+    /// The document this spec describes.
+    pub fn document(&self) -> Document {
+        let subgraphs = self.subgraphs.len().min(MAX_SUBGRAPHS);
+        let s = &self.settings;
+        let settings = Settings {
+            seed: s.seed as u64,
+            max_depth: (s.max_depth % 12) as u32,
+            min_size: s.min_size as f64 / 512.0,
+            budget: s.budget as u64,
+        };
+        let library = self
+            .subgraphs
+            .iter()
+            .take(MAX_SUBGRAPHS)
+            .enumerate()
+            .map(|(i, part)| Subgraph {
+                id: format!("s{i}"),
+                name: format!("Subgraph {i}"),
+                params: part
+                    .params
+                    .iter()
+                    .take(3)
+                    .map(|(n, d)| ParamDef { name: NAMES[*n as usize % NAMES.len()].into(), default: *d as f64 / 16.0 })
+                    .collect(),
+                graph: part.graph(NodeKind::Input, true, subgraphs),
+            })
+            .collect();
+        Document {
+            name: "generated".into(),
+            settings,
+            graph: self.main.graph(NodeKind::Root, false, subgraphs),
+            subgraphs: library,
+        }
+    }
+}
