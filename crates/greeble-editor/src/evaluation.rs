@@ -114,7 +114,7 @@ impl EvalClient {
         {
             if let Some(worker) = &mut self.worker {
                 let limits = serde_json::to_string(&job.limits).unwrap_or_default();
-                match worker.post(&job.document.to_json(), &limits) {
+                match worker.post(&job.document.to_compact_json(), &limits) {
                     Ok(()) => {
                         self.running = Some(Running { purpose: job.purpose, started_ms: now_ms, deadline_ms });
                         return None;

@@ -25,11 +25,29 @@ pub const GRAPH_ID: &str = "greeble-graph";
 const SELECTED: Color32 = Color32::from_rgb(230, 150, 60);
 const ACTIVE: Color32 = Color32::from_rgb(255, 200, 90);
 
+/// A node of the graph being edited as the canvas holds it: its id, and
+/// its index in the graph's node list when the canvas was built (valid
+/// until the structure changes, which rebuilds the canvas).
+#[derive(Clone, Debug)]
+pub struct ViewNode {
+    id: String,
+    index: usize,
+}
+
+/// Graphs with more nodes than this show the nodes near the view only (a
+/// canvas of tens of thousands of nodes would take seconds per frame).
+pub const FULL_VIEW_LIMIT: usize = 400;
+
 /// The canvas and its mapping to document node ids.
 pub struct GraphView {
-    snarl: Snarl<String>,
+    snarl: Snarl<ViewNode>,
     ids: HashMap<String, NodeId>,
+    /// The structure revision the canvas was built for.
     built_for: Option<u64>,
+    /// For a large graph: the graph-space window whose nodes the canvas holds.
+    window: Option<egui::Rect>,
+    /// How many of the graph's nodes the canvas holds.
+    shown_nodes: usize,
     style: SnarlStyle,
     /// Where the add menu was opened (graph coordinates), and its search text.
     add_menu: Option<(Pos2, String)>,
@@ -66,6 +84,8 @@ impl Default for GraphView {
             snarl: Snarl::new(),
             ids: HashMap::new(),
             built_for: None,
+            window: None,
+            shown_nodes: 0,
             style,
             add_menu: None,
             frame_node: None,
@@ -80,12 +100,33 @@ impl Default for GraphView {
 }
 
 impl GraphView {
-    fn rebuild(&mut self, editor: &Editor) {
+    /// Builds the canvas from the graph: every node, or for a large graph
+    /// the nodes near `window` (graph space), nearest first up to the limit.
+    fn rebuild(&mut self, editor: &Editor, window: egui::Rect) {
         let graph = editor.graph();
+        let included: Vec<usize> = if graph.nodes.len() <= FULL_VIEW_LIMIT {
+            (0..graph.nodes.len()).collect()
+        } else {
+            let centre = window.center();
+            let mut near: Vec<(f32, usize)> = graph
+                .nodes
+                .iter()
+                .enumerate()
+                .map(|(i, n)| (Pos2::new(n.position[0], n.position[1]), i))
+                .filter(|(p, _)| window.contains(*p))
+                .map(|(p, i)| (p.distance_sq(centre), i))
+                .collect();
+            near.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let mut included: Vec<usize> = near.into_iter().take(FULL_VIEW_LIMIT).map(|(_, i)| i).collect();
+            included.sort_unstable();
+            included
+        };
         self.snarl = Snarl::new();
         self.ids.clear();
-        for node in &graph.nodes {
-            let id = self.snarl.insert_node(Pos2::new(node.position[0], node.position[1]), node.id.clone());
+        for index in included {
+            let node = &graph.nodes[index];
+            let view = ViewNode { id: node.id.clone(), index };
+            let id = self.snarl.insert_node(Pos2::new(node.position[0], node.position[1]), view);
             self.ids.insert(node.id.clone(), id);
         }
         for w in &graph.wires {
@@ -93,7 +134,25 @@ impl GraphView {
                 self.snarl.connect(OutPinId { node: from, output: 0 }, InPinId { node: to, input: 0 });
             }
         }
+        self.shown_nodes = self.ids.len();
         self.built_for = Some(editor.revisions().structure);
+        self.window = (graph.nodes.len() > FULL_VIEW_LIMIT).then_some(window);
+    }
+
+    /// Rebuilds the canvas when the structure changed or, for a large graph,
+    /// when the view moved well away from the window it was built for.
+    fn refresh(&mut self, editor: &Editor, canvas: egui::Rect) {
+        // The view, and as much again around it, in graph space.
+        let view = self.to_global.inverse() * canvas;
+        let window = view.expand2(view.size());
+        let moved = self.window.is_some_and(|built| {
+            let shift = (built.center() - window.center()).length();
+            let zoom = built.width() / window.width().max(1e-3);
+            shift > built.width().min(built.height()) * 0.2 || !(0.8..=1.25).contains(&zoom)
+        });
+        if self.built_for != Some(editor.revisions().structure) || moved {
+            self.rebuild(editor, window);
+        }
     }
 
     /// Where a node of the graph is on screen, as last drawn.
@@ -107,10 +166,15 @@ impl GraphView {
     }
 
     pub fn show(&mut self, ui: &mut Ui, editor: &mut Editor) {
-        if self.built_for != Some(editor.revisions().structure) {
-            self.rebuild(editor);
+        let total = editor.graph().nodes.len();
+        if total > FULL_VIEW_LIMIT {
+            ui.weak(format!(
+                "showing {} of {total} nodes: those near the view (pan or zoom to see others)",
+                self.shown_nodes
+            ));
         }
         let canvas = ui.available_rect_before_wrap();
+        self.refresh(editor, canvas);
         let (pointer, modifiers, pressed, released) = ui.input(|i| {
             (i.pointer.interact_pos(), i.modifiers, i.pointer.primary_pressed(), i.pointer.primary_released())
         });
@@ -122,8 +186,22 @@ impl GraphView {
             }
         }
         let frame = self.frame_target(editor, canvas);
-        let mut viewer =
-            Viewer { editor, edits: Vec::new(), open_menu: None, frame, to_global: self.to_global, rects: Vec::new() };
+        // Each node's problems, looked up once per frame rather than per node.
+        let mut problems: HashMap<String, Vec<greeble_graph::Problem>> = HashMap::new();
+        for p in editor.problems() {
+            if let Some(node) = p.node.as_ref().filter(|n| n.subgraph.as_deref() == editor.scope()) {
+                problems.entry(node.node.clone()).or_default().push(p.clone());
+            }
+        }
+        let mut viewer = Viewer {
+            problems,
+            editor,
+            edits: Vec::new(),
+            open_menu: None,
+            frame,
+            to_global: self.to_global,
+            rects: Vec::new(),
+        };
         let response =
             SnarlWidget::new().id(Id::new(GRAPH_ID)).style(self.style).show(&mut self.snarl, &mut viewer, ui);
         let Viewer { edits, open_menu, to_global, rects, .. } = viewer;
@@ -212,34 +290,38 @@ impl GraphView {
     /// anything else the snarl moved goes back.
     fn moves(&mut self, editor: &Editor) -> Option<Edit> {
         let graph = editor.graph();
+        let at = |view: &ViewNode| {
+            graph.nodes.get(view.index).filter(|n| n.id == view.id).map(|n| Pos2::new(n.position[0], n.position[1]))
+        };
         let mut delta = None;
         let mut moved = Vec::new();
-        for (id, pos, doc_id) in self.snarl.nodes_pos_ids() {
-            if let Some(node) = graph.node(doc_id) {
-                let d = pos - Pos2::new(node.position[0], node.position[1]);
+        for (pos, view) in self.snarl.nodes_pos() {
+            if let Some(was) = at(view) {
+                let d = pos - was;
                 if d.length() > 0.01 {
                     delta.get_or_insert(d);
-                    moved.push((id, doc_id.clone()));
+                    moved.push(view.id.clone());
                 }
             }
         }
         let delta = delta?;
-        let dragged = self.pressed_node.clone().filter(|n| moved.iter().any(|(_, m)| m == n));
-        let dragged = dragged.or_else(|| moved.first().map(|(_, m)| m.clone()))?;
+        let dragged = self.pressed_node.clone().filter(|n| moved.contains(n));
+        let dragged = dragged.or_else(|| moved.first().cloned())?;
         let group: Vec<String> =
             if editor.selection().contains(&dragged) { editor.selection().nodes().to_vec() } else { vec![dragged] };
+        let in_group: std::collections::HashSet<&str> = group.iter().map(String::as_str).collect();
         // Put every node where the document (plus this move) has it.
-        for (id, doc_id) in self.snarl.nodes_ids_data().map(|(id, node)| (id, node.value.clone())).collect::<Vec<_>>() {
-            if let (Some(node), Some(info)) = (graph.node(&doc_id), self.snarl.get_node_info_mut(id)) {
-                let at = Pos2::new(node.position[0], node.position[1]);
-                info.pos = if group.contains(&doc_id) { at + delta } else { at };
+        for node in self.snarl.nodes_info_mut() {
+            if let Some(was) = at(&node.value) {
+                node.pos = if in_group.contains(node.value.id.as_str()) { was + delta } else { was };
             }
         }
+        let index: HashMap<&str, &greeble_graph::Node> = graph.nodes.iter().map(|n| (n.id.as_str(), n)).collect();
         let moves: Vec<(String, [f32; 2])> = group
-            .into_iter()
+            .iter()
             .filter_map(|id| {
-                let node = graph.node(&id)?;
-                Some((id, [node.position[0] + delta.x, node.position[1] + delta.y]))
+                let node = index.get(id.as_str())?;
+                Some((id.clone(), [node.position[0] + delta.x, node.position[1] + delta.y]))
             })
             .collect();
         (!moves.is_empty()).then_some(Edit::MoveNodes(moves))
@@ -266,7 +348,7 @@ impl GraphView {
                 .graph()
                 .nodes
                 .iter()
-                .filter_map(|n| node_rect(&n.id))
+                .map(|n| egui::Rect::from_min_size(Pos2::new(n.position[0], n.position[1]), NODE))
                 .fold(egui::Rect::NOTHING, |a, b| a.union(b));
             return bounds.is_positive().then(|| fit(bounds.expand(40.0), None));
         }
@@ -366,6 +448,8 @@ enum Choice {
 
 struct Viewer<'e> {
     editor: &'e mut Editor,
+    /// Each node's problems (by id).
+    problems: HashMap<String, Vec<greeble_graph::Problem>>,
     edits: Vec<Edit>,
     open_menu: Option<Pos2>,
     frame: Option<egui::emath::TSTransform>,
@@ -397,8 +481,16 @@ impl egui_snarl::ui::SnarlPin for NamedPin {
 const FLOW: Color32 = Color32::from_rgb(120, 170, 230);
 const VALUE_FLOW: Color32 = Color32::from_rgb(230, 190, 90);
 
-impl SnarlViewer<String> for Viewer<'_> {
-    fn current_transform(&mut self, to_global: &mut egui::emath::TSTransform, _snarl: &mut Snarl<String>) {
+impl Viewer<'_> {
+    /// The document node a canvas node shows.
+    fn node(&self, view: &ViewNode) -> Option<&greeble_graph::Node> {
+        let graph = self.editor.graph();
+        graph.nodes.get(view.index).filter(|n| n.id == view.id).or_else(|| graph.node(&view.id))
+    }
+}
+
+impl SnarlViewer<ViewNode> for Viewer<'_> {
+    fn current_transform(&mut self, to_global: &mut egui::emath::TSTransform, _snarl: &mut Snarl<ViewNode>) {
         // `to_global` maps graph space to the screen.
         if let Some(target) = self.frame.take() {
             *to_global = target;
@@ -406,8 +498,8 @@ impl SnarlViewer<String> for Viewer<'_> {
         self.to_global = *to_global;
     }
 
-    fn title(&mut self, node: &String) -> String {
-        self.editor.graph().node(node).map_or_else(|| node.clone(), |n| n.label().to_owned())
+    fn title(&mut self, node: &ViewNode) -> String {
+        self.node(node).map_or_else(|| node.id.clone(), |n| n.label().to_owned())
     }
 
     fn node_frame(
@@ -416,9 +508,9 @@ impl SnarlViewer<String> for Viewer<'_> {
         node: NodeId,
         _inputs: &[InPin],
         _outputs: &[OutPin],
-        snarl: &Snarl<String>,
+        snarl: &Snarl<ViewNode>,
     ) -> egui::Frame {
-        let id = &snarl[node];
+        let id = &snarl[node].id;
         let selection = self.editor.selection();
         if selection.active() == Some(id.as_str()) {
             default.stroke(egui::Stroke::new(3.0, ACTIVE))
@@ -429,15 +521,15 @@ impl SnarlViewer<String> for Viewer<'_> {
         }
     }
 
-    fn inputs(&mut self, node: &String) -> usize {
-        match self.editor.graph().node(node).map(|n| &n.kind) {
+    fn inputs(&mut self, node: &ViewNode) -> usize {
+        match self.node(node).map(|n| &n.kind) {
             Some(NodeKind::Root | NodeKind::Input) | None => 0,
             _ => 1,
         }
     }
 
-    fn outputs(&mut self, node: &String) -> usize {
-        match self.editor.graph().node(node).map(|n| &n.kind) {
+    fn outputs(&mut self, node: &ViewNode) -> usize {
+        match self.node(node).map(|n| &n.kind) {
             Some(NodeKind::Done | NodeKind::Output) | None => 0,
             _ => 1,
         }
@@ -447,26 +539,26 @@ impl SnarlViewer<String> for Viewer<'_> {
         &mut self,
         pin: &InPin,
         ui: &mut Ui,
-        snarl: &mut Snarl<String>,
+        snarl: &mut Snarl<ViewNode>,
     ) -> impl egui_snarl::ui::SnarlPin + 'static {
         ui.label("on");
-        NamedPin { info: PinInfo::circle().with_fill(FLOW), name: format!("pin-in/{}", snarl[pin.id.node]) }
+        NamedPin { info: PinInfo::circle().with_fill(FLOW), name: format!("pin-in/{}", snarl[pin.id.node].id) }
     }
 
     fn show_output(
         &mut self,
         pin: &OutPin,
         ui: &mut Ui,
-        snarl: &mut Snarl<String>,
+        snarl: &mut Snarl<ViewNode>,
     ) -> impl egui_snarl::ui::SnarlPin + 'static {
-        let id = &snarl[pin.id.node];
-        let values = matches!(self.editor.graph().node(id).map(|n| &n.kind), Some(NodeKind::Values(_)));
+        let view = &snarl[pin.id.node];
+        let (id, values) = (&view.id, matches!(self.node(view).map(|n| &n.kind), Some(NodeKind::Values(_))));
         ui.label(if values { "each value" } else { "below" });
         let info = PinInfo::circle().with_fill(if values { VALUE_FLOW } else { FLOW });
         NamedPin { info, name: format!("pin-out/{id}") }
     }
 
-    fn has_body(&mut self, _node: &String) -> bool {
+    fn has_body(&mut self, _node: &ViewNode) -> bool {
         true
     }
 
@@ -476,11 +568,11 @@ impl SnarlViewer<String> for Viewer<'_> {
         _inputs: &[InPin],
         _outputs: &[OutPin],
         ui: &mut Ui,
-        snarl: &mut Snarl<String>,
+        snarl: &mut Snarl<ViewNode>,
     ) {
-        let id = snarl[node].clone();
-        let Some(text) = self.editor.graph().node(&id).map(|n| summary(&n.kind)) else { return };
-        let problems: Vec<greeble_graph::Problem> = self.editor.problems_of(&id).cloned().collect();
+        let view = snarl[node].clone();
+        let Some(text) = self.node(&view).map(|n| summary(&n.kind)) else { return };
+        let problems = self.problems.get(&view.id).cloned().unwrap_or_default();
         ui.vertical(|ui| {
             ui.label(egui::RichText::new(text).small());
             if !problems.is_empty() {
@@ -496,8 +588,8 @@ impl SnarlViewer<String> for Viewer<'_> {
         });
     }
 
-    fn final_node_rect(&mut self, node: NodeId, rect: egui::Rect, ui: &mut Ui, snarl: &mut Snarl<String>) {
-        let id = snarl[node].clone();
+    fn final_node_rect(&mut self, node: NodeId, rect: egui::Rect, ui: &mut Ui, snarl: &mut Snarl<ViewNode>) {
+        let id = snarl[node].id.clone();
         // The canvas is a transformed (pannable, zoomable) layer: bring the rect to the screen.
         let to_screen = ui.ctx().layer_transform_to_global(ui.layer_id()).unwrap_or_default();
         let rect = to_screen * rect;
@@ -505,46 +597,46 @@ impl SnarlViewer<String> for Viewer<'_> {
         self.rects.push((id, rect));
     }
 
-    fn connect(&mut self, from: &OutPin, to: &InPin, snarl: &mut Snarl<String>) {
-        let (from, to) = (snarl[from.id.node].clone(), snarl[to.id.node].clone());
+    fn connect(&mut self, from: &OutPin, to: &InPin, snarl: &mut Snarl<ViewNode>) {
+        let (from, to) = (snarl[from.id.node].id.clone(), snarl[to.id.node].id.clone());
         self.edits.push(Edit::Connect { from, to });
     }
 
-    fn disconnect(&mut self, from: &OutPin, to: &InPin, snarl: &mut Snarl<String>) {
-        let (from, to) = (snarl[from.id.node].clone(), snarl[to.id.node].clone());
+    fn disconnect(&mut self, from: &OutPin, to: &InPin, snarl: &mut Snarl<ViewNode>) {
+        let (from, to) = (snarl[from.id.node].id.clone(), snarl[to.id.node].id.clone());
         self.edits.push(Edit::Disconnect { from, to });
     }
 
     /// Right-clicking an output pin removes its wires: one undo step, with a message.
-    fn drop_outputs(&mut self, pin: &OutPin, snarl: &mut Snarl<String>) {
-        let from = snarl[pin.id.node].clone();
-        let wires: Vec<Wire> = pin.remotes.iter().map(|r| Wire::new(&from, &snarl[r.node])).collect();
+    fn drop_outputs(&mut self, pin: &OutPin, snarl: &mut Snarl<ViewNode>) {
+        let from = snarl[pin.id.node].id.clone();
+        let wires: Vec<Wire> = pin.remotes.iter().map(|r| Wire::new(&from, &snarl[r.node].id)).collect();
         if !wires.is_empty() {
             self.edits.push(Edit::Unwire(wires));
         }
     }
 
     /// Right-clicking an input pin removes its wires: one undo step, with a message.
-    fn drop_inputs(&mut self, pin: &InPin, snarl: &mut Snarl<String>) {
-        let to = snarl[pin.id.node].clone();
-        let wires: Vec<Wire> = pin.remotes.iter().map(|r| Wire::new(&snarl[r.node], &to)).collect();
+    fn drop_inputs(&mut self, pin: &InPin, snarl: &mut Snarl<ViewNode>) {
+        let to = snarl[pin.id.node].id.clone();
+        let wires: Vec<Wire> = pin.remotes.iter().map(|r| Wire::new(&snarl[r.node].id, &to)).collect();
         if !wires.is_empty() {
             self.edits.push(Edit::Unwire(wires));
         }
     }
 
-    fn has_graph_menu(&mut self, _pos: Pos2, _snarl: &mut Snarl<String>) -> bool {
+    fn has_graph_menu(&mut self, _pos: Pos2, _snarl: &mut Snarl<ViewNode>) -> bool {
         true
     }
 
-    fn show_graph_menu(&mut self, pos: Pos2, ui: &mut Ui, _snarl: &mut Snarl<String>) {
+    fn show_graph_menu(&mut self, pos: Pos2, ui: &mut Ui, _snarl: &mut Snarl<ViewNode>) {
         if ui.button("Add node…").clicked() {
             self.open_menu = Some(pos);
             ui.close();
         }
     }
 
-    fn has_node_menu(&mut self, _node: &String) -> bool {
+    fn has_node_menu(&mut self, _node: &ViewNode) -> bool {
         true
     }
 
@@ -554,9 +646,9 @@ impl SnarlViewer<String> for Viewer<'_> {
         _inputs: &[InPin],
         _outputs: &[OutPin],
         ui: &mut Ui,
-        snarl: &mut Snarl<String>,
+        snarl: &mut Snarl<ViewNode>,
     ) {
-        let id = snarl[node].clone();
+        let id = snarl[node].id.clone();
         if ui.button("Duplicate").clicked() {
             self.edits.push(Edit::Duplicate { ids: vec![id.clone()], offset: [40.0, 40.0] });
             ui.close();

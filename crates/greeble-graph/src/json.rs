@@ -97,37 +97,110 @@ impl Document {
 
     /// Writes the document as pretty, diff-friendly JSON (one field per line,
     /// nodes and wires in document order).
-    #[allow(clippy::expect_used, reason = "a JSON value with string keys always serialises")]
     pub fn to_json(&self) -> String {
-        let pretty = serde_json::to_string_pretty(&self.to_value()).expect("documents always serialise");
+        // Plain data with string keys always serialises; the empty string cannot be reached.
+        let pretty = serde_json::to_string_pretty(&Out(self)).unwrap_or_default();
         let mut text = compact_scalar_arrays(&pretty);
         text.push('\n');
         text
     }
 
-    /// The document as a JSON value.
-    #[allow(clippy::expect_used, reason = "the document's parts are plain data with string keys")]
+    /// The document as compact JSON (one line), for machines: the
+    /// evaluation worker and share links.
+    pub fn to_compact_json(&self) -> String {
+        serde_json::to_string(&Out(self)).unwrap_or_default()
+    }
+
+    /// The document as a JSON value (to inspect or change before writing).
     pub fn to_value(&self) -> Value {
-        let mut doc = Map::new();
-        doc.insert("format".into(), FORMAT_NAME.into());
-        doc.insert("version".into(), FORMAT_VERSION.into());
-        doc.insert("name".into(), self.name.clone().into());
-        doc.insert("settings".into(), serde_json::to_value(&self.settings).expect("settings serialise"));
-        write_graph(&self.graph, &mut doc);
-        if !self.subgraphs.is_empty() {
-            let subgraphs = self.subgraphs.iter().map(|s| {
-                let mut sub = Map::new();
-                sub.insert("id".into(), s.id.clone().into());
-                sub.insert("name".into(), s.name.clone().into());
-                sub.insert("params".into(), serde_json::to_value(&s.params).expect("params serialise"));
-                write_graph(&s.graph, &mut sub);
-                Value::Object(sub)
-            });
-            doc.insert("subgraphs".into(), Value::Array(subgraphs.collect()));
-        }
-        Value::Object(doc)
+        serde_json::to_value(Out(self)).unwrap_or(Value::Null)
     }
 }
+
+/// Writes a document straight to JSON (no intermediate value tree): fields
+/// in the format's order, nodes and wires in document order.
+struct Out<'d>(&'d Document);
+
+impl serde::Serialize for Out<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let doc = self.0;
+        let mut map = s.serialize_map(None)?;
+        map.serialize_entry("format", FORMAT_NAME)?;
+        map.serialize_entry("version", &FORMAT_VERSION)?;
+        map.serialize_entry("name", &doc.name)?;
+        map.serialize_entry("settings", &doc.settings)?;
+        map.serialize_entry("nodes", &NodesOut(&doc.graph.nodes))?;
+        map.serialize_entry("wires", &doc.graph.wires)?;
+        if !doc.subgraphs.is_empty() {
+            let subgraphs: Vec<SubgraphOut<'_>> = doc.subgraphs.iter().map(SubgraphOut).collect();
+            map.serialize_entry("subgraphs", &subgraphs)?;
+        }
+        map.end()
+    }
+}
+
+struct SubgraphOut<'d>(&'d Subgraph);
+
+impl serde::Serialize for SubgraphOut<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let sub = self.0;
+        let mut map = s.serialize_map(None)?;
+        map.serialize_entry("id", &sub.id)?;
+        map.serialize_entry("name", &sub.name)?;
+        map.serialize_entry("params", &sub.params)?;
+        map.serialize_entry("nodes", &NodesOut(&sub.graph.nodes))?;
+        map.serialize_entry("wires", &sub.graph.wires)?;
+        map.end()
+    }
+}
+
+struct NodesOut<'d>(&'d [Node]);
+
+impl serde::Serialize for NodesOut<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.0.iter().map(|node| NodeOut {
+            id: &node.id,
+            kind: node.kind.name(),
+            name: node.name.as_deref(),
+            position: node.position,
+            body: match &node.kind {
+                NodeKind::Detail(d) => BodyOut::Detail(d),
+                NodeKind::Values(v) => BodyOut::Values(v),
+                NodeKind::Random(r) => BodyOut::Random(r),
+                NodeKind::Instance(i) => BodyOut::Instance(i),
+                NodeKind::Root | NodeKind::Done | NodeKind::Input | NodeKind::Output => BodyOut::Nothing(Nothing {}),
+            },
+        }))
+    }
+}
+
+/// One node: its identity and layout, then its kind's own fields.
+#[derive(serde::Serialize)]
+struct NodeOut<'d> {
+    id: &'d str,
+    kind: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    name: Option<&'d str>,
+    position: [f32; 2],
+    #[serde(flatten)]
+    body: BodyOut<'d>,
+}
+
+#[derive(serde::Serialize)]
+#[serde(untagged)]
+enum BodyOut<'d> {
+    Detail(&'d crate::document::DetailNode),
+    Values(&'d crate::document::ValuesNode),
+    Random(&'d crate::document::RandomNode),
+    Instance(&'d crate::document::InstanceNode),
+    Nothing(Nothing),
+}
+
+/// The fields of a kind that has none.
+#[derive(serde::Serialize)]
+struct Nothing {}
 
 /// Puts arrays that hold only numbers and strings (positions, vectors,
 /// value lists) on one line: `[0, 1, 0]` reads better than five lines.
@@ -189,35 +262,6 @@ fn string_end(bytes: &[u8], start: usize) -> usize {
         }
     }
     bytes.len()
-}
-
-#[allow(clippy::expect_used, reason = "wires are two strings")]
-fn write_graph(graph: &Graph, into: &mut Map<String, Value>) {
-    into.insert("nodes".into(), Value::Array(graph.nodes.iter().map(node_to_value).collect()));
-    into.insert("wires".into(), serde_json::to_value(&graph.wires).expect("wires serialise"));
-}
-
-#[allow(clippy::expect_used, reason = "node bodies are plain data with string keys")]
-fn node_to_value(node: &Node) -> Value {
-    let mut map = Map::new();
-    map.insert("id".into(), node.id.clone().into());
-    map.insert("kind".into(), node.kind.name().into());
-    if let Some(name) = &node.name {
-        map.insert("name".into(), name.clone().into());
-    }
-    map.insert("position".into(), serde_json::json!(node.position));
-    let body = match &node.kind {
-        NodeKind::Detail(d) => serde_json::to_value(d),
-        NodeKind::Values(v) => serde_json::to_value(v),
-        NodeKind::Random(r) => serde_json::to_value(r),
-        NodeKind::Instance(i) => serde_json::to_value(i),
-        NodeKind::Root | NodeKind::Done | NodeKind::Input | NodeKind::Output => Ok(Value::Object(Map::new())),
-    }
-    .expect("node bodies serialise");
-    if let Value::Object(body) = body {
-        map.extend(body);
-    }
-    Value::Object(map)
 }
 
 /// Reads a current-version document value, collecting every problem.

@@ -46,7 +46,7 @@ pub enum ShareError {
 
 /// The URL fragment (without `#`) that holds `doc`, or why it cannot be shared.
 pub fn encode(doc: &Document) -> Result<String, ShareError> {
-    let json = doc.to_value().to_string();
+    let json = doc.to_compact_json();
     let deflated = miniz_oxide::deflate::compress_to_vec(json.as_bytes(), 9);
     let link = format!("{LINK_PREFIX}{}", URL_SAFE_NO_PAD.encode(deflated));
     if link.len() > MAX_LINK_CHARS {
