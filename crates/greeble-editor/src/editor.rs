@@ -59,7 +59,15 @@ pub struct Editor {
     /// The problems of the current document: validation's, replaced by the
     /// evaluation's (which adds what only compiling and evaluating see) once
     /// that revision is evaluated.
+    document_problems: Vec<Problem>,
+    /// Typed fields that do not read (an expression like `0.2 *`): what the
+    /// document holds is unchanged, and each such field is an error here
+    /// until it is fixed, per (node, field).
+    field_problems: Vec<(NodeRef, String, Problem)>,
+    /// Every problem shown: the document's, then the fields'.
     problems: Vec<Problem>,
+    /// A hash of the document as last saved or opened, to tell unsaved changes.
+    saved: u64,
     snapshot: Option<Snapshot>,
     revisions: Revisions,
     /// The evaluation revision last handed out, and whether its answer is still awaited.
@@ -78,9 +86,13 @@ pub struct Editor {
 impl Editor {
     pub fn new(document: Document) -> Editor {
         let problems = document.validate();
+        let saved = content_hash(&document);
         Editor {
             document,
+            document_problems: problems.clone(),
+            field_problems: Vec::new(),
             problems,
+            saved,
             snapshot: None,
             revisions: Revisions { document: 0, structure: 0, evaluation: 1 },
             requested: 0,
@@ -100,6 +112,54 @@ impl Editor {
     pub fn problems(&self) -> &[Problem] {
         &self.problems
     }
+    /// Sets the fields of node `node` (of the graph being edited) that do not
+    /// read, as (field label, why); an empty list clears them.
+    pub fn set_field_problems(&mut self, node: &str, fields: Vec<(String, String)>) {
+        let at = NodeRef::new(self.scope.as_deref(), node);
+        let kept = self.field_problems.iter().filter(|(n, _, _)| *n != at).cloned();
+        let new = fields.into_iter().map(|(field, why)| {
+            let message = format!("{field}: {why} (not applied)");
+            let problem = Problem::error(greeble_graph::ProblemKind::Expression, Some(at.clone()), message);
+            (at.clone(), field, problem)
+        });
+        let next: Vec<_> = kept.chain(new).collect();
+        if next != self.field_problems {
+            self.field_problems = next;
+            self.combine_problems();
+        }
+    }
+
+    /// Whether a field of `node` holds text that does not read.
+    pub fn has_field_problem(&self, node: &str) -> bool {
+        self.field_problems.iter().any(|(n, _, _)| n.subgraph.as_deref() == self.scope() && n.node == node)
+    }
+
+    fn set_document_problems(&mut self, problems: Vec<Problem>) {
+        self.document_problems = problems;
+        self.combine_problems();
+    }
+
+    fn combine_problems(&mut self) {
+        // Fields of nodes that are gone no longer matter.
+        let doc = &self.document;
+        self.field_problems
+            .retain(|(n, _, _)| doc.graph_of(n.subgraph.as_deref()).is_some_and(|g| g.node(&n.node).is_some()));
+        let mut all = self.document_problems.clone();
+        all.extend(self.field_problems.iter().map(|(_, _, p)| p.clone()));
+        greeble_graph::problem::sort_for_display(&mut all);
+        self.problems = all;
+    }
+
+    /// Whether the document changed since it was last saved or opened.
+    pub fn has_unsaved_changes(&self) -> bool {
+        content_hash(&self.document) != self.saved
+    }
+
+    /// The document as it is now counts as saved.
+    pub fn mark_saved(&mut self) {
+        self.saved = content_hash(&self.document);
+    }
+
     /// The problems that concern one node of the graph being edited.
     pub fn problems_of<'a>(&'a self, id: &'a str) -> impl Iterator<Item = &'a Problem> + 'a {
         self.problems.iter().filter(move |p| p.node.as_ref().is_some_and(|n| n.subgraph == self.scope && n.node == id))
@@ -185,7 +245,8 @@ impl Editor {
         }
         let graph = self.document.graph_of(self.scope.as_deref()).unwrap_or(&self.document.graph);
         self.selection.retain_existing(graph);
-        self.problems = self.document.validate();
+        let problems = self.document.validate();
+        self.set_document_problems(problems);
         self.revisions.document += 1;
         self.revisions.structure += 1;
         self.revisions.evaluation += 1;
@@ -202,6 +263,31 @@ impl Editor {
     /// (still evaluating, or the current one does not evaluate).
     pub fn shows_older_result(&self) -> bool {
         self.snapshot.as_ref().is_some_and(|s| s.revision != self.revisions.evaluation)
+    }
+
+    /// Why the viewport does not show the document as it is, naming the
+    /// node; `None` while it does (or while a newer result is on its way).
+    pub fn stale_reason(&self) -> Option<String> {
+        if self.shows_older_result() && !self.is_stale() {
+            let reason = match self.document_problems.iter().find(|p| p.is_error()) {
+                Some(problem) => self.describe(problem),
+                None => "the document has changed".to_owned(),
+            };
+            return Some(format!("Showing the last good result: {reason}"));
+        }
+        let (_, _, problem) = self.field_problems.first()?;
+        Some(format!("Showing the value before the edit: {}", self.describe(problem)))
+    }
+
+    /// A problem in words for the artist: the node by its name, then what is wrong.
+    fn describe(&self, problem: &Problem) -> String {
+        let Some(at) = &problem.node else { return problem.message.clone() };
+        let graph = self.document.graph_of(at.subgraph.as_deref());
+        let label = graph.and_then(|g| g.node(&at.node)).map_or(at.node.as_str(), |n| n.label());
+        match &at.subgraph {
+            Some(subgraph) => format!("{label} (in {subgraph}): {}", problem.message),
+            None => format!("{label}: {}", problem.message),
+        }
     }
 
     /// Applies an edit to the graph being edited. An edit that would make
@@ -230,7 +316,7 @@ impl Editor {
             self.revisions.structure += 1;
         }
         if let Some(problems) = applied.problems {
-            self.problems = problems;
+            self.set_document_problems(problems);
         }
         if applied.changes.needs_evaluation() {
             self.revisions.evaluation += 1;
@@ -276,6 +362,7 @@ impl Editor {
     pub fn open_json(&mut self, text: &str, label: &str) -> Result<(), greeble_graph::LoadError> {
         let document = Document::from_json(text)?;
         self.replace(document, label);
+        self.mark_saved();
         Ok(())
     }
 
@@ -329,7 +416,7 @@ impl Editor {
             return;
         }
         if revision == self.revisions.evaluation {
-            self.problems = outcome.problems;
+            self.set_document_problems(outcome.problems);
         }
         if let Some(evaluated) = outcome.evaluated {
             self.snapshot = Some(Snapshot {
@@ -355,4 +442,12 @@ impl Editor {
         let snapshot = self.snapshot.as_ref()?;
         snapshot.origins.iter().position(|n| n.subgraph == self.scope && n.node == id).map(|o| o as u32)
     }
+}
+
+/// A hash of what a document holds (its compact JSON), to tell whether it changed.
+fn content_hash(document: &Document) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+    document.to_compact_json().hash(&mut hasher);
+    hasher.finish()
 }

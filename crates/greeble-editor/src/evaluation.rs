@@ -143,7 +143,8 @@ impl EvalClient {
                 }
                 Err(TryRecvError::Empty) => {}
             }
-            if now_ms - running.started_ms > running.deadline_ms {
+            // The evaluation stops itself at its deadline; the flag is the backstop.
+            if now_ms - running.started_ms > running.deadline_ms + GRACE_MS / 4.0 {
                 running.cancel.store(true, std::sync::atomic::Ordering::Relaxed);
             }
             if overdue {

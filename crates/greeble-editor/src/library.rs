@@ -37,11 +37,23 @@ pub fn show(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui:
                         .on_hover_text("drag onto the node editor, or click, to add an instance")
                         .clicked();
                 }
-                let mut name = sub.name.clone();
-                if ui.add(egui::TextEdit::singleline(&mut name).desired_width(110.0)).changed() {
-                    editor.apply_or_report(Edit::RenameSubgraph { id: id.clone(), name });
-                }
-                add |= ui.button("Add").on_hover_text("place an instance below the selected node").clicked();
+                // The name above the buttons, as wide as the panel, so long names show whole.
+                ui.vertical(|ui| {
+                    let mut name = sub.name.clone();
+                    let field = egui::TextEdit::singleline(&mut name).desired_width(ui.available_width());
+                    if ui.add(field).on_hover_text(&sub.name).changed() {
+                        editor.apply_or_report(Edit::RenameSubgraph { id: id.clone(), name });
+                    }
+                    ui.horizontal(|ui| {
+                        add |= ui.button("Add").on_hover_text("place an instance below the selected node").clicked();
+                        if ui.button("Edit").on_hover_text("open it in the node editor").clicked() {
+                            editor.enter(Some(id.clone()));
+                        }
+                        if ui.button("🗑").on_hover_text("delete (only when nothing instances it)").clicked() {
+                            editor.apply_or_report(Edit::DeleteSubgraph(id.clone()));
+                        }
+                    });
+                });
                 if add {
                     let parent =
                         editor.selection().active().map(str::to_owned).filter(|s| editor.graph().node(s).is_some());
@@ -52,12 +64,6 @@ pub fn show(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui:
                     if let Some(node) = editor.instance_node(&id, position) {
                         editor.apply_or_report(Edit::AddNode { node, from: parent });
                     }
-                }
-                if ui.button("Edit").on_hover_text("open it in the node editor").clicked() {
-                    editor.enter(Some(id.clone()));
-                }
-                if ui.button("🗑").on_hover_text("delete (only when nothing instances it)").clicked() {
-                    editor.apply_or_report(Edit::DeleteSubgraph(id.clone()));
                 }
             });
             let count = sub.params.len();

@@ -1,20 +1,182 @@
-//! The properties panel: every parameter of the selected node, as drag
-//! values, combo boxes and typed expressions (`0.2 * h`). Changes are
-//! collected into one [`Edit::SetKind`] per frame.
+//! The properties panel: every parameter of the active node, as drag
+//! values, sliders for bounded ones, combo boxes and typed expressions
+//! (`0.2 * h`), each with a tooltip saying what it does in the paper's
+//! terms; and, for the root, the document's settings. Changes are collected
+//! into one edit per frame. A typed expression that does not read is kept
+//! in its field and reported as a problem of its node until it is fixed.
+
+use std::f64::consts::{FRAC_PI_2, PI};
 
 use eframe::egui::{self, Ui};
-use greeble::Face;
-use greeble::Shape;
-use greeble_graph::{Expr, NodeKind, Num, SelectionParam, ValueList, Vec3Param};
-
-use crate::templates::selection_name;
-use greeble_graph::Edit;
+use greeble::{Axis, Face, Shape};
+use greeble_graph::{Edit, Expr, NodeKind, Num, SelectionParam, Settings, ValueList, Vec3Param};
 
 use crate::editor::Editor;
+use crate::templates::{selection_name, selections};
+
+/// What each parameter does, in the paper's terms.
+mod tips {
+    pub const SHAPE: &str = "The primitive placed: unit-sized in its own frame, inside [-1, 1] on every axis.";
+    pub const SELECTION: &str = "Where on its parent it is placed: the points (and their normals) this selection yields on the parent's unit frame.";
+    pub const SCALE: &str = "Carried: multiplies into the frame every child inherits (the paper's g-scale).";
+    pub const SIZE: &str = "The detail's own: stretches its mesh and spreads the points its children stand on, but no child inherits it (the paper's p-scale).";
+    pub const UP: &str = "The direction in the detail's own frame that is turned onto the normal of the point it stands on (+X is the paper's \"fwd\").";
+    pub const KEEP: &str = "The chance that each selected point is kept (seeded: lowering it only removes points).";
+    pub const SCALE_JITTER: &str = "The carried scale is multiplied by a seeded factor in [1 - j, 1 + j].";
+    pub const SPIN_JITTER: &str = "The detail is turned about the point's normal by a seeded angle in [-s, s] radians.";
+    pub const COUNT: &str = "How many points (a whole number).";
+    pub const HEIGHT: &str = "Height on the cylinder: -1 is the bottom rim, 1 the top.";
+    pub const LATITUDE: &str = "Latitude on the sphere in radians: 0 is the equator, ±π/2 the poles.";
+    pub const VALUE: &str =
+        "What follows is placed once per value, which expressions below read by the variable's name.";
+    pub const WEIGHT: &str = "How likely this wire's node is picked, relative to the others.";
+    pub const SEED: &str = "Seeds every random decision: the same seed gives the same detail.";
+    pub const DEPTH: &str = "Details are placed at most this many levels below the root (at most 256).";
+    pub const MIN_SIZE: &str = "A placement smaller than this (its longest half-extent, in world units) is dropped with everything below it; 0 keeps all.";
+    pub const BUDGET: &str = "Evaluation stops after this many instances and says it was truncated.";
+}
+
+/// How a constant is edited.
+enum Widget {
+    Drag(f64),
+    Slider(std::ops::RangeInclusive<f64>),
+    /// A whole number from 0.
+    Count,
+}
+
+/// The fields drawn for one node this frame, and those that do not read.
+struct Fields<'a> {
+    node: &'a str,
+    errors: Vec<(String, String)>,
+}
+
+impl Fields<'_> {
+    /// A number: a drag value, slider or count, or (after clicking ƒ) a typed expression.
+    fn number(&mut self, ui: &mut Ui, field: &str, label: &str, tip: &str, n: &mut Num, widget: Widget) -> bool {
+        let key = format!("{}/{field}", self.node);
+        let mut replacement = None;
+        let mut changed = false;
+        let mut rect = None;
+        ui.horizontal(|ui| {
+            ui.label(label).on_hover_text(tip);
+            match n {
+                Num::Const(v) => {
+                    let response = match widget {
+                        Widget::Drag(speed) => ui.add(egui::DragValue::new(v).speed(speed)),
+                        Widget::Slider(range) => ui.add(egui::Slider::new(v, range)),
+                        Widget::Count => {
+                            // Whole numbers show and drag as whole numbers.
+                            let mut whole = v.max(0.0).round() as u64;
+                            let response = ui.add(egui::DragValue::new(&mut whole).speed(0.2).range(0..=1_048_576));
+                            if response.changed() {
+                                *v = whole as f64;
+                            }
+                            response
+                        }
+                    };
+                    changed |= response.changed();
+                    rect = Some(response.rect);
+                    response.on_hover_text(tip);
+                    if ui.small_button("ƒ").on_hover_text("type an expression (e.g. 0.2 * h)").clicked() {
+                        replacement = Expr::parse(&format!("{v}")).ok().map(Num::Expr);
+                    }
+                }
+                Num::Expr(e) => {
+                    let id = ui.id().with(&key);
+                    let mut text = ui.data_mut(|d| d.get_temp::<String>(id)).unwrap_or_else(|| e.text().to_owned());
+                    let response = ui.add(egui::TextEdit::singleline(&mut text).desired_width(120.0));
+                    rect = Some(response.rect);
+                    if response.changed() {
+                        ui.data_mut(|d| d.insert_temp(id, text.clone()));
+                    }
+                    match Expr::parse(&text) {
+                        Ok(expr) => {
+                            if expr.text() != e.text() {
+                                replacement = Some(Num::Expr(expr));
+                            }
+                        }
+                        Err(err) => {
+                            ui.colored_label(egui::Color32::from_rgb(230, 80, 70), "✖").on_hover_text(err.to_string());
+                            self.errors.push((label.trim().to_owned(), err.to_string()));
+                        }
+                    }
+                    if ui.small_button("#").on_hover_text("back to a number").clicked() {
+                        let value = e.eval(|_| None).unwrap_or(0.0);
+                        ui.data_mut(|d| d.remove::<String>(id));
+                        replacement = Some(Num::Const(if value.is_finite() { value } else { 0.0 }));
+                        self.errors.retain(|(l, _)| l != label.trim());
+                    }
+                }
+            }
+        });
+        if let Some(rect) = rect {
+            crate::layout::record(ui.ctx(), format!("field/{field}"), rect);
+        }
+        if let Some(new) = replacement {
+            *n = new;
+            changed = true;
+        }
+        changed
+    }
+
+    /// Three numbers (or one for all three axes).
+    fn vector(&mut self, ui: &mut Ui, field: &str, label: &str, tip: &str, v: &mut Vec3Param) -> bool {
+        let mut changed = false;
+        ui.horizontal(|ui| {
+            ui.label(label).on_hover_text(tip);
+            let mut uniform = matches!(v, Vec3Param::Uniform(_));
+            if ui.checkbox(&mut uniform, "uniform").on_hover_text("one number for all three axes").changed() {
+                *v = match v.clone() {
+                    Vec3Param::Uniform(n) => Vec3Param::PerAxis([n.clone(), n.clone(), n]),
+                    Vec3Param::PerAxis([x, _, _]) => Vec3Param::Uniform(x),
+                };
+                changed = true;
+            }
+        });
+        match v {
+            Vec3Param::Uniform(n) => {
+                changed |= self.number(ui, &format!("{field}/u"), "  xyz", tip, n, Widget::Drag(0.01))
+            }
+            Vec3Param::PerAxis([x, y, z]) => {
+                changed |= self.number(ui, &format!("{field}/x"), "  x", tip, x, Widget::Drag(0.01));
+                changed |= self.number(ui, &format!("{field}/y"), "  y", tip, y, Widget::Drag(0.01));
+                changed |= self.number(ui, &format!("{field}/z"), "  z", tip, z, Widget::Drag(0.01));
+            }
+        }
+        changed
+    }
+
+    /// A direction: presets for the six axes, and its three components.
+    fn direction(&mut self, ui: &mut Ui, field: &str, label: &str, tip: &str, v: &mut Vec3Param) -> bool {
+        let mut changed = false;
+        if let Vec3Param::Uniform(n) = v {
+            *v = Vec3Param::PerAxis([n.clone(), n.clone(), n.clone()]);
+        }
+        ui.horizontal(|ui| {
+            ui.label(label).on_hover_text(tip);
+            for (name, d) in [("+X", [1.0, 0.0, 0.0]), ("+Y", [0.0, 1.0, 0.0]), ("+Z", [0.0, 0.0, 1.0])]
+                .into_iter()
+                .chain([("-X", [-1.0, 0.0, 0.0]), ("-Y", [0.0, -1.0, 0.0]), ("-Z", [0.0, 0.0, -1.0])])
+            {
+                let current = v.components().map(Num::as_const) == d.map(Some);
+                if ui.selectable_label(current, name).clicked() && !current {
+                    *v = Vec3Param::new(d[0], d[1], d[2]);
+                    changed = true;
+                }
+            }
+        });
+        if let Vec3Param::PerAxis([x, y, z]) = v {
+            changed |= self.number(ui, &format!("{field}/x"), "  x", tip, x, Widget::Drag(0.01));
+            changed |= self.number(ui, &format!("{field}/y"), "  y", tip, y, Widget::Drag(0.01));
+            changed |= self.number(ui, &format!("{field}/z"), "  z", tip, z, Widget::Drag(0.01));
+        }
+        changed
+    }
+}
 
 pub fn show(ui: &mut Ui, editor: &mut Editor) {
     let Some(id) = editor.selection().active().map(str::to_owned) else {
-        ui.weak("Select a node to edit it.");
+        ui.weak("Select a node to edit it (the root holds the document's settings).");
         return;
     };
     let Some(node) = editor.graph().node(&id).cloned() else {
@@ -33,44 +195,46 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
     {
         editor.apply_or_report(Edit::SetName { id: id.clone(), name: Some(name) });
     }
+    let mut fields = Fields { node: &id, errors: Vec::new() };
     let mut kind = node.kind.clone();
     let changed = match &mut kind {
         NodeKind::Detail(d) => {
             let mut changed = false;
-            egui::ComboBox::from_label("shape").selected_text(d.shape.name()).show_ui(ui, |ui| {
-                for s in Shape::ALL {
-                    changed |= ui.selectable_value(&mut d.shape, s, s.name()).changed();
-                }
-            });
-            changed |= selection_editor(ui, &id, &mut d.selection);
-            changed |= vec3_editor(ui, &format!("{id}/scale"), "scale", &mut d.scale);
-            changed |= vec3_editor(ui, &format!("{id}/size"), "size", &mut d.size);
-            changed |= vec3_editor(ui, &format!("{id}/up"), "up", &mut d.up);
+            egui::ComboBox::from_label("shape")
+                .selected_text(d.shape.name())
+                .show_ui(ui, |ui| {
+                    for s in Shape::ALL {
+                        changed |= ui.selectable_value(&mut d.shape, s, s.name()).changed();
+                    }
+                })
+                .response
+                .on_hover_text(tips::SHAPE);
+            changed |= selection_editor(ui, &mut fields, &mut d.selection);
+            changed |= fields.vector(ui, "scale", "scale", tips::SCALE, &mut d.scale);
+            changed |= fields.vector(ui, "size", "size", tips::SIZE, &mut d.size);
+            changed |= fields.direction(ui, "up", "up", tips::UP, &mut d.up);
             ui.collapsing("variation (seeded)", |ui| {
-                changed |= num_slider(ui, &format!("{id}/keep"), "keep", &mut d.variation.keep, 0.0..=1.0);
-                changed |=
-                    num_slider(ui, &format!("{id}/sj"), "scale jitter", &mut d.variation.scale_jitter, 0.0..=0.99);
-                changed |= num_slider(
-                    ui,
-                    &format!("{id}/spin"),
-                    "spin jitter",
-                    &mut d.variation.spin_jitter,
-                    0.0..=std::f64::consts::PI,
-                );
+                let v = &mut d.variation;
+                changed |= fields.number(ui, "keep", "keep", tips::KEEP, &mut v.keep, Widget::Slider(0.0..=1.0));
+                let jitter = Widget::Slider(0.0..=0.99);
+                changed |= fields.number(ui, "sj", "scale jitter", tips::SCALE_JITTER, &mut v.scale_jitter, jitter);
+                let spin = Widget::Slider(0.0..=PI);
+                changed |= fields.number(ui, "spin", "spin jitter", tips::SPIN_JITTER, &mut v.spin_jitter, spin);
             });
             changed
         }
         NodeKind::Values(v) => {
             let mut changed = ui
                 .horizontal(|ui| {
-                    ui.label("variable");
+                    ui.label("variable").on_hover_text(tips::VALUE);
                     ui.text_edit_singleline(&mut v.variable).changed()
                 })
                 .inner;
             match &mut v.values {
                 ValueList::List(list) => {
                     for (i, n) in list.iter_mut().enumerate() {
-                        changed |= num_editor(ui, &format!("{id}/v{i}"), &format!("value {}", i + 1), n, 0.05);
+                        let label = format!("value {}", i + 1);
+                        changed |= fields.number(ui, &format!("v{i}"), &label, tips::VALUE, n, Widget::Drag(0.05));
                     }
                     ui.horizontal(|ui| {
                         if ui.button("+ value").clicked() {
@@ -84,21 +248,30 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
                     });
                 }
                 ValueList::Range(r) => {
-                    changed |= num_editor(ui, &format!("{id}/from"), "from", &mut r.from, 0.05);
-                    changed |= num_editor(ui, &format!("{id}/to"), "to", &mut r.to, 0.05);
-                    changed |= num_editor(ui, &format!("{id}/count"), "count", &mut r.count, 1.0);
+                    changed |= fields.number(ui, "from", "from", tips::VALUE, &mut r.from, Widget::Drag(0.05));
+                    changed |= fields.number(ui, "to", "to", tips::VALUE, &mut r.to, Widget::Drag(0.05));
+                    changed |= fields.number(ui, "count", "count", tips::COUNT, &mut r.count, Widget::Count);
                 }
             }
             changed
         }
         NodeKind::Random(r) => {
-            let outgoing = editor.graph().children(&id).count();
-            while r.weights.len() < outgoing {
+            // Each weight belongs to a wire, in wire order: say which.
+            let children: Vec<String> = editor
+                .graph()
+                .children(&id)
+                .map(|c| editor.graph().node(c).map_or(c.to_owned(), |n| n.label().to_owned()))
+                .collect();
+            while r.weights.len() < children.len() {
                 r.weights.push(Num::Const(1.0));
             }
             let mut changed = false;
-            for (i, w) in r.weights.iter_mut().enumerate().take(outgoing) {
-                changed |= num_editor(ui, &format!("{id}/w{i}"), &format!("weight {}", i + 1), w, 0.1);
+            if children.is_empty() {
+                ui.weak("Wire the nodes to pick among below this one.");
+            }
+            for (i, (w, child)) in r.weights.iter_mut().zip(&children).enumerate() {
+                let label = format!("weight → {child}");
+                changed |= fields.number(ui, &format!("w{i}"), &label, tips::WEIGHT, w, Widget::Drag(0.1));
             }
             changed
         }
@@ -111,23 +284,32 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
             ui.weak(format!("instance of {}", inst.subgraph));
             let recursive = greeble_graph::refactor::recurses(editor.document(), &inst.subgraph);
             if recursive {
-                limits_editor(ui, editor);
+                ui.label("recursion stops at (document settings, shared by every recursion):");
+                settings_editor(ui, editor, false);
             }
             let mut changed = false;
             for (name, default) in defaults {
                 let mut value = inst.params.get(&name).cloned().unwrap_or(Num::Const(default));
-                if num_editor(ui, &format!("{id}/p/{name}"), &name, &mut value, 0.01) {
+                let tip = "a parameter of the subgraph (its default is in the library)";
+                if fields.number(ui, &format!("p/{name}"), &name, tip, &mut value, Widget::Drag(0.01)) {
                     inst.params.insert(name, value);
                     changed = true;
                 }
             }
             changed
         }
+        NodeKind::Root => {
+            ui.label("The document's settings:");
+            settings_editor(ui, editor, true);
+            false
+        }
         _ => {
             ui.weak("This node has no parameters.");
             false
         }
     };
+    let errors = std::mem::take(&mut fields.errors);
+    editor.set_field_problems(&id, errors);
     if changed {
         editor.apply_or_report(Edit::SetKind { id: id.clone(), kind });
     }
@@ -137,183 +319,117 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
     }
 }
 
-/// The evaluation's depth limit and minimum size, shown on a recursive
-/// subgraph's instance (where they decide when it stops). They are the
-/// document's settings, so every recursion shares them.
-fn limits_editor(ui: &mut Ui, editor: &mut Editor) {
-    let mut settings = editor.document().settings.clone();
-    ui.label("recursion stops at (document settings):");
+/// The document's evaluation settings (undoable, one step per drag).
+fn settings_editor(ui: &mut Ui, editor: &mut Editor, everything: bool) {
+    let mut settings: Settings = editor.document().settings.clone();
     let mut changed = false;
-    ui.horizontal(|ui| {
-        ui.label("depth limit");
-        changed |=
-            ui.add(egui::DragValue::new(&mut settings.max_depth).range(1..=greeble::eval::MAX_DEPTH_LIMIT)).changed();
+    let mut row = |ui: &mut Ui, label: &str, tip: &str, add: &mut dyn FnMut(&mut Ui) -> egui::Response| {
+        ui.horizontal(|ui| {
+            ui.label(label).on_hover_text(tip);
+            let response = add(ui).on_hover_text(tip);
+            crate::layout::record(ui.ctx(), format!("settings/{label}"), response.rect);
+            changed |= response.changed();
+        });
+    };
+    if everything {
+        row(ui, "seed", tips::SEED, &mut |ui| ui.add(egui::DragValue::new(&mut settings.seed)));
+    }
+    let max_depth = greeble::eval::MAX_DEPTH_LIMIT;
+    row(ui, "depth limit", tips::DEPTH, &mut |ui| {
+        ui.add(egui::DragValue::new(&mut settings.max_depth).range(1..=max_depth))
     });
-    ui.horizontal(|ui| {
-        ui.label("minimum size");
-        changed |= ui.add(egui::DragValue::new(&mut settings.min_size).speed(0.001).range(0.0..=10.0)).changed();
+    row(ui, "minimum size", tips::MIN_SIZE, &mut |ui| {
+        ui.add(egui::DragValue::new(&mut settings.min_size).speed(0.001).range(0.0..=10.0))
     });
+    let raised = if everything {
+        let before = settings.budget;
+        let max = greeble_graph::MAX_BUDGET;
+        row(ui, "budget", tips::BUDGET, &mut |ui| {
+            ui.add(egui::DragValue::new(&mut settings.budget).speed(1000.0).range(0..=max))
+        });
+        (settings.budget != before).then_some(settings.budget)
+    } else {
+        None
+    };
     if changed {
+        // Setting the budget here is raising it explicitly: evaluations may make that many.
+        if let Some(budget) = raised {
+            editor.allow_instances(budget.max(crate::editor::DEFAULT_INSTANCE_ALLOWANCE));
+        }
         editor.apply_or_report(Edit::SetSettings(settings));
+    }
+    if everything && editor.document().settings.budget > editor.allowance() {
+        ui.weak(format!("this browser evaluates at most {} instances until you raise the budget", editor.allowance()));
     }
 }
 
-fn selection_editor(ui: &mut Ui, id: &str, selection: &mut SelectionParam) -> bool {
+fn selection_editor(ui: &mut Ui, fields: &mut Fields<'_>, selection: &mut SelectionParam) -> bool {
     let mut changed = false;
-    let options: [(&str, SelectionParam); 13] = [
-        ("centre", SelectionParam::Centre),
-        ("face_right", SelectionParam::FaceRight),
-        ("face_left", SelectionParam::FaceLeft),
-        ("face_up", SelectionParam::FaceUp),
-        ("face_down", SelectionParam::FaceDown),
-        ("face_front", SelectionParam::FaceFront),
-        ("face_back", SelectionParam::FaceBack),
-        ("cube_faces", SelectionParam::CubeFaces { axes: "x".into() }),
-        ("cylinder_loop", SelectionParam::CylinderLoop { n: Num::Const(6.0), h: Num::Const(0.0) }),
-        ("sphere_loop", SelectionParam::SphereLoop { n: Num::Const(8.0), p: Num::Const(0.0) }),
-        ("grid", SelectionParam::Grid { face: Face::Up, n: Num::Const(3.0), m: Num::Const(3.0) }),
-        ("row", SelectionParam::Row { axis: greeble::Axis::X, n: Num::Const(5.0) }),
-        ("scatter", SelectionParam::Scatter { n: Num::Const(10.0) }),
-    ];
-    egui::ComboBox::from_label("selection").selected_text(selection_name(selection)).show_ui(ui, |ui| {
-        for (name, default) in options {
-            if ui.selectable_label(selection_name(selection) == name, name).clicked()
-                && selection_name(selection) != name
-            {
-                *selection = default;
-                changed = true;
+    egui::ComboBox::from_label("selection")
+        .selected_text(selection_name(selection))
+        .height(480.0)
+        .show_ui(ui, |ui| {
+            for (default, what) in selections() {
+                let name = selection_name(&default);
+                let current = selection_name(selection) == name;
+                if ui.selectable_label(current, name).on_hover_text(what).clicked() && !current {
+                    *selection = default;
+                    changed = true;
+                }
             }
-        }
-    });
+        })
+        .response
+        .on_hover_text(tips::SELECTION);
     match selection {
         SelectionParam::CubeFaces { axes } => {
             changed |= ui
                 .horizontal(|ui| {
-                    ui.label("axes");
+                    ui.label("axes").on_hover_text("distinct letters from xyz: for each, the + face then the - face");
                     ui.text_edit_singleline(axes).changed()
                 })
                 .inner;
         }
         SelectionParam::CylinderLoop { n, h } => {
-            changed |= num_editor(ui, &format!("{id}/n"), "n", n, 1.0);
-            changed |= num_editor(ui, &format!("{id}/h"), "h", h, 0.02);
+            changed |= fields.number(ui, "n", "n", tips::COUNT, n, Widget::Count);
+            changed |= fields.number(ui, "h", "h (-1 to 1)", tips::HEIGHT, h, Widget::Slider(-1.0..=1.0));
         }
         SelectionParam::SphereLoop { n, p } => {
-            changed |= num_editor(ui, &format!("{id}/n"), "n", n, 1.0);
-            changed |= num_editor(ui, &format!("{id}/p"), "p (rad)", p, 0.02);
+            changed |= fields.number(ui, "n", "n", tips::COUNT, n, Widget::Count);
+            let range = Widget::Slider(-FRAC_PI_2..=FRAC_PI_2);
+            changed |= fields.number(ui, "p", "p (-π/2 to π/2 rad)", tips::LATITUDE, p, range);
         }
         SelectionParam::Grid { face, n, m } => {
-            egui::ComboBox::from_label("face").selected_text(format!("{face:?}")).show_ui(ui, |ui| {
+            egui::ComboBox::from_label("face").selected_text(face_name(*face)).show_ui(ui, |ui| {
                 for f in Face::ALL {
-                    changed |= ui.selectable_value(face, f, format!("{f:?}")).changed();
+                    changed |= ui.selectable_value(face, f, face_name(f)).changed();
                 }
             });
-            changed |= num_editor(ui, &format!("{id}/n"), "n", n, 1.0);
-            changed |= num_editor(ui, &format!("{id}/m"), "m", m, 1.0);
+            changed |= fields.number(ui, "n", "n", tips::COUNT, n, Widget::Count);
+            changed |= fields.number(ui, "m", "m", tips::COUNT, m, Widget::Count);
         }
         SelectionParam::Row { axis, n } => {
-            egui::ComboBox::from_label("axis").selected_text(format!("{axis:?}")).show_ui(ui, |ui| {
-                for a in [greeble::Axis::X, greeble::Axis::Y, greeble::Axis::Z] {
-                    changed |= ui.selectable_value(axis, a, format!("{a:?}")).changed();
+            egui::ComboBox::from_label("axis").selected_text(axis_name(*axis)).show_ui(ui, |ui| {
+                for a in [Axis::X, Axis::Y, Axis::Z] {
+                    changed |= ui.selectable_value(axis, a, axis_name(a)).changed();
                 }
             });
-            changed |= num_editor(ui, &format!("{id}/n"), "n", n, 1.0);
+            changed |= fields.number(ui, "n", "n", tips::COUNT, n, Widget::Count);
         }
-        SelectionParam::Scatter { n } => changed |= num_editor(ui, &format!("{id}/n"), "n", n, 1.0),
+        SelectionParam::Scatter { n } => changed |= fields.number(ui, "n", "n", tips::COUNT, n, Widget::Count),
         _ => {}
     }
     changed
 }
 
-fn vec3_editor(ui: &mut Ui, key: &str, label: &str, v: &mut Vec3Param) -> bool {
-    let mut changed = false;
-    ui.horizontal(|ui| {
-        ui.label(label);
-        let mut uniform = matches!(v, Vec3Param::Uniform(_));
-        if ui.checkbox(&mut uniform, "uniform").changed() {
-            *v = match v.clone() {
-                Vec3Param::Uniform(n) => Vec3Param::PerAxis([n.clone(), n.clone(), n]),
-                Vec3Param::PerAxis([x, _, _]) => Vec3Param::Uniform(x),
-            };
-            changed = true;
-        }
-    });
-    match v {
-        Vec3Param::Uniform(n) => changed |= num_editor(ui, &format!("{key}/u"), "  xyz", n, 0.01),
-        Vec3Param::PerAxis([x, y, z]) => {
-            changed |= num_editor(ui, &format!("{key}/x"), "  x", x, 0.01);
-            changed |= num_editor(ui, &format!("{key}/y"), "  y", y, 0.01);
-            changed |= num_editor(ui, &format!("{key}/z"), "  z", z, 0.01);
-        }
+/// A face as documents and the selection list name it (`face_up`).
+fn face_name(face: Face) -> &'static str {
+    face.name()
+}
+
+fn axis_name(axis: Axis) -> &'static str {
+    match axis {
+        Axis::X => "x",
+        Axis::Y => "y",
+        Axis::Z => "z",
     }
-    changed
-}
-
-/// A number: a drag value, or (after clicking ƒ) a typed expression.
-fn num_editor(ui: &mut Ui, key: &str, label: &str, n: &mut Num, speed: f64) -> bool {
-    number(ui, key, label, n, Widget::Drag(speed))
-}
-
-/// A number between bounds (a share, an angle): a slider, or an expression.
-fn num_slider(ui: &mut Ui, key: &str, label: &str, n: &mut Num, range: std::ops::RangeInclusive<f64>) -> bool {
-    number(ui, key, label, n, Widget::Slider(range))
-}
-
-/// How a constant is edited.
-enum Widget {
-    Drag(f64),
-    Slider(std::ops::RangeInclusive<f64>),
-}
-
-fn number(ui: &mut Ui, key: &str, label: &str, n: &mut Num, widget: Widget) -> bool {
-    let mut replacement = None;
-    let mut changed = false;
-    let mut field = None;
-    ui.horizontal(|ui| {
-        ui.label(label);
-        match n {
-            Num::Const(v) => {
-                let response = match widget {
-                    Widget::Drag(speed) => ui.add(egui::DragValue::new(v).speed(speed)),
-                    Widget::Slider(range) => ui.add(egui::Slider::new(v, range)),
-                };
-                changed |= response.changed();
-                field = Some(response.rect);
-                if ui.small_button("ƒ").on_hover_text("type an expression (e.g. 0.2 * h)").clicked() {
-                    replacement = Expr::parse(&format!("{v}")).ok().map(Num::Expr);
-                }
-            }
-            Num::Expr(e) => {
-                let id = ui.id().with(key);
-                let mut text = ui.data_mut(|d| d.get_temp::<String>(id)).unwrap_or_else(|| e.text().to_owned());
-                let response = ui.add(egui::TextEdit::singleline(&mut text).desired_width(120.0));
-                field = Some(response.rect);
-                if response.changed() {
-                    ui.data_mut(|d| d.insert_temp(id, text.clone()));
-                }
-                match Expr::parse(&text) {
-                    Ok(expr) if expr.text() != e.text() => replacement = Some(Num::Expr(expr)),
-                    Ok(_) => {}
-                    Err(err) => {
-                        ui.colored_label(egui::Color32::from_rgb(230, 80, 70), "✖").on_hover_text(err.to_string());
-                    }
-                }
-                if ui.small_button("#").on_hover_text("back to a number").clicked() {
-                    let value = e.eval(|_| None).unwrap_or(0.0);
-                    ui.data_mut(|d| d.remove::<String>(id));
-                    replacement = Some(Num::Const(if value.is_finite() { value } else { 0.0 }));
-                }
-            }
-        }
-    });
-    // Named by the parameter's path without the node's id (`field/scale/u`).
-    if let Some(rect) = field {
-        let path = key.split_once('/').map_or(key, |(_, rest)| rest);
-        crate::layout::record(ui.ctx(), format!("field/{path}"), rect);
-    }
-    if let Some(new) = replacement {
-        *n = new;
-        changed = true;
-    }
-    changed
 }

@@ -156,6 +156,44 @@ pub fn limits_notice(ui: &mut Ui, editor: &mut Editor) {
     });
 }
 
+/// Over the foot of the viewport when it does not show the document as it
+/// is (an error stopped the evaluation, or a field does not read): why, and
+/// which node.
+pub fn stale_notice(ctx: &egui::Context, viewport: egui::Rect, reason: &str) {
+    let area = egui::Area::new(egui::Id::new("stale-notice"))
+        .pivot(egui::Align2::CENTER_BOTTOM)
+        .fixed_pos(viewport.center_bottom() - egui::vec2(0.0, 12.0))
+        .show(ctx, |ui| {
+            ui.set_max_width(viewport.width() - 24.0);
+            egui::Frame::popup(ui.style()).show(ui, |ui| {
+                ui.colored_label(egui::Color32::from_rgb(240, 140, 90), format!("⚠ {reason}"));
+            });
+        });
+    crate::layout::record(ctx, "stale-notice", area.response.rect);
+}
+
+/// Over the corner of the viewport when colouring by depth: which colour is
+/// which depth below the root.
+pub fn depth_legend(ctx: &egui::Context, viewport: egui::Rect) {
+    let area = egui::Area::new(egui::Id::new("depth-legend"))
+        .pivot(egui::Align2::RIGHT_TOP)
+        .fixed_pos(viewport.right_top() + egui::vec2(-8.0, 8.0))
+        .show(ctx, |ui| {
+            egui::Frame::popup(ui.style()).show(ui, |ui| {
+                ui.horizontal(|ui| {
+                    ui.label("depth");
+                    for (depth, [r, g, b, _]) in greeble::palette::DEPTH.into_iter().enumerate() {
+                        let colour = egui::Color32::from(egui::Rgba::from_rgb(r, g, b));
+                        ui.label(egui::RichText::new(format!(" {depth} ")).background_color(colour).color(egui::Color32::BLACK));
+                    }
+                })
+                .response
+                .on_hover_text("Details on the root are depth 0, their details 1, and so on; depth 8 takes depth 0's colour again.");
+            });
+        });
+    crate::layout::record(ctx, "depth-legend", area.response.rect);
+}
+
 /// The artist raised the budget: evaluations may make that many instances,
 /// and the document asks for at least that many.
 pub fn raise_budget(editor: &mut Editor, budget: u64) {

@@ -140,6 +140,15 @@ fn a_broken_document_keeps_the_last_good_instances() {
     assert_eq!(count(&e), 13);
     assert!(e.problems_of("cube-segment").any(|p| p.kind == ProblemKind::UnboundValue && p.message.contains("nope")));
     assert!(e.shows_older_result(), "the viewport keeps the last good instances, and says so");
+    let reason = e.stale_reason().unwrap();
+    assert!(reason.starts_with("Showing the last good result: cubeSegment: "), "names the node: {reason}");
+    assert!(reason.contains("nope"), "{reason}");
+    // Fixing it clears the notice once the fixed document is evaluated.
+    e.undo();
+    assert_eq!(e.stale_reason(), None, "the result is not stale while the fix evaluates");
+    e.evaluate_if_stale(|| 0.0);
+    assert!(!e.shows_older_result());
+    assert_eq!(e.stale_reason(), None);
 }
 
 #[test]

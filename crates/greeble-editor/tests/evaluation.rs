@@ -55,7 +55,11 @@ fn an_evaluation_past_its_deadline_is_stopped_and_the_next_runs_normally() {
         panic!("a document answer")
     };
     assert!(outcome.evaluated.is_none());
-    assert!(outcome.problems.iter().any(|p| p.kind == ProblemKind::Evaluation && p.message.contains("longer than")));
+    assert!(
+        outcome.problems.iter().any(|p| p.kind == ProblemKind::Evaluation && p.message.contains("longer than")),
+        "{:?}",
+        outcome.problems
+    );
     editor.accept(revision, outcome);
     assert_eq!(editor.snapshot().unwrap().evaluation.instances.len(), 13, "the last good picture stays");
     assert!(editor.shows_older_result());

@@ -7,7 +7,7 @@
 use eframe::egui;
 use eframe::egui::accesskit::Role;
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{By, Queryable};
 use greeble_editor::editor::Editor;
 use greeble_editor::examples::EXAMPLES;
 use greeble_editor::graph_view::GraphView;
@@ -164,4 +164,125 @@ fn one_selection_a_click_replaces_a_box_and_delete_removes_only_what_is_selected
     assert!(doc.graph.node("cube-segment").is_none());
     assert!(doc.graph.node("trunk").is_some() && doc.graph.node("segment").is_some(), "the boxed nodes stay");
     assert_eq!(harness.state().1.notice().unwrap().text, "deleted cubeSegment", "by the name the artist sees");
+}
+
+/// The latest rect recorded under `name` (the layout the app mirrors for automation).
+fn recorded(ctx: &egui::Context, name: &str) -> egui::Rect {
+    let layout = greeble_editor::layout::take(ctx);
+    layout.iter().rev().find(|(n, _)| n == name).map(|(_, r)| *r).unwrap_or_else(|| panic!("{name} was drawn"))
+}
+
+#[test]
+fn right_clicking_an_input_pin_removes_its_wires_in_one_undo_step_and_says_so() {
+    let mut harness = graph_harness("paper-fig3.json");
+    let pin = recorded(&harness.ctx, "pin-in/segment").center();
+    let steps = harness.state().1.history().len();
+    harness.hover_at(pin);
+    harness.run_steps(1);
+    let button = egui::PointerButton::Secondary;
+    let modifiers = egui::Modifiers::NONE;
+    harness.event(egui::Event::PointerButton { pos: pin, button, pressed: true, modifiers });
+    harness.event(egui::Event::PointerButton { pos: pin, button, pressed: false, modifiers });
+    harness.run_steps(2);
+    let editor = &harness.state().1;
+    assert!(!editor.document().graph.wires.iter().any(|w| w.to == "segment"), "the wire into the pin is gone");
+    assert_eq!(editor.document().graph.wires.len(), 2, "and only it");
+    assert_eq!(editor.history().len(), steps + 1, "one undo step");
+    assert_eq!(editor.notice().unwrap().text, "removed the wire from Cylinder to segment");
+    harness.state_mut().1.undo();
+    assert_eq!(harness.state().1.document().graph.wires.len(), 3, "one undo brings it back");
+}
+
+/// The properties panel in a harness, with `node` of an example selected.
+fn properties_harness(e: Editor, node: &str) -> Harness<'static, Editor> {
+    let mut e = e;
+    e.selection_mut().select_only(node);
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(420.0, 800.0))
+        .build_ui_state(|ui, editor: &mut Editor| greeble_editor::properties::show(ui, editor), e);
+    harness.run_steps(2);
+    harness
+}
+
+#[test]
+fn counts_are_whole_numbers_and_up_is_a_direction() {
+    let mut harness = properties_harness(editor("paper-fig3.json"), "cube-segment");
+    harness.get_by_value("4");
+    assert!(harness.query_by_value("4.00").is_none(), "no decimals on a count");
+    harness.get_by_label("h (-1 to 1)");
+    // Up: the paper's +X is marked, and a preset sets the direction in one step.
+    harness.get_by_label("-Z").click();
+    harness.run_steps(2);
+    let up = match &harness.state().document().graph.node("cube-segment").unwrap().kind {
+        NodeKind::Detail(d) => d.up.components().map(greeble_graph::Num::as_const),
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(up, [Some(0.0), Some(0.0), Some(-1.0)]);
+    assert_eq!(harness.state().history().undo_label(), Some("edit cube-segment"));
+}
+
+#[test]
+fn an_expression_that_does_not_read_is_an_error_until_it_is_fixed() {
+    let mut harness = properties_harness(editor("paper-fig3.json"), "cube-segment");
+    harness.state_mut().evaluate_if_stale(|| 0.0);
+    let field = harness.get(By::new().role(Role::TextInput).value("height"));
+    field.focus();
+    harness.run_steps(1);
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    harness.get(By::new().role(Role::TextInput).value("height")).type_text("0.2 *");
+    harness.run_steps(2);
+    let editor = harness.state();
+    let errors: Vec<String> = editor.problems().iter().filter(|p| p.is_error()).map(|p| p.to_string()).collect();
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert!(errors[0].contains("node `cube-segment`") && errors[0].contains("it ends after `*`"), "{}", errors[0]);
+    let reason = editor.stale_reason().expect("the viewport says it shows the value before");
+    assert!(reason.starts_with("Showing the value before the edit: cubeSegment: h (-1 to 1): "), "{reason}");
+    let kept = match &editor.document().graph.node("cube-segment").unwrap().kind {
+        NodeKind::Detail(d) => format!("{:?}", d.selection),
+        other => panic!("{other:?}"),
+    };
+    assert!(kept.contains("height"), "the document keeps the last expression that read: {kept}");
+    // Finishing the expression applies it and clears the error.
+    harness.get(By::new().role(Role::TextInput).value("0.2 *")).type_text(" height");
+    harness.run_steps(2);
+    assert!(harness.state().problems().is_empty(), "{:?}", harness.state().problems());
+    assert_eq!(harness.state().stale_reason(), None);
+}
+
+#[test]
+fn a_random_nodes_weights_name_their_wires() {
+    let json = r#"{"format":"greeble","version":2,"nodes":[
+        {"id":"root","kind":"root"},
+        {"id":"pick","kind":"random","weights":[1,3]},
+        {"id":"a","kind":"detail","name":"Bolt","shape":"cube","selection":{"kind":"centre"}},
+        {"id":"b","kind":"detail","name":"Vent","shape":"sphere","selection":{"kind":"centre"}}],
+      "wires":[{"from":"root","to":"pick"},{"from":"pick","to":"a"},{"from":"pick","to":"b"}]}"#;
+    let harness = properties_harness(Editor::new(Document::from_json(json).unwrap()), "pick");
+    harness.get_by_label("weight → Bolt");
+    harness.get_by_label("weight → Vent");
+    harness.get_by(|node| node.value().is_some_and(|v| v.parse::<f64>() == Ok(3.0)));
+}
+
+#[test]
+fn the_roots_properties_edit_the_settings_undoably() {
+    let mut harness = properties_harness(editor("paper-fig3.json"), "root");
+    let before = harness.state().document().settings.seed;
+    assert_ne!(before, 42);
+    assert!(harness.query_by_label("This node has no parameters.").is_none());
+    let seed = recorded(&harness.ctx, "settings/seed").center();
+    harness.hover_at(seed);
+    harness.run_steps(1);
+    let (button, modifiers) = (egui::PointerButton::Primary, egui::Modifiers::NONE);
+    harness.event(egui::Event::PointerButton { pos: seed, button, pressed: true, modifiers });
+    harness.event(egui::Event::PointerButton { pos: seed, button, pressed: false, modifiers });
+    harness.run_steps(2);
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    harness.event(egui::Event::Text("42".into()));
+    harness.run_steps(1);
+    harness.key_press(egui::Key::Enter);
+    harness.run_steps(2);
+    assert_eq!(harness.state().document().settings.seed, 42);
+    assert_eq!(harness.state().history().undo_label(), Some("settings"));
+    harness.state_mut().undo();
+    assert_eq!(harness.state().document().settings.seed, before);
 }

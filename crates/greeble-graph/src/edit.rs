@@ -311,14 +311,19 @@ impl Document {
                 changes.structure = true;
             }
             Edit::Disconnect { from, to } => {
-                scoped(&mut next, scope)?.wires.retain(|w| !(w.from == from && w.to == to));
+                let graph = scoped(&mut next, scope)?;
+                summary = format!("removed the wire from {} to {}", label_in(graph, &from), label_in(graph, &to));
+                graph.wires.retain(|w| !(w.from == from && w.to == to));
                 changes.structure = true;
             }
             Edit::Unwire(wires) => {
                 let gone: HashSet<(&str, &str)> = wires.iter().map(|w| (w.from.as_str(), w.to.as_str())).collect();
-                scoped(&mut next, scope)?.wires.retain(|w| !gone.contains(&(w.from.as_str(), w.to.as_str())));
+                let graph = scoped(&mut next, scope)?;
+                graph.wires.retain(|w| !gone.contains(&(w.from.as_str(), w.to.as_str())));
                 summary = match wires.as_slice() {
-                    [one] => format!("removed the wire from {} to {}", one.from, one.to),
+                    [one] => {
+                        format!("removed the wire from {} to {}", label_in(graph, &one.from), label_in(graph, &one.to))
+                    }
                     many => format!("removed {} wires", many.len()),
                 };
                 changes.structure = true;
@@ -517,6 +522,11 @@ fn fresh_id(base: &str, taken: &HashSet<String>) -> String {
 }
 
 /// `a`, `a and b`, `a, b and c`, or `5 nodes` for long lists.
+/// A node by the name the artist sees (its id when it has none or is gone).
+fn label_in<'a>(graph: &'a Graph, id: &'a str) -> &'a str {
+    graph.node(id).map_or(id, |n| n.label())
+}
+
 fn list_for_people(items: &[String]) -> String {
     match items {
         [] => "nothing".into(),

@@ -34,7 +34,8 @@ pub enum ColorScheme {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ViewStyle {
     pub colors: ColorScheme,
-    /// Instances made by this program-node origin are drawn in the highlight colour.
+    /// Instances made by this program-node origin glow at their silhouette in
+    /// the highlight colour, keeping their own colour inside.
     pub highlight: Option<u32>,
     pub grid: bool,
 }

@@ -62,8 +62,11 @@ fn vs_instance(v: InstanceIn) -> InstanceOut {
     if frame.params.x > 0.5 {
         colour = frame.depth_colours[v.info.y % 8u];
     }
+    // Alpha carries "highlighted" to the fragment stage, which adds a rim
+    // glow: the selection shows at the silhouette without hiding the colour.
+    colour.a = 0.0;
     if f32(v.info.x) + 1.0 == frame.params2.y {
-        colour = frame.highlight_colour;
+        colour = vec4<f32>(mix(colour.rgb, frame.highlight_colour.rgb, 0.25), 1.0);
     }
     out.colour = colour;
     return out;
@@ -85,7 +88,12 @@ fn fs_instance(in: InstanceOut) -> @location(0) vec4<f32> {
     let fill = max(dot(n, frame.fill_dir.xyz), 0.0) * 0.3;
     // A hemisphere ambient: sky from above, warm bounce from below.
     let sky = mix(vec3<f32>(0.10, 0.09, 0.08), vec3<f32>(0.22, 0.25, 0.30), n.y * 0.5 + 0.5);
-    let lit = in.colour.rgb * (sky + vec3<f32>(key + fill));
+    var lit = in.colour.rgb * (sky + vec3<f32>(key + fill));
+    if in.colour.a > 0.5 {
+        let towards_eye = normalize(frame.eye.xyz - in.world);
+        let rim = pow(1.0 - clamp(abs(dot(n, towards_eye)), 0.0, 1.0), 1.5);
+        lit = mix(lit, frame.highlight_colour.rgb, rim * 0.85);
+    }
     return vec4<f32>(encode(lit), 1.0);
 }
 

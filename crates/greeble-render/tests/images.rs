@@ -175,3 +175,48 @@ fn instances_past_the_buffer_limit_are_refused_and_the_old_ones_stay() {
     assert_eq!(offscreen.renderer().uploaded_revision(), Some(1), "Fig. 3 is still what is drawn");
     assert_eq!(offscreen.renderer().instance_counts(), [12, 1, 0]);
 }
+
+/// The largest channel difference between two RGBA pixels.
+fn pixel_difference(p: &[u8], q: &[u8]) -> u8 {
+    p.iter().zip(q).take(3).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0)
+}
+
+#[test]
+fn the_highlight_shows_the_selection_without_hiding_its_colour() {
+    let mut offscreen = Offscreen::new().expect("an adapter");
+    let doc = load("paper-fig3.json");
+    let out = doc.compile().unwrap().evaluate();
+    // Fig. 3's blue trunk (far from the yellow highlight); the cubes are another node's.
+    let trunk = out.instances.iter_canonical().find(|p| p.shape == greeble::Shape::Cylinder).unwrap().origin;
+    offscreen.update(&out.instances).unwrap();
+    let mut camera = OrbitCamera::new(glam::Vec3::ZERO, 35f32.to_radians(), 25f32.to_radians(), 1.0);
+    camera.frame(&out.instances.bounds().unwrap(), WIDTH as f32 / HEIGHT as f32);
+    let plain = offscreen.render(&camera, WIDTH, HEIGHT, &ViewStyle::default()).unwrap();
+    let style = ViewStyle { highlight: Some(trunk), ..ViewStyle::default() };
+    let highlighted = offscreen.render(&camera, WIDTH, HEIGHT, &style).unwrap();
+
+    let touched: Vec<usize> = (0..plain.len() / 4)
+        .filter(|&i| pixel_difference(&plain[i * 4..i * 4 + 4], &highlighted[i * 4..i * 4 + 4]) > 8)
+        .collect();
+    // The selection is plain to see: the trunk covers thousands of pixels, and they changed ...
+    assert!(touched.len() > 2000, "only {} pixels show the highlight", touched.len());
+    assert!(touched.len() < plain.len() / 4 / 2, "{} pixels changed: more than the trunk", touched.len());
+    // ... yet it keeps its colour: on average it is nearer what it was than
+    // the highlight colour it used to be painted in.
+    let mean = |image: &[u8]| -> [f64; 3] {
+        let mut sum = [0.0; 3];
+        for &i in &touched {
+            for c in 0..3 {
+                sum[c] += f64::from(image[i * 4 + c]);
+            }
+        }
+        sum.map(|s| s / touched.len() as f64)
+    };
+    let distance = |a: [f64; 3], b: [f64; 3]| a.iter().zip(&b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt();
+    let (before, after) = (mean(&plain), mean(&highlighted));
+    let highlight_srgb = [255.0, 237.0, 89.0];
+    assert!(
+        distance(after, before) < distance(after, highlight_srgb),
+        "highlighted {after:?} is nearer the highlight colour than the trunk's own {before:?}"
+    );
+}

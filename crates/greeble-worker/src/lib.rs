@@ -82,8 +82,8 @@ pub fn evaluate(
     let mut instances = greeble::Instances::new();
     let report = compiled.program.evaluate_into_interruptible(&options, &mut instances, &mut interrupt);
     if report.interrupted {
-        let cancelled = cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed));
-        let message = if cancelled {
+        // A cancel at the deadline (the editor's watchdog) is the deadline.
+        let message = if now_ms() <= deadline {
             "the evaluation was stopped".to_owned()
         } else {
             format!(

@@ -7,6 +7,12 @@ use greeble_graph::Edit;
 
 use super::App;
 use crate::export::{self, ExportOptions};
+
+/// A document waiting for the artist's answer before it opens.
+pub(super) struct PendingOpen {
+    document: greeble_graph::Document,
+    name: String,
+}
 use crate::files;
 use crate::notices::Level;
 
@@ -21,15 +27,119 @@ impl App {
                 return;
             }
         };
-        match self.editor.open_json(text, &format!("open {name}")) {
-            Ok(()) => {
-                self.editor.notify(Level::Info, format!("opened {name} (Ctrl+Z goes back)"));
-                self.viewport.frame_next_evaluation();
-                self.graph.frame_all = true;
-            }
+        match greeble_graph::Document::from_json(text) {
+            Ok(document) => self.open_document(document, name),
             Err(e) => {
                 self.editor.notify(Level::Error, format!("Cannot open {name}: {e}. Your document is unchanged."));
             }
+        }
+    }
+
+    /// Opens `document` (named `name` for people) in place of the current
+    /// one, as an undoable step; asks first when the current one has
+    /// unsaved changes.
+    pub(super) fn open_document(&mut self, document: greeble_graph::Document, name: &str) {
+        if self.editor.has_unsaved_changes() {
+            self.pending_open = Some(PendingOpen { document, name: name.to_owned() });
+            return;
+        }
+        self.replace_document(document, name);
+    }
+
+    fn replace_document(&mut self, document: greeble_graph::Document, name: &str) {
+        self.editor.replace(document, &format!("open {name}"));
+        self.editor.mark_saved();
+        self.editor.notify(Level::Info, format!("opened {name} (Ctrl+Z goes back)"));
+        self.viewport.frame_next_evaluation();
+        self.graph.frame_all = true;
+    }
+
+    /// Asks for a file to open (the browser's picker; natively a path).
+    pub(super) fn pick_file(&mut self) {
+        #[cfg(target_arch = "wasm32")]
+        files::pick(&self.inbox, &self.repaint);
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            self.open_path = Some(String::new());
+        }
+    }
+
+    /// The question before opening over unsaved changes.
+    pub(super) fn open_dialog(&mut self, ctx: &egui::Context) {
+        let Some(pending) = &self.pending_open else { return };
+        let (mut open, mut save_first, mut cancel) = (false, false, false);
+        let current = self.editor.document().name.clone();
+        egui::Window::new("Open over unsaved changes?")
+            .collapsible(false)
+            .resizable(false)
+            .anchor(egui::Align2::CENTER_CENTER, egui::Vec2::ZERO)
+            .show(ctx, |ui| {
+                ui.label(format!(
+                    "\"{current}\" has changes that are not saved. Opening {} replaces it in this tab; Ctrl+Z brings it back.",
+                    pending.name
+                ));
+                ui.horizontal(|ui| {
+                    open = ui.button("Open").clicked();
+                    save_first = ui.button("Save, then open").clicked();
+                    cancel = ui.button("Cancel").clicked();
+                });
+                cancel |= ui.input(|i| i.key_pressed(egui::Key::Escape));
+            });
+        if save_first {
+            self.save();
+        }
+        if (open || save_first)
+            && let Some(PendingOpen { document, name }) = self.pending_open.take()
+        {
+            self.replace_document(document, &name);
+        } else if cancel {
+            self.pending_open = None;
+            self.editor.notify(Level::Info, "nothing opened; your document is as it was");
+        }
+    }
+
+    /// The export dialog: the CLI's choices, and which readers need which.
+    pub(super) fn export_dialog(&mut self, ctx: &egui::Context) {
+        use crate::export::Format;
+        use greeble_gltf::gltf::{Layout, Materials};
+        let Some(mut options) = self.export_dialog else { return };
+        let (mut export, mut cancel) = (false, false);
+        let stem = export::file_stem(&self.editor.document().name);
+        egui::Window::new("Export").collapsible(false).resizable(false).show(ctx, |ui| {
+            ui.strong("Format");
+            ui.radio_value(&mut options.format, Format::Glb, format!("GLB ({stem}.glb)"))
+                .on_hover_text("one binary file: three.js, Babylon.js, Godot, Unity, Unreal and Blender open it");
+            ui.radio_value(&mut options.format, Format::Gltf, format!("glTF ({stem}.gltf + {stem}.bin)"))
+                .on_hover_text("JSON and a binary buffer beside it: the same content, readable and diffable");
+            ui.radio_value(&mut options.format, Format::Maya, format!("Maya script ({stem}.py)"))
+                .on_hover_text("the paper's output: run it in Maya's Script Editor, it defines generate()");
+            if options.format != Format::Maya {
+                ui.separator();
+                ui.strong("Layout");
+                ui.radio_value(&mut options.layout, Layout::Instanced, "instanced (small; EXT_mesh_gpu_instancing)").on_hover_text(
+                    "three.js, Babylon.js and Blender 4.2+ read the instancing extension; readers without it (Blender 3.x) show only the meshes at the origin",
+                );
+                ui.radio_value(&mut options.layout, Layout::Nodes, "one node per placement (any reader)")
+                    .on_hover_text("every reader, Blender 3.x included; larger and slower for many placements");
+                ui.separator();
+                ui.strong("Colours");
+                ui.radio_value(&mut options.materials, Materials::PerShape, "by shape");
+                ui.radio_value(&mut options.materials, Materials::PerDepth, "by depth");
+            }
+            ui.separator();
+            ui.horizontal(|ui| {
+                export = ui.button("Export").clicked();
+                cancel = ui.button("Cancel").clicked();
+            });
+            export |= ui.input(|i| i.key_pressed(egui::Key::Enter));
+            cancel |= ui.input(|i| i.key_pressed(egui::Key::Escape));
+        });
+        self.export_dialog = Some(options);
+        if export {
+            self.export_dialog = None;
+            self.export(&options);
+        } else if cancel {
+            self.export_dialog = None;
         }
     }
 
@@ -55,11 +165,8 @@ impl App {
     pub(super) fn open_link(&mut self, fragment: &str) {
         match greeble_graph::share::decode(fragment) {
             Ok(document) => {
-                let name = document.name.clone();
-                self.editor.replace(document, "open share link");
-                self.editor.notify(Level::Info, format!("opened the shared document \"{name}\" (Ctrl+Z goes back)"));
-                self.viewport.frame_next_evaluation();
-                self.graph.frame_all = true;
+                let name = format!("the shared document \"{}\"", document.name);
+                self.open_document(document, &name);
             }
             Err(e) => {
                 self.editor.notify(Level::Error, format!("Cannot open this link: {e}. Your document is unchanged."));
@@ -86,7 +193,10 @@ impl App {
     pub(super) fn save(&mut self) {
         let name = format!("{}.json", export::file_stem(&self.editor.document().name));
         match files::save(&name, "application/json", self.editor.save_json().as_bytes()) {
-            Ok(message) => self.editor.notify(Level::Info, message),
+            Ok(message) => {
+                self.editor.mark_saved();
+                self.editor.notify(Level::Info, message);
+            }
             Err(e) => self.editor.notify(Level::Error, e),
         }
     }

@@ -76,6 +76,8 @@ impl App {
     /// The dialogs over the window: grouping, and natively the Open path.
     pub(super) fn dialogs(&mut self, ctx: &egui::Context) {
         self.group_dialog(ctx);
+        self.open_dialog(ctx);
+        self.export_dialog(ctx);
         let Some(path) = &mut self.open_path else { return };
         let (mut open, mut cancel) = (None, false);
         egui::Window::new("Open a document").collapsible(false).show(ctx, |ui| {

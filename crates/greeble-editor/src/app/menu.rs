@@ -36,31 +36,25 @@ impl App {
             ui.separator();
             self.viewport.options(ui);
             ui.separator();
-            ui.label(egui::RichText::new(&self.editor.document().name).strong());
+            self.title(ui);
         });
     }
 
     fn file_menu(&mut self, ui: &mut Ui) {
         if item(ui, "File/New", egui::Button::new("New")).clicked() {
-            self.editor.replace(greeble_graph::Document::new("Untitled"), "new document");
-            self.viewport.frame_next_evaluation();
+            self.open_document(greeble_graph::Document::new("Untitled"), "a new document");
             ui.close();
         }
-        if item(ui, "File/Open", egui::Button::new("Open…")).clicked() {
-            #[cfg(target_arch = "wasm32")]
-            files::pick(&self.inbox, ui.ctx());
-            #[cfg(not(target_arch = "wasm32"))]
-            {
-                self.open_path = Some(String::new());
-            }
+        if item(ui, "File/Open", egui::Button::new("Open…").shortcut_text("Ctrl+O")).clicked() {
+            self.pick_file();
             ui.close();
         }
-        if item(ui, "File/Save", egui::Button::new("Save")).clicked() {
+        if item(ui, "File/Save", egui::Button::new("Save").shortcut_text("Ctrl+S")).clicked() {
             self.save();
             ui.close();
         }
-        if item(ui, "File/Export", egui::Button::new("Export glTF (.glb)")).clicked() {
-            self.export(&Default::default());
+        if item(ui, "File/Export", egui::Button::new("Export…")).clicked() {
+            self.export_dialog = Some(self.export_dialog.unwrap_or_default());
             ui.close();
         }
         ui.separator();
@@ -75,6 +69,22 @@ impl App {
         if item(ui, "File/Share", egui::Button::new("Copy share link")).clicked() {
             self.copy_share_link(ui.ctx());
             ui.close();
+        }
+    }
+
+    /// The document's title, editable in place (it names saves and exports).
+    fn title(&mut self, ui: &mut Ui) {
+        let mut name = self.editor.document().name.clone();
+        let field = ui.add(
+            egui::TextEdit::singleline(&mut name)
+                .desired_width(180.0)
+                .hint_text("Untitled")
+                .font(egui::TextStyle::Button),
+        );
+        layout::record(ui.ctx(), "title", field.rect);
+        let field = field.on_hover_text("the document's title: it names saved files and exports");
+        if field.changed() {
+            self.editor.apply_or_report(greeble_graph::Edit::SetDocumentName(name));
         }
     }
 

@@ -55,6 +55,13 @@ pub struct App {
     group_dialog: Option<group_dialog::GroupDialog>,
     /// An export asked for while the document was still evaluating.
     pending_export: Option<crate::export::ExportOptions>,
+    /// The export dialog's choices, while it is open.
+    export_dialog: Option<crate::export::ExportOptions>,
+    /// A document to open once the artist says what to do with unsaved changes.
+    pending_open: Option<documents::PendingOpen>,
+    /// Wakes the app when something arrives from outside (a picked file).
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code, reason = "the browser's file picker uses it"))]
+    repaint: egui::Context,
     /// Native only: the path typed into the Open dialog.
     open_path: Option<String>,
     /// A notice across the top (what autosave restored) until dismissed or the first edit.
@@ -112,6 +119,9 @@ impl App {
             imports: Inbox::default(),
             group_dialog: None,
             pending_export: None,
+            export_dialog: None,
+            pending_open: None,
+            repaint: cc.egui_ctx.clone(),
             open_path: None,
             banner,
             hover: None,

@@ -49,7 +49,14 @@ impl App {
         const SHOWN: usize = 200;
         ui.strong("Problems");
         let problems = self.editor.problems();
-        if problems.is_empty() {
+        let not_drawn = self.viewport.shown().error;
+        if let Some(error) = &not_drawn {
+            ui.colored_label(
+                egui::Color32::from_rgb(230, 90, 80),
+                format!("error: the viewport cannot draw this result: {error}"),
+            );
+        }
+        if problems.is_empty() && not_drawn.is_none() {
             ui.weak("none");
         }
         let mut clicked = None;
@@ -101,6 +108,12 @@ impl App {
         egui::Area::new(egui::Id::new("limits-notice"))
             .fixed_pos(viewport_rect.min + egui::vec2(8.0, 8.0))
             .show(ui.ctx(), |ui| viewport::limits_notice(ui, &mut self.editor));
+        if let Some(reason) = self.editor.stale_reason() {
+            viewport::stale_notice(ui.ctx(), viewport_rect, &reason);
+        }
+        if self.viewport.style.colors == greeble_render::ColorScheme::Depth {
+            viewport::depth_legend(ui.ctx(), viewport_rect);
+        }
         if let Some(origin) = picks.clicked {
             self.select_origin(origin);
         }

@@ -13,10 +13,12 @@ const REDO: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND.plus(Mod
 const REDO_Y: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::Y);
 const GROUP: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::G);
 const UNGROUP: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::G);
+const SAVE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
+const OPEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
 
 impl App {
     pub(super) fn shortcuts(&mut self, ctx: &egui::Context) {
-        if ctx.memory(|m| m.focused().is_some()) || self.group_dialog.is_some() {
+        if ctx.memory(|m| m.focused().is_some()) || self.group_dialog.is_some() || self.pending_open.is_some() {
             return;
         }
         // Count the presses: at a low frame rate several arrive in one frame.
@@ -34,6 +36,12 @@ impl App {
             if !self.editor.undo() {
                 self.editor.notify(Level::Info, "nothing to undo");
             }
+        }
+        if ctx.input_mut(|i| i.consume_shortcut(&SAVE)) {
+            self.save();
+        }
+        if ctx.input_mut(|i| i.consume_shortcut(&OPEN)) {
+            self.pick_file();
         }
         let (ungroup, group) = ctx.input_mut(|i| (i.consume_shortcut(&UNGROUP), i.consume_shortcut(&GROUP)));
         if ungroup {

@@ -16,7 +16,7 @@ pub struct Status {
     /// The budget cut what is shown.
     pub truncated: bool,
     pub evaluating: bool,
-    /// The viewport shows an older result than the document (and why).
+    /// The viewport does not show the document as it is (and why, naming the node).
     pub older: Option<String>,
     /// Instances that could not be drawn (GPU limits or memory).
     pub not_drawn: Option<String>,
@@ -53,20 +53,14 @@ impl Status {
             }
             (None, _) => (None, false, None, None),
         };
-        let errors = editor.problems().iter().filter(|p| p.is_error()).count();
+        // A result the GPU cannot hold is an error of its own (the problems list shows it first).
+        let errors = editor.problems().iter().filter(|p| p.is_error()).count() + usize::from(shown.error.is_some());
         // Evaluating, or the new evaluation is not drawn yet (it is uploaded as this frame paints).
         let drawing =
             app.has_renderer && shown.error.is_none() && snapshot.is_some_and(|s| shown.revision != Some(s.revision));
         let evaluating = editor.is_stale() || drawing;
-        let older = (!evaluating && revision.is_some() && editor.shows_older_result()).then(|| {
-            match editor.problems().iter().find(|p| p.is_error()) {
-                Some(p) => match &p.node {
-                    Some(node) => format!("showing the last good result: {node} has an error"),
-                    None => format!("showing the last good result: {}", p.message),
-                },
-                None => "showing the last good result".to_owned(),
-            }
-        });
+        // The same words as the notice over the viewport.
+        let older = if !evaluating && revision.is_some() { editor.stale_reason() } else { None };
         Status {
             shown: shown_count,
             truncated,
@@ -81,7 +75,7 @@ impl Status {
             banner: app.banner.clone(),
             hover: app.hover.clone(),
             errors,
-            warnings: editor.problems().len() - errors,
+            warnings: editor.problems().iter().filter(|p| !p.is_error()).count(),
             backend: app.backend,
             notice: editor.notice().cloned(),
             worker: app.evaluation.off_the_ui_thread(),
