@@ -125,8 +125,9 @@ for (const backend of Object.keys(BACKENDS)) test(`an artist opens an example, a
     await waitForStatus(page, /^25 instances/);
     await shot('05-reopened');
 
-    // Export a GLB and validate it.
-    const [glb] = await Promise.all([page.waitForEvent('download'), menu(page, 'File', 'Export')]);
+    // Export a GLB (the dialog's defaults) and validate it.
+    await menu(page, 'File', 'Export');
+    const [glb] = await Promise.all([page.waitForEvent('download'), clickOn(page, 'export/Export')]);
     const glbPath = join(artifacts, `flow-${backend}-export.glb`);
     await glb.saveAs(glbPath);
     const report = await validator.validateBytes(new Uint8Array(readFileSync(glbPath)));

@@ -213,7 +213,10 @@ fn node_with_app(url: &str, args: &[&str]) -> Result {
 fn browser_tests() -> Result {
     let url = serve_for_tests()?;
     // One file at a time: each launches Chromium on SwiftShader, which needs both cores.
-    node_with_app(&url, &["--test", "--test-concurrency=1", "editor.test.mjs", "workflow.test.mjs"])
+    node_with_app(
+        &url,
+        &["--test", "--test-concurrency=1", "editor.test.mjs", "workflow.test.mjs", "everyday.test.mjs"],
+    )
 }
 
 /// Browser timings at 10k and 100k instances (tests/js/bench-web.mjs), for docs/performance.md.

@@ -47,6 +47,8 @@ pub struct Shown {
 pub struct Viewport {
     pub camera: OrbitCamera,
     pub style: ViewStyle,
+    /// The instance origin outlined (the active node's).
+    pub highlight: Option<u32>,
     /// Frame the scene when the next evaluation arrives (after opening a file).
     pub frame_next: bool,
     framed_revision: Option<u64>,
@@ -63,6 +65,7 @@ impl Default for Viewport {
         Viewport {
             camera: OrbitCamera::default(),
             style: ViewStyle::default(),
+            highlight: None,
             frame_next: true,
             framed_revision: None,
             hovered: None,
@@ -78,6 +81,7 @@ struct Paint {
     revision: u64,
     camera: OrbitCamera,
     style: ViewStyle,
+    highlight: Option<u32>,
     size: [u32; 2],
     shown: Arc<Mutex<Shown>>,
 }
@@ -110,6 +114,7 @@ impl CallbackTrait for Paint {
                 *shown = Shown { error: Some(e.to_string()), ..Shown::default() };
             }
         }
+        res.renderer.update_highlight(device, queue, &self.evaluation.instances, self.highlight);
         res.renderer.prepare(queue, &self.camera, self.size, &self.style);
         Vec::new()
     }
@@ -309,6 +314,7 @@ impl Viewport {
             revision: snapshot.revision,
             camera: self.camera,
             style: self.style,
+            highlight: self.highlight,
             size,
             shown: self.shown.clone(),
         };

@@ -4,7 +4,7 @@
 //! WGSL, one vertex/index buffer per primitive and level of detail, instance
 //! buffers uploaded straight from the core's per-shape output, one instanced
 //! draw per shape, lit shading, MSAA, a ground grid, per-shape or per-depth
-//! colours and a highlight for one program node's instances. It knows
+//! colours and an outline around one program node's instances. It knows
 //! nothing of any UI (like rerun's `re_renderer`): the editor records
 //! [`Renderer::paint`] into its own pass; [`Offscreen`] renders to pixels.
 

@@ -97,6 +97,13 @@ impl Offscreen {
         Ok(stats)
     }
 
+    /// Outlines the instances program-node `origin` made among `instances`
+    /// (those last uploaded; see [`Renderer::update_highlight`]).
+    pub fn highlight(&mut self, instances: &Instances, origin: Option<u32>) {
+        self.renderer.update_highlight(&self.device, &self.queue, instances, origin);
+        self.queue.submit([]);
+    }
+
     /// The renderer, to change how it uploads.
     pub fn renderer_mut(&mut self) -> &mut Renderer {
         &mut self.renderer

@@ -6,6 +6,12 @@
 //! two instance buffers (world matrices, and origin/depth), uploaded straight
 //! from the core's per-shape [`greeble::ShapeBatch`] bytes. A frame is one
 //! uniform upload and one instanced draw per shape, plus the ground grid.
+//!
+//! The highlighted node's instances (the editor's selection) get an outline:
+//! their matrices are gathered into small buffers of their own when the
+//! highlight or the instances change, and drawn once more, grown by a few
+//! pixels on screen and pushed back to their centres' depth, so that only a
+//! ring around their silhouettes shows and their own colour stays.
 
 use glam::{Mat4, Vec3};
 use greeble::{Aabb, Instances, Mesh, Shape, Tessellation};
@@ -34,15 +40,12 @@ pub enum ColorScheme {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ViewStyle {
     pub colors: ColorScheme,
-    /// Instances made by this program-node origin glow at their silhouette in
-    /// the highlight colour, keeping their own colour inside.
-    pub highlight: Option<u32>,
     pub grid: bool,
 }
 
 impl Default for ViewStyle {
     fn default() -> Self {
-        ViewStyle { colors: ColorScheme::Shape, highlight: None, grid: true }
+        ViewStyle { colors: ColorScheme::Shape, grid: true }
     }
 }
 
@@ -55,6 +58,9 @@ pub const LOD_TESSELLATIONS: [Tessellation; 3] = [
     Tessellation { segments: 16, rings: 9 },
     Tessellation { segments: 32, rings: 16 },
 ];
+
+/// How far outlines reach past the highlighted silhouettes, in pixels of the target.
+const OUTLINE_PIXELS: f32 = 2.5;
 
 /// Projected radii (in pixels) above which the next finer level is used.
 const LOD_PIXEL_THRESHOLDS: [f32; 2] = [6.0, 28.0];
@@ -98,6 +104,15 @@ struct InstanceBuffers {
     typical_radius: f32,
 }
 
+/// The highlighted instances of one shape, gathered for their outline.
+#[derive(Default)]
+struct HighlightBuffer {
+    transforms: Option<wgpu::Buffer>,
+    /// Capacity in instances.
+    capacity: usize,
+    count: usize,
+}
+
 /// Counts of what the last [`Renderer::update_instances`] did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct UploadStats {
@@ -126,12 +141,16 @@ pub struct Renderer {
     target: TargetFormat,
     instance_pipeline: wgpu::RenderPipeline,
     grid_pipeline: wgpu::RenderPipeline,
+    outline_pipeline: wgpu::RenderPipeline,
     frame_buffer: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
     draw_bind_groups: [wgpu::BindGroup; Shape::COUNT],
     /// Per shape, per level of detail (the cube has one).
     meshes: [Vec<GpuMesh>; Shape::COUNT],
     instances: [InstanceBuffers; Shape::COUNT],
+    highlighted: [HighlightBuffer; Shape::COUNT],
+    /// The (instances revision, origin) the highlight buffers hold.
+    highlight: Option<(u64, u32)>,
     /// The caller's revision of the instances uploaded last.
     uploaded: Option<u64>,
     /// The largest instance buffer allowed, below the device's own limit.
@@ -248,6 +267,33 @@ impl Renderer {
             multiview_mask: None,
             cache: None,
         });
+        let outline_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("greeble outline"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_outline"),
+                compilation_options: Default::default(),
+                buffers: &vertex_layouts[..2],
+            },
+            primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+            // Tested but not written: the ring hides behind nearer parts and
+            // never hides what is drawn after it.
+            depth_stencil: Some(depth(false)),
+            multisample,
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_outline"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: target.color,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
         let grid_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("greeble grid"),
             layout: Some(&layout),
@@ -298,6 +344,7 @@ impl Renderer {
             target,
             instance_pipeline,
             grid_pipeline,
+            outline_pipeline,
             frame_buffer,
             frame_bind_group,
             draw_bind_groups,
@@ -309,6 +356,8 @@ impl Renderer {
                 count: 0,
                 typical_radius: 0.0,
             }),
+            highlighted: Default::default(),
+            highlight: None,
             uploaded: None,
             buffer_limit: u64::MAX,
             allocation_error: Default::default(),
@@ -402,6 +451,65 @@ impl Renderer {
         }
     }
 
+    /// Outlines the instances that program-node `origin` made (`None`: none).
+    /// `instances` are those last uploaded; their matrices for `origin` are
+    /// gathered (one pass over the instance info) only when the origin or
+    /// the uploaded revision changed, so calling this every frame is cheap.
+    pub fn update_highlight(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        instances: &Instances,
+        origin: Option<u32>,
+    ) {
+        let key = self.uploaded.zip(origin);
+        if key == self.highlight {
+            return;
+        }
+        self.highlight = key;
+        for shape in Shape::ALL {
+            let slot = &mut self.highlighted[shape.index()];
+            slot.count = 0;
+            let Some(origin) = key.map(|(_, origin)| origin) else { continue };
+            let batch = instances.batch(shape);
+            let chosen: Vec<Mat4> = batch
+                .info()
+                .iter()
+                .zip(batch.transforms())
+                .filter(|(info, _)| info.origin == origin)
+                .map(|(_, transform)| *transform)
+                .collect();
+            if chosen.is_empty() {
+                continue;
+            }
+            if chosen.len() > slot.capacity {
+                // Never larger than the shape's own instance buffer, which fitted the limits.
+                let capacity = chosen
+                    .len()
+                    .next_power_of_two()
+                    .max(64)
+                    .min(self.instances[shape.index()].capacity)
+                    .max(chosen.len());
+                slot.transforms = Some(device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("greeble highlighted transforms"),
+                    size: (capacity * 64) as u64,
+                    usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                }));
+                slot.capacity = capacity;
+            }
+            if let Some(buffer) = &slot.transforms {
+                queue.write_buffer(buffer, 0, bytemuck::cast_slice(&chosen));
+                slot.count = chosen.len();
+            }
+        }
+    }
+
+    /// How many instances of each shape are outlined.
+    pub fn highlighted_counts(&self) -> [usize; Shape::COUNT] {
+        self.highlighted.each_ref().map(|h| h.count)
+    }
+
     /// Keeps each instance buffer at most `bytes` large (besides the
     /// device's own limit), to bound the GPU memory instances take.
     pub fn set_buffer_limit(&mut self, bytes: u64) {
@@ -421,6 +529,8 @@ impl Renderer {
         for slot in &mut self.instances {
             *slot = InstanceBuffers { transforms: None, info: None, capacity: 0, count: 0, typical_radius: 0.0 };
         }
+        self.highlighted = Default::default();
+        self.highlight = None;
         self.uploaded = None;
         Some(UploadError::OutOfMemory(message))
     }
@@ -465,9 +575,9 @@ impl Renderer {
             ],
             params2: [
                 if style.grid { (radius * 4.0).max(bounds.centre().length() + radius * 2.0) } else { 0.0 },
-                style.highlight.map_or(0.0, |o| o as f32 + 1.0),
-                0.0,
-                0.0,
+                OUTLINE_PIXELS,
+                viewport[0].max(1) as f32,
+                viewport[1].max(1) as f32,
             ],
             shape_colours: Shape::ALL.map(greeble::palette::shape_colour),
             depth_colours: greeble::palette::DEPTH,
@@ -535,6 +645,21 @@ impl Renderer {
         pass.set_pipeline(&self.grid_pipeline);
         pass.set_bind_group(1, &self.draw_bind_groups[0], &[]);
         pass.draw(0..6, 0..1);
+        // After the grid, which does not write depth and would cross the ring.
+        pass.set_pipeline(&self.outline_pipeline);
+        for shape in Shape::ALL {
+            let slot = &self.highlighted[shape.index()];
+            let Some(transforms) = &slot.transforms else { continue };
+            if slot.count == 0 {
+                continue;
+            }
+            let mesh = &self.meshes[shape.index()][self.lods[shape.index()]];
+            pass.set_bind_group(1, &self.draw_bind_groups[shape.index()], &[]);
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_vertex_buffer(1, transforms.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.index_count, 0, 0..slot.count as u32);
+        }
     }
 }
 

@@ -11,7 +11,7 @@ struct Frame {
     // x: colour by depth (1) or shape (0); y: encode to sRGB in the shader (1)
     // because the target is not an sRGB format; z: grid height; w: grid spacing.
     params: vec4<f32>,
-    // x: grid half-extent; y: the highlighted origin + 1 (0: none).
+    // x: grid half-extent; y: outline width in pixels; zw: the target's size in pixels.
     params2: vec4<f32>,
     shape_colours: array<vec4<f32>, 3>,
     depth_colours: array<vec4<f32>, 8>,
@@ -62,12 +62,6 @@ fn vs_instance(v: InstanceIn) -> InstanceOut {
     if frame.params.x > 0.5 {
         colour = frame.depth_colours[v.info.y % 8u];
     }
-    // Alpha carries "highlighted" to the fragment stage, which adds a rim
-    // glow: the selection shows at the silhouette without hiding the colour.
-    colour.a = 0.0;
-    if f32(v.info.x) + 1.0 == frame.params2.y {
-        colour = vec4<f32>(mix(colour.rgb, frame.highlight_colour.rgb, 0.25), 1.0);
-    }
     out.colour = colour;
     return out;
 }
@@ -88,13 +82,49 @@ fn fs_instance(in: InstanceOut) -> @location(0) vec4<f32> {
     let fill = max(dot(n, frame.fill_dir.xyz), 0.0) * 0.3;
     // A hemisphere ambient: sky from above, warm bounce from below.
     let sky = mix(vec3<f32>(0.10, 0.09, 0.08), vec3<f32>(0.22, 0.25, 0.30), n.y * 0.5 + 0.5);
-    var lit = in.colour.rgb * (sky + vec3<f32>(key + fill));
-    if in.colour.a > 0.5 {
-        let towards_eye = normalize(frame.eye.xyz - in.world);
-        let rim = pow(1.0 - clamp(abs(dot(n, towards_eye)), 0.0, 1.0), 1.5);
-        lit = mix(lit, frame.highlight_colour.rgb, rim * 0.85);
-    }
+    let lit = in.colour.rgb * (sky + vec3<f32>(key + fill));
     return vec4<f32>(encode(lit), 1.0);
+}
+
+struct OutlineIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) m0: vec4<f32>,
+    @location(3) m1: vec4<f32>,
+    @location(4) m2: vec4<f32>,
+    @location(5) m3: vec4<f32>,
+};
+
+// A highlighted instance once more, grown on screen by the outline width
+// away from its projected centre (the primitives are convex, so this grows
+// the silhouette evenly) and pushed back to the depth of its far side,
+// behind all of its own front surface: only a ring outside the silhouette
+// shows, hidden wherever something nearer covers it.
+@vertex
+fn vs_outline(v: OutlineIn) -> @builtin(position) vec4<f32> {
+    let world = v.m0 * v.position.x + v.m1 * v.position.y + v.m2 * v.position.z + v.m3;
+    var clip = frame.view_proj * world;
+    let centre = frame.view_proj * v.m3;
+    // A bound of the instance's radius, and the point that far behind its centre.
+    let radius = length(v.m0.xyz) + length(v.m1.xyz) + length(v.m2.xyz);
+    let away = normalize(v.m3.xyz - frame.eye.xyz);
+    let far_side = frame.view_proj * vec4<f32>(v.m3.xyz + away * radius, 1.0);
+    if clip.w <= 0.0 || centre.w <= 0.0 || far_side.w <= 0.0 {
+        return clip;
+    }
+    let pixels = (clip.xy / clip.w - centre.xy / centre.w) * frame.params2.zw * 0.5;
+    let length_px = length(pixels);
+    if length_px > 1e-4 {
+        let grown = pixels / length_px * frame.params2.y;
+        clip = vec4<f32>(clip.xy + grown / (frame.params2.zw * 0.5) * clip.w, clip.zw);
+    }
+    clip.z = min(far_side.z / far_side.w, 1.0) * clip.w;
+    return clip;
+}
+
+@fragment
+fn fs_outline() -> @location(0) vec4<f32> {
+    return vec4<f32>(encode(frame.highlight_colour.rgb), 1.0);
 }
 
 struct GridOut {

@@ -182,41 +182,38 @@ fn pixel_difference(p: &[u8], q: &[u8]) -> u8 {
 }
 
 #[test]
-fn the_highlight_shows_the_selection_without_hiding_its_colour() {
+fn the_highlight_outlines_the_selection_and_keeps_its_colour() {
     let mut offscreen = Offscreen::new().expect("an adapter");
     let doc = load("paper-fig3.json");
     let out = doc.compile().unwrap().evaluate();
-    // Fig. 3's blue trunk (far from the yellow highlight); the cubes are another node's.
+    // Fig. 3's trunk; the twelve cubes on it are another node's.
     let trunk = out.instances.iter_canonical().find(|p| p.shape == greeble::Shape::Cylinder).unwrap().origin;
     offscreen.update(&out.instances).unwrap();
     let mut camera = OrbitCamera::new(glam::Vec3::ZERO, 35f32.to_radians(), 25f32.to_radians(), 1.0);
     camera.frame(&out.instances.bounds().unwrap(), WIDTH as f32 / HEIGHT as f32);
-    let plain = offscreen.render(&camera, WIDTH, HEIGHT, &ViewStyle::default()).unwrap();
-    let style = ViewStyle { highlight: Some(trunk), ..ViewStyle::default() };
-    let highlighted = offscreen.render(&camera, WIDTH, HEIGHT, &style).unwrap();
+    let style = ViewStyle::default();
+    let plain = offscreen.render(&camera, WIDTH, HEIGHT, &style).unwrap();
+    offscreen.highlight(&out.instances, Some(trunk));
+    assert_eq!(offscreen.renderer().highlighted_counts(), [0, 1, 0]);
+    let outlined = offscreen.render(&camera, WIDTH, HEIGHT, &style).unwrap();
 
-    let touched: Vec<usize> = (0..plain.len() / 4)
-        .filter(|&i| pixel_difference(&plain[i * 4..i * 4 + 4], &highlighted[i * 4..i * 4 + 4]) > 8)
-        .collect();
-    // The selection is plain to see: the trunk covers thousands of pixels, and they changed ...
-    assert!(touched.len() > 2000, "only {} pixels show the highlight", touched.len());
-    assert!(touched.len() < plain.len() / 4 / 2, "{} pixels changed: more than the trunk", touched.len());
-    // ... yet it keeps its colour: on average it is nearer what it was than
-    // the highlight colour it used to be painted in.
-    let mean = |image: &[u8]| -> [f64; 3] {
-        let mut sum = [0.0; 3];
-        for &i in &touched {
-            for c in 0..3 {
-                sum[c] += f64::from(image[i * 4 + c]);
-            }
-        }
-        sum.map(|s| s / touched.len() as f64)
-    };
-    let distance = |a: [f64; 3], b: [f64; 3]| a.iter().zip(&b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt();
-    let (before, after) = (mean(&plain), mean(&highlighted));
-    let highlight_srgb = [255.0, 237.0, 89.0];
-    assert!(
-        distance(after, before) < distance(after, highlight_srgb),
-        "highlighted {after:?} is nearer the highlight colour than the trunk's own {before:?}"
-    );
+    let pixel = |image: &[u8], i: usize| -> [u8; 3] { [image[i * 4], image[i * 4 + 1], image[i * 4 + 2]] };
+    let highlight = [255, 237, 89]; // the outline colour, sRGB-encoded
+    let near = |p: [u8; 3], q: [u8; 3]| p.iter().zip(&q).all(|(a, b)| a.abs_diff(*b) <= 24);
+    let changed: Vec<usize> = (0..plain.len() / 4).filter(|&i| pixel(&plain, i) != pixel(&outlined, i)).collect();
+    let ring = changed.iter().filter(|&&i| near(pixel(&outlined, i), highlight)).count();
+    // A ring a few pixels wide around the trunk's silhouette, in the highlight colour ...
+    assert!(ring > 300, "only {ring} outline pixels");
+    // ... drawn only outside the silhouette: the trunk's own (blue) pixels
+    // keep their colour (those along its edge blend with the ring).
+    let blue = |p: [u8; 3]| u16::from(p[2]) > u16::from(p[0]) + 50;
+    let inside = changed
+        .iter()
+        .filter(|&&i| blue(pixel(&plain, i)) && pixel_difference(&plain[i * 4..], &outlined[i * 4..]) > 80)
+        .count();
+    assert!(inside * 5 < ring, "{inside} pixels of the trunk changed, against {ring} of ring");
+    assert!(changed.len() < plain.len() / 4 / 10, "{} pixels changed", changed.len());
+    // Highlighting nothing takes the outline away.
+    offscreen.highlight(&out.instances, None);
+    assert_eq!(offscreen.render(&camera, WIDTH, HEIGHT, &style).unwrap(), plain);
 }

@@ -7,14 +7,21 @@ use greeble_graph::Edit;
 
 use super::App;
 use crate::export::{self, ExportOptions};
+use crate::files;
+use crate::layout;
+use crate::notices::Level;
 
 /// A document waiting for the artist's answer before it opens.
 pub(super) struct PendingOpen {
     document: greeble_graph::Document,
     name: String,
 }
-use crate::files;
-use crate::notices::Level;
+
+/// A dialog's widget, recorded in the layout under `name` for automation.
+fn named(name: &str, response: egui::Response) -> egui::Response {
+    layout::record(&response.ctx, name, response.rect);
+    response
+}
 
 impl App {
     /// Opens a document from bytes; on failure the current one stays and a message says why.
@@ -79,9 +86,9 @@ impl App {
                     pending.name
                 ));
                 ui.horizontal(|ui| {
-                    open = ui.button("Open").clicked();
-                    save_first = ui.button("Save, then open").clicked();
-                    cancel = ui.button("Cancel").clicked();
+                    open = named("open-dialog/Open", ui.button("Open")).clicked();
+                    save_first = named("open-dialog/Save", ui.button("Save, then open")).clicked();
+                    cancel = named("open-dialog/Cancel", ui.button("Cancel")).clicked();
                 });
                 cancel |= ui.input(|i| i.key_pressed(egui::Key::Escape));
             });
@@ -105,31 +112,35 @@ impl App {
         let Some(mut options) = self.export_dialog else { return };
         let (mut export, mut cancel) = (false, false);
         let stem = export::file_stem(&self.editor.document().name);
-        egui::Window::new("Export").collapsible(false).resizable(false).show(ctx, |ui| {
+        let export_window = egui::Window::new("Export")
+            .collapsible(false)
+            .resizable(false)
+            .anchor(egui::Align2::CENTER_CENTER, egui::Vec2::ZERO);
+        export_window.show(ctx, |ui| {
             ui.strong("Format");
-            ui.radio_value(&mut options.format, Format::Glb, format!("GLB ({stem}.glb)"))
+            named("export/format/glb", ui.radio_value(&mut options.format, Format::Glb, format!("GLB ({stem}.glb)")))
                 .on_hover_text("one binary file: three.js, Babylon.js, Godot, Unity, Unreal and Blender open it");
-            ui.radio_value(&mut options.format, Format::Gltf, format!("glTF ({stem}.gltf + {stem}.bin)"))
+            named("export/format/gltf", ui.radio_value(&mut options.format, Format::Gltf, format!("glTF ({stem}.gltf + {stem}.bin)")))
                 .on_hover_text("JSON and a binary buffer beside it: the same content, readable and diffable");
-            ui.radio_value(&mut options.format, Format::Maya, format!("Maya script ({stem}.py)"))
+            named("export/format/maya", ui.radio_value(&mut options.format, Format::Maya, format!("Maya script ({stem}.py)")))
                 .on_hover_text("the paper's output: run it in Maya's Script Editor, it defines generate()");
             if options.format != Format::Maya {
                 ui.separator();
                 ui.strong("Layout");
-                ui.radio_value(&mut options.layout, Layout::Instanced, "instanced (small; EXT_mesh_gpu_instancing)").on_hover_text(
+                named("export/layout/instanced", ui.radio_value(&mut options.layout, Layout::Instanced, "instanced (small; EXT_mesh_gpu_instancing)")).on_hover_text(
                     "three.js, Babylon.js and Blender 4.2+ read the instancing extension; readers without it (Blender 3.x) show only the meshes at the origin",
                 );
-                ui.radio_value(&mut options.layout, Layout::Nodes, "one node per placement (any reader)")
+                named("export/layout/nodes", ui.radio_value(&mut options.layout, Layout::Nodes, "one node per placement (any reader)"))
                     .on_hover_text("every reader, Blender 3.x included; larger and slower for many placements");
                 ui.separator();
                 ui.strong("Colours");
-                ui.radio_value(&mut options.materials, Materials::PerShape, "by shape");
-                ui.radio_value(&mut options.materials, Materials::PerDepth, "by depth");
+                named("export/colours/shape", ui.radio_value(&mut options.materials, Materials::PerShape, "by shape"));
+                named("export/colours/depth", ui.radio_value(&mut options.materials, Materials::PerDepth, "by depth"));
             }
             ui.separator();
             ui.horizontal(|ui| {
-                export = ui.button("Export").clicked();
-                cancel = ui.button("Cancel").clicked();
+                export = named("export/Export", ui.button("Export")).clicked();
+                cancel = named("export/Cancel", ui.button("Cancel")).clicked();
             });
             export |= ui.input(|i| i.key_pressed(egui::Key::Enter));
             cancel |= ui.input(|i| i.key_pressed(egui::Key::Escape));

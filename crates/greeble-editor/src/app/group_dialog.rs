@@ -80,7 +80,10 @@ impl App {
         self.export_dialog(ctx);
         let Some(path) = &mut self.open_path else { return };
         let (mut open, mut cancel) = (None, false);
-        egui::Window::new("Open a document").collapsible(false).show(ctx, |ui| {
+        let window = egui::Window::new("Open a document")
+            .collapsible(false)
+            .anchor(egui::Align2::CENTER_CENTER, egui::Vec2::ZERO);
+        window.show(ctx, |ui| {
             ui.label("Path of a .json file (or drop one onto the window):");
             ui.text_edit_singleline(path);
             ui.horizontal(|ui| {

@@ -176,6 +176,9 @@ impl eframe::App for App {
         let revisions_before = self.editor.revisions();
         // Where things were drawn last frame (for automation), before this frame records anew.
         let layout = crate::layout::take(ui.ctx());
+        if let Some((_, graph)) = layout.iter().find(|(name, _)| name == "graph") {
+            shortcuts::keep_tab_for_the_graph(ui.ctx(), *graph);
+        }
         self.logic(ui.ctx(), now);
         let status = Status::gather(self);
         egui::Panel::top("menu").show(ui, |ui| self.menu_bar(ui));

@@ -100,7 +100,7 @@ impl App {
             });
             return;
         }
-        self.viewport.style.highlight = self.editor.selection().active().and_then(|id| self.editor.origin_of(id));
+        self.viewport.highlight = self.editor.selection().active().and_then(|id| self.editor.origin_of(id));
         let snapshot = self.editor.snapshot().cloned();
         let viewport_rect = ui.available_rect_before_wrap();
         crate::layout::record(ui.ctx(), "viewport", viewport_rect);

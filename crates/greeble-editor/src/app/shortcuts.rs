@@ -16,6 +16,18 @@ const UNGROUP: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND.plus(
 const SAVE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
 const OPEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
 
+/// Tab over the node editor opens its add menu, as in Blender: egui would
+/// instead move the keyboard focus to the first field (the title), so the
+/// move is cancelled before anything takes the focus.
+pub(super) fn keep_tab_for_the_graph(ctx: &egui::Context, graph: egui::Rect) {
+    let over_graph = ctx.input(|i| i.pointer.hover_pos().is_some_and(|p| graph.contains(p)));
+    let tab =
+        ctx.input(|i| i.events.iter().any(|e| matches!(e, egui::Event::Key { key: Key::Tab, pressed: true, .. })));
+    if over_graph && tab && ctx.memory(|m| m.focused().is_none()) {
+        ctx.memory_mut(|m| m.move_focus(egui::FocusDirection::None));
+    }
+}
+
 impl App {
     pub(super) fn shortcuts(&mut self, ctx: &egui::Context) {
         if ctx.memory(|m| m.focused().is_some()) || self.group_dialog.is_some() || self.pending_open.is_some() {
