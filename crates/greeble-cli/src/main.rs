@@ -1,5 +1,5 @@
 //! The `greeble` command: check, measure, list, export, render and share
-//! Greeble documents for pipelines and tests. Every failure is one line on stderr and a non-zero
+//! Greeble documents, and import meshes into them, for pipelines and tests. Every failure is one line on stderr and a non-zero
 //! exit; nothing here panics on user data.
 
 use std::io::{BufWriter, Write};
@@ -56,6 +56,10 @@ enum Command {
         /// glTF only: one default material per shape or per depth level.
         #[arg(long, value_enum, default_value_t = ColorsArg::Shape)]
         colors: ColorsArg,
+        /// Write in the units and position of this asset's file, so that the export lines up
+        /// with the file the asset was imported from.
+        #[arg(long, value_name = "ASSET_ID")]
+        units_of: Option<String>,
     },
     /// Render the placements offscreen to a PNG (any adapter wgpu finds: a GPU, or lavapipe).
     Render {
@@ -76,9 +80,23 @@ enum Command {
     /// Every placement in canonical (depth-first) order.
     Placements {
         file: PathBuf,
-        /// Print a JSON array of {"shape", "depth", "node", "matrix"}.
+        /// Print a JSON array of {"shape", "depth", "node", "matrix"} (and "mesh", the asset id, for meshes).
         #[arg(long)]
         json: bool,
+    },
+    /// Add a mesh file (.glb, .gltf with embedded buffers, .obj) to a document as an asset,
+    /// rewriting the document atomically (and in the current format); a missing document is created.
+    Import {
+        mesh: PathBuf,
+        /// The document to add the asset to.
+        #[arg(long)]
+        into: PathBuf,
+        /// The asset's id (by default made from the file's name).
+        #[arg(long)]
+        id: Option<String>,
+        /// One asset per mesh of the file (a kit) instead of one for the whole file.
+        #[arg(long)]
+        per_mesh: bool,
     },
 }
 
@@ -140,7 +158,10 @@ fn main() -> ExitCode {
         Command::Check { file } => check(&file),
         Command::Stats { file, json } => stats(&file, json),
         Command::Placements { file, json } => placements(&file, json),
-        Command::Export { file, output, format, layout, colors } => export(&file, &output, format, layout, colors),
+        Command::Export { file, output, format, layout, colors, units_of } => {
+            export(&file, &output, format, layout, colors, units_of.as_deref())
+        }
+        Command::Import { mesh, into, id, per_mesh } => import(&mesh, &into, id.as_deref(), per_mesh),
         Command::Render { file, output, width, height, camera, colors } => {
             render(&file, &output, [width, height], camera, colors)
         }
@@ -225,18 +246,27 @@ fn evaluate(compiled: &Compiled) -> (Evaluation, f64) {
 
 fn stats(path: &Path, as_json: bool) -> Result<ExitCode, Failure> {
     let start = Instant::now();
-    let compiled = compile(path)?;
+    let doc = load(path)?;
+    let compiled = compile_document(path, &doc)?;
     let compile_ms = start.elapsed().as_secs_f64() * 1e3;
     let (out, eval_ms) = evaluate(&compiled);
     let instances = &out.instances;
     let by_shape: serde_json::Map<String, serde_json::Value> =
-        Shape::ALL.iter().map(|s| (s.name().to_owned(), instances.batch(*s).len().into())).collect();
+        Shape::PRIMITIVES.iter().map(|s| (s.name().to_owned(), instances.batch(*s).len().into())).collect();
+    // The program's meshes are the document's assets, in order.
+    let by_mesh: serde_json::Map<String, serde_json::Value> = doc
+        .assets
+        .iter()
+        .enumerate()
+        .map(|(k, asset)| (asset.id.clone(), instances.batch(Shape::Mesh(greeble::MeshId(k as u32))).len().into()))
+        .collect();
     let by_depth = instances.count_by_depth();
     let bounds = instances.bounds();
     if as_json {
         let report = json!({
             "instances": instances.len(),
             "by_shape": by_shape,
+            "by_mesh": by_mesh,
             "by_depth": by_depth,
             "truncated": out.report.truncated,
             "depth_limited": out.report.depth_limited,
@@ -249,8 +279,11 @@ fn stats(path: &Path, as_json: bool) -> Result<ExitCode, Failure> {
         return Ok(ExitCode::SUCCESS);
     }
     say!("instances: {}", instances.len());
-    for shape in Shape::ALL {
+    for shape in Shape::PRIMITIVES {
         say!("  {:<9} {}", shape.name(), instances.batch(shape).len());
+    }
+    for (id, count) in &by_mesh {
+        say!("  mesh {id}: {count}");
     }
     say!("by depth:  {by_depth:?}");
     match bounds {
@@ -283,7 +316,10 @@ fn floats(values: &[f32]) -> serde_json::Value {
 }
 
 fn placements(path: &Path, as_json: bool) -> Result<ExitCode, Failure> {
-    let compiled = compile(path)?;
+    let doc = load(path)?;
+    let compiled = compile_document(path, &doc)?;
+    // The asset id of a mesh placement (the program's meshes are the document's assets, in order).
+    let mesh_id = |shape: Shape| shape.mesh().and_then(|id| doc.assets.get(id.0 as usize)).map(|a| a.id.as_str());
     let (out, _) = evaluate(&compiled);
     let stdout = std::io::stdout();
     let mut w = BufWriter::new(stdout.lock());
@@ -295,15 +331,22 @@ fn placements(path: &Path, as_json: bool) -> Result<ExitCode, Failure> {
             let node = compiled.origin(p.origin).map(ToString::to_string).unwrap_or_default();
             let matrix = p.transform.to_cols_array();
             if as_json {
-                let item =
+                let mut item =
                     json!({ "shape": p.shape.name(), "depth": p.depth, "node": node, "matrix": floats(&matrix) });
+                if let Some(id) = mesh_id(p.shape) {
+                    item["mesh"] = json!(id);
+                }
                 if i > 0 {
                     w.write_all(b",")?;
                 }
                 write!(w, "\n{item}")?;
             } else {
                 let numbers: Vec<String> = matrix.iter().map(|v| v.to_string()).collect();
-                writeln!(w, "{} depth {} node {} matrix [{}]", p.shape.name(), p.depth, node, numbers.join(", "))?;
+                let shape = match mesh_id(p.shape) {
+                    Some(id) => format!("mesh {id}"),
+                    None => p.shape.name().to_owned(),
+                };
+                writeln!(w, "{shape} depth {} node {} matrix [{}]", p.depth, node, numbers.join(", "))?;
             }
         }
         if as_json {
@@ -324,6 +367,7 @@ fn export(
     format: Option<Format>,
     layout: LayoutArg,
     colors: ColorsArg,
+    units_of: Option<&str>,
 ) -> Result<ExitCode, Failure> {
     let format = match format {
         Some(f) => f,
@@ -341,7 +385,20 @@ fn export(
     };
     let doc = load(path)?;
     let compiled = compile_document(path, &doc)?;
-    let doc_name = doc.name;
+    let frame = match units_of {
+        None => glam::Mat4::IDENTITY,
+        Some(id) => match doc.asset(id) {
+            Some(asset) => asset.mesh().fit().to_file(),
+            None => {
+                let ids: Vec<&str> = doc.assets.iter().map(|a| a.id.as_str()).collect();
+                let known =
+                    if ids.is_empty() { "it has none".to_owned() } else { format!("it has {}", ids.join(", ")) };
+                return Err(Failure::Message(format!("{}: no asset `{id}` ({known})", path.display())));
+            }
+        },
+    };
+    let mesh_names: Vec<String> = doc.assets.iter().map(|a| a.name.clone()).collect();
+    let doc_name = doc.name.clone();
     let (out, _) = evaluate(&compiled);
     let names: Vec<String> = compiled.origins.iter().map(ToString::to_string).collect();
     let name = if doc_name.is_empty() {
@@ -349,7 +406,14 @@ fn export(
     } else {
         doc_name
     };
-    let scene = greeble_gltf::Scene { name: &name, instances: &out.instances, origin_names: &names };
+    let scene = greeble_gltf::Scene {
+        name: &name,
+        instances: &out.instances,
+        origin_names: &names,
+        meshes: compiled.program.meshes(),
+        mesh_names: &mesh_names,
+        frame,
+    };
     let options = greeble_gltf::gltf::Options {
         layout: match layout {
             LayoutArg::Instanced => greeble_gltf::gltf::Layout::Instanced,
@@ -432,6 +496,7 @@ fn render(
     let compiled = compile(path)?;
     let (out, _) = evaluate(&compiled);
     let mut offscreen = Offscreen::new().map_err(|e| Failure::Message(e.to_string()))?;
+    offscreen.set_meshes(compiled.program.meshes());
     offscreen.update(&out.instances).map_err(|e| Failure::Message(e.to_string()))?;
     let bounds =
         out.instances.bounds().unwrap_or(greeble::Aabb { min: glam::Vec3::splat(-1.0), max: glam::Vec3::splat(1.0) });
@@ -464,5 +529,52 @@ fn render(
         writer.finish().map_err(std::io::Error::other)
     })?;
     eprintln!("greeble: rendered {} instances to {} on {}", out.instances.len(), output.display(), offscreen.adapter());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn import(mesh: &Path, into: &Path, id: Option<&str>, per_mesh: bool) -> Result<ExitCode, Failure> {
+    let bytes = std::fs::read(mesh).map_err(|e| Failure::Message(format!("cannot read {}: {e}", mesh.display())))?;
+    let file_name = mesh.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let grouping = if per_mesh { greeble_import::Grouping::PerMesh } else { greeble_import::Grouping::WholeFile };
+    let mut assets = greeble_import::read_assets(&file_name, &bytes, grouping)
+        .map_err(|e| Failure::Message(format!("{}: {e}", mesh.display())))?;
+    let doc = if into.exists() {
+        load(into)?
+    } else {
+        eprintln!("greeble: {} does not exist; creating it", into.display());
+        let stem = into.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        Document::new(&stem)
+    };
+    if let Some(id) = id {
+        let several = assets.len() > 1;
+        for asset in &mut assets {
+            asset.id = if several { format!("{id}-{}", asset.id) } else { id.to_owned() };
+            if doc.asset(&asset.id).is_some() {
+                return Err(Failure::Message(format!(
+                    "{}: the document already has an asset `{}`; choose another --id",
+                    into.display(),
+                    asset.id
+                )));
+            }
+        }
+    }
+    let before = doc.assets.len();
+    let applied = doc
+        .apply(greeble_graph::Edit::AddAssets(assets), None, &[])
+        .map_err(|e| Failure::Message(format!("{}: {e}", into.display())))?;
+    let added = &applied.document.assets[before..];
+    atomic_write(into, |file| file.write_all(applied.document.to_json().as_bytes()))?;
+    if added.is_empty() {
+        eprintln!("greeble: {} already holds the meshes of {}", into.display(), mesh.display());
+    }
+    for asset in added {
+        eprintln!(
+            "greeble: added asset `{}` ({} triangles) from {} to {}",
+            asset.id,
+            asset.triangle_count(),
+            mesh.display(),
+            into.display()
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }

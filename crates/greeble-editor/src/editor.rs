@@ -44,6 +44,9 @@ pub struct Snapshot {
     pub eval_ms: f64,
     /// The evaluation revision it shows (the renderer uploads by it).
     pub revision: u64,
+    /// The meshes its mesh instances place (the evaluated document's
+    /// assets, in order: the document may have changed since).
+    pub meshes: Arc<Vec<Arc<greeble::MeshAsset>>>,
 }
 
 /// A document to evaluate elsewhere, its evaluation revision and its limits.
@@ -73,6 +76,8 @@ pub struct Editor {
     /// The evaluation revision last handed out, and whether its answer is still awaited.
     requested: u64,
     in_flight: bool,
+    /// The meshes of each revision handed out and not yet answered.
+    requested_meshes: Vec<(u64, Arc<Vec<Arc<greeble::MeshAsset>>>)>,
     selection: Selection,
     notices: Notices,
     next_id: u64,
@@ -97,6 +102,7 @@ impl Editor {
             revisions: Revisions { document: 0, structure: 0, evaluation: 1 },
             requested: 0,
             in_flight: false,
+            requested_meshes: Vec::new(),
             selection: Selection::default(),
             notices: Notices::default(),
             next_id: 1,
@@ -400,6 +406,10 @@ impl Editor {
         }
         self.requested = self.revisions.evaluation;
         self.in_flight = true;
+        // Answers arrive in order and a newer one replaces an older, so a few entries suffice.
+        let meshes = Arc::new(self.document.assets.iter().map(|a| a.mesh().clone()).collect());
+        self.requested_meshes.retain(|(r, _)| self.requested - r < 8);
+        self.requested_meshes.push((self.requested, meshes));
         let limits = Limits { max_instances: Some(self.allowance), ..Limits::default() };
         Some(Request { revision: self.requested, document: self.document.clone(), limits })
     }
@@ -418,12 +428,16 @@ impl Editor {
         if revision == self.revisions.evaluation {
             self.set_document_problems(outcome.problems);
         }
+        let meshes = self.requested_meshes.iter().find(|(r, _)| *r == revision).map(|(_, m)| m.clone());
+        self.requested_meshes.retain(|(r, _)| *r > revision);
         if let Some(evaluated) = outcome.evaluated {
             self.snapshot = Some(Snapshot {
                 evaluation: Arc::new(evaluated.evaluation),
                 origins: Arc::new(evaluated.origins),
                 eval_ms: evaluated.eval_ms,
                 revision,
+                meshes: meshes
+                    .unwrap_or_else(|| Arc::new(self.document.assets.iter().map(|a| a.mesh().clone()).collect())),
             });
         }
     }
@@ -444,10 +458,17 @@ impl Editor {
     }
 }
 
-/// A hash of what a document holds (its compact JSON), to tell whether it changed.
+/// A hash of what a document holds, to tell whether it changed: its
+/// compact JSON without the assets' geometry, which edits never change in
+/// place (an asset's geometry is shared by every copy, so its address
+/// stands for it, and hashing megabytes of meshes every frame is avoided).
 fn content_hash(document: &Document) -> u64 {
     use std::hash::{Hash, Hasher};
     let mut hasher = std::collections::hash_map::DefaultHasher::new();
-    document.to_compact_json().hash(&mut hasher);
+    let bare = Document { assets: Vec::new(), ..document.clone() };
+    bare.to_compact_json().hash(&mut hasher);
+    for asset in &document.assets {
+        (&asset.id, &asset.name, &asset.source, Arc::as_ptr(asset.mesh()) as usize).hash(&mut hasher);
+    }
     hasher.finish()
 }

@@ -25,6 +25,9 @@ pub struct ExportOptions {
     pub format: Format,
     pub layout: Layout,
     pub materials: Materials,
+    /// Export in the units and position of this asset's file (see
+    /// [`greeble_gltf::Scene::frame`]); `None`: Greeble's own.
+    pub units_of: Option<usize>,
 }
 
 /// One file to offer the artist.
@@ -75,8 +78,19 @@ pub fn export(editor: &Editor, options: &ExportOptions) -> Result<Vec<ExportFile
             }
         })
         .collect();
-    let scene =
-        greeble_gltf::Scene { name: &doc.name, instances: &snapshot.evaluation.instances, origin_names: &names };
+    let mesh_names: Vec<String> = doc.assets.iter().map(|a| a.name.clone()).collect();
+    let frame = options
+        .units_of
+        .and_then(|k| doc.assets.get(k))
+        .map_or(glam::Mat4::IDENTITY, |asset| asset.mesh().fit().to_file());
+    let scene = greeble_gltf::Scene {
+        name: &doc.name,
+        instances: &snapshot.evaluation.instances,
+        origin_names: &names,
+        meshes: &snapshot.meshes,
+        mesh_names: &mesh_names,
+        frame,
+    };
     let gltf_options = Options { layout: options.layout, materials: options.materials, ..Options::default() };
     let stem = file_stem(&doc.name);
     let mut files = Vec::new();

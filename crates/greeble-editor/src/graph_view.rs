@@ -382,7 +382,8 @@ impl GraphView {
                 let field = ui.text_edit_singleline(&mut search);
                 field.request_focus();
                 let query = search.trim();
-                let templates = if query.is_empty() { Template::menu() } else { Template::searchable() };
+                let assets = &editor.document().assets;
+                let templates = if query.is_empty() { Template::menu(assets) } else { Template::searchable(assets) };
                 let mut matches: Vec<(String, String, Choice)> = templates
                     .into_iter()
                     .filter(|t| t.matches(query))

@@ -9,14 +9,21 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use eframe::egui::{self, Ui};
 use greeble::{Axis, Face, Shape};
-use greeble_graph::{Edit, Expr, NodeKind, Num, SelectionParam, Settings, ValueList, Vec3Param};
+use greeble_graph::{Edit, Expr, FacingParam, NodeKind, Num, SelectionParam, Settings, ShapeRef, ValueList, Vec3Param};
 
 use crate::editor::Editor;
 use crate::templates::{selection_name, selections};
 
 /// What each parameter does, in the paper's terms.
 mod tips {
-    pub const SHAPE: &str = "The primitive placed: unit-sized in its own frame, inside [-1, 1] on every axis.";
+    pub const SHAPE: &str = "What is placed: a primitive or one of the document's meshes, unit-sized in its own frame (inside [-1, 1] on every axis; a mesh is fitted so that its largest half-extent is 1).";
+    pub const SPACING: &str = "Points closer than this to an earlier one are drawn again (Poisson-disk), in the parent's unit frame; 0 allows any.";
+    pub const FACING: &str = "Only where the parent's surface faces this way, within the largest angle.";
+    pub const MAX_ANGLE: &str = "The largest angle, in radians, between a point's normal and the facing direction.";
+    pub const MIN_AREA: &str = "Faces smaller than this (in the parent's unit frame) are left out.";
+    pub const MIN_ANGLE: &str = "Only edges whose faces meet at more than this angle (radians); borders always count.";
+    pub const ALONG_EDGE: &str =
+        "Turn the detail's up along the edge (for pipes and trims) instead of onto its faces' normal.";
     pub const SELECTION: &str = "Where on its parent it is placed: the points (and their normals) this selection yields on the parent's unit frame.";
     pub const SCALE: &str = "Carried: multiplies into the frame every child inherits (the paper's g-scale).";
     pub const SIZE: &str = "The detail's own: stretches its mesh and spreads the points its children stand on, but no child inherits it (the paper's p-scale).";
@@ -200,11 +207,27 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
     let changed = match &mut kind {
         NodeKind::Detail(d) => {
             let mut changed = false;
+            let assets = &editor.document().assets;
+            let shape_label = |shape: &ShapeRef| match shape {
+                ShapeRef::Primitive(s) => s.name().to_owned(),
+                ShapeRef::Mesh(id) => assets
+                    .iter()
+                    .find(|a| &a.id == id)
+                    .map_or_else(|| format!("missing mesh `{id}`"), |a| format!("{} (mesh)", a.name)),
+            };
             egui::ComboBox::from_label("shape")
-                .selected_text(d.shape.name())
+                .selected_text(shape_label(&d.shape))
                 .show_ui(ui, |ui| {
-                    for s in Shape::ALL {
-                        changed |= ui.selectable_value(&mut d.shape, s, s.name()).changed();
+                    for s in Shape::PRIMITIVES {
+                        changed |= ui.selectable_value(&mut d.shape, ShapeRef::Primitive(s), s.name()).changed();
+                    }
+                    if !assets.is_empty() {
+                        ui.separator();
+                    }
+                    for asset in assets {
+                        let mesh = ShapeRef::Mesh(asset.id.clone());
+                        let label = shape_label(&mesh);
+                        changed |= ui.selectable_value(&mut d.shape, mesh, label).changed();
                     }
                 })
                 .response
@@ -415,9 +438,70 @@ fn selection_editor(ui: &mut Ui, fields: &mut Fields<'_>, selection: &mut Select
             });
             changed |= fields.number(ui, "n", "n", tips::COUNT, n, Widget::Count);
         }
-        SelectionParam::Scatter { n } => changed |= fields.number(ui, "n", "n", tips::COUNT, n, Widget::Count),
+        SelectionParam::Scatter { n, spacing, facing } => {
+            changed |= fields.number(ui, "n", "n", tips::COUNT, n, Widget::Count);
+            changed |= optional_number(ui, fields, "spacing", tips::SPACING, spacing, 0.1, Widget::Drag(0.01));
+            changed |= facing_editor(ui, fields, facing);
+        }
+        SelectionParam::Faces { facing, min_area } => {
+            changed |= facing_editor(ui, fields, facing);
+            changed |= optional_number(ui, fields, "min_area", tips::MIN_AREA, min_area, 0.01, Widget::Drag(0.005));
+        }
+        SelectionParam::Vertices { facing } => changed |= facing_editor(ui, fields, facing),
+        SelectionParam::Edges { min_angle, along_edge } => {
+            let angle = Widget::Slider(0.0..=PI);
+            let default = f64::from(greeble::DEFAULT_EDGE_ANGLE);
+            changed |= optional_number(ui, fields, "min_angle", tips::MIN_ANGLE, min_angle, default, angle);
+            changed |= ui.checkbox(along_edge, "up along the edge").on_hover_text(tips::ALONG_EDGE).changed();
+        }
         _ => {}
     }
+    changed
+}
+
+/// A number a selection may leave out: a checkbox, then the number.
+fn optional_number(
+    ui: &mut Ui,
+    fields: &mut Fields<'_>,
+    name: &str,
+    tip: &str,
+    value: &mut Option<Num>,
+    default: f64,
+    widget: Widget,
+) -> bool {
+    let mut on = value.is_some();
+    let mut changed = ui.checkbox(&mut on, name).on_hover_text(tip).changed();
+    match (on, value.as_mut()) {
+        (true, Some(n)) => changed |= fields.number(ui, name, name, tip, n, widget),
+        (true, None) => *value = Some(Num::Const(default)),
+        (false, _) => *value = None,
+    }
+    changed
+}
+
+/// The facing filter: off, or a direction (presets) and a largest angle.
+fn facing_editor(ui: &mut Ui, fields: &mut Fields<'_>, facing: &mut Option<FacingParam>) -> bool {
+    let mut on = facing.is_some();
+    let mut changed = ui.checkbox(&mut on, "only facing").on_hover_text(tips::FACING).changed();
+    if !on {
+        *facing = None;
+        return changed;
+    }
+    let f = facing.get_or_insert_with(|| FacingParam { direction: [0.0, 1.0, 0.0], max_angle: Num::Const(0.5) });
+    ui.horizontal(|ui| {
+        for (label, direction) in [
+            ("+Y", [0.0, 1.0, 0.0]),
+            ("-Y", [0.0, -1.0, 0.0]),
+            ("+X", [1.0, 0.0, 0.0]),
+            ("-X", [-1.0, 0.0, 0.0]),
+            ("+Z", [0.0, 0.0, 1.0]),
+            ("-Z", [0.0, 0.0, -1.0]),
+        ] {
+            changed |= ui.selectable_value(&mut f.direction, direction, label).changed();
+        }
+    });
+    changed |=
+        fields.number(ui, "max_angle", "within (rad)", tips::MAX_ANGLE, &mut f.max_angle, Widget::Slider(0.0..=PI));
     changed
 }
 

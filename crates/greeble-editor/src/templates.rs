@@ -1,16 +1,20 @@
 //! The nodes the add menu offers: each with a label, a one-line description
 //! in the artist's words, and what a search finds it by. Detail nodes come
 //! in one entry per shape and, for searches, one per shape and selection
-//! ("scatter" finds "Cube on scatter"). New details get the paper's up (+X,
-//! its "fwd"), written explicitly (docs/semantics.md §2).
+//! ("scatter" finds "Cube on scatter"); the document's meshes are shapes
+//! like the primitives ("Hull" places the asset `hull`). New details get
+//! the paper's up (+X, its "fwd"), written explicitly (docs/semantics.md §2).
 
 use greeble::{Axis, Face, Shape};
-use greeble_graph::{DetailNode, Node, NodeKind, Num, RandomNode, SelectionParam, ValueList, ValuesNode, Vec3Param};
+use greeble_graph::{
+    Asset, DetailNode, FacingParam, Node, NodeKind, Num, RandomNode, SelectionParam, ShapeRef, ValueList, ValuesNode,
+    Vec3Param,
+};
 
 /// What a template makes.
 #[derive(Clone, Debug, PartialEq)]
 pub enum TemplateKind {
-    Detail { shape: Shape, selection: SelectionParam },
+    Detail { shape: ShapeRef, selection: SelectionParam },
     Values,
     Random,
     Done,
@@ -27,7 +31,7 @@ pub struct Template {
 }
 
 /// Every selection, with its document name and what it does.
-pub fn selections() -> [(SelectionParam, &'static str); 13] {
+pub fn selections() -> [(SelectionParam, &'static str); 16] {
     let n = |v: f64| Num::Const(v);
     [
         (SelectionParam::Centre, "one point at the parent's centre, pointing up"),
@@ -42,7 +46,19 @@ pub fn selections() -> [(SelectionParam, &'static str); 13] {
         (SelectionParam::SphereLoop { n: n(8.0), p: n(0.0) }, "n points around a sphere at latitude p"),
         (SelectionParam::Grid { face: Face::Up, n: n(3.0), m: n(3.0) }, "an n by m grid of cells on one face"),
         (SelectionParam::Row { axis: Axis::X, n: n(5.0) }, "n evenly spaced points along an axis"),
-        (SelectionParam::Scatter { n: n(10.0) }, "n random points over the parent's surface"),
+        (SelectionParam::scatter(10.0), "n random points over the parent's surface"),
+        (
+            SelectionParam::Faces {
+                facing: Some(FacingParam { direction: [0.0, 1.0, 0.0], max_angle: n(0.5) }),
+                min_area: None,
+            },
+            "one point per face of the parent's mesh (here: the faces looking up)",
+        ),
+        (SelectionParam::Vertices { facing: None }, "every corner of the parent's mesh"),
+        (
+            SelectionParam::Edges { min_angle: None, along_edge: true },
+            "the middle of every sharp edge of the parent's mesh, up along the edge",
+        ),
     ]
 }
 
@@ -62,24 +78,43 @@ pub fn selection_name(s: &SelectionParam) -> &'static str {
         SelectionParam::Grid { .. } => "grid",
         SelectionParam::Row { .. } => "row",
         SelectionParam::Scatter { .. } => "scatter",
+        SelectionParam::Faces { .. } => "faces",
+        SelectionParam::Vertices { .. } => "vertices",
+        SelectionParam::Edges { .. } => "edges",
     }
 }
 
-fn capitalised(shape: Shape) -> String {
-    let name = shape.name();
-    name[..1].to_uppercase() + &name[1..]
+fn capitalised(name: &str) -> String {
+    let mut chars = name.chars();
+    chars.next().map_or_else(String::new, |first| first.to_uppercase().chain(chars).collect())
 }
 
 impl Template {
     /// A detail of `shape` on its parent's top face (the menu's first entries).
     pub fn detail(shape: Shape) -> Template {
         Template {
-            label: capitalised(shape),
+            label: capitalised(shape.name()),
             description: format!(
                 "places a {shape} on each placement of its parent (on the top face; change the selection below)"
             ),
             keywords: format!("detail {shape} shape primitive"),
-            kind: TemplateKind::Detail { shape, selection: SelectionParam::FaceUp },
+            kind: TemplateKind::Detail { shape: shape.into(), selection: SelectionParam::FaceUp },
+        }
+    }
+
+    /// A detail placing one of the document's meshes, at its parent's centre
+    /// (a hull stands where its parent is; a kit part is then moved onto faces).
+    pub fn mesh(asset: &Asset) -> Template {
+        Template {
+            label: capitalised(&asset.name),
+            description: format!(
+                "places the mesh {} ({} triangles, from {}) at its parent's centre",
+                asset.name,
+                asset.triangle_count(),
+                if asset.source.is_empty() { "this document" } else { &asset.source }
+            ),
+            keywords: format!("detail mesh asset kit part {} {}", asset.id, asset.source),
+            kind: TemplateKind::Detail { shape: ShapeRef::Mesh(asset.id.clone()), selection: SelectionParam::Centre },
         }
     }
 
@@ -87,10 +122,10 @@ impl Template {
     pub fn detail_on(shape: Shape, selection: SelectionParam, what: &str) -> Template {
         let name = selection_name(&selection);
         Template {
-            label: format!("{} on {name}", capitalised(shape)),
+            label: format!("{} on {name}", capitalised(shape.name())),
             description: format!("a {shape} at each of {what}"),
             keywords: format!("detail {shape} {name} {}", name.replace('_', " ")),
-            kind: TemplateKind::Detail { shape, selection },
+            kind: TemplateKind::Detail { shape: shape.into(), selection },
         }
     }
 
@@ -123,17 +158,19 @@ impl Template {
         }
     }
 
-    /// The entries shown before anything is typed.
-    pub fn menu() -> Vec<Template> {
-        let mut all: Vec<Template> = Shape::ALL.into_iter().map(Template::detail).collect();
+    /// The entries shown before anything is typed: the primitives, the
+    /// document's meshes, then the other kinds of node.
+    pub fn menu(assets: &[Asset]) -> Vec<Template> {
+        let mut all: Vec<Template> = Shape::PRIMITIVES.into_iter().map(Template::detail).collect();
+        all.extend(assets.iter().map(Template::mesh));
         all.extend([Template::values(), Template::random(), Template::done()]);
         all
     }
 
     /// The entries a search looks through: the menu, and every shape on every selection.
-    pub fn searchable() -> Vec<Template> {
-        let mut all = Template::menu();
-        for shape in Shape::ALL {
+    pub fn searchable(assets: &[Asset]) -> Vec<Template> {
+        let mut all = Template::menu(assets);
+        for shape in Shape::PRIMITIVES {
             for (selection, what) in selections() {
                 all.push(Template::detail_on(shape, selection, what));
             }
@@ -150,7 +187,8 @@ impl Template {
     /// The stem of the new node's id (`cube`, `values`).
     pub fn id_stem(&self) -> &'static str {
         match &self.kind {
-            TemplateKind::Detail { shape, .. } => shape.name(),
+            TemplateKind::Detail { shape: ShapeRef::Primitive(shape), .. } => shape.name(),
+            TemplateKind::Detail { shape: ShapeRef::Mesh(_), .. } => "mesh",
             TemplateKind::Values => "values",
             TemplateKind::Random => "random",
             TemplateKind::Done => "done",
@@ -161,7 +199,7 @@ impl Template {
     pub fn node(&self, id: String, position: [f32; 2]) -> Node {
         let kind = match &self.kind {
             TemplateKind::Detail { shape, selection } => {
-                let mut d = DetailNode::new(*shape, selection.clone());
+                let mut d = DetailNode::new(shape.clone(), selection.clone());
                 d.scale = Vec3Param::splat(0.3);
                 // The paper's "fwd", which keeps "up" up below the root.
                 d.up = Vec3Param::new(1.0, 0.0, 0.0);
@@ -185,10 +223,10 @@ mod tests {
     #[test]
     fn a_search_finds_nodes_by_what_they_do() {
         let found: Vec<String> =
-            Template::searchable().into_iter().filter(|t| t.matches("scatter")).map(|t| t.label).collect();
+            Template::searchable(&[]).into_iter().filter(|t| t.matches("scatter")).map(|t| t.label).collect();
         assert_eq!(found, ["Cube on scatter", "Cylinder on scatter", "Sphere on scatter"]);
-        assert!(Template::searchable().iter().any(|t| t.matches("pure_branch") && t.kind == TemplateKind::Values));
-        assert!(Template::menu().iter().all(|t| !t.description.is_empty()));
+        assert!(Template::searchable(&[]).iter().any(|t| t.matches("pure_branch") && t.kind == TemplateKind::Values));
+        assert!(Template::menu(&[]).iter().all(|t| !t.description.is_empty()));
     }
 
     #[test]

@@ -87,8 +87,15 @@ impl Thumbnails {
     }
 
     /// Draws the thumbnail of `subgraph` from its evaluation (the background
-    /// only, when it does not evaluate).
-    pub fn draw(&mut self, render_state: &egui_wgpu::RenderState, subgraph: &str, revision: u64, outcome: Outcome) {
+    /// only, when it does not evaluate); `meshes` are the document's.
+    pub fn draw(
+        &mut self,
+        render_state: &egui_wgpu::RenderState,
+        subgraph: &str,
+        revision: u64,
+        outcome: Outcome,
+        meshes: &[std::sync::Arc<greeble::MeshAsset>],
+    ) {
         self.in_flight = None;
         let (device, queue) = (&render_state.device, &render_state.queue);
         let renderer = self
@@ -108,6 +115,7 @@ impl Thumbnails {
         thumbnail.fresh = revision == self.library_revision;
         let instances = outcome.evaluated.map(|e| e.evaluation.instances).unwrap_or_default();
         self.draws += 1;
+        renderer.set_meshes(device, meshes);
         if let Err(e) = renderer.update_instances(device, queue, &instances, self.draws) {
             log::warn!("the thumbnail of {subgraph} cannot be drawn: {e}");
             return;

@@ -78,6 +78,7 @@ impl Default for Viewport {
 /// uniforms, then records the renderer's draws into egui's pass.
 struct Paint {
     evaluation: Arc<Evaluation>,
+    meshes: Arc<Vec<Arc<greeble::MeshAsset>>>,
     revision: u64,
     camera: OrbitCamera,
     style: ViewStyle,
@@ -96,6 +97,7 @@ impl CallbackTrait for Paint {
         resources: &mut CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         let Some(res) = resources.get_mut::<Resources>() else { return Vec::new() };
+        res.renderer.set_meshes(device, &self.meshes);
         let result = res.renderer.update_instances(device, queue, &self.evaluation.instances, self.revision);
         if let Ok(mut shown) = self.shown.lock() {
             match result {
@@ -228,7 +230,8 @@ impl Viewport {
     }
 
     /// The instance under a point of the viewport's rect.
-    fn pick(&self, evaluation: &Evaluation, rect: egui::Rect, at: egui::Pos2) -> Option<u32> {
+    fn pick(&self, snapshot: &Snapshot, rect: egui::Rect, at: egui::Pos2) -> Option<u32> {
+        let evaluation = &snapshot.evaluation;
         let bounds = evaluation.instances.bounds()?;
         let radius = bounds.extent().length().max(1e-3);
         let inverse = self.camera.view_projection(rect.width() / rect.height().max(1.0), radius).inverse();
@@ -238,7 +241,7 @@ impl Viewport {
         // its own scene radius, and nothing in front of the eye is hidden anyway.
         let eye = self.camera.eye();
         let far = inverse.project_point3(ndc.extend(1.0));
-        evaluation.instances.pick(eye, far - eye).map(|hit| hit.origin)
+        evaluation.instances.pick(eye, far - eye, &snapshot.meshes).map(|hit| hit.origin)
     }
 
     /// Draws the viewport filling `ui`, handling camera input; says what was picked.
@@ -251,7 +254,7 @@ impl Viewport {
             if response.clicked()
                 && let Some(at) = response.interact_pointer_pos()
             {
-                picks.clicked = Some(self.pick(evaluation, rect, at));
+                picks.clicked = Some(self.pick(snapshot, rect, at));
             } else if evaluation.instances.len() <= HOVER_PICK_LIMIT
                 && !response.dragged()
                 && let Some(at) = response.hover_pos()
@@ -261,7 +264,7 @@ impl Viewport {
                 picks.hovered = match &self.hovered {
                     Some((k, hit)) if *k == key => *hit,
                     _ => {
-                        let hit = self.pick(evaluation, rect, at);
+                        let hit = self.pick(snapshot, rect, at);
                         self.hovered = Some((key, hit));
                         hit
                     }
@@ -311,6 +314,7 @@ impl Viewport {
         let size = [(rect.width() * ppp).round().max(1.0) as u32, (rect.height() * ppp).round().max(1.0) as u32];
         let paint = Paint {
             evaluation: snapshot.evaluation.clone(),
+            meshes: snapshot.meshes.clone(),
             revision: snapshot.revision,
             camera: self.camera,
             style: self.style,

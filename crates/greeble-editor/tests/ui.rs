@@ -35,7 +35,7 @@ fn a_node_is_added_through_the_searchable_menu() {
     let doc = harness.state().1.document().clone();
     assert_eq!(doc.graph.nodes.len(), 5, "one node added");
     let added = doc.graph.nodes.last().unwrap();
-    assert!(matches!(&added.kind, NodeKind::Detail(d) if d.shape == greeble::Shape::Cylinder), "{added:?}");
+    assert!(matches!(&added.kind, NodeKind::Detail(d) if d.shape == greeble::Shape::Cylinder.into()), "{added:?}");
     assert!(harness.state().1.history().undo_label().unwrap().starts_with("add"), "and it can be undone");
 }
 

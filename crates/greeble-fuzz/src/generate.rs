@@ -11,8 +11,9 @@ use std::collections::BTreeMap;
 use arbitrary::Arbitrary;
 use greeble::{Axis, Face, Shape};
 use greeble_graph::{
-    DetailNode, Document, Expr, Graph, InstanceNode, Node, NodeKind, Num, ParamDef, RandomNode, SelectionParam,
-    Settings, Subgraph, ValueList, ValueRange, ValuesNode, VariationParam, Vec3Param, Wire,
+    Asset, DetailNode, Document, Expr, FacingParam, Graph, InstanceNode, MeshData, Node, NodeKind, Num, ParamDef,
+    RandomNode, SelectionParam, Settings, ShapeRef, Subgraph, ValueList, ValueRange, ValuesNode, VariationParam,
+    Vec3Param, Wire,
 };
 
 /// The value and parameter names expressions read.
@@ -83,6 +84,10 @@ enum SelectionSpec {
     Grid(u8, NumSpec, NumSpec),
     Row(u8, NumSpec),
     Scatter(NumSpec),
+    ScatterSpaced(NumSpec, NumSpec, Option<NumSpec>),
+    Faces(Option<NumSpec>, Option<NumSpec>),
+    Vertices(Option<NumSpec>),
+    Edges(Option<NumSpec>, bool),
 }
 
 #[derive(Arbitrary, Debug)]
@@ -166,9 +171,41 @@ impl SelectionSpec {
             SelectionSpec::Row(a, n) => {
                 SelectionParam::Row { axis: [Axis::X, Axis::Y, Axis::Z][*a as usize % 3], n: n.num() }
             }
-            SelectionSpec::Scatter(n) => SelectionParam::Scatter { n: n.num() },
+            SelectionSpec::Scatter(n) => SelectionParam::Scatter { n: n.num(), spacing: None, facing: None },
+            SelectionSpec::ScatterSpaced(n, spacing, facing) => SelectionParam::Scatter {
+                n: n.num(),
+                spacing: Some(spacing.num()),
+                facing: facing.as_ref().map(up_facing),
+            },
+            SelectionSpec::Faces(facing, min_area) => SelectionParam::Faces {
+                facing: facing.as_ref().map(up_facing),
+                min_area: min_area.as_ref().map(NumSpec::num),
+            },
+            SelectionSpec::Vertices(facing) => SelectionParam::Vertices { facing: facing.as_ref().map(up_facing) },
+            SelectionSpec::Edges(min_angle, along_edge) => {
+                SelectionParam::Edges { min_angle: min_angle.as_ref().map(NumSpec::num), along_edge: *along_edge }
+            }
         }
     }
+}
+
+/// Facing up within the angle `max_angle`.
+fn up_facing(max_angle: &NumSpec) -> FacingParam {
+    FacingParam { direction: [0.0, 1.0, 0.0], max_angle: max_angle.num() }
+}
+
+/// The asset every generated document carries: a tetrahedron, small enough
+/// that building it costs nothing next to the evaluation.
+pub const KIT_ASSET: &str = "kit";
+
+fn kit_asset() -> Asset {
+    let data = MeshData {
+        positions: vec![[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 3.0]],
+        indices: vec![0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3],
+        ..MeshData::default()
+    };
+    #[allow(clippy::expect_used, reason = "a fixed, valid mesh")]
+    Asset::new(KIT_ASSET.into(), "Kit part".into(), "generated".into(), data).expect("the kit asset is valid")
 }
 
 impl NodeSpec {
@@ -177,7 +214,11 @@ impl NodeSpec {
             NodeSpec::Detail { shape, selection, scale, size, up, variation } => {
                 let ups = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0]];
                 let [x, y, z] = ups[*up as usize % ups.len()];
-                let mut d = DetailNode::new(Shape::ALL[*shape as usize % 3], selection.selection());
+                let shape = match *shape as usize % 4 {
+                    3 => ShapeRef::Mesh(KIT_ASSET.into()),
+                    k => ShapeRef::Primitive(Shape::PRIMITIVES[k]),
+                };
+                let mut d = DetailNode::new(shape, selection.selection());
                 d.scale = Vec3Param::Uniform(scale.num());
                 if let Some([x, y, z]) = size {
                     d.size = Vec3Param::PerAxis([x.num(), y.num(), z.num()]);
@@ -284,6 +325,7 @@ impl GraphSpec {
             settings,
             graph: self.main.graph(NodeKind::Root, false, subgraphs),
             subgraphs: library,
+            assets: vec![kit_asset()],
         }
     }
 }

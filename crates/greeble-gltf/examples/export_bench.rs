@@ -23,7 +23,7 @@ fn main() {
     let program = paper::fig2(paper::fig2_cubes_for(placements)).to_program().expect("valid");
     let out = program.evaluate(&EvalOptions::default());
     let names: Vec<String> = (0..program.nodes().len()).map(|i| format!("node{i}")).collect();
-    let scene = Scene { name: "fig2", instances: &out.instances, origin_names: &names };
+    let scene = Scene::new("fig2", &out.instances, &names);
     let file = std::io::BufWriter::new(std::fs::File::create(path).expect("writable"));
     let start = Instant::now();
     let summary = match format {

@@ -273,7 +273,7 @@ impl<'a> Plan<'a> {
         if let Some(i) = found {
             return i;
         }
-        let mut mesh = Mesh::primitive(shape, self.options.tessellation);
+        let mut mesh = self.scene.shape_mesh(shape, self.options.tessellation);
         if let Some(q) = pre_rotation {
             for p in mesh.positions.iter_mut().chain(mesh.normals.iter_mut()) {
                 *p = (q * Vec3::from(*p)).to_array();
@@ -307,8 +307,7 @@ impl<'a> Plan<'a> {
         let mut index: HashMap<GroupKey, usize> = HashMap::new();
         let mut turned_per_group: HashMap<(Shape, u32, Option<u32>), usize> = HashMap::new();
         let mut fallbacks: Vec<(u32, Shape, u32)> = Vec::new();
-        for shape in Shape::ALL {
-            let batch = self.scene.instances.batch(shape);
+        for (shape, batch) in self.scene.instances.batches() {
             for (i, (m, info)) in batch.transforms().iter().zip(batch.info()).enumerate() {
                 let depth = (self.options.materials == Materials::PerDepth).then_some(info.depth);
                 let turn = match decompose(m) {
@@ -360,10 +359,10 @@ impl<'a> Plan<'a> {
 
     fn plan_nodes(&mut self) {
         let instances = self.scene.instances;
-        let mut cursor = [0u32; Shape::COUNT];
+        let mut cursor = vec![0u32; instances.batches().count()];
         for p in instances.iter_canonical() {
-            let i = cursor[p.shape.index()];
-            cursor[p.shape.index()] += 1;
+            let i = cursor[p.shape.slot()];
+            cursor[p.shape.slot()] += 1;
             self.add_node_placement(p.shape, i);
         }
     }
@@ -434,7 +433,9 @@ impl<'a> Plan<'a> {
         }
         for key in &self.materials {
             let (name, colour) = match *key {
-                MaterialKey::Shape(shape) => (format!("greeble {shape}"), greeble::palette::shape_colour(shape)),
+                MaterialKey::Shape(shape) => {
+                    (format!("greeble {}", self.scene.shape_name(shape)), greeble::palette::shape_colour(shape))
+                }
                 MaterialKey::Depth(d) => (format!("greeble depth {d}"), greeble::palette::depth_colour(d)),
             };
             let mut material = json::Material { name: Some(name), ..Default::default() };
@@ -489,11 +490,12 @@ impl<'a> Plan<'a> {
         for &(geometry, material) in &self.meshes {
             let (pos, nrm, idx) = geometry_accessors[geometry];
             let g = &self.geometries[geometry];
+            let shape = self.scene.shape_name(g.shape);
             let name = match (self.materials[material], g.pre_rotation) {
-                (MaterialKey::Shape(_), None) => format!("{}", g.shape),
-                (MaterialKey::Depth(d), None) => format!("{} depth {d}", g.shape),
-                (MaterialKey::Shape(_), Some(_)) => format!("{} (turned {geometry})", g.shape),
-                (MaterialKey::Depth(d), Some(_)) => format!("{} depth {d} (turned {geometry})", g.shape),
+                (MaterialKey::Shape(_), None) => shape.to_string(),
+                (MaterialKey::Depth(d), None) => format!("{shape} depth {d}"),
+                (MaterialKey::Shape(_), Some(_)) => format!("{shape} (turned {geometry})"),
+                (MaterialKey::Depth(d), Some(_)) => format!("{shape} depth {d} (turned {geometry})"),
             };
             let mut attributes = std::collections::BTreeMap::new();
             attributes.insert(Valid(json::mesh::Semantic::Positions), pos);
@@ -731,6 +733,11 @@ impl<W: Write> NodeWriter<'_, '_, W> {
             Layout::Nodes => (1..header as u32).collect(),
         };
         let mut root = named_node(format!("greeble: {}", scene.name));
+        if scene.frame != Mat4::IDENTITY {
+            // A fit is a uniform scale and a translation: always exact as TRS.
+            let (scale, rotation, translation) = scene.frame.to_scale_rotation_translation();
+            set_trs(&mut root, translation, rotation, scale);
+        }
         root.children = Some(root_children.into_iter().map(json::Index::new).collect());
         self.node(&root)?;
         for (g, group) in plan.groups.iter().enumerate() {
@@ -749,7 +756,7 @@ impl<W: Write> NodeWriter<'_, '_, W> {
             others.insert(INSTANCING.into(), json!({ "attributes": { "TRANSLATION": t, "ROTATION": r, "SCALE": s } }));
             node.extensions = Some(json::extensions::scene::Node { others });
             node.extras = extras(
-                json!({ "greeble_node": origin, "shape": group.shape.name(), "instances": group.members.len() }),
+                json!({ "greeble_node": origin, "shape": scene.shape_name(group.shape), "instances": group.members.len() }),
             );
             self.node(&node)?;
         }
@@ -782,7 +789,7 @@ impl<W: Write> NodeWriter<'_, '_, W> {
                 as u32;
             let mut node = named_node(format!("{origin} #{sequence}"));
             node.extras = extras(
-                json!({ "greeble_node": origin, "shape": shape.name(), "depth": info.depth, "index": sequence }),
+                json!({ "greeble_node": origin, "shape": scene.shape_name(shape), "depth": info.depth, "index": sequence }),
             );
             match decompose(&batch.transforms()[i as usize]) {
                 Decomposed::Trs { translation, rotation, scale } => {

@@ -1,21 +1,28 @@
 //! # greeble-gltf: exporters for Greeble instances
 //!
 //! - [`gltf`]: glTF 2.0, as binary GLB or as `.gltf` + `.bin`, in two
-//!   layouts: `instanced` (one mesh per primitive and EXT_mesh_gpu_instancing,
-//!   so a million instances stay small) and `nodes` (one node per placement,
-//!   grouped by depth, for readers without the extension).
-//! - [`maya`]: the paper's own output, a Python script for `maya.cmds`.
+//!   layouts: `instanced` (one mesh per shape, each of the document's meshes
+//!   written once, and EXT_mesh_gpu_instancing, so a million instances stay
+//!   small) and `nodes` (one node per placement, grouped by depth, for
+//!   readers without the extension).
+//! - [`maya`]: the paper's own output, a Python script for `maya.cmds`
+//!   (meshes rebuilt with OpenMaya's `MFnMesh` once and instanced).
 //!
 //! Both stream: they read the evaluator's [`greeble::Instances`] in place
 //! and write as they go, so an export never holds a second copy of the
 //! placements.
 
+use std::sync::Arc;
+
+use glam::Mat4;
+use greeble::{MeshAsset, Shape};
+
 pub mod decompose;
 pub mod gltf;
 pub mod maya;
 
-/// What to export: the instances, and the names of the graph nodes that
-/// made them (indexed by instance `origin`).
+/// What to export: the instances, the names of the graph nodes that made
+/// them (indexed by instance `origin`), and the meshes they place.
 #[derive(Clone, Copy)]
 pub struct Scene<'a> {
     /// The document's name, used for the scene and the root node.
@@ -24,9 +31,43 @@ pub struct Scene<'a> {
     /// The name of the node behind each origin; an origin past the end is
     /// named `node <origin>`.
     pub origin_names: &'a [String],
+    /// The program's mesh table: what [`Shape::Mesh`] instances place.
+    pub meshes: &'a [Arc<MeshAsset>],
+    /// What each mesh is called (the document's asset names); a mesh past
+    /// the end is named `mesh <k>`.
+    pub mesh_names: &'a [String],
+    /// Where Greeble's world lies in the file: the identity, or an asset's
+    /// [`greeble::Fit::to_file`], so that the export is in that asset's own
+    /// units and position and lines up with the file it was imported from.
+    pub frame: Mat4,
 }
 
-impl Scene<'_> {
+impl<'a> Scene<'a> {
+    /// A scene of primitives only, in Greeble's units.
+    pub fn new(name: &'a str, instances: &'a greeble::Instances, origin_names: &'a [String]) -> Scene<'a> {
+        Scene { name, instances, origin_names, meshes: &[], mesh_names: &[], frame: Mat4::IDENTITY }
+    }
+
+    /// What a shape is called in the file: the primitive's name, or the mesh's.
+    pub fn shape_name(&self, shape: Shape) -> std::borrow::Cow<'_, str> {
+        match shape.mesh() {
+            None => shape.name().into(),
+            Some(id) => match self.mesh_names.get(id.0 as usize) {
+                Some(name) => name.as_str().into(),
+                None => format!("mesh {}", id.0).into(),
+            },
+        }
+    }
+
+    /// The triangles of a shape in its unit frame (a mesh missing from the
+    /// table, which a compiled program never places, gives its box).
+    pub fn shape_mesh(&self, shape: Shape, tessellation: greeble::Tessellation) -> greeble::Mesh {
+        match shape.mesh().and_then(|id| self.meshes.get(id.0 as usize)) {
+            Some(mesh) => mesh.mesh().clone(),
+            None => greeble::Mesh::primitive(shape, tessellation),
+        }
+    }
+
     /// The name of the graph node behind `origin`.
     pub fn origin_name(&self, origin: u32) -> std::borrow::Cow<'_, str> {
         match self.origin_names.get(origin as usize) {

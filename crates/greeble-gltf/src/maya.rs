@@ -4,6 +4,10 @@
 //! placement at Greeble's sizes (cube edge 2, cylinder radius 1 and height
 //! 2 along Y, sphere radius 1), sets its world matrix with `xform`, and
 //! groups the objects per depth level, all inside a `generate()` function.
+//! The document's meshes are written once each (their triangles in the
+//! unit frame), built once with OpenMaya's `MFnMesh` under a hidden group,
+//! and placed as instances of that shape. The scene's frame (an asset's
+//! own units, see [`crate::Scene::frame`]) is multiplied into every matrix.
 //!
 //! Maya multiplies row vectors by matrices, so its matrix is the transpose
 //! of Greeble's, and `xform -matrix` takes it row by row: that is exactly
@@ -12,8 +16,6 @@
 //! is rounded.
 
 use std::io::{self, Write};
-
-use greeble::Shape;
 
 use crate::Scene;
 
@@ -31,6 +33,40 @@ pub fn write_script(scene: &Scene<'_>, out: impl Write) -> io::Result<usize> {
     )?;
     writeln!(w, "# In Maya's Script Editor (Python): run this file, then call generate().")?;
     writeln!(w, "import maya.cmds as cmds")?;
+    let used: Vec<usize> = instances
+        .batches()
+        .filter_map(|(shape, batch)| shape.mesh().filter(|_| !batch.is_empty()).map(|id| id.0 as usize))
+        .collect();
+    if !used.is_empty() {
+        writeln!(w, "import maya.api.OpenMaya as om")?;
+        writeln!(w)?;
+        writeln!(w, "# Each mesh in its unit frame: (name, vertex coordinates, triangle corners).")?;
+        writeln!(w, "_MESHES = {{")?;
+        for &k in &used {
+            let mesh = scene.shape_mesh(greeble::Shape::Mesh(greeble::MeshId(k as u32)), greeble::Tessellation::EXPORT);
+            let points: Vec<String> = mesh.positions.as_flattened().iter().map(|v| v.to_string()).collect();
+            let corners: Vec<String> = mesh.indices.iter().map(|i| i.to_string()).collect();
+            let name = identifier(&scene.shape_name(greeble::Shape::Mesh(greeble::MeshId(k as u32))));
+            writeln!(w, "    {k}: ({}, [{}], [{}]),", python_str(&name), points.join(", "), corners.join(", "))?;
+        }
+        writeln!(w, "}}")?;
+        writeln!(w, "_prototypes = {{}}")?;
+        writeln!(w)?;
+        writeln!(w)?;
+        writeln!(w, "def _prototype(k, library):")?;
+        writeln!(w, "    \"\"\"Builds mesh k once (under the hidden library group); placements instance it.\"\"\"")?;
+        writeln!(w, "    if k not in _prototypes:")?;
+        writeln!(w, "        name, coords, corners = _MESHES[k]")?;
+        writeln!(
+            w,
+            "        points = om.MPointArray([om.MPoint(coords[i], coords[i + 1], coords[i + 2]) for i in range(0, len(coords), 3)])"
+        )?;
+        writeln!(w, "        transform = om.MFnMesh().create(points, [3] * (len(corners) // 3), corners)")?;
+        writeln!(w, "        node = cmds.rename(om.MFnDagNode(transform).fullPathName(), name)")?;
+        writeln!(w, "        cmds.sets(node, edit=True, forceElement='initialShadingGroup')")?;
+        writeln!(w, "        _prototypes[k] = cmds.parent(node, library)[0]")?;
+        writeln!(w, "    return _prototypes[k]")?;
+    }
     writeln!(w)?;
     writeln!(w)?;
     writeln!(w, "def _make(shape, name):")?;
@@ -50,6 +86,12 @@ pub fn write_script(scene: &Scene<'_>, out: impl Write) -> io::Result<usize> {
     writeln!(w, "    cmds.parent(node, group)")?;
     writeln!(w)?;
     writeln!(w)?;
+    writeln!(w, "def _place_mesh(k, name, matrix, group, library):")?;
+    writeln!(w, "    node = cmds.instance(_prototype(k, library), name=name)[0]")?;
+    writeln!(w, "    cmds.xform(node, matrix=matrix, worldSpace=True)")?;
+    writeln!(w, "    cmds.parent(node, group)")?;
+    writeln!(w)?;
+    writeln!(w)?;
     writeln!(w, "def generate():")?;
     writeln!(w, "    \"\"\"Builds the scene: one group per depth level, one object per placement.\"\"\"")?;
     writeln!(
@@ -57,6 +99,10 @@ pub fn write_script(scene: &Scene<'_>, out: impl Write) -> io::Result<usize> {
         "    root = cmds.group(empty=True, name={})",
         python_str(&format!("greeble_{}", identifier(scene.name)))
     )?;
+    if !used.is_empty() {
+        writeln!(w, "    library = cmds.parent(cmds.group(empty=True, name='greeble_meshes'), root)[0]")?;
+        writeln!(w, "    cmds.setAttr(library + '.visibility', False)")?;
+    }
     writeln!(w, "    depth = []")?;
     for d in 0..depths.len() {
         writeln!(w, "    depth.append(cmds.parent(cmds.group(empty=True, name='depth_{d}'), root)[0])")?;
@@ -64,24 +110,31 @@ pub fn write_script(scene: &Scene<'_>, out: impl Write) -> io::Result<usize> {
     let mut count = 0;
     for p in instances.iter_canonical() {
         let name = format!("{}_{count}", identifier(&scene.origin_name(p.origin)));
-        let numbers: Vec<String> = p.transform.to_cols_array().iter().map(|v| v.to_string()).collect();
-        writeln!(
-            w,
-            "    _place('{}', {}, [{}], depth[{}])",
-            shape_name(p.shape),
-            python_str(&name),
-            numbers.join(", "),
-            p.depth
-        )?;
+        let matrix = scene.frame * p.transform;
+        let numbers: Vec<String> = matrix.to_cols_array().iter().map(|v| v.to_string()).collect();
+        match p.shape.mesh() {
+            Some(id) => writeln!(
+                w,
+                "    _place_mesh({}, {}, [{}], depth[{}], library)",
+                id.0,
+                python_str(&name),
+                numbers.join(", "),
+                p.depth
+            )?,
+            None => writeln!(
+                w,
+                "    _place('{}', {}, [{}], depth[{}])",
+                p.shape.name(),
+                python_str(&name),
+                numbers.join(", "),
+                p.depth
+            )?,
+        }
         count += 1;
     }
     writeln!(w, "    return root")?;
     w.flush()?;
     Ok(count)
-}
-
-fn shape_name(shape: Shape) -> &'static str {
-    shape.name()
 }
 
 /// A Maya-safe object name: letters, digits and underscores, not starting with a digit.

@@ -29,7 +29,7 @@ fn example(file: &str) -> Example {
 
 impl Example {
     fn scene(&self) -> Scene<'_> {
-        Scene { name: &self.name, instances: &self.out.instances, origin_names: &self.origins }
+        Scene::new(&self.name, &self.out.instances, &self.origins)
     }
 }
 
@@ -253,7 +253,7 @@ fn materials_per_shape_or_per_depth() {
 #[test]
 fn an_empty_scene_is_still_a_valid_file() {
     let instances = greeble::Instances::new();
-    let scene = Scene { name: "empty", instances: &instances, origin_names: &[] };
+    let scene = Scene::new("empty", &instances, &[]);
     let mut bytes = Vec::new();
     gltf::write_glb(&scene, &Options::default(), &mut bytes).unwrap();
     let glb = parse_glb(&bytes);
@@ -296,5 +296,5 @@ fn the_maya_script_builds_the_core_placements() {
         assert_eq!(*depth, p.depth);
         assert_eq!(matrix.as_slice(), &p.transform.to_cols_array(), "full precision, bit for bit");
     }
-    let _ = Shape::ALL;
+    let _ = Shape::PRIMITIVES;
 }

@@ -21,9 +21,9 @@ use std::collections::HashMap;
 
 use glam::Vec3;
 use greeble::random::{key_of_str, key_of_words, mix};
-use greeble::{Alternative, Detail, EvalOptions, NodeId, Program, ProgramBuilder, Step, Variation};
+use greeble::{Alternative, Detail, EvalOptions, MeshId, NodeId, Program, ProgramBuilder, Shape, Step, Variation};
 
-use crate::document::{DetailNode, Document, InstanceNode, NodeKind, ValueList};
+use crate::document::{DetailNode, Document, InstanceNode, NodeKind, ShapeRef, ValueList};
 use crate::expr::{Num, Vec3Param};
 use crate::index::GraphIndex;
 use crate::problem::{NodeRef, Problem, ProblemKind, sort_for_display};
@@ -102,7 +102,10 @@ impl Document {
             doc: self,
             graphs: &graphs,
             subgraph_index,
-            builder: ProgramBuilder::new(),
+            builder: self.assets.iter().fold(ProgramBuilder::new(), |mut builder, asset| {
+                builder.mesh(asset.mesh().clone());
+                builder
+            }),
             origins: Vec::new(),
             origin_index: HashMap::new(),
             memo: IndexMap::default(),
@@ -594,7 +597,15 @@ impl Compiler<'_> {
         }
         let name = d.key.clone().unwrap_or_else(|| here.to_string());
         let key = mix(key_of_str(&name), mix(envs.key(env), self.frames.get(key.frame).key));
-        let detail = Detail { shape: d.shape, selection, scale, size, up };
+        let shape = match &d.shape {
+            ShapeRef::Primitive(shape) => *shape,
+            // Validation checked that the asset exists.
+            ShapeRef::Mesh(id) => {
+                let index = self.doc.assets.iter().position(|a| &a.id == id).unwrap_or(0);
+                Shape::Mesh(MeshId(index as u32))
+            }
+        };
+        let detail = Detail { shape, selection, scale, size, up };
         Ok(Step { detail, variation, key: Some(key) })
     }
 }

@@ -9,13 +9,14 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::asset::Asset;
 use crate::expr::{Num, Vec3Param};
 use greeble::{Face, Shape};
 
 /// The value of the top-level `"format"` field.
 pub const FORMAT_NAME: &str = "greeble";
 /// The version this build writes; older ones are migrated on load.
-pub const FORMAT_VERSION: u64 = 2;
+pub const FORMAT_VERSION: u64 = 3;
 
 /// A whole Greeble document.
 #[derive(Clone, Debug, PartialEq)]
@@ -26,6 +27,8 @@ pub struct Document {
     pub graph: Graph,
     /// Reusable subgraph definitions, instanced by `instance` nodes.
     pub subgraphs: Vec<Subgraph>,
+    /// The meshes detail nodes may place and stand on (`"shape": {"mesh": ID}`).
+    pub assets: Vec<Asset>,
 }
 
 /// The largest budget a document may set: each instance costs 76 bytes in
@@ -204,8 +207,21 @@ impl NodeKind {
                     SelectionParam::Grid { n, m, .. } => {
                         out.extend([("selection.n".into(), n), ("selection.m".into(), m)])
                     }
-                    SelectionParam::Row { n, .. } | SelectionParam::Scatter { n } => {
-                        out.push(("selection.n".into(), n))
+                    SelectionParam::Row { n, .. } => out.push(("selection.n".into(), n)),
+                    SelectionParam::Scatter { n, spacing, facing } => {
+                        out.push(("selection.n".into(), n));
+                        out.extend(spacing.as_mut().map(|n| ("selection.spacing".into(), n)));
+                        out.extend(facing.as_mut().map(|f| ("selection.max_angle".into(), &mut f.max_angle)));
+                    }
+                    SelectionParam::Faces { facing, min_area } => {
+                        out.extend(min_area.as_mut().map(|n| ("selection.min_area".into(), n)));
+                        out.extend(facing.as_mut().map(|f| ("selection.max_angle".into(), &mut f.max_angle)));
+                    }
+                    SelectionParam::Vertices { facing } => {
+                        out.extend(facing.as_mut().map(|f| ("selection.max_angle".into(), &mut f.max_angle)));
+                    }
+                    SelectionParam::Edges { min_angle, .. } => {
+                        out.extend(min_angle.as_mut().map(|n| ("selection.min_angle".into(), n)));
                     }
                     _ => {}
                 }
@@ -251,11 +267,109 @@ impl NodeKind {
     }
 }
 
+/// What a detail node places: a primitive, or one of the document's
+/// assets by id. Written `"cube"` or `{"mesh": "hull"}`.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum ShapeRef {
+    /// Only [`Shape::Cube`], [`Shape::Cylinder`] or [`Shape::Sphere`].
+    Primitive(Shape),
+    /// The id of an asset of the document.
+    Mesh(String),
+}
+
+impl ShapeRef {
+    /// The primitive, when this is one.
+    pub fn primitive(&self) -> Option<Shape> {
+        match self {
+            ShapeRef::Primitive(shape) => Some(*shape),
+            ShapeRef::Mesh(_) => None,
+        }
+    }
+    /// The asset id, when this is a mesh.
+    pub fn mesh(&self) -> Option<&str> {
+        match self {
+            ShapeRef::Primitive(_) => None,
+            ShapeRef::Mesh(id) => Some(id),
+        }
+    }
+    /// The core shape, for the checks that depend only on whether it is a
+    /// primitive (a mesh stands for any mesh).
+    pub fn kind(&self) -> Shape {
+        match self {
+            ShapeRef::Primitive(shape) => *shape,
+            ShapeRef::Mesh(_) => Shape::Mesh(greeble::MeshId(0)),
+        }
+    }
+}
+
+impl From<Shape> for ShapeRef {
+    /// A primitive (a core mesh shape, which has no id, becomes the cube).
+    fn from(shape: Shape) -> ShapeRef {
+        ShapeRef::Primitive(if shape.is_primitive() { shape } else { Shape::Cube })
+    }
+}
+
+impl std::fmt::Display for ShapeRef {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ShapeRef::Primitive(shape) => f.write_str(shape.name()),
+            ShapeRef::Mesh(id) => write!(f, "mesh `{id}`"),
+        }
+    }
+}
+
+impl Serialize for ShapeRef {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        match self {
+            ShapeRef::Primitive(shape) => s.serialize_str(shape.name()),
+            ShapeRef::Mesh(id) => {
+                let mut map = s.serialize_map(Some(1))?;
+                map.serialize_entry("mesh", id)?;
+                map.end()
+            }
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for ShapeRef {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<ShapeRef, D::Error> {
+        struct Visitor;
+        const EXPECTED: &str = "`cube`, `cylinder`, `sphere` or {\"mesh\": \"ASSET ID\"}";
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = ShapeRef;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(EXPECTED)
+            }
+            fn visit_str<E: serde::de::Error>(self, name: &str) -> Result<ShapeRef, E> {
+                Shape::from_name(name)
+                    .map(ShapeRef::Primitive)
+                    .ok_or_else(|| E::custom(format!("unknown shape `{name}`, expected {EXPECTED}")))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<ShapeRef, A::Error> {
+                use serde::de::Error;
+                let mut id: Option<String> = None;
+                while let Some(key) = map.next_key::<String>()? {
+                    if key != "mesh" || id.is_some() {
+                        return Err(A::Error::custom(format!("a mesh shape has only `mesh`, not `{key}`")));
+                    }
+                    id = Some(map.next_value()?);
+                }
+                match id {
+                    Some(id) if !id.is_empty() => Ok(ShapeRef::Mesh(id)),
+                    _ => Err(A::Error::custom("a mesh shape needs the asset's id: {\"mesh\": \"ID\"}")),
+                }
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
 /// A detail step, with parameters that may read values.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DetailNode {
-    pub shape: Shape,
+    pub shape: ShapeRef,
     pub selection: SelectionParam,
     #[serde(default = "one")]
     pub scale: Vec3Param,
@@ -281,9 +395,9 @@ fn plus_y() -> Vec3Param {
 
 impl DetailNode {
     /// A detail with scale and size 1 and up +Y.
-    pub fn new(shape: Shape, selection: SelectionParam) -> DetailNode {
+    pub fn new(shape: impl Into<ShapeRef>, selection: SelectionParam) -> DetailNode {
         DetailNode {
-            shape,
+            shape: shape.into(),
             selection,
             scale: one(),
             size: one(),
@@ -349,9 +463,56 @@ pub enum SelectionParam {
         axis: greeble::Axis,
         n: Num,
     },
+    /// `n` points by area over the parent's surface; `spacing`: at least
+    /// this far apart (Poisson-disk); `facing`: only where the surface faces so.
     Scatter {
         n: Num,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        spacing: Option<Num>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        facing: Option<FacingParam>,
     },
+    /// One point per face of the parent's mesh (areas in its unit frame).
+    Faces {
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        facing: Option<FacingParam>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        min_area: Option<Num>,
+    },
+    /// Every welded vertex of the parent's mesh.
+    Vertices {
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        facing: Option<FacingParam>,
+    },
+    /// The midpoints of the parent's feature edges (`min_angle` radians,
+    /// 30 degrees when absent); with `along_edge`, `up` follows the edge.
+    Edges {
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        min_angle: Option<Num>,
+        #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+        along_edge: bool,
+    },
+}
+
+/// Which way selected points must face: within `max_angle` radians of
+/// `direction` (in the parent's unit frame).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FacingParam {
+    #[serde(default = "up_direction")]
+    pub direction: [f64; 3],
+    pub max_angle: Num,
+}
+
+fn up_direction() -> [f64; 3] {
+    [0.0, 1.0, 0.0]
+}
+
+impl SelectionParam {
+    /// A plain scatter of `n` points.
+    pub fn scatter(n: f64) -> SelectionParam {
+        SelectionParam::Scatter { n: Num::Const(n), spacing: None, facing: None }
+    }
 }
 
 /// Values for the open ends of a values node: a JSON list, or
@@ -409,7 +570,26 @@ impl Document {
             settings: Settings::default(),
             graph: Graph { nodes: vec![Node::new("root", NodeKind::Root)], wires: Vec::new() },
             subgraphs: Vec::new(),
+            assets: Vec::new(),
         }
+    }
+
+    /// The asset with this id.
+    pub fn asset(&self, id: &str) -> Option<&Asset> {
+        self.assets.iter().find(|a| a.id == id)
+    }
+
+    /// The detail nodes (of every graph) whose shape is the asset `asset`,
+    /// as (subgraph, node id).
+    pub fn uses_of_asset<'a>(&'a self, asset: &'a str) -> impl Iterator<Item = (Option<&'a str>, &'a str)> + 'a {
+        let graphs =
+            std::iter::once((None, &self.graph)).chain(self.subgraphs.iter().map(|s| (Some(s.id.as_str()), &s.graph)));
+        graphs.flat_map(move |(scope, graph)| {
+            graph.nodes.iter().filter_map(move |n| match &n.kind {
+                NodeKind::Detail(d) if d.shape.mesh() == Some(asset) => Some((scope, n.id.as_str())),
+                _ => None,
+            })
+        })
     }
 
     /// The subgraph with this id.

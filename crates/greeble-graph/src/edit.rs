@@ -13,6 +13,7 @@
 
 use std::collections::HashSet;
 
+use crate::asset::Asset;
 use crate::document::{Document, Graph, Node, NodeKind, ParamDef, Settings, Wire};
 use crate::problem::Problem;
 use crate::refactor::{self, Exposed, RefactorError};
@@ -108,6 +109,14 @@ pub enum Edit {
         name: String,
         by: isize,
     },
+    /// Adds imported meshes to the document's assets (ids made unique).
+    AddAssets(Vec<Asset>),
+    /// Removes an asset no detail places.
+    RemoveAsset(String),
+    RenameAsset {
+        id: String,
+        name: String,
+    },
 }
 
 impl Edit {
@@ -139,6 +148,10 @@ impl Edit {
             Edit::AddParam { name, .. } => format!("add parameter {name}"),
             Edit::RemoveParam { name, .. } => format!("remove parameter {name}"),
             Edit::MoveParam { name, .. } => format!("move parameter {name}"),
+            Edit::AddAssets(assets) if assets.len() == 1 => format!("import {}", assets[0].name),
+            Edit::AddAssets(assets) => format!("import {} meshes", assets.len()),
+            Edit::RemoveAsset(id) => format!("delete mesh {id}"),
+            Edit::RenameAsset { .. } => "rename mesh".into(),
         }
     }
 
@@ -153,6 +166,7 @@ impl Edit {
             Edit::SetDocumentName(_) => Some("document name".into()),
             Edit::SetParamDefault { subgraph, name, .. } => Some(format!("default {subgraph} {name}")),
             Edit::RenameSubgraph { id, .. } => Some(format!("subgraph name {id}")),
+            Edit::RenameAsset { id, .. } => Some(format!("asset name {id}")),
             _ => None,
         }
     }
@@ -174,6 +188,8 @@ pub struct Changes {
     pub settings: bool,
     /// Subgraphs were added, removed or changed.
     pub library: bool,
+    /// Assets were added, removed or renamed.
+    pub assets: bool,
     /// The whole document was replaced.
     pub replaced: bool,
 }
@@ -181,7 +197,7 @@ pub struct Changes {
 impl Changes {
     /// Whether what is placed may have changed.
     pub fn needs_evaluation(&self) -> bool {
-        self.structure || self.parameters || self.settings || self.library || self.replaced
+        self.structure || self.parameters || self.settings || self.library || self.assets || self.replaced
     }
     /// Whether the document's problems may have changed.
     pub fn needs_validation(&self) -> bool {
@@ -238,6 +254,10 @@ pub enum EditError {
     BadParameterName(String),
     #[error("no parameter `{name}` in `{subgraph}`")]
     NoSuchParameter { subgraph: String, name: String },
+    #[error("no mesh `{0}`")]
+    NoSuchAsset(String),
+    #[error("the mesh `{id}` is placed by {}; give them another shape first", .nodes.join(", "))]
+    AssetInUse { id: String, nodes: Vec<String> },
     #[error(transparent)]
     Refactor(#[from] RefactorError),
 }
@@ -437,14 +457,57 @@ impl Document {
                 if library.subgraphs.is_empty() {
                     return Err(EditError::NothingToImport(library.name.clone()));
                 }
+                let known: HashSet<String> = next.subgraphs.iter().map(|s| s.id.clone()).collect();
                 next = refactor::import_subgraphs(&next, &library.subgraphs).0;
+                // The meshes the imported subgraphs place come with them.
+                let renamed = refactor::import_assets(&mut next, &library.assets)?;
+                for sub in next.subgraphs.iter_mut().filter(|s| !known.contains(&s.id)) {
+                    refactor::rename_asset_refs(&mut sub.graph.nodes, &renamed);
+                }
                 changes.library = true;
+                changes.assets = true;
             }
             Edit::RenameSubgraph { id, name } => {
                 match next.subgraphs.iter_mut().find(|s| s.id == id) {
                     Some(s) if !name.trim().is_empty() => s.name = name,
                     Some(_) => return Err(EditError::EmptyName),
                     None => return Err(EditError::NoSuchSubgraph(id)),
+                }
+                changes.names = true;
+            }
+            Edit::AddAssets(assets) => {
+                let before = next.assets.len();
+                refactor::import_assets(&mut next, &assets)?;
+                let added: Vec<String> = next.assets[before..].iter().map(|a| a.name.clone()).collect();
+                summary = if added.is_empty() {
+                    "the document already has these meshes".into()
+                } else {
+                    format!("imported {}", list_for_people(&added))
+                };
+                changes.assets = true;
+            }
+            Edit::RemoveAsset(id) => {
+                if next.asset(&id).is_none() {
+                    return Err(EditError::NoSuchAsset(id));
+                }
+                let users: Vec<String> = next
+                    .uses_of_asset(&id)
+                    .map(|(scope, node)| match scope {
+                        Some(sub) => format!("{sub}/{node}"),
+                        None => node.to_owned(),
+                    })
+                    .collect();
+                if !users.is_empty() {
+                    return Err(EditError::AssetInUse { id, nodes: users });
+                }
+                next.assets.retain(|a| a.id != id);
+                changes.assets = true;
+            }
+            Edit::RenameAsset { id, name } => {
+                match next.assets.iter_mut().find(|a| a.id == id) {
+                    Some(a) if !name.trim().is_empty() => a.name = name,
+                    Some(_) => return Err(EditError::EmptyName),
+                    None => return Err(EditError::NoSuchAsset(id)),
                 }
                 changes.names = true;
             }

@@ -9,6 +9,7 @@
 
 use serde_json::{Map, Value};
 
+use crate::asset::Asset;
 use crate::document::{Document, FORMAT_NAME, FORMAT_VERSION, Graph, Node, NodeKind, Settings, Subgraph};
 use crate::migrate;
 use crate::problem::{NodeRef, Problem, ProblemKind};
@@ -135,6 +136,10 @@ impl serde::Serialize for Out<'_> {
         if !doc.subgraphs.is_empty() {
             let subgraphs: Vec<SubgraphOut<'_>> = doc.subgraphs.iter().map(SubgraphOut).collect();
             map.serialize_entry("subgraphs", &subgraphs)?;
+        }
+        if !doc.assets.is_empty() {
+            let assets: Vec<serde_json::Value> = doc.assets.iter().map(crate::asset::Asset::to_value).collect();
+            map.serialize_entry("assets", &assets)?;
         }
         map.end()
     }
@@ -300,15 +305,49 @@ fn read_document(value: Value) -> Result<Document, LoadError> {
         }
         Some(_) => problems.malformed(None, "subgraphs must be a list".into()),
     }
+    let assets = read_assets(doc.remove("assets"), &mut problems);
     for key in doc.keys() {
         problems.unknown_field(format!("unknown document field `{key}`"));
     }
     let problems = problems.finish();
     if problems.is_empty() {
-        Ok(Document { name, settings, graph, subgraphs })
+        Ok(Document { name, settings, graph, subgraphs, assets })
     } else {
         Err(LoadError::Invalid(problems))
     }
+}
+
+/// Reads the `assets` list: each asset checked, ids unique, and the
+/// geometry of all together within [`crate::MAX_ASSET_BYTES`].
+fn read_assets(value: Option<Value>, problems: &mut Problems) -> Vec<Asset> {
+    let items = match value {
+        None => return Vec::new(),
+        Some(Value::Array(items)) => items,
+        Some(_) => {
+            problems.push(Problem::error(ProblemKind::BadAsset, None, "assets must be a list".into()));
+            return Vec::new();
+        }
+    };
+    let mut assets: Vec<Asset> = Vec::new();
+    let mut left = crate::MAX_ASSET_BYTES;
+    for (index, item) in items.into_iter().enumerate() {
+        match Asset::from_value(item, left) {
+            Ok(asset) if assets.iter().any(|a| a.id == asset.id) => problems.push(Problem::error(
+                ProblemKind::BadAsset,
+                None,
+                format!("asset `{}`: another asset has the same id", asset.id),
+            )),
+            Ok(asset) => {
+                left = left.saturating_sub(asset.data().bytes());
+                assets.push(asset);
+            }
+            Err((id, message)) => {
+                let place = id.map_or(format!("asset {index}"), |id| format!("asset `{id}`"));
+                problems.push(Problem::error(ProblemKind::BadAsset, None, format!("{place}: {message}")));
+            }
+        }
+    }
+    assets
 }
 
 fn read_subgraph(value: Value, index: usize, problems: &mut Problems) -> Option<Subgraph> {

@@ -25,6 +25,7 @@
 //! assert_eq!(compiled.evaluate().instances.len(), 1 + 2 * 6);
 //! ```
 
+pub mod asset;
 pub mod compile;
 pub mod document;
 pub mod edit;
@@ -38,10 +39,12 @@ pub mod selection;
 pub mod share;
 pub mod validate;
 
+pub use asset::{Asset, AssetError, MAX_ASSET_BYTES, MeshData};
 pub use compile::Compiled;
 pub use document::{
-    DetailNode, Document, FORMAT_NAME, FORMAT_VERSION, Graph, InstanceNode, MAX_BUDGET, Node, NodeKind, ParamDef,
-    RandomNode, SelectionParam, Settings, Subgraph, ValueList, ValueRange, ValuesNode, VariationParam, Wire,
+    DetailNode, Document, FORMAT_NAME, FORMAT_VERSION, FacingParam, Graph, InstanceNode, MAX_BUDGET, Node, NodeKind,
+    ParamDef, RandomNode, SelectionParam, Settings, ShapeRef, Subgraph, ValueList, ValueRange, ValuesNode,
+    VariationParam, Wire,
 };
 pub use edit::{Applied, Changes, Edit, EditError};
 pub use expr::{Expr, ExprError, Num, Vec3Param};

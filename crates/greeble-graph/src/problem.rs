@@ -91,6 +91,10 @@ pub enum ProblemKind {
     ExtraWeights,
     /// An instance of a subgraph that does not exist.
     MissingSubgraph,
+    /// A detail places a mesh the document has no asset for.
+    MissingAsset,
+    /// An asset whose geometry cannot be read or used (malformed, too large).
+    BadAsset,
     /// An instance passes a parameter its subgraph does not have.
     UnknownParameter,
     DuplicateSubgraph,

@@ -16,7 +16,8 @@ use std::collections::{BTreeMap, BTreeSet, HashMap};
 
 use serde_json::Value;
 
-use crate::document::{Document, Graph, InstanceNode, Node, NodeKind, ParamDef, Subgraph, Wire};
+use crate::asset::Asset;
+use crate::document::{Document, Graph, InstanceNode, Node, NodeKind, ParamDef, ShapeRef, Subgraph, Wire};
 use crate::expr::{Expr, ExprError, Num};
 use crate::json::LoadError;
 use crate::problem::Problem;
@@ -55,6 +56,8 @@ pub enum RefactorError {
     WouldBreak(Box<Problem>),
     #[error("`{0}` is not a subgraph instance")]
     NotAnInstance(String),
+    #[error(transparent)]
+    Asset(#[from] crate::AssetError),
     #[error("`{instance}` instances `{subgraph}`, which does not exist")]
     MissingSubgraph { instance: String, subgraph: String },
     #[error("subgraph `{0}` needs exactly one input to be ungrouped")]
@@ -577,8 +580,23 @@ pub fn copy_fragment(doc: &Document, graph: &Graph, ids: &[String]) -> Option<St
         }
     }
     let subgraphs = doc.subgraphs.iter().filter(|s| needed.contains(&s.id)).cloned().collect();
-    let fragment =
-        Document { name: doc.name.clone(), settings: doc.settings.clone(), graph: Graph { nodes, wires }, subgraphs };
+    // The assets the copied nodes place travel with them.
+    let placed: Vec<&str> = nodes
+        .iter()
+        .chain(doc.subgraphs.iter().filter(|s| needed.contains(&s.id)).flat_map(|s| &s.graph.nodes))
+        .filter_map(|n| match &n.kind {
+            NodeKind::Detail(d) => d.shape.mesh(),
+            _ => None,
+        })
+        .collect();
+    let assets = doc.assets.iter().filter(|a| placed.contains(&a.id.as_str())).cloned().collect();
+    let fragment = Document {
+        name: doc.name.clone(),
+        settings: doc.settings.clone(),
+        graph: Graph { nodes, wires },
+        subgraphs,
+        assets,
+    };
     let mut value = fragment.to_value();
     if let Value::Object(map) = &mut value {
         map.insert("format".into(), FRAGMENT_FORMAT.into());
@@ -613,6 +631,12 @@ pub fn paste_fragment(
     offset: [f32; 2],
 ) -> Result<(Document, Vec<String>), RefactorError> {
     let (mut next, imported) = import_subgraphs(doc, &fragment.subgraphs);
+    let asset_ids = import_assets(&mut next, &fragment.assets)?;
+    for sub in
+        next.subgraphs.iter_mut().filter(|s| imported.contains(&s.id) && !doc.subgraphs.iter().any(|d| d.id == s.id))
+    {
+        rename_asset_refs(&mut sub.graph.nodes, &asset_ids);
+    }
     let sub_ids: HashMap<&str, &String> =
         fragment.subgraphs.iter().map(|s| s.id.as_str()).zip(imported.iter()).collect();
     let graph =
@@ -634,6 +658,7 @@ pub fn paste_fragment(
         {
             inst.subgraph = (*new).clone();
         }
+        rename_asset_refs(std::slice::from_mut(&mut copy), &asset_ids);
         renamed.insert(node.id.clone(), id.clone());
         graph.nodes.push(copy);
         pasted.push(id);
@@ -647,6 +672,46 @@ pub fn paste_fragment(
         }
     }
     Ok((next, pasted))
+}
+
+/// Adds `assets` to `doc`, each under its own id unless the document
+/// already has the same geometry (then that asset is used) or the id is
+/// taken by another (then a fresh one). Returns the ids that changed.
+pub fn import_assets(doc: &mut Document, assets: &[Asset]) -> Result<HashMap<String, String>, RefactorError> {
+    let mut renamed = HashMap::new();
+    let mut bytes: usize = doc.assets.iter().map(|a| a.data().bytes()).sum();
+    for asset in assets {
+        if let Some(same) = doc.assets.iter().find(|a| a.data() == asset.data()) {
+            if same.id != asset.id {
+                renamed.insert(asset.id.clone(), same.id.clone());
+            }
+            continue;
+        }
+        bytes += asset.data().bytes();
+        if bytes > crate::MAX_ASSET_BYTES {
+            return Err(RefactorError::Asset(crate::AssetError::TooLarge { bytes }));
+        }
+        let id = fresh(&asset.id, |c| doc.assets.iter().any(|a| a.id == c));
+        let mut copy = asset.clone();
+        if id != asset.id {
+            renamed.insert(asset.id.clone(), id.clone());
+            copy.id = id;
+        }
+        doc.assets.push(copy);
+    }
+    Ok(renamed)
+}
+
+/// Points the mesh shapes of `nodes` at the renamed assets.
+pub(crate) fn rename_asset_refs(nodes: &mut [Node], renamed: &HashMap<String, String>) {
+    for node in nodes {
+        if let NodeKind::Detail(d) = &mut node.kind
+            && let ShapeRef::Mesh(id) = &mut d.shape
+            && let Some(new) = renamed.get(id.as_str())
+        {
+            *id = new.clone();
+        }
+    }
 }
 
 /// `base` if `taken` says it is free, else `base-2`, `base-3`, …

@@ -1,9 +1,10 @@
 //! Turning a document selection (numbers that may be expressions) into the
 //! core's [`Selection`].
 
-use greeble::{Axes, Face, MAX_SELECTION_POINTS, Selection};
+use glam::Vec3;
+use greeble::{Axes, DEFAULT_EDGE_ANGLE, Face, Facing, MAX_SELECTION_POINTS, Selection};
 
-use crate::document::SelectionParam;
+use crate::document::{FacingParam, SelectionParam};
 use crate::expr::Num;
 use crate::problem::ProblemKind;
 use crate::validate::count_from;
@@ -24,6 +25,14 @@ pub fn resolve(
         } else {
             Err((ProblemKind::NotFinite, format!("{what} is {v}, not a finite number")))
         }
+    };
+    let optional = |n: &Option<Num>, what: &str, default: f32| n.as_ref().map_or(Ok(default), |n| number(what, n));
+    let resolve_facing = |f: &FacingParam| -> Result<Facing, (ProblemKind, String)> {
+        let direction = Vec3::from_array(f.direction.map(|c| c as f32));
+        if !direction.is_finite() || direction.length_squared() == 0.0 {
+            return Err((ProblemKind::NotFinite, "facing: the direction must be a finite, non-zero vector".into()));
+        }
+        Ok(Facing { direction: direction.normalize(), max_angle: number("facing max_angle", &f.max_angle)? })
     };
     Ok(match selection {
         SelectionParam::Centre => Selection::Centre,
@@ -48,7 +57,22 @@ pub fn resolve(
             Selection::Grid { face: *face, n, m }
         }
         SelectionParam::Row { axis, n } => Selection::Row { axis: *axis, n: count("n", n)? },
-        SelectionParam::Scatter { n } => Selection::Scatter { n: count("n", n)? },
+        SelectionParam::Scatter { n, spacing, facing } => Selection::Scatter {
+            n: count("n", n)?,
+            spacing: optional(spacing, "spacing", 0.0)?,
+            facing: facing.as_ref().map(&resolve_facing).transpose()?,
+        },
+        SelectionParam::Faces { facing, min_area } => Selection::Faces {
+            facing: facing.as_ref().map(&resolve_facing).transpose()?,
+            min_area: optional(min_area, "min_area", 0.0)?,
+        },
+        SelectionParam::Vertices { facing } => {
+            Selection::Vertices { facing: facing.as_ref().map(&resolve_facing).transpose()? }
+        }
+        SelectionParam::Edges { min_angle, along_edge } => Selection::Edges {
+            min_angle: optional(min_angle, "min_angle", DEFAULT_EDGE_ANGLE)?,
+            along_edge: *along_edge,
+        },
     })
 }
 

@@ -250,6 +250,12 @@ impl GraphCheck<'_> {
                     self.error(i, ProblemKind::ZeroUp, "up is the zero vector".into());
                 }
                 self.check_selection(i, &d.selection);
+                if let Some(asset) = d.shape.mesh()
+                    && self.doc.asset(asset).is_none()
+                {
+                    let message = format!("places the mesh `{asset}`, but the document has no asset with that id");
+                    self.error(i, ProblemKind::MissingAsset, message);
+                }
                 let v = &d.variation;
                 self.check_finite(i, "keep", &v.keep);
                 self.check_finite(i, "scale_jitter", &v.scale_jitter);
@@ -364,8 +370,33 @@ impl GraphCheck<'_> {
                     );
                 }
             }
-            SelectionParam::Row { n, .. } | SelectionParam::Scatter { n } => self.check_count(i, "n", n, max),
+            SelectionParam::Row { n, .. } => self.check_count(i, "n", n, max),
+            SelectionParam::Scatter { n, spacing, facing } => {
+                self.check_count(i, "n", n, max);
+                if let Some(spacing) = spacing {
+                    self.check_finite(i, "spacing", spacing);
+                }
+                self.check_facing(i, facing.as_ref());
+            }
+            SelectionParam::Faces { facing, min_area } => {
+                if let Some(min_area) = min_area {
+                    self.check_finite(i, "min_area", min_area);
+                }
+                self.check_facing(i, facing.as_ref());
+            }
+            SelectionParam::Vertices { facing } => self.check_facing(i, facing.as_ref()),
+            SelectionParam::Edges { min_angle: Some(angle), .. } => self.check_finite(i, "min_angle", angle),
             _ => {}
+        }
+    }
+
+    fn check_facing(&mut self, i: usize, facing: Option<&crate::document::FacingParam>) {
+        let Some(facing) = facing else { return };
+        self.check_finite(i, "facing max_angle", &facing.max_angle);
+        let direction = facing.direction;
+        if !direction.iter().all(|c| c.is_finite()) || direction.iter().all(|c| *c == 0.0) {
+            let message = format!("facing direction {direction:?} must be a finite, non-zero vector");
+            self.error(i, ProblemKind::NotFinite, message);
         }
     }
 
@@ -471,7 +502,7 @@ impl GraphCheck<'_> {
                     }
                 };
                 match &index.node(p).kind {
-                    NodeKind::Detail(d) => add(&mut shapes, (d.shape, p)),
+                    NodeKind::Detail(d) => add(&mut shapes, (d.shape.kind(), p)),
                     NodeKind::Values(_) | NodeKind::Random(_) => {
                         for &entry in &placed_on[p] {
                             add(&mut shapes, entry);
@@ -486,10 +517,17 @@ impl GraphCheck<'_> {
                 for &(shape, parent) in &shapes {
                     if !selection.suits(shape) {
                         let parent_ref = self.at(parent);
-                        let message = format!(
-                            "its selection does not lie on the surface of its parent `{}`, a {shape}",
-                            parent_ref.node
-                        );
+                        let message = match shape {
+                            Shape::Mesh(_) => format!(
+                                "its selection acts on the bounding box of its parent `{}`, a mesh, so its points are \
+                                 not on the mesh's surface (faces, vertices, edges and scatter follow the mesh)",
+                                parent_ref.node
+                            ),
+                            _ => format!(
+                                "its selection does not lie on the surface of its parent `{}`, a {shape}",
+                                parent_ref.node
+                            ),
+                        };
                         let problem = Problem::warning(ProblemKind::UnsuitedSelection, Some(self.at(i)), message)
                             .with_related(parent_ref);
                         self.problems.push(problem);
@@ -529,7 +567,18 @@ pub fn read_names(kind: &NodeKind) -> BTreeSet<&str> {
                 SelectionParam::CylinderLoop { n, h } => nums.extend([n, h]),
                 SelectionParam::SphereLoop { n, p } => nums.extend([n, p]),
                 SelectionParam::Grid { n, m, .. } => nums.extend([n, m]),
-                SelectionParam::Row { n, .. } | SelectionParam::Scatter { n } => nums.push(n),
+                SelectionParam::Row { n, .. } => nums.push(n),
+                SelectionParam::Scatter { n, spacing, facing } => {
+                    nums.push(n);
+                    nums.extend(spacing);
+                    nums.extend(facing.iter().map(|f| &f.max_angle));
+                }
+                SelectionParam::Faces { facing, min_area } => {
+                    nums.extend(min_area);
+                    nums.extend(facing.iter().map(|f| &f.max_angle));
+                }
+                SelectionParam::Vertices { facing } => nums.extend(facing.iter().map(|f| &f.max_angle)),
+                SelectionParam::Edges { min_angle, .. } => nums.extend(min_angle),
                 _ => {}
             }
         }

@@ -47,7 +47,7 @@ fn the_scifi_panel_has_plates_rivets_and_fittings() {
     let out = evaluate("scifi-panel.json");
     let compiled = load("scifi-panel.json").compile().unwrap();
     let count = |node: &str| {
-        Shape::ALL
+        Shape::PRIMITIVES
             .iter()
             .flat_map(|s| out.instances.batch(*s).info())
             .filter(|i| compiled.origin(i.origin).unwrap().node == node)

@@ -82,6 +82,12 @@ impl Offscreen {
         &self.renderer
     }
 
+    /// Sets the meshes mesh instances are drawn with (the program's mesh
+    /// table; see [`Renderer::set_meshes`]).
+    pub fn set_meshes(&mut self, meshes: &[std::sync::Arc<greeble::MeshAsset>]) {
+        self.renderer.set_meshes(&self.device, meshes);
+    }
+
     /// Uploads instances as a new revision, waiting for the GPU.
     pub fn update(&mut self, instances: &Instances) -> Result<UploadStats, UploadError> {
         self.revision += 1;

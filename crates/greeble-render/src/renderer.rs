@@ -2,10 +2,12 @@
 //! instances, and the draw calls, recorded into a render pass someone else
 //! owns (the editor's egui paint callback, or [`crate::Offscreen`]).
 //!
-//! Per shape there is one vertex and index buffer per level of detail, and
-//! two instance buffers (world matrices, and origin/depth), uploaded straight
-//! from the core's per-shape [`greeble::ShapeBatch`] bytes. A frame is one
-//! uniform upload and one instanced draw per shape, plus the ground grid.
+//! Per shape (the three primitives, then each of the document's meshes, in
+//! [`Shape::slot`] order) there is one vertex and index buffer per level of
+//! detail (meshes have one: the artist's own), and two instance buffers
+//! (world matrices, and origin/depth), uploaded straight from the core's
+//! per-shape [`greeble::ShapeBatch`] bytes. A frame is one uniform upload
+//! and one instanced draw per shape, plus the ground grid.
 //!
 //! The highlighted node's instances (the editor's selection) get an outline:
 //! their matrices are gathered into small buffers of their own when the
@@ -13,8 +15,10 @@
 //! pixels on screen and pushed back to their centres' depth, so that only a
 //! ring around their silhouettes shows and their own colour stays.
 
+use std::sync::Arc;
+
 use glam::{Mat4, Vec3};
-use greeble::{Aabb, Instances, Mesh, Shape, Tessellation};
+use greeble::{Aabb, Instances, Mesh, MeshAsset, Shape, Tessellation};
 use wgpu::util::DeviceExt;
 
 use crate::camera::OrbitCamera;
@@ -74,7 +78,8 @@ struct FrameUniform {
     fill_dir: [f32; 4],
     params: [f32; 4],
     params2: [f32; 4],
-    shape_colours: [[f32; 4]; 3],
+    /// Cube, cylinder, sphere, and every mesh.
+    shape_colours: [[f32; 4]; 4],
     depth_colours: [[f32; 4]; 8],
     highlight_colour: [f32; 4],
     grid_colour: [f32; 4],
@@ -94,6 +99,7 @@ struct GpuMesh {
 }
 
 /// One shape's instance buffers and what was last uploaded to them.
+#[derive(Default)]
 struct InstanceBuffers {
     transforms: Option<wgpu::Buffer>,
     info: Option<wgpu::Buffer>,
@@ -144,11 +150,12 @@ pub struct Renderer {
     outline_pipeline: wgpu::RenderPipeline,
     frame_buffer: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
-    draw_bind_groups: [wgpu::BindGroup; Shape::COUNT],
-    /// Per shape, per level of detail (the cube has one).
-    meshes: [Vec<GpuMesh>; Shape::COUNT],
-    instances: [InstanceBuffers; Shape::COUNT],
-    highlighted: [HighlightBuffer; Shape::COUNT],
+    draw_layout: wgpu::BindGroupLayout,
+    /// Per shape, in [`Shape::slot`] order: the primitives, then the meshes
+    /// of [`Renderer::set_meshes`].
+    slots: Vec<ShapeSlot>,
+    /// The meshes the slots past the primitives were made from.
+    meshes: Vec<Arc<MeshAsset>>,
     /// The (instances revision, origin) the highlight buffers hold.
     highlight: Option<(u64, u32)>,
     /// The caller's revision of the instances uploaded last.
@@ -159,8 +166,61 @@ pub struct Renderer {
     /// (GPU errors arrive asynchronously in the browser).
     allocation_error: std::sync::Arc<std::sync::Mutex<Option<String>>>,
     bounds: Option<Aabb>,
-    /// The level of detail drawn per shape in the last prepared frame.
-    lods: [usize; Shape::COUNT],
+}
+
+/// What the renderer holds for one shape.
+struct ShapeSlot {
+    /// Says which colour the shape has.
+    draw_bind_group: wgpu::BindGroup,
+    /// Per level of detail, coarse to fine (the cube and meshes have one).
+    levels: Vec<GpuMesh>,
+    instances: InstanceBuffers,
+    highlighted: HighlightBuffer,
+    /// The level of detail drawn in the last prepared frame.
+    lod: usize,
+}
+
+impl ShapeSlot {
+    fn new(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, shape: Shape, levels: Vec<GpuMesh>) -> ShapeSlot {
+        // The colour index: 0 cube, 1 cylinder, 2 sphere, 3 every mesh.
+        let colour = shape.slot().min(Shape::PRIMITIVE_COUNT) as u32;
+        let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("greeble draw uniform"),
+            contents: bytemuck::cast_slice(&[colour, 0, 0, 0]),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let draw_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("greeble draw"),
+            layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }],
+        });
+        ShapeSlot {
+            draw_bind_group,
+            levels,
+            instances: InstanceBuffers::default(),
+            highlighted: HighlightBuffer::default(),
+            lod: 0,
+        }
+    }
+}
+
+/// The GPU copy of a mesh.
+fn upload_mesh(device: &wgpu::Device, mesh: &Mesh) -> GpuMesh {
+    let vertices: Vec<Vertex> =
+        mesh.positions.iter().zip(&mesh.normals).map(|(p, n)| Vertex { position: *p, normal: *n }).collect();
+    GpuMesh {
+        vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("greeble mesh vertices"),
+            contents: bytemuck::cast_slice(&vertices),
+            usage: wgpu::BufferUsages::VERTEX,
+        }),
+        indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("greeble mesh indices"),
+            contents: bytemuck::cast_slice(&mesh.indices),
+            usage: wgpu::BufferUsages::INDEX,
+        }),
+        index_count: mesh.indices.len() as u32,
+    }
 }
 
 /// The WGSL source of the renderer's shaders.
@@ -199,18 +259,6 @@ impl Renderer {
             label: Some("greeble frame"),
             layout: &frame_layout,
             entries: &[wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() }],
-        });
-        let draw_bind_groups = Shape::ALL.map(|shape| {
-            let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("greeble draw uniform"),
-                contents: bytemuck::cast_slice(&[shape.index() as u32, 0, 0, 0]),
-                usage: wgpu::BufferUsages::UNIFORM,
-            });
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("greeble draw"),
-                layout: &draw_layout,
-                entries: &[wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }],
-            })
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("greeble"),
@@ -319,27 +367,16 @@ impl Renderer {
             multiview_mask: None,
             cache: None,
         });
-        let upload = |mesh: &Mesh| {
-            let vertices: Vec<Vertex> =
-                mesh.positions.iter().zip(&mesh.normals).map(|(p, n)| Vertex { position: *p, normal: *n }).collect();
-            GpuMesh {
-                vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some("greeble mesh vertices"),
-                    contents: bytemuck::cast_slice(&vertices),
-                    usage: wgpu::BufferUsages::VERTEX,
-                }),
-                indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some("greeble mesh indices"),
-                    contents: bytemuck::cast_slice(&mesh.indices),
-                    usage: wgpu::BufferUsages::INDEX,
-                }),
-                index_count: mesh.indices.len() as u32,
-            }
-        };
-        let meshes = Shape::ALL.map(|shape| match shape {
-            Shape::Cube => vec![upload(&Mesh::primitive(shape, Tessellation::EXPORT))],
-            _ => LOD_TESSELLATIONS.iter().map(|t| upload(&Mesh::primitive(shape, *t))).collect(),
-        });
+        let slots = Shape::PRIMITIVES
+            .into_iter()
+            .map(|shape| {
+                let levels = match shape {
+                    Shape::Cube => vec![upload_mesh(device, &Mesh::primitive(shape, Tessellation::EXPORT))],
+                    _ => LOD_TESSELLATIONS.iter().map(|t| upload_mesh(device, &Mesh::primitive(shape, *t))).collect(),
+                };
+                ShapeSlot::new(device, &draw_layout, shape, levels)
+            })
+            .collect();
         Renderer {
             target,
             instance_pipeline,
@@ -347,23 +384,38 @@ impl Renderer {
             outline_pipeline,
             frame_buffer,
             frame_bind_group,
-            draw_bind_groups,
-            meshes,
-            instances: std::array::from_fn(|_| InstanceBuffers {
-                transforms: None,
-                info: None,
-                capacity: 0,
-                count: 0,
-                typical_radius: 0.0,
-            }),
-            highlighted: Default::default(),
+            draw_layout,
+            slots,
+            meshes: Vec::new(),
             highlight: None,
             uploaded: None,
             buffer_limit: u64::MAX,
             allocation_error: Default::default(),
             bounds: None,
-            lods: [0; Shape::COUNT],
         }
+    }
+
+    /// Sets the meshes that [`Shape::Mesh`] instances are drawn with (the
+    /// program's mesh table, in order). Each is uploaded once: calling this
+    /// every frame with the same meshes does nothing. Instances of a mesh
+    /// not given are not drawn.
+    pub fn set_meshes(&mut self, device: &wgpu::Device, meshes: &[Arc<MeshAsset>]) {
+        let same = meshes.len() == self.meshes.len() && meshes.iter().zip(&self.meshes).all(|(a, b)| Arc::ptr_eq(a, b));
+        if same {
+            return;
+        }
+        // Keep the slots of meshes that stay in place; their instances are uploaded anew anyway.
+        let kept = meshes.iter().zip(&self.meshes).take_while(|(a, b)| Arc::ptr_eq(a, b)).count();
+        self.slots.truncate(Shape::PRIMITIVE_COUNT + kept);
+        for (k, mesh) in meshes.iter().enumerate().skip(kept) {
+            let shape = Shape::Mesh(greeble::MeshId(k as u32));
+            let levels = vec![upload_mesh(device, mesh.mesh())];
+            self.slots.push(ShapeSlot::new(device, &self.draw_layout, shape, levels));
+        }
+        self.meshes = meshes.to_vec();
+        // The instances of the new slots must be uploaded again.
+        self.uploaded = None;
+        self.highlight = None;
     }
 
     pub fn target(&self) -> TargetFormat {
@@ -375,14 +427,14 @@ impl Renderer {
         self.bounds
     }
 
-    /// How many instances of each shape are uploaded.
-    pub fn instance_counts(&self) -> [usize; Shape::COUNT] {
-        self.instances.each_ref().map(|b| b.count)
+    /// How many instances of each shape are uploaded, in [`Shape::slot`] order.
+    pub fn instance_counts(&self) -> Vec<usize> {
+        self.slots.iter().map(|s| s.instances.count).collect()
     }
 
     /// The level of detail each shape was drawn with in the last frame (0 coarsest).
-    pub fn lods(&self) -> [usize; Shape::COUNT] {
-        self.lods
+    pub fn lods(&self) -> Vec<usize> {
+        self.slots.iter().map(|s| s.lod).collect()
     }
 
     /// Uploads the instances, which the caller names by a revision that
@@ -403,8 +455,8 @@ impl Renderer {
             return Ok(stats);
         }
         let limit = device.limits().max_buffer_size.min(self.buffer_limit);
-        for shape in Shape::ALL {
-            let count = instances.batch(shape).len();
+        for (shape, batch) in instances.batches() {
+            let count = batch.len();
             let bytes = count as u64 * 64;
             if bytes > limit {
                 return Err(UploadError::TooLarge { shape, count, bytes, limit });
@@ -412,9 +464,9 @@ impl Renderer {
         }
         let scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         self.bounds = instances.bounds();
-        for shape in Shape::ALL {
-            let batch = instances.batch(shape);
-            let slot = &mut self.instances[shape.index()];
+        for (index, shape_slot) in self.slots.iter_mut().enumerate() {
+            let batch = instances.batch(Shape::from_slot(index));
+            let slot = &mut shape_slot.instances;
             let transforms = batch.transform_bytes();
             let info: &[u8] = bytemuck::cast_slice(batch.info());
             if batch.len() > slot.capacity {
@@ -467,11 +519,11 @@ impl Renderer {
             return;
         }
         self.highlight = key;
-        for shape in Shape::ALL {
-            let slot = &mut self.highlighted[shape.index()];
+        for (index, shape_slot) in self.slots.iter_mut().enumerate() {
+            let slot = &mut shape_slot.highlighted;
             slot.count = 0;
             let Some(origin) = key.map(|(_, origin)| origin) else { continue };
-            let batch = instances.batch(shape);
+            let batch = instances.batch(Shape::from_slot(index));
             let chosen: Vec<Mat4> = batch
                 .info()
                 .iter()
@@ -484,12 +536,8 @@ impl Renderer {
             }
             if chosen.len() > slot.capacity {
                 // Never larger than the shape's own instance buffer, which fitted the limits.
-                let capacity = chosen
-                    .len()
-                    .next_power_of_two()
-                    .max(64)
-                    .min(self.instances[shape.index()].capacity)
-                    .max(chosen.len());
+                let capacity =
+                    chosen.len().next_power_of_two().max(64).min(shape_slot.instances.capacity).max(chosen.len());
                 slot.transforms = Some(device.create_buffer(&wgpu::BufferDescriptor {
                     label: Some("greeble highlighted transforms"),
                     size: (capacity * 64) as u64,
@@ -505,9 +553,9 @@ impl Renderer {
         }
     }
 
-    /// How many instances of each shape are outlined.
-    pub fn highlighted_counts(&self) -> [usize; Shape::COUNT] {
-        self.highlighted.each_ref().map(|h| h.count)
+    /// How many instances of each shape are outlined, in [`Shape::slot`] order.
+    pub fn highlighted_counts(&self) -> Vec<usize> {
+        self.slots.iter().map(|s| s.highlighted.count).collect()
     }
 
     /// Keeps each instance buffer at most `bytes` large (besides the
@@ -526,10 +574,10 @@ impl Renderer {
     /// buffers are dropped then, so nothing half-allocated is drawn.
     pub fn take_allocation_error(&mut self) -> Option<UploadError> {
         let message = self.allocation_error.lock().ok()?.take()?;
-        for slot in &mut self.instances {
-            *slot = InstanceBuffers { transforms: None, info: None, capacity: 0, count: 0, typical_radius: 0.0 };
+        for slot in &mut self.slots {
+            slot.instances = InstanceBuffers::default();
+            slot.highlighted = HighlightBuffer::default();
         }
-        self.highlighted = Default::default();
         self.highlight = None;
         self.uploaded = None;
         Some(UploadError::OutOfMemory(message))
@@ -579,7 +627,8 @@ impl Renderer {
                 viewport[0].max(1) as f32,
                 viewport[1].max(1) as f32,
             ],
-            shape_colours: Shape::ALL.map(greeble::palette::shape_colour),
+            shape_colours: [Shape::Cube, Shape::Cylinder, Shape::Sphere, Shape::Mesh(greeble::MeshId(0))]
+                .map(greeble::palette::shape_colour),
             depth_colours: greeble::palette::DEPTH,
             highlight_colour: [1.0, 0.85, 0.1, 1.0],
             grid_colour: [0.55, 0.6, 0.65, 1.0],
@@ -588,11 +637,10 @@ impl Renderer {
         // Choose each shape's level of detail from a typical instance's projected size.
         let pixels_per_unit = viewport[1] as f32 * 0.5 / (camera.fov_y * 0.5).tan();
         let distance = eye.distance(bounds.centre()).max(1e-3);
-        for shape in Shape::ALL {
-            let levels = self.meshes[shape.index()].len();
-            let projected = self.instances[shape.index()].typical_radius * pixels_per_unit / distance;
+        for slot in &mut self.slots {
+            let projected = slot.instances.typical_radius * pixels_per_unit / distance;
             let lod = LOD_PIXEL_THRESHOLDS.iter().filter(|&&t| projected > t).count();
-            self.lods[shape.index()] = lod.min(levels - 1);
+            slot.lod = lod.min(slot.levels.len().saturating_sub(1));
         }
     }
 
@@ -628,14 +676,14 @@ impl Renderer {
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
         pass.set_pipeline(&self.instance_pipeline);
         pass.set_bind_group(0, &self.frame_bind_group, &[]);
-        for shape in Shape::ALL {
-            let slot = &self.instances[shape.index()];
+        for shape_slot in &self.slots {
+            let slot = &shape_slot.instances;
             let (Some(transforms), Some(info)) = (&slot.transforms, &slot.info) else { continue };
+            let Some(mesh) = shape_slot.levels.get(shape_slot.lod) else { continue };
             if slot.count == 0 {
                 continue;
             }
-            let mesh = &self.meshes[shape.index()][self.lods[shape.index()]];
-            pass.set_bind_group(1, &self.draw_bind_groups[shape.index()], &[]);
+            pass.set_bind_group(1, &shape_slot.draw_bind_group, &[]);
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_vertex_buffer(1, transforms.slice(..));
             pass.set_vertex_buffer(2, info.slice(..));
@@ -643,18 +691,18 @@ impl Renderer {
             pass.draw_indexed(0..mesh.index_count, 0, 0..slot.count as u32);
         }
         pass.set_pipeline(&self.grid_pipeline);
-        pass.set_bind_group(1, &self.draw_bind_groups[0], &[]);
+        pass.set_bind_group(1, &self.slots[0].draw_bind_group, &[]);
         pass.draw(0..6, 0..1);
         // After the grid, which does not write depth and would cross the ring.
         pass.set_pipeline(&self.outline_pipeline);
-        for shape in Shape::ALL {
-            let slot = &self.highlighted[shape.index()];
+        for shape_slot in &self.slots {
+            let slot = &shape_slot.highlighted;
             let Some(transforms) = &slot.transforms else { continue };
+            let Some(mesh) = shape_slot.levels.get(shape_slot.lod) else { continue };
             if slot.count == 0 {
                 continue;
             }
-            let mesh = &self.meshes[shape.index()][self.lods[shape.index()]];
-            pass.set_bind_group(1, &self.draw_bind_groups[shape.index()], &[]);
+            pass.set_bind_group(1, &shape_slot.draw_bind_group, &[]);
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_vertex_buffer(1, transforms.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);

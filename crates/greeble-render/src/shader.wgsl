@@ -13,14 +13,15 @@ struct Frame {
     params: vec4<f32>,
     // x: grid half-extent; y: outline width in pixels; zw: the target's size in pixels.
     params2: vec4<f32>,
-    shape_colours: array<vec4<f32>, 3>,
+    // Cube, cylinder, sphere, and every mesh.
+    shape_colours: array<vec4<f32>, 4>,
     depth_colours: array<vec4<f32>, 8>,
     highlight_colour: vec4<f32>,
     grid_colour: vec4<f32>,
 };
 
 struct Draw {
-    // x: the shape index (0 cube, 1 cylinder, 2 sphere).
+    // x: the colour index (0 cube, 1 cylinder, 2 sphere, 3 mesh).
     shape: vec4<u32>,
 };
 
@@ -58,7 +59,7 @@ fn vs_instance(v: InstanceIn) -> InstanceOut {
     out.clip = frame.view_proj * world;
     out.normal = n * sign(dot(a, cross(b, c)));
     out.world = world.xyz;
-    var colour = frame.shape_colours[min(draw.shape.x, 2u)];
+    var colour = frame.shape_colours[min(draw.shape.x, 3u)];
     if frame.params.x > 0.5 {
         colour = frame.depth_colours[v.info.y % 8u];
     }

@@ -112,7 +112,7 @@ struct EvaluatedHeader {
     report: EvalReport,
     origins: Vec<NodeRef>,
     eval_ms: f64,
-    /// Instances per shape, in `Shape::ALL` order.
+    /// Instances per shape, in [`Shape::slot`] order (primitives, then meshes).
     counts: Vec<usize>,
 }
 
@@ -124,7 +124,7 @@ pub fn encode(outcome: &Outcome) -> Vec<u8> {
             report: e.evaluation.report,
             origins: e.origins.clone(),
             eval_ms: e.eval_ms,
-            counts: Shape::ALL.iter().map(|&s| e.evaluation.instances.batch(s).len()).collect(),
+            counts: e.evaluation.instances.batches().map(|(_, batch)| batch.len()).collect(),
         }),
     };
     // The header is plain data with string keys: it always writes as JSON.
@@ -134,8 +134,7 @@ pub fn encode(outcome: &Outcome) -> Vec<u8> {
     bytes.extend_from_slice(&(json.len() as u32).to_le_bytes());
     bytes.extend_from_slice(&json);
     if let Some(e) = &outcome.evaluated {
-        for shape in Shape::ALL {
-            let batch = e.evaluation.instances.batch(shape);
+        for (_, batch) in e.evaluation.instances.batches() {
             bytes.extend_from_slice(batch.transform_bytes());
             bytes.extend_from_slice(bytemuck::cast_slice(batch.info()));
             bytes.extend_from_slice(bytemuck::cast_slice(batch.sequence()));
@@ -161,10 +160,11 @@ pub fn decode(bytes: &[u8]) -> Result<Outcome, String> {
     let evaluated = match header.evaluated {
         None => None,
         Some(h) => {
-            if h.counts.len() != Shape::COUNT {
+            // Every count names bytes that must follow, so a lying count runs out of message.
+            if h.counts.len() < Shape::PRIMITIVE_COUNT || h.counts.len() > bytes.len() {
                 return Err("the evaluation message has the wrong number of shapes".into());
             }
-            let mut batches: [ShapeBatch; Shape::COUNT] = Default::default();
+            let mut batches = vec![ShapeBatch::default(); h.counts.len()];
             for (batch, &count) in batches.iter_mut().zip(&h.counts) {
                 let sizes = count.checked_mul(64).ok_or("the evaluation message's counts are too large")?;
                 let transforms: Vec<Mat4> = bytemuck::pod_collect_to_vec(take(&mut at, sizes)?);

@@ -11,8 +11,10 @@
 //! evaluation unfolds it up to the depth and size limits.
 
 use std::collections::HashMap;
+use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use crate::asset::MeshAsset;
 use crate::program::{Alternative, NodeId, Program, ProgramBuilder, ProgramError};
 use crate::{Step, random};
 
@@ -166,7 +168,16 @@ impl<A> DetailGen<A> {
     /// Compiles the forest for evaluation; open ends place nothing. Each
     /// instance's `origin` is the index of the program node that made it.
     pub fn to_program(&self) -> Result<Program, ProgramError> {
+        self.to_program_with_meshes(Vec::new())
+    }
+
+    /// [`DetailGen::to_program`] with a mesh table: `Shape::Mesh(MeshId(k))`
+    /// places `meshes[k]`.
+    pub fn to_program_with_meshes(&self, meshes: Vec<Arc<MeshAsset>>) -> Result<Program, ProgramError> {
         let mut compiler = Compiler { builder: ProgramBuilder::new(), fixes: HashMap::new() };
+        for mesh in meshes {
+            compiler.builder.mesh(mesh);
+        }
         let roots = compiler.forest(self);
         compiler.builder.finish(roots)
     }

@@ -115,8 +115,10 @@ impl Program {
         if min_size == 0.0
             && let Some(exact) = exact_counts(self, max_depth)
         {
-            for shape in Shape::ALL {
-                out.batch_mut(shape).reserve(exact[shape.index()].min(budget as f64) as usize);
+            for (slot, count) in exact.into_iter().enumerate() {
+                if count > 0.0 {
+                    out.batch_mut(Shape::from_slot(slot)).reserve(count.min(budget as f64) as usize);
+                }
             }
         }
         let mut evaluator = Evaluator {
@@ -156,11 +158,13 @@ struct Parent {
     key: u64,
 }
 
-/// Cached local transforms of one node for one parent size.
+/// Cached local transforms of one node for one parent size and shape.
 #[derive(Clone, Copy)]
 struct CacheEntry {
     parent_size: Vec3,
+    parent_shape: Shape,
     start: u32,
+    len: u32,
 }
 
 /// A point's local transform and normal (the normal for spin jitter).
@@ -170,10 +174,14 @@ type Local = (Affine3A, Vec3);
 enum Points {
     /// Deterministic, from the cache.
     Cached { start: usize },
-    /// Computed as they are placed: random ones drawn in order from their
-    /// stream, deterministic ones when the cache is full. Memory stays the
-    /// same whatever the count.
+    /// Computed one by one as they are placed: random ones drawn in order
+    /// from their stream, deterministic ones when the cache is full. Memory
+    /// stays the same whatever the count.
     Computed { stream: rand_pcg::Pcg32 },
+    /// Computed all at once for this placement: the selections whose points
+    /// depend on one another (a spaced or filtered scatter) or on the whole
+    /// mesh, when they are random or the cache is full.
+    Listed { points: Vec<SurfacePoint> },
 }
 
 /// Why the walk stopped early.
@@ -281,13 +289,26 @@ impl Evaluator<'_> {
         let detail = &step.detail;
         let variation = &step.variation;
         let node_key = mix(parent.key, *key);
-        let len = detail.selection.point_count() as usize;
-        let mut points = if detail.selection.is_random() {
-            Points::Computed { stream: random::stream(self.seed, mix(node_key, u64::MAX)) }
-        } else {
-            match self.cached_locals(id, parent.size) {
-                Some(start) => Points::Cached { start },
-                None => Points::Computed { stream: random::stream(0, 0) },
+        let selection = &detail.selection;
+        let surface = program.surface(parent.shape);
+        let list = |stream: &mut rand_pcg::Pcg32| {
+            let mut points = Vec::new();
+            selection.points_into(surface, stream, &mut points);
+            points
+        };
+        let cached = if selection.is_random() { None } else { self.cached_locals(id, parent.size, parent.shape) };
+        let (mut points, len) = match cached {
+            Some(entry) => (Points::Cached { start: entry.start as usize }, entry.len as usize),
+            None => {
+                let key = if selection.is_random() { mix(node_key, u64::MAX) } else { 0 };
+                let mut stream = random::stream(if selection.is_random() { self.seed } else { 0 }, key);
+                if selection.is_pointwise() {
+                    (Points::Computed { stream }, selection.point_count().unwrap_or(0) as usize)
+                } else {
+                    let points = list(&mut stream);
+                    let len = points.len();
+                    (Points::Listed { points }, len)
+                }
             }
         };
         let size = Vec3A::from(detail.size);
@@ -299,8 +320,12 @@ impl Evaluator<'_> {
             let (mut local, normal) = match &mut points {
                 Points::Cached { start } => self.cached[*start + k],
                 Points::Computed { stream } => {
-                    let p = detail.selection.point(k as u32, parent.shape, stream);
-                    (local_transform(&p, parent.size, &detail.selection, detail.up, detail.scale), p.normal)
+                    let Some(p) = selection.point(k as u32, surface, stream) else { continue };
+                    (local_transform(&p, parent.size, selection, detail.up, detail.scale), p.normal)
+                }
+                Points::Listed { points } => {
+                    let p = &points[k];
+                    (local_transform(p, parent.size, selection, detail.up, detail.scale), p.normal)
                 }
             };
             // The key is only needed for variation rolls and for the children's streams.
@@ -340,30 +365,36 @@ impl Evaluator<'_> {
     }
 
     /// Where the locals of a deterministic selection under a parent of this
-    /// size start in the cache, computed on first use; `None` when the cache
-    /// is full (the points are then computed as they are placed).
-    fn cached_locals(&mut self, id: NodeId, parent_size: Vec3) -> Option<usize> {
+    /// size and shape lie in the cache, computed on first use; `None` when
+    /// the cache is full (the points are then computed as they are placed).
+    fn cached_locals(&mut self, id: NodeId, parent_size: Vec3, parent_shape: Shape) -> Option<CacheEntry> {
         let entries = &mut self.cache[id.index()];
-        if let Some(e) = entries.iter().find(|e| e.parent_size == parent_size) {
-            return Some(e.start as usize);
+        if let Some(e) = entries.iter().find(|e| e.parent_size == parent_size && e.parent_shape == parent_shape) {
+            return Some(*e);
         }
         let Node::Detail { step, .. } = self.program.node(id) else { return None };
         let detail = &step.detail;
-        let count = detail.selection.point_count() as usize;
+        let surface = self.program.surface(parent_shape);
+        // A mesh selection's count is the mesh's (its faces are cached on the asset).
+        let count = match detail.selection.point_count() {
+            Some(count) => count as usize,
+            None => surface.mesh.faces().len().max(surface.mesh.vertices().len()).max(surface.mesh.edges().len()),
+        };
         if self.cached.len() + count > MAX_CACHED_LOCALS {
             return None;
         }
         let start = self.cached.len();
         self.scratch.clear();
         // Deterministic selections never draw from the stream.
-        detail.selection.points_into(Shape::Cube, &mut random::stream(0, 0), &mut self.scratch);
+        detail.selection.points_into(surface, &mut random::stream(0, 0), &mut self.scratch);
         self.cached.extend(
             self.scratch
                 .iter()
                 .map(|p| (local_transform(p, parent_size, &detail.selection, detail.up, detail.scale), p.normal)),
         );
-        entries.push(CacheEntry { parent_size, start: start as u32 });
-        Some(start)
+        let entry = CacheEntry { parent_size, parent_shape, start: start as u32, len: self.scratch.len() as u32 };
+        entries.push(entry);
+        Some(entry)
     }
 }
 
@@ -384,54 +415,61 @@ fn pick<'a>(alternatives: &'a [Alternative], rng: &mut impl Rng) -> Option<&'a A
     alternatives.iter().rev().find(|a| a.weight > 0.0)
 }
 
-/// The exact per-shape instance counts (before the budget), when they can be
-/// known without evaluating: no choice and no random keep (the caller also
-/// requires that the size cut-off is off). Used to reserve the output once.
-fn exact_counts(program: &Program, max_depth: u32) -> Option<[f64; Shape::COUNT]> {
+/// The exact per-shape instance counts (before the budget, indexed by
+/// [`Shape::slot`]), when they can be known without evaluating: no choice,
+/// no random keep and no selection whose count depends on what it stands
+/// on (the caller also requires that the size cut-off is off). Used to
+/// reserve the output once.
+fn exact_counts(program: &Program, max_depth: u32) -> Option<Vec<f64>> {
     use std::collections::HashMap;
+    let slots = Shape::PRIMITIVE_COUNT + program.meshes().len();
+    let add = |total: &mut Vec<f64>, sub: &[f64]| total.iter_mut().zip(sub).for_each(|(t, s)| *t += s);
     fn count(
         program: &Program,
         id: NodeId,
         depth: u32,
         max_depth: u32,
-        memo: &mut HashMap<(NodeId, u32), Option<[f64; Shape::COUNT]>>,
-    ) -> Option<[f64; Shape::COUNT]> {
+        slots: usize,
+        memo: &mut HashMap<(NodeId, u32), Option<Vec<f64>>>,
+    ) -> Option<Vec<f64>> {
         if let Some(known) = memo.get(&(id, depth)) {
-            return *known;
+            return known.clone();
         }
         let sum = |lists: &[NodeId], depth: u32, memo: &mut HashMap<_, _>| {
-            let mut total = [0.0; Shape::COUNT];
+            let mut total = vec![0.0; slots];
             for &c in lists {
-                let sub = count(program, c, depth, max_depth, memo)?;
+                let sub: Vec<f64> = count(program, c, depth, max_depth, slots, memo)?;
                 total.iter_mut().zip(sub).for_each(|(t, s)| *t += s);
             }
             Some(total)
         };
         let result = match program.node(id) {
             Node::Choice { .. } => None,
-            Node::Cut { .. } => Some([0.0; Shape::COUNT]),
+            Node::Cut { .. } => Some(vec![0.0; slots]),
             Node::Group { children } => sum(children, depth, memo),
-            Node::Detail { .. } if depth >= max_depth => Some([0.0; Shape::COUNT]),
+            Node::Detail { .. } if depth >= max_depth => Some(vec![0.0; slots]),
             Node::Detail { step, children, .. } => {
-                if step.variation.keep < 1.0 {
+                let selection = &step.detail.selection;
+                if step.variation.keep < 1.0 || !selection.is_pointwise() {
                     None
                 } else {
-                    let points = step.detail.selection.point_count() as f64;
+                    let points = selection.point_count()? as f64;
                     sum(children, depth + 1, memo).map(|mut below| {
-                        below[step.detail.shape.index()] += 1.0;
-                        below.map(|c| c * points)
+                        below[step.detail.shape.slot()] += 1.0;
+                        below.iter_mut().for_each(|c| *c *= points);
+                        below
                     })
                 }
             }
         };
-        memo.insert((id, depth), result);
+        memo.insert((id, depth), result.clone());
         result
     }
     let mut memo = HashMap::new();
-    let mut total = [0.0; Shape::COUNT];
+    let mut total = vec![0.0; slots];
     for &root in program.roots() {
-        let sub = count(program, root, 0, max_depth, &mut memo)?;
-        total.iter_mut().zip(sub).for_each(|(t, s)| *t += s);
+        let sub = count(program, root, 0, max_depth, slots, &mut memo)?;
+        add(&mut total, &sub);
     }
     Some(total)
 }

@@ -1,6 +1,7 @@
 //! The evaluator's output, laid out for the GPU.
 //!
-//! Instances are grouped per shape; within a shape, three parallel arrays
+//! Instances are grouped per shape (one batch per [`Shape::slot`]: the
+//! three primitives, then the program's meshes); within a shape, three parallel arrays
 //! hold the mesh world matrices (column-major `Mat4`, 64 bytes each, ready to
 //! upload as an instance vertex buffer), an [`InstanceInfo`] per instance
 //! (origin node and depth, also uploadable), and each instance's position in
@@ -112,7 +113,7 @@ impl Aabb {
         Aabb { min: self.min.min(other.min), max: self.max.max(other.max) }
     }
     /// The box around the [-1, 1] cube under `m` (exact for cubes, a tight
-    /// enclosure for cylinders and spheres).
+    /// enclosure for cylinders, spheres and fitted meshes).
     pub fn of_unit_box(m: &Mat4) -> Aabb {
         let centre = m.w_axis.truncate();
         let half = m.x_axis.truncate().abs() + m.y_axis.truncate().abs() + m.z_axis.truncate().abs();
@@ -123,22 +124,37 @@ impl Aabb {
 /// Every instance of an evaluation, grouped per shape.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Instances {
-    batches: [ShapeBatch; Shape::COUNT],
+    /// Indexed by [`Shape::slot`]; shapes past the end have no instances.
+    batches: Vec<ShapeBatch>,
 }
+
+/// The batch of a shape that has no instances.
+static EMPTY_BATCH: ShapeBatch = ShapeBatch { transforms: Vec::new(), info: Vec::new(), sequence: Vec::new() };
 
 impl Instances {
     pub fn new() -> Self {
         Self::default()
     }
 
-    /// Instances from one batch per shape, in [`Shape::ALL`] order.
-    pub fn from_batches(batches: [ShapeBatch; Shape::COUNT]) -> Self {
+    /// Instances from one batch per shape, in [`Shape::slot`] order (the
+    /// three primitives, then mesh 0, 1, ...).
+    pub fn from_batches(batches: Vec<ShapeBatch>) -> Self {
         Instances { batches }
     }
 
     /// The instances of one shape.
     pub fn batch(&self, shape: Shape) -> &ShapeBatch {
-        &self.batches[shape.index()]
+        self.batches.get(shape.slot()).unwrap_or(&EMPTY_BATCH)
+    }
+
+    /// Every shape's batch, in [`Shape::slot`] order; always the three
+    /// primitives, then the meshes up to the last one with instances.
+    pub fn batches(&self) -> impl Iterator<Item = (Shape, &ShapeBatch)> + '_ {
+        let slots = self.batches.len().max(Shape::PRIMITIVE_COUNT);
+        (0..slots).map(|slot| {
+            let shape = Shape::from_slot(slot);
+            (shape, self.batch(shape))
+        })
     }
 
     /// How many instances there are of every shape together.
@@ -156,23 +172,26 @@ impl Instances {
     }
 
     pub(crate) fn batch_mut(&mut self, shape: Shape) -> &mut ShapeBatch {
-        &mut self.batches[shape.index()]
+        let slot = shape.slot();
+        if self.batches.len() <= slot {
+            self.batches.resize_with(slot + 1, ShapeBatch::default);
+        }
+        &mut self.batches[slot]
     }
 
     /// Every placement in the canonical depth-first order of
     /// `docs/semantics.md` (a merge of the per-shape batches by sequence).
     pub fn iter_canonical(&self) -> impl Iterator<Item = Placement> + '_ {
-        let mut cursor = [0usize; Shape::COUNT];
+        let mut cursor = vec![0usize; self.batches.len()];
         std::iter::from_fn(move || {
-            let shape = Shape::ALL
-                .into_iter()
-                .filter(|s| cursor[s.index()] < self.batches[s.index()].len())
-                .min_by_key(|s| self.batches[s.index()].sequence[cursor[s.index()]])?;
-            let batch = &self.batches[shape.index()];
-            let i = cursor[shape.index()];
-            cursor[shape.index()] += 1;
+            let slot = (0..self.batches.len())
+                .filter(|&s| cursor[s] < self.batches[s].len())
+                .min_by_key(|&s| self.batches[s].sequence[cursor[s]])?;
+            let batch = &self.batches[slot];
+            let i = cursor[slot];
+            cursor[slot] += 1;
             Some(Placement {
-                shape,
+                shape: Shape::from_slot(slot),
                 depth: batch.info[i].depth,
                 origin: batch.info[i].origin,
                 transform: batch.transforms[i],

@@ -43,6 +43,7 @@
 //! assert_eq!(heights, [[-0.5; 4], [0.0; 4], [0.5; 4]].concat());
 //! ```
 
+pub mod asset;
 pub mod detail;
 pub mod dsl;
 pub mod eval;
@@ -57,14 +58,17 @@ pub mod random;
 pub mod selection;
 pub mod shape;
 
+pub use asset::{Fit, MAX_MESH_TRIANGLES, MeshAsset, MeshEdge, MeshError, MeshFace, MeshSource};
 pub use detail::{Detail, Scale3, Step, Variation};
 pub use dsl::{DetailGen, branch, choose, choose_keyed, detail, done, pure, pure_branch, recursive};
 pub use eval::{EvalOptions, EvalReport, Evaluation};
 pub use instances::{Aabb, InstanceInfo, Instances, Placement, ShapeBatch};
 pub use mesh::{Mesh, Tessellation};
 pub use program::{Alternative, Node, NodeId, Program, ProgramBuilder, ProgramError};
-pub use selection::{Axes, Axis, Face, MAX_SELECTION_POINTS, Selection, SurfacePoint};
-pub use shape::Shape;
+pub use selection::{
+    Axes, Axis, DEFAULT_EDGE_ANGLE, Face, Facing, MAX_SELECTION_POINTS, Selection, Surface, SurfacePoint,
+};
+pub use shape::{MeshId, Shape};
 
 /// Everything a DSL program needs, for `use greeble::prelude::*`.
 pub mod prelude {

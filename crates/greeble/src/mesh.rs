@@ -36,11 +36,13 @@ impl Tessellation {
 }
 
 impl Mesh {
-    /// The mesh of `shape` at this tessellation (the cube ignores it).
+    /// The mesh of a primitive at this tessellation (the cube ignores it).
+    /// A [`Shape::Mesh`] has its own mesh ([`crate::MeshAsset::mesh`]); here
+    /// it gives the cube of its bounding box.
     pub fn primitive(shape: Shape, tessellation: Tessellation) -> Mesh {
         let t = tessellation.clamped();
         match shape {
-            Shape::Cube => cube(),
+            Shape::Cube | Shape::Mesh(_) => cube(),
             Shape::Cylinder => cylinder(t.segments),
             Shape::Sphere => sphere(t.segments, t.rings),
         }

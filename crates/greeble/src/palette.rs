@@ -1,4 +1,4 @@
-//! The default colours of Greeble's primitives, shared by everything that
+//! The default colours of Greeble's shapes, shared by everything that
 //! shows them (the renderer, the exporters' default materials), so that an
 //! export looks like the viewport. Linear RGBA.
 
@@ -10,6 +10,8 @@ pub const fn shape_colour(shape: Shape) -> [f32; 4] {
         Shape::Cube => [0.78, 0.42, 0.16, 1.0],
         Shape::Cylinder => [0.22, 0.50, 0.78, 1.0],
         Shape::Sphere => [0.85, 0.84, 0.78, 1.0],
+        // Until meshes bring their own materials: a neutral steel.
+        Shape::Mesh(_) => [0.60, 0.63, 0.66, 1.0],
     }
 }
 

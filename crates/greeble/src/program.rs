@@ -6,7 +6,11 @@
 //! ancestor (recursion), so a program is a directed graph, not a tree; the
 //! evaluator unfolds it, trimmed by depth, size and the instance budget.
 
-use crate::{MAX_SELECTION_POINTS, Selection, Step, random};
+use std::sync::Arc;
+
+use crate::asset::MeshAsset;
+use crate::selection::Surface;
+use crate::{MAX_SELECTION_POINTS, Selection, Shape, Step, random};
 
 /// The index of a node in its [`Program`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -84,11 +88,24 @@ impl std::fmt::Display for ProgramError {
 impl std::error::Error for ProgramError {}
 
 /// A checked program, ready to evaluate.
-#[derive(Clone, Debug, PartialEq, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct Program {
     nodes: Vec<Node>,
     roots: Vec<NodeId>,
     acyclic: bool,
+    /// The meshes [`Shape::Mesh`] refers to, by index.
+    meshes: Vec<Arc<MeshAsset>>,
+}
+
+/// Programs are equal when their nodes are and they use the same meshes.
+impl PartialEq for Program {
+    fn eq(&self, other: &Self) -> bool {
+        self.nodes == other.nodes
+            && self.roots == other.roots
+            && self.acyclic == other.acyclic
+            && self.meshes.len() == other.meshes.len()
+            && self.meshes.iter().zip(&other.meshes).all(|(a, b)| Arc::ptr_eq(a, b))
+    }
 }
 
 impl Program {
@@ -107,6 +124,18 @@ impl Program {
     pub(crate) fn node(&self, id: NodeId) -> &Node {
         &self.nodes[id.index()]
     }
+    /// The mesh table, indexed by [`crate::MeshId`].
+    pub fn meshes(&self) -> &[Arc<MeshAsset>] {
+        &self.meshes
+    }
+    /// What a selection on a placement of `shape` stands on (the builder
+    /// checked that every mesh shape is in the table).
+    pub fn surface(&self, shape: Shape) -> Surface<'_> {
+        match shape.mesh().and_then(|id| self.meshes.get(id.0 as usize)) {
+            Some(mesh) => Surface { shape, mesh },
+            None => Surface::primitive(if shape.is_primitive() { shape } else { Shape::Cube }),
+        }
+    }
 }
 
 /// Builds a [`Program`] node by node; children may be set after creation so
@@ -114,6 +143,7 @@ impl Program {
 #[derive(Debug, Default)]
 pub struct ProgramBuilder {
     nodes: Vec<Node>,
+    meshes: Vec<Arc<MeshAsset>>,
 }
 
 impl ProgramBuilder {
@@ -129,6 +159,12 @@ impl ProgramBuilder {
         let origin = origin.unwrap_or(id.0);
         self.nodes.push(Node::Detail { step, children: Vec::new(), origin, key });
         id
+    }
+
+    /// Adds a mesh to the table, for details to place as [`Shape::Mesh`].
+    pub fn mesh(&mut self, mesh: Arc<MeshAsset>) -> crate::MeshId {
+        self.meshes.push(mesh);
+        crate::MeshId((self.meshes.len() - 1) as u32)
     }
 
     /// Adds an empty group.
@@ -204,10 +240,10 @@ impl ProgramBuilder {
                     return Err(err);
                 }
             }
-            check_node(id, node)?;
+            check_node(id, node, self.meshes.len())?;
         }
         let acyclic = check_cycles(&self.nodes)?;
-        Ok(Program { nodes: self.nodes, roots, acyclic })
+        Ok(Program { nodes: self.nodes, roots, acyclic, meshes: self.meshes })
     }
 
     #[allow(clippy::expect_used, reason = "2^32 program nodes would need hundreds of GB; front ends cap far below")]
@@ -222,10 +258,16 @@ impl ProgramBuilder {
 /// then removes points instead of drawing new ones).
 fn step_parameter_key(step: &Step) -> u64 {
     let d = &step.detail;
-    random::key_of_str(&format!("{:?}{:?}", d.shape, d.selection))
+    // A plain scatter keeps the key it had before scatter had options, so
+    // that documents place what they placed.
+    let selection = match d.selection {
+        Selection::Scatter { n, spacing, facing: None } if spacing == 0.0 => format!("Scatter {{ n: {n} }}"),
+        other => format!("{other:?}"),
+    };
+    random::key_of_str(&format!("{:?}{selection}", d.shape))
 }
 
-fn check_node(id: NodeId, node: &Node) -> Result<(), ProgramError> {
+fn check_node(id: NodeId, node: &Node, meshes: usize) -> Result<(), ProgramError> {
     let fail = |origin: Option<u32>, message: String| Err(ProgramError { node: id, origin, message });
     match node {
         Node::Detail { step, origin, .. } => {
@@ -239,15 +281,27 @@ fn check_node(id: NodeId, node: &Node) -> Result<(), ProgramError> {
             if d.up.length_squared() == 0.0 {
                 return fail(origin, "up is the zero vector".into());
             }
-            let count = d.selection.point_count();
+            if let Some(mesh) = d.shape.mesh()
+                && mesh.0 as usize >= meshes
+            {
+                return fail(origin, format!("places mesh {} but the program has {meshes} meshes", mesh.0));
+            }
+            let count = d.selection.point_count().unwrap_or(0);
             if count > MAX_SELECTION_POINTS {
                 return fail(
                     origin,
                     format!("the selection yields {count} points; at most {MAX_SELECTION_POINTS} are allowed"),
                 );
             }
+            let facing_is_finite = |facing: Option<crate::Facing>| {
+                facing.is_none_or(|f| f.direction.is_finite() && f.max_angle.is_finite())
+            };
             let finite_selection = match d.selection {
                 Selection::CylinderLoop { h: x, .. } | Selection::SphereLoop { p: x, .. } => x.is_finite(),
+                Selection::Scatter { spacing, facing, .. } => spacing.is_finite() && facing_is_finite(facing),
+                Selection::Faces { facing, min_area } => min_area.is_finite() && facing_is_finite(facing),
+                Selection::Vertices { facing } => facing_is_finite(facing),
+                Selection::Edges { min_angle, .. } => min_angle.is_finite(),
                 _ => true,
             };
             if !finite_selection {

@@ -3,7 +3,13 @@
 //! A selection yields an ordered list of [`SurfacePoint`]s in the parent's
 //! unit frame (before the parent's `size` is applied). The paper's
 //! selections follow `../shared/detail-semantics.md` to the letter; the ones
-//! Greeble adds (grid, row, scatter) are specified in `docs/semantics.md`.
+//! Greeble adds (grid, row, scatter, and the mesh selections faces,
+//! vertices and edges) are specified in `docs/semantics.md`.
+//!
+//! What a selection stands on is a [`Surface`]: the parent's shape and its
+//! mesh (a primitive's own mesh, or the artist's). The paper's selections
+//! are defined on the unit primitives; on a mesh they act on its bounding
+//! box. The mesh selections act on any surface's mesh.
 
 use glam::Vec3;
 use rand_core::Rng;
@@ -11,6 +17,7 @@ use serde::{Deserialize, Serialize};
 use std::f32::consts::{FRAC_PI_2, TAU};
 
 use crate::Shape;
+use crate::asset::MeshAsset;
 use crate::random::unit;
 
 /// The most points one selection may yield. Larger counts are refused when a
@@ -24,6 +31,43 @@ pub struct SurfacePoint {
     pub location: Vec3,
     /// Unit outward direction at `location`.
     pub normal: Vec3,
+}
+
+/// Which way the normals of selected points may face: at most `max_angle`
+/// radians from `direction` (in the parent's unit frame), e.g. only the
+/// faces that look up.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Facing {
+    pub direction: Vec3,
+    pub max_angle: f32,
+}
+
+impl Facing {
+    /// Whether a unit normal passes (a direction of zero length means +Y).
+    pub fn accepts(&self, normal: Vec3) -> bool {
+        normal.dot(self.direction.normalize_or(Vec3::Y)) >= self.max_angle.cos() - 1e-6
+    }
+}
+
+/// The default `min_angle` of [`Selection::Edges`]: 30 degrees.
+pub const DEFAULT_EDGE_ANGLE: f32 = std::f32::consts::PI / 6.0;
+
+fn default_edge_angle() -> f32 {
+    DEFAULT_EDGE_ANGLE
+}
+
+/// What a selection stands on: the parent's shape and its mesh.
+#[derive(Clone, Copy, Debug)]
+pub struct Surface<'a> {
+    pub shape: Shape,
+    pub mesh: &'a MeshAsset,
+}
+
+impl Surface<'static> {
+    /// A primitive's surface (with the primitive's own mesh for mesh selections).
+    pub fn primitive(shape: Shape) -> Surface<'static> {
+        Surface { shape, mesh: MeshAsset::primitive(shape) }
+    }
 }
 
 /// One of the six faces of the unit box, named as in the paper.
@@ -179,9 +223,44 @@ pub enum Selection {
     /// Greeble: `n` evenly spaced cell centres on the line through the centre
     /// along `axis`, each with normal +Y (like `centre`).
     Row { axis: Axis, n: u32 },
-    /// Greeble: `n` points uniformly distributed over the parent primitive's
-    /// surface, drawn from the placement's seeded random stream.
-    Scatter { n: u32 },
+    /// Greeble: `n` points uniformly distributed by area over the parent's
+    /// surface, drawn from the placement's seeded random stream; with a
+    /// `spacing`, points closer than it to an earlier one are drawn again
+    /// (Poisson-disk, so fewer may result), and with `facing` only the
+    /// parts of the surface facing that way are drawn from.
+    Scatter {
+        n: u32,
+        #[serde(default)]
+        spacing: f32,
+        #[serde(default)]
+        facing: Option<Facing>,
+    },
+    /// Greeble: one point per face of the parent's mesh (the file's polygons,
+    /// or its maximal sets of coplanar triangles) at the face's area
+    /// centroid, with the face's normal; faces under `min_area` (in the unit
+    /// frame) or not passing `facing` are left out.
+    Faces {
+        #[serde(default)]
+        facing: Option<Facing>,
+        #[serde(default)]
+        min_area: f32,
+    },
+    /// Greeble: every welded vertex of the parent's mesh, with the
+    /// area-weighted mean normal of its triangles.
+    Vertices {
+        #[serde(default)]
+        facing: Option<Facing>,
+    },
+    /// Greeble: the midpoint of every edge of the parent's mesh whose faces
+    /// meet at more than `min_angle` radians (borders always), with the mean
+    /// of their normals; with `along_edge`, the edge's direction stands in
+    /// for the normal, so that a detail's `up` follows the edge (pipes, trims).
+    Edges {
+        #[serde(default = "default_edge_angle")]
+        min_angle: f32,
+        #[serde(default)]
+        along_edge: bool,
+    },
 }
 
 impl Selection {
@@ -202,20 +281,45 @@ impl Selection {
         Selection::Face { face }
     }
 
-    /// How many points the selection yields (for scatter, the number drawn).
-    pub fn point_count(&self) -> u64 {
+    /// Greeble's `scatter` of `n` points, with no spacing or facing filter.
+    pub const fn scatter(n: u32) -> Selection {
+        Selection::Scatter { n, spacing: 0.0, facing: None }
+    }
+
+    /// How many points the selection yields whatever it stands on (scatter:
+    /// the number drawn, a bound when it has a spacing or a filter); `None`
+    /// when the count depends on the parent's mesh.
+    pub fn point_count(&self) -> Option<u64> {
         match *self {
-            Selection::Centre | Selection::Face { .. } => 1,
-            Selection::CubeFaces { axes } => 2 * (axes.x as u64 + axes.y as u64 + axes.z as u64),
-            Selection::CylinderLoop { n, .. } | Selection::SphereLoop { n, .. } => n as u64,
-            Selection::Row { n, .. } | Selection::Scatter { n } => n as u64,
-            Selection::Grid { n, m, .. } => n as u64 * m as u64,
+            Selection::Centre | Selection::Face { .. } => Some(1),
+            Selection::CubeFaces { axes } => Some(2 * (axes.x as u64 + axes.y as u64 + axes.z as u64)),
+            Selection::CylinderLoop { n, .. } | Selection::SphereLoop { n, .. } => Some(n as u64),
+            Selection::Row { n, .. } | Selection::Scatter { n, .. } => Some(n as u64),
+            Selection::Grid { n, m, .. } => Some(n as u64 * m as u64),
+            Selection::Faces { .. } | Selection::Vertices { .. } | Selection::Edges { .. } => None,
         }
     }
 
     /// Whether the points depend on the random stream (and so differ per placement).
     pub fn is_random(&self) -> bool {
         matches!(self, Selection::Scatter { .. })
+    }
+
+    /// Whether point `k` can be computed on its own with [`Selection::point`]
+    /// (then exactly [`Selection::point_count`] points result): every
+    /// selection but the mesh selections and a spaced or filtered scatter,
+    /// which need their whole list ([`Selection::points_into`]).
+    pub fn is_pointwise(&self) -> bool {
+        match *self {
+            Selection::Scatter { spacing, facing, .. } => spacing <= 0.0 && facing.is_none(),
+            Selection::Faces { .. } | Selection::Vertices { .. } | Selection::Edges { .. } => false,
+            _ => true,
+        }
+    }
+
+    /// Whether this is one of the selections defined on meshes.
+    pub fn is_mesh_selection(&self) -> bool {
+        matches!(self, Selection::Faces { .. } | Selection::Vertices { .. } | Selection::Edges { .. })
     }
 
     /// The axis of the half turn used when a detail's `up` is opposite to a
@@ -228,10 +332,15 @@ impl Selection {
     }
 
     /// Whether the points lie on the surface of `parent` (the check the paper
-    /// lacks). `centre` and `row` are interior points and suit every shape.
+    /// lacks). `centre` and `row` are interior points and suit every shape;
+    /// scatter and the mesh selections act on any shape's surface; the
+    /// paper's selections on a mesh act on its bounding box, which does not
+    /// suit it (the warning says so).
     pub fn suits(&self, parent: Shape) -> bool {
         match (*self, parent) {
             (Selection::Centre | Selection::Row { .. } | Selection::Scatter { .. }, _) => true,
+            (Selection::Faces { .. } | Selection::Vertices { .. } | Selection::Edges { .. }, _) => true,
+            (_, Shape::Mesh(_)) => false,
             // A face centre is on the surface and has the right normal on all three primitives.
             (Selection::Face { .. } | Selection::CubeFaces { .. }, _) => true,
             (Selection::CylinderLoop { .. }, Shape::Cylinder) => true,
@@ -250,19 +359,50 @@ impl Selection {
         }
     }
 
-    /// Appends the selection's points on `parent` to `out`, drawing from
+    /// Appends the selection's points on `surface` to `out`, drawing from
     /// `rng` only for random selections.
-    pub fn points_into(&self, parent: Shape, rng: &mut impl Rng, out: &mut Vec<SurfacePoint>) {
-        let count = self.point_count();
-        out.reserve(count as usize);
-        out.extend((0..count).map(|k| self.point(k as u32, parent, rng)));
+    pub fn points_into(&self, surface: Surface<'_>, rng: &mut impl Rng, out: &mut Vec<SurfacePoint>) {
+        let mesh = surface.mesh;
+        match *self {
+            Selection::Faces { facing, min_area } => out.extend(
+                mesh.faces()
+                    .iter()
+                    .filter(|f| f.area >= min_area && facing.is_none_or(|d| d.accepts(f.point.normal)))
+                    .map(|f| f.point),
+            ),
+            Selection::Vertices { facing } => {
+                out.extend(mesh.vertices().iter().filter(|v| facing.is_none_or(|d| d.accepts(v.normal))).copied());
+            }
+            Selection::Edges { min_angle, along_edge } => {
+                out.extend(mesh.edges().iter().filter(|e| e.angle > min_angle).map(|e| SurfacePoint {
+                    location: e.midpoint,
+                    normal: if along_edge { e.direction } else { e.normal },
+                }))
+            }
+            Selection::Scatter { n, spacing, facing } if !self.is_pointwise() => {
+                let table = mesh.area_table(facing.as_ref());
+                let draw = |rng: &mut _| mesh.sample(&table, [unit(rng), unit(rng), unit(rng)]);
+                if spacing > 0.0 {
+                    poisson_disk(n, spacing, rng, draw, out);
+                } else {
+                    out.extend((0..n).map_while(|_| draw(rng)));
+                }
+            }
+            _ => {
+                let count = self.point_count().unwrap_or(0);
+                out.reserve(count as usize);
+                out.extend((0..count).filter_map(|k| self.point(k as u32, surface, rng)));
+            }
+        }
     }
 
-    /// The selection's point `k` (of [`Selection::point_count`]) on `parent`.
-    /// Deterministic selections compute it directly; a random one draws the
-    /// next point from `rng`, so its points must be asked for in order.
-    pub fn point(&self, k: u32, parent: Shape, rng: &mut impl Rng) -> SurfacePoint {
-        match *self {
+    /// The selection's point `k` (of [`Selection::point_count`]) on
+    /// `surface`, for [`Selection::is_pointwise`] selections (`None` for the
+    /// others, and for scatter on a surface of no area). Deterministic
+    /// selections compute it directly; a random one draws the next point
+    /// from `rng`, so its points must be asked for in order.
+    pub fn point(&self, k: u32, surface: Surface<'_>, rng: &mut impl Rng) -> Option<SurfacePoint> {
+        let on_unit_primitive = match *self {
             Selection::Centre => SurfacePoint { location: Vec3::ZERO, normal: Vec3::Y },
             Selection::Face { face } => face_point(face),
             Selection::CubeFaces { axes } => face_point(axes.faces().nth(k as usize).unwrap_or(Face::Right)),
@@ -283,7 +423,64 @@ impl Selection {
                 SurfacePoint { location: normal + u * cell_centre(i, n) + v * cell_centre(j, m), normal }
             }
             Selection::Row { axis, n } => SurfacePoint { location: axis.unit() * cell_centre(k, n), normal: Vec3::Y },
-            Selection::Scatter { .. } => scatter_point(parent, rng),
+            Selection::Scatter { .. } if self.is_pointwise() => {
+                return match surface.shape {
+                    Shape::Mesh(_) => surface.mesh.sample(surface.mesh.areas(), [unit(rng), unit(rng), unit(rng)]),
+                    primitive => Some(scatter_point(primitive, rng)),
+                };
+            }
+            _ => return None,
+        };
+        Some(match surface.shape {
+            Shape::Mesh(_) => on_bounding_box(on_unit_primitive, surface.mesh.half_extents()),
+            _ => on_unit_primitive,
+        })
+    }
+}
+
+/// A point of the unit primitives carried onto a mesh's bounding box (its
+/// half-extents): the box stretches the location, and the normal as normals
+/// transform (by the inverse).
+fn on_bounding_box(point: SurfacePoint, half_extents: Vec3) -> SurfacePoint {
+    let location = point.location * half_extents;
+    let normal = (point.normal / half_extents.max(Vec3::splat(1e-6))).normalize_or(point.normal);
+    SurfacePoint { location, normal }
+}
+
+/// At most this many draws of a spaced scatter, whatever it asks for.
+const MAX_SPACED_DRAWS: u64 = 1 << 21;
+
+/// Poisson-disk dart throwing: up to `n` points from `draw`, each at least
+/// `spacing` from the ones before; gives up after 30 draws per point asked
+/// for (the surface is full), so the work is bounded.
+fn poisson_disk<R>(
+    n: u32,
+    spacing: f32,
+    rng: &mut R,
+    mut draw: impl FnMut(&mut R) -> Option<SurfacePoint>,
+    out: &mut Vec<SurfacePoint>,
+) {
+    use std::collections::HashMap;
+    let cell = |p: Vec3| (p / spacing).floor().as_ivec3();
+    let mut grid: HashMap<glam::IVec3, Vec<Vec3>> = HashMap::new();
+    let spacing_squared = spacing * spacing;
+    let draws = (u64::from(n) * 30).min(MAX_SPACED_DRAWS);
+    let mut placed = 0;
+    for _ in 0..draws {
+        if placed == n {
+            break;
+        }
+        let Some(point) = draw(rng) else { return };
+        let c = cell(point.location);
+        let near = (-1..=1).flat_map(|x| (-1..=1).flat_map(move |y| (-1..=1).map(move |z| glam::IVec3::new(x, y, z))));
+        let crowded = near
+            .filter_map(|d| grid.get(&(c + d)))
+            .flatten()
+            .any(|q| q.distance_squared(point.location) < spacing_squared);
+        if !crowded {
+            grid.entry(c).or_default().push(point.location);
+            out.push(point);
+            placed += 1;
         }
     }
 }
@@ -326,7 +523,9 @@ fn scatter_point(shape: Shape, rng: &mut impl Rng) -> SurfacePoint {
                 SurfacePoint { location: Vec3::new(r * cos, y, r * sin), normal: Vec3::new(0.0, y, 0.0) }
             }
         }
-        Shape::Cube => {
+        // Meshes sample their own surface (see `Selection::point`); here a
+        // mesh shape stands for its bounding box.
+        Shape::Cube | Shape::Mesh(_) => {
             let face = Face::ALL[((unit(rng) * 6.0) as usize).min(5)];
             let (u, v) = face.tangents();
             let location = face.normal() + u * (2.0 * unit(rng) - 1.0) + v * (2.0 * unit(rng) - 1.0);

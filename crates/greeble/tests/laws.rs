@@ -98,7 +98,7 @@ fn selection_of(kind: u8, n: u32) -> Selection {
 }
 
 fn shape_of(kind: u8) -> Shape {
-    Shape::ALL[kind as usize % 3]
+    Shape::PRIMITIVES[kind as usize % 3]
 }
 
 fn program_of(levels: &[Level]) -> (DetailGen<()>, usize) {
@@ -108,7 +108,7 @@ fn program_of(levels: &[Level]) -> (DetailGen<()>, usize) {
         let mut next_ends = 0;
         let gens = level.details.iter().map(|&(shape, sel, n)| {
             let selection = selection_of(sel, n);
-            next_ends += selection.point_count() as usize;
+            next_ends += selection.point_count().unwrap_or(0) as usize;
             detail((shape_of(shape), selection, 0.5))
         });
         program = program.then(branch(gens.collect::<Vec<_>>()));
@@ -136,7 +136,7 @@ proptest! {
         let by_depth: usize = out.instances.count_by_depth().iter().sum();
         prop_assert_eq!(by_depth, expected);
         // The per-shape layout holds every canonical index exactly once.
-        let mut seen: Vec<u32> = Shape::ALL.iter().flat_map(|s| out.instances.batch(*s).sequence().to_vec()).collect();
+        let mut seen: Vec<u32> = Shape::PRIMITIVES.iter().flat_map(|s| out.instances.batch(*s).sequence().to_vec()).collect();
         seen.sort_unstable();
         prop_assert_eq!(seen, (0..expected as u32).collect::<Vec<_>>());
     }

@@ -9,7 +9,7 @@ use std::collections::HashMap;
 
 fn meshes() -> Vec<(Shape, Tessellation, Mesh)> {
     let mut out = Vec::new();
-    for shape in Shape::ALL {
+    for shape in Shape::PRIMITIVES {
         for t in [Tessellation::EXPORT, Tessellation { segments: 3, rings: 2 }, Tessellation { segments: 7, rings: 5 }]
         {
             out.push((shape, t, Mesh::primitive(shape, t)));
@@ -33,6 +33,7 @@ fn vertices_lie_on_the_primitive_with_unit_normals() {
                     let r = p.x.hypot(p.z);
                     assert!((r - 1.0).abs() < 1e-5 || (p.y.abs() == 1.0 && r <= 1.0 + 1e-6), "{p}");
                 }
+                Shape::Mesh(_) => unreachable!("only primitives here"),
             }
         }
         assert!(mesh.indices.iter().all(|&i| (i as usize) < mesh.vertex_count()));

@@ -5,13 +5,13 @@
 
 use glam::{Vec3, vec3};
 use greeble::random::stream;
-use greeble::{Axes, Axis, Face, Selection, Shape, SurfacePoint};
+use greeble::{Axes, Axis, Face, Selection, Shape, Surface, SurfacePoint};
 use std::f32::consts::{FRAC_PI_2, FRAC_PI_4};
 
 fn points(selection: Selection, parent: Shape) -> Vec<SurfacePoint> {
     let mut out = Vec::new();
-    selection.points_into(parent, &mut stream(7, 11), &mut out);
-    assert_eq!(out.len() as u64, selection.point_count(), "{selection:?} on {parent}");
+    selection.points_into(Surface::primitive(parent), &mut stream(7, 11), &mut out);
+    assert_eq!(Some(out.len() as u64), selection.point_count(), "{selection:?} on {parent}");
     out
 }
 
@@ -21,7 +21,7 @@ fn assert_close(a: Vec3, b: Vec3) {
 
 fn assert_points(selection: Selection, expected: &[(Vec3, Vec3)]) {
     // Deterministic selections give the same points on every parent.
-    for parent in Shape::ALL {
+    for parent in Shape::PRIMITIVES {
         let got = points(selection, parent);
         assert_eq!(got.len(), expected.len(), "{selection:?} on {parent}");
         for (p, (loc, nrm)) in got.iter().zip(expected) {
@@ -140,8 +140,8 @@ fn row_is_cell_centres_along_an_axis_facing_up() {
 #[test]
 fn scatter_points_lie_on_the_parent_surface() {
     let n = 2000;
-    for parent in Shape::ALL {
-        let got = points(Selection::Scatter { n }, parent);
+    for parent in Shape::PRIMITIVES {
+        let got = points(Selection::scatter(n), parent);
         for p in &got {
             let l = p.location;
             assert!((p.normal.length() - 1.0).abs() < 1e-5, "{parent}: normal {}", p.normal);
@@ -161,6 +161,7 @@ fn scatter_points_lie_on_the_parent_surface() {
                     let on_cap = l.y.abs() == 1.0 && radial <= 1.0 + 1e-6;
                     assert!(on_side || on_cap, "{l}");
                 }
+                Shape::Mesh(_) => unreachable!("only primitives here"),
             }
         }
         // Uniform by area: on a cube every face gets about a sixth.
@@ -176,11 +177,11 @@ fn scatter_points_lie_on_the_parent_surface() {
         }
     }
     // The same stream gives the same points; another gives others.
-    let a = points(Selection::Scatter { n: 5 }, Shape::Sphere);
-    let b = points(Selection::Scatter { n: 5 }, Shape::Sphere);
+    let a = points(Selection::scatter(5), Shape::Sphere);
+    let b = points(Selection::scatter(5), Shape::Sphere);
     assert_eq!(a, b);
     let mut c = Vec::new();
-    Selection::Scatter { n: 5 }.points_into(Shape::Sphere, &mut stream(8, 11), &mut c);
+    Selection::scatter(5).points_into(Surface::primitive(Shape::Sphere), &mut stream(8, 11), &mut c);
     assert_ne!(a, c);
 }
 
@@ -197,10 +198,10 @@ fn suitability_flags_selections_off_the_surface() {
     assert!(!Selection::Grid { face: Face::Up, n: 4, m: 4 }.suits(Shape::Cylinder), "(3/4, 3/4) is not");
     assert!(Selection::Grid { face: Face::Up, n: 2, m: 1 }.suits(Shape::Cylinder), "(0.5, 0) is inside the cap");
     assert!(!Selection::Grid { face: Face::Right, n: 2, m: 1 }.suits(Shape::Cylinder));
-    for shape in Shape::ALL {
+    for shape in Shape::PRIMITIVES {
         assert!(Selection::Centre.suits(shape));
         assert!(Selection::cube_faces(Axes::ALL).suits(shape));
-        assert!(Selection::Scatter { n: 3 }.suits(shape));
+        assert!(Selection::scatter(3).suits(shape));
     }
     assert_eq!(Selection::cylinder_loop(3, 0.0).half_turn_axis(), Vec3::Y);
     assert_eq!(Selection::sphere_loop(3, 0.0).half_turn_axis(), Vec3::Z);

@@ -16,7 +16,7 @@ fn transforms(out: &greeble::Evaluation, shape: Shape) -> Vec<Mat4> {
 
 /// A root with two subtrees: random cubes on the right, spheres on the left.
 fn two_subtrees(sphere_count: u32) -> DetailGen<()> {
-    let random_cubes = detail(Detail::new(Shape::Cube, Selection::Scatter { n: 40 }).scale(0.1).vary(Variation {
+    let random_cubes = detail(Detail::new(Shape::Cube, Selection::scatter(40)).scale(0.1).vary(Variation {
         keep: 0.5,
         scale_jitter: 0.3,
         spin_jitter: 1.0,
@@ -113,7 +113,7 @@ fn choice_picks_by_weight_per_placement() {
 fn scatter_differs_per_placement_but_is_seeded() {
     let program = detail(Detail::root(Shape::Cube))
         .then(detail((Shape::Sphere, Selection::cube_faces(Axes::X), 0.5)))
-        .then(detail((Shape::Cube, Selection::Scatter { n: 10 }, 0.05)));
+        .then(detail((Shape::Cube, Selection::scatter(10), 0.05)));
     let out = eval(&program, 77);
     let cubes = transforms(&out, Shape::Cube);
     assert_eq!(cubes.len(), 1 + 20);

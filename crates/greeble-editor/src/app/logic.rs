@@ -103,7 +103,8 @@ impl App {
             Purpose::Document(revision) => self.editor.accept(revision, answer.outcome),
             Purpose::Thumbnail { subgraph, revision } => {
                 if let Some(render_state) = &self.render_state {
-                    self.thumbnails.draw(render_state, &subgraph, revision, answer.outcome);
+                    let meshes: Vec<_> = self.editor.document().assets.iter().map(|a| a.mesh().clone()).collect();
+                    self.thumbnails.draw(render_state, &subgraph, revision, answer.outcome, &meshes);
                 }
             }
         }

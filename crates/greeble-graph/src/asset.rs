@@ -1,0 +1,266 @@
+//! The meshes a document carries (its `assets`, `docs/format.md`): each
+//! asset's geometry as its importer read it, the compact encoding written
+//! to the file (base64 of little-endian numbers), and the core
+//! [`MeshAsset`] built from it once, shared by every copy of the document
+//! (the undo history holds many).
+//!
+//! An asset is kept as read, not as fitted, so that what is saved loads
+//! again unchanged and an export can put it back in its own units.
+
+use std::sync::Arc;
+
+use base64::Engine;
+use base64::engine::general_purpose::STANDARD;
+use greeble::{MeshAsset, MeshError, MeshSource};
+use serde_json::{Map, Value, json};
+
+/// At most this many bytes of geometry (positions, normals, indices and
+/// polygons, decoded) in one document's assets together.
+pub const MAX_ASSET_BYTES: usize = 32 * 1024 * 1024;
+
+/// A mesh as an importer read it, in the file's own units and position
+/// (its node transforms applied).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MeshData {
+    pub positions: Vec<[f32; 3]>,
+    /// Three per triangle.
+    pub indices: Vec<u32>,
+    /// One per position, when the file has them (computed otherwise).
+    pub normals: Option<Vec<[f32; 3]>>,
+    /// The file's polygons as runs of consecutive triangles (OBJ faces).
+    pub polygons: Option<Vec<u32>>,
+    /// The material's base colour (linear RGBA), for the materials to come.
+    pub base_colour: Option<[f32; 4]>,
+}
+
+impl MeshData {
+    /// The decoded size, counted against [`MAX_ASSET_BYTES`].
+    pub fn bytes(&self) -> usize {
+        let positions = 12 * self.positions.len();
+        let normals = 12 * self.normals.as_ref().map_or(0, Vec::len);
+        let indices = 4 * self.indices.len() + 4 * self.polygons.as_ref().map_or(0, Vec::len);
+        positions + normals + indices
+    }
+}
+
+/// One mesh of a document.
+#[derive(Clone, Debug)]
+pub struct Asset {
+    /// How detail nodes name it (`"shape": {"mesh": ID}`).
+    pub id: String,
+    /// What the artist calls it.
+    pub name: String,
+    /// The file it was imported from (a name, not a path).
+    pub source: String,
+    geometry: Arc<Geometry>,
+}
+
+#[derive(Debug)]
+struct Geometry {
+    data: MeshData,
+    mesh: Arc<MeshAsset>,
+}
+
+/// Why an asset cannot be made or read.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum AssetError {
+    #[error("{0}")]
+    Mesh(#[from] MeshError),
+    #[error("`{field}` is not valid: {reason}")]
+    Encoding { field: &'static str, reason: String },
+    #[error("the assets hold {} MB of geometry, more than the {} MB a document may hold", .bytes / (1024 * 1024), MAX_ASSET_BYTES / (1024 * 1024))]
+    TooLarge { bytes: usize },
+}
+
+impl PartialEq for Asset {
+    fn eq(&self, other: &Asset) -> bool {
+        self.id == other.id
+            && self.name == other.name
+            && self.source == other.source
+            && (Arc::ptr_eq(&self.geometry, &other.geometry) || self.geometry.data == other.geometry.data)
+    }
+}
+
+impl Asset {
+    /// Checks the geometry (finite, indices in range, at most
+    /// [`greeble::MAX_MESH_TRIANGLES`]) and builds its core mesh.
+    pub fn new(id: String, name: String, source: String, data: MeshData) -> Result<Asset, AssetError> {
+        if data.bytes() > MAX_ASSET_BYTES {
+            return Err(AssetError::TooLarge { bytes: data.bytes() });
+        }
+        let mesh = MeshAsset::new(MeshSource {
+            positions: &data.positions,
+            indices: &data.indices,
+            normals: data.normals.as_deref(),
+            polygons: data.polygons.as_deref(),
+        })?;
+        Ok(Asset { id, name, source, geometry: Arc::new(Geometry { data, mesh: Arc::new(mesh) }) })
+    }
+
+    /// The fitted core mesh, shared.
+    pub fn mesh(&self) -> &Arc<MeshAsset> {
+        &self.geometry.mesh
+    }
+
+    /// The geometry as imported.
+    pub fn data(&self) -> &MeshData {
+        &self.geometry.data
+    }
+
+    pub fn triangle_count(&self) -> usize {
+        self.geometry.data.indices.len() / 3
+    }
+
+    /// The asset as its JSON object.
+    pub(crate) fn to_value(&self) -> Value {
+        let data = self.data();
+        let mut map = Map::new();
+        map.insert("id".into(), json!(self.id));
+        map.insert("name".into(), json!(self.name));
+        map.insert("source".into(), json!(self.source));
+        map.insert("positions".into(), json!(encode_f32s(data.positions.as_flattened())));
+        if let Some(normals) = &data.normals {
+            map.insert("normals".into(), json!(encode_f32s(normals.as_flattened())));
+        }
+        map.insert("indices".into(), json!(encode_u32s(&data.indices)));
+        if let Some(polygons) = &data.polygons {
+            map.insert("polygons".into(), json!(encode_u32s(polygons)));
+        }
+        if let Some(colour) = data.base_colour {
+            // Each component as its shortest decimal, which reads back as the same f32.
+            let shortest = colour.map(|c| c.to_string().parse::<f64>().unwrap_or(0.0));
+            map.insert("base_colour".into(), json!(shortest));
+        }
+        Value::Object(map)
+    }
+
+    /// Reads an asset's JSON object; `budget` is the geometry bytes the
+    /// document may still hold.
+    pub(crate) fn from_value(value: Value, budget: usize) -> Result<Asset, (Option<String>, String)> {
+        let Value::Object(mut map) = value else { return Err((None, "an asset must be an object".into())) };
+        let id = match map.remove("id") {
+            Some(Value::String(id)) if !id.is_empty() => id,
+            _ => return Err((None, "the asset has no string `id`".into())),
+        };
+        let fail = |message: String| (Some(id.clone()), message);
+        let text = |map: &mut Map<String, Value>, field: &str, required: bool| match map.remove(field) {
+            Some(Value::String(s)) => Ok(Some(s)),
+            None if !required => Ok(None),
+            None => Err(format!("no `{field}`")),
+            Some(_) => Err(format!("`{field}` must be a string")),
+        };
+        let name = text(&mut map, "name", false).map_err(fail)?.unwrap_or_else(|| id.clone());
+        let source = text(&mut map, "source", false).map_err(fail)?.unwrap_or_default();
+        // Every encoded field's decoded size is known from its length: refuse before decoding.
+        let encoded = ["positions", "normals", "indices", "polygons"]
+            .iter()
+            .filter_map(|f| map.get(*f).and_then(Value::as_str).map(|s| s.len() / 4 * 3))
+            .sum::<usize>();
+        if encoded > budget {
+            return Err(fail(format!(
+                "the assets hold more than the {} MB of geometry a document may hold",
+                MAX_ASSET_BYTES / (1024 * 1024)
+            )));
+        }
+        let positions =
+            decode_vec3s("positions", &text(&mut map, "positions", true).map_err(fail)?.unwrap_or_default())
+                .map_err(|e| fail(e.to_string()))?;
+        let normals = match text(&mut map, "normals", false).map_err(fail)? {
+            Some(s) => Some(decode_vec3s("normals", &s).map_err(|e| fail(e.to_string()))?),
+            None => None,
+        };
+        let indices = decode_u32s("indices", &text(&mut map, "indices", true).map_err(fail)?.unwrap_or_default())
+            .map_err(|e| fail(e.to_string()))?;
+        let polygons = match text(&mut map, "polygons", false).map_err(fail)? {
+            Some(s) => Some(decode_u32s("polygons", &s).map_err(|e| fail(e.to_string()))?),
+            None => None,
+        };
+        let base_colour = match map.remove("base_colour") {
+            None => None,
+            Some(v) => {
+                let colour: [f32; 4] =
+                    serde_json::from_value(v).map_err(|e| fail(format!("base_colour: {e} (expected [r, g, b, a])")))?;
+                if !colour.iter().all(|c| c.is_finite()) {
+                    return Err(fail("base_colour: the components must be finite".into()));
+                }
+                Some(colour)
+            }
+        };
+        if let Some(key) = map.keys().next() {
+            return Err(fail(format!("unknown asset field `{key}`")));
+        }
+        let data = MeshData { positions, indices, normals, polygons, base_colour };
+        Asset::new(id.clone(), name, source, data).map_err(|e| fail(e.to_string()))
+    }
+}
+
+fn encode_f32s(values: &[f32]) -> String {
+    let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+    STANDARD.encode(bytes)
+}
+
+fn encode_u32s(values: &[u32]) -> String {
+    let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+    STANDARD.encode(bytes)
+}
+
+fn decode_words(field: &'static str, text: &str, per_item: usize) -> Result<Vec<[u8; 4]>, AssetError> {
+    let bytes =
+        STANDARD.decode(text).map_err(|e| AssetError::Encoding { field, reason: format!("not base64 ({e})") })?;
+    if bytes.len() % (4 * per_item) != 0 {
+        let reason = format!("{} bytes is not a whole number of {}-byte items", bytes.len(), 4 * per_item);
+        return Err(AssetError::Encoding { field, reason });
+    }
+    Ok(bytes.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect())
+}
+
+fn decode_vec3s(field: &'static str, text: &str) -> Result<Vec<[f32; 3]>, AssetError> {
+    let words = decode_words(field, text, 3)?;
+    Ok(words.chunks_exact(3).map(|c| [0, 1, 2].map(|k| f32::from_le_bytes(c[k]))).collect())
+}
+
+fn decode_u32s(field: &'static str, text: &str) -> Result<Vec<u32>, AssetError> {
+    Ok(decode_words(field, text, 1)?.into_iter().map(u32::from_le_bytes).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn triangle() -> MeshData {
+        MeshData {
+            positions: vec![[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 1.0, 0.5]],
+            indices: vec![0, 1, 2],
+            normals: None,
+            polygons: Some(vec![1]),
+            base_colour: Some([0.5, 0.25, 1.0, 1.0]),
+        }
+    }
+
+    #[test]
+    fn an_asset_reads_back_as_written_bit_for_bit() {
+        let asset = Asset::new("tri".into(), "Triangle".into(), "tri.obj".into(), triangle()).unwrap();
+        let value = asset.to_value();
+        // 3 positions of 12 bytes: 36 bytes, 48 base64 characters.
+        assert_eq!(value["positions"].as_str().map(str::len), Some(48));
+        let back = Asset::from_value(value, MAX_ASSET_BYTES).unwrap();
+        assert_eq!(back, asset);
+        assert_eq!(back.data().positions[2], [0.0, 1.0, 0.5]);
+    }
+
+    #[test]
+    fn damaged_assets_are_refused_with_the_field_named() {
+        let asset = Asset::new("tri".into(), "Triangle".into(), String::new(), triangle()).unwrap();
+        let mut value = asset.to_value();
+        value["indices"] = json!(encode_u32s(&[0])); // one index: not a triangle
+        let (id, message) = Asset::from_value(value.clone(), MAX_ASSET_BYTES).unwrap_err();
+        assert_eq!(id.as_deref(), Some("tri"));
+        assert!(message.contains("whole triangles"), "{message}");
+        value["indices"] = json!("not base64!");
+        assert!(Asset::from_value(value.clone(), MAX_ASSET_BYTES).unwrap_err().1.contains("`indices` is not valid"));
+        value["indices"] = json!(encode_u32s(&[0, 1, 7]));
+        let message = Asset::from_value(value.clone(), MAX_ASSET_BYTES).unwrap_err().1;
+        assert!(message.contains("7"), "{message}");
+        assert!(Asset::from_value(asset.to_value(), 10).unwrap_err().1.contains("MB of geometry"));
+    }
+}
