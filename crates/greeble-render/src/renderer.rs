@@ -78,8 +78,8 @@ struct FrameUniform {
     fill_dir: [f32; 4],
     params: [f32; 4],
     params2: [f32; 4],
-    /// Cube, cylinder, sphere, and every mesh.
-    shape_colours: [[f32; 4]; 4],
+    /// Cube, cylinder, sphere, then the mesh tones.
+    shape_colours: [[f32; 4]; 8],
     depth_colours: [[f32; 4]; 8],
     highlight_colour: [f32; 4],
     grid_colour: [f32; 4],
@@ -182,8 +182,11 @@ struct ShapeSlot {
 
 impl ShapeSlot {
     fn new(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, shape: Shape, levels: Vec<GpuMesh>) -> ShapeSlot {
-        // The colour index: 0 cube, 1 cylinder, 2 sphere, 3 every mesh.
-        let colour = shape.slot().min(Shape::PRIMITIVE_COUNT) as u32;
+        // The colour index: 0 cube, 1 cylinder, 2 sphere, then the mesh tones, cycled.
+        let colour = match shape.mesh() {
+            None => shape.slot(),
+            Some(id) => Shape::PRIMITIVE_COUNT + id.0 as usize % greeble::palette::MESH.len(),
+        } as u32;
         let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("greeble draw uniform"),
             contents: bytemuck::cast_slice(&[colour, 0, 0, 0]),
@@ -627,8 +630,7 @@ impl Renderer {
                 viewport[0].max(1) as f32,
                 viewport[1].max(1) as f32,
             ],
-            shape_colours: [Shape::Cube, Shape::Cylinder, Shape::Sphere, Shape::Mesh(greeble::MeshId(0))]
-                .map(greeble::palette::shape_colour),
+            shape_colours: std::array::from_fn(|slot| greeble::palette::shape_colour(Shape::from_slot(slot))),
             depth_colours: greeble::palette::DEPTH,
             highlight_colour: [1.0, 0.85, 0.1, 1.0],
             grid_colour: [0.55, 0.6, 0.65, 1.0],

@@ -13,15 +13,15 @@ struct Frame {
     params: vec4<f32>,
     // x: grid half-extent; y: outline width in pixels; zw: the target's size in pixels.
     params2: vec4<f32>,
-    // Cube, cylinder, sphere, and every mesh.
-    shape_colours: array<vec4<f32>, 4>,
+    // Cube, cylinder, sphere, then the five mesh tones.
+    shape_colours: array<vec4<f32>, 8>,
     depth_colours: array<vec4<f32>, 8>,
     highlight_colour: vec4<f32>,
     grid_colour: vec4<f32>,
 };
 
 struct Draw {
-    // x: the colour index (0 cube, 1 cylinder, 2 sphere, 3 mesh).
+    // x: the colour index (0 cube, 1 cylinder, 2 sphere, 3 to 7 the mesh tones).
     shape: vec4<u32>,
 };
 
@@ -59,7 +59,7 @@ fn vs_instance(v: InstanceIn) -> InstanceOut {
     out.clip = frame.view_proj * world;
     out.normal = n * sign(dot(a, cross(b, c)));
     out.world = world.xyz;
-    var colour = frame.shape_colours[min(draw.shape.x, 3u)];
+    var colour = frame.shape_colours[min(draw.shape.x, 7u)];
     if frame.params.x > 0.5 {
         colour = frame.depth_colours[v.info.y % 8u];
     }

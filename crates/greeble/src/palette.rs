@@ -10,10 +10,19 @@ pub const fn shape_colour(shape: Shape) -> [f32; 4] {
         Shape::Cube => [0.78, 0.42, 0.16, 1.0],
         Shape::Cylinder => [0.22, 0.50, 0.78, 1.0],
         Shape::Sphere => [0.85, 0.84, 0.78, 1.0],
-        // Until meshes bring their own materials: a neutral steel.
-        Shape::Mesh(_) => [0.60, 0.63, 0.66, 1.0],
+        // Until meshes bring their own materials: muted tones, one per mesh, cycled.
+        Shape::Mesh(crate::MeshId(k)) => MESH[k as usize % MESH.len()],
     }
 }
+
+/// The colours of meshes when colouring by shape: mesh k uses `MESH[k % 5]`.
+pub const MESH: [[f32; 4]; 5] = [
+    [0.60, 0.63, 0.66, 1.0],
+    [0.72, 0.58, 0.30, 1.0],
+    [0.36, 0.56, 0.48, 1.0],
+    [0.62, 0.40, 0.44, 1.0],
+    [0.44, 0.48, 0.70, 1.0],
+];
 
 /// The colours when colouring by depth, cycled: depth d uses `DEPTH[d % 8]`.
 pub const DEPTH: [[f32; 4]; 8] = [
