@@ -451,6 +451,24 @@ impl Editor {
         Some(Node { id, name: Some(name), position, kind })
     }
 
+    /// Imports a mesh file's meshes as assets, one undoable step; returns
+    /// what was added (names), or why nothing was (the document is unchanged).
+    pub fn import_mesh(
+        &mut self,
+        file_name: &str,
+        bytes: &[u8],
+        grouping: greeble_import::Grouping,
+    ) -> Result<Vec<String>, String> {
+        let assets = greeble_import::read_assets(file_name, bytes, grouping)
+            .map_err(|e| format!("Cannot import {file_name}: {e}. Your document is unchanged."))?;
+        let before = self.document.assets.len();
+        self.apply(Edit::AddAssets(assets)).map_err(|e| format!("Cannot import {file_name}: {e}"))?;
+        Ok(self.document.assets[before..]
+            .iter()
+            .map(|a| format!("{} ({} triangles)", a.name, a.triangle_count()))
+            .collect())
+    }
+
     /// The instance origin of a node of the graph being edited, for highlighting.
     pub fn origin_of(&self, id: &str) -> Option<u32> {
         let snapshot = self.snapshot.as_ref()?;

@@ -68,16 +68,17 @@ pub fn save(name: &str, mime: &str, bytes: &[u8]) -> Result<String, String> {
     }
 }
 
-/// Opens the browser's file picker for `.json`; the chosen file arrives in `inbox`.
+/// Opens the browser's file picker for the file types `accept` lists; the
+/// chosen file arrives in `inbox`.
 #[cfg(target_arch = "wasm32")]
-pub fn pick(inbox: &Inbox, ctx: &eframe::egui::Context) {
+pub fn pick(inbox: &Inbox, ctx: &eframe::egui::Context, accept: &str) {
     use wasm_bindgen::JsCast;
     use wasm_bindgen::closure::Closure;
     let Some(document) = web_sys::window().and_then(|w| w.document()) else { return };
     let Ok(element) = document.create_element("input") else { return };
     let Ok(input) = element.dyn_into::<web_sys::HtmlInputElement>() else { return };
     input.set_type("file");
-    input.set_accept(".json,application/json");
+    input.set_accept(accept);
     let (inbox, ctx, picked) = (inbox.clone(), ctx.clone(), input.clone());
     let on_change = Closure::<dyn FnMut()>::new(move || {
         let Some(file) = picked.files().and_then(|f| f.get(0)) else { return };

@@ -1,12 +1,13 @@
 //! Undo and redo. A step stores what an edit changed, not a copy of the
 //! document: each list of the document (main-graph nodes, wires, subgraphs)
-//! keeps only the run that differs between before and after (a splice), so
+//! keeps only the run that differs between before and after (a splice;
+//! assets are shared, so a splice of them holds no copy of a mesh), so
 //! dragging one parameter costs one node per step, whatever the document's
 //! size. Steps that continue one gesture (a drag, typing in one field) merge
 //! into one until the gesture is sealed. The history is bounded in steps and
 //! in the items it holds; the oldest steps go first.
 
-use greeble_graph::{Document, Graph, Node, Settings, Subgraph, Wire};
+use greeble_graph::{Asset, Document, Graph, Node, Settings, Subgraph, Wire};
 
 /// At most this many steps are kept.
 pub const MAX_STEPS: usize = 500;
@@ -56,6 +57,7 @@ struct Change {
     nodes: Option<Splice<Node>>,
     wires: Option<Splice<Wire>>,
     subgraphs: Option<Splice<Subgraph>>,
+    assets: Option<Splice<Asset>>,
 }
 
 impl Change {
@@ -66,12 +68,14 @@ impl Change {
             nodes: Splice::between(&a.graph.nodes, &b.graph.nodes),
             wires: Splice::between(&a.graph.wires, &b.graph.wires),
             subgraphs: Splice::between(&a.subgraphs, &b.subgraphs),
+            assets: Splice::between(&a.assets, &b.assets),
         };
         let empty = change.name.is_none()
             && change.settings.is_none()
             && change.nodes.is_none()
             && change.wires.is_none()
-            && change.subgraphs.is_none();
+            && change.subgraphs.is_none()
+            && change.assets.is_none();
         (!empty).then_some(change)
     }
 
@@ -90,12 +94,14 @@ impl Change {
         self.nodes.iter().for_each(|s| s.apply(nodes, forward));
         self.wires.iter().for_each(|s| s.apply(wires, forward));
         self.subgraphs.iter().for_each(|s| s.apply(&mut doc.subgraphs, forward));
+        self.assets.iter().for_each(|s| s.apply(&mut doc.assets, forward));
     }
 
     /// Nodes, wires and subgraphs held (a subgraph counts its nodes too).
     fn items(&self) -> usize {
         self.nodes.as_ref().map_or(0, Splice::items)
             + self.wires.as_ref().map_or(0, Splice::items)
+            + self.assets.as_ref().map_or(0, Splice::items)
             + self.subgraphs.as_ref().map_or(0, |s| {
                 s.before.iter().chain(&s.after).map(|g| 1 + g.graph.nodes.len() + g.graph.wires.len()).sum()
             })

@@ -1,20 +1,116 @@
-//! The library panel: the document's subgraphs, each with its thumbnail
-//! (drag it onto the node editor, or click it, to add an instance), buttons to add an instance, open it in
-//! place and delete it, and its exposed parameters (rename, default,
-//! reorder, remove, add).
+//! The library panel: the document's meshes (assets: thumbnail, name, size,
+//! buttons to place one and to delete it, replacing it where it is used),
+//! then its subgraphs, each with its thumbnail (drag it onto the node
+//! editor, or click it, to add an instance), buttons to add an instance,
+//! open it in place and delete it, and its exposed parameters (rename,
+//! default, reorder, remove, add).
 
 use std::collections::HashMap;
 
 use eframe::egui::{self, Ui};
 
-use greeble_graph::Edit;
+use greeble_graph::{Edit, ShapeRef};
 
 use crate::editor::Editor;
 
 /// What a thumbnail carries while dragged: the subgraph's id.
 pub struct LibraryDrag(pub String);
 
+/// The key of an asset's thumbnail (subgraphs use their ids).
+pub fn asset_thumbnail_key(id: &str) -> String {
+    format!("asset:{id}")
+}
+
 pub fn show(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui::TextureId>) {
+    assets(ui, editor, thumbnails);
+    subgraphs(ui, editor, thumbnails);
+}
+
+/// The document's meshes.
+fn assets(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui::TextureId>) {
+    ui.strong("Meshes");
+    let assets = editor.document().assets.clone();
+    if assets.is_empty() {
+        ui.weak("No meshes yet: File > Import mesh, or drop a .glb, .gltf or .obj file onto the window.");
+    }
+    for asset in &assets {
+        let id = asset.id.clone();
+        ui.push_id(("asset", &id), |ui| {
+            ui.horizontal(|ui| {
+                if let Some(&texture) = thumbnails.get(&asset_thumbnail_key(&id)) {
+                    let size = egui::vec2(crate::thumbnails::SIZE as f32, crate::thumbnails::SIZE as f32) / 2.0;
+                    let image = ui.add(egui::Image::new((texture, size)));
+                    crate::layout::record(ui.ctx(), format!("library/asset/{id}"), image.rect);
+                }
+                ui.vertical(|ui| {
+                    let mut name = asset.name.clone();
+                    let field = egui::TextEdit::singleline(&mut name).desired_width(ui.available_width());
+                    let from = if asset.source.is_empty() { String::new() } else { format!(", from {}", asset.source) };
+                    let field = ui.add(field).on_hover_text(format!("mesh `{id}`{from}"));
+                    crate::layout::record(ui.ctx(), format!("library/asset/{id}/name"), field.rect);
+                    if field.changed() {
+                        editor.apply_or_report(Edit::RenameAsset { id: id.clone(), name });
+                    }
+                    ui.weak(format!("{} triangles{from}", asset.triangle_count()));
+                    ui.horizontal(|ui| {
+                        let add = ui.button("Add").on_hover_text("place it below the selected node, at its centre");
+                        crate::layout::record(ui.ctx(), format!("library/asset/{id}/add"), add.rect);
+                        if add.clicked() {
+                            add_mesh_detail(editor, asset);
+                        }
+                        let users = editor.document().uses_of_asset(&id).count();
+                        if users == 0 {
+                            if ui.button("🗑").on_hover_text("delete (nothing places it)").clicked() {
+                                editor.apply_or_report(Edit::RemoveAsset(id.clone()));
+                            }
+                        } else {
+                            // In use: deleting means choosing what its details place instead.
+                            ui.menu_button("🗑…", |ui| {
+                                ui.label(format!("{users} detail(s) place it; replace it by:"));
+                                let mut with: Vec<(String, ShapeRef)> = greeble::Shape::PRIMITIVES
+                                    .into_iter()
+                                    .map(|s| (s.name().to_owned(), ShapeRef::Primitive(s)))
+                                    .collect();
+                                with.extend(
+                                    assets
+                                        .iter()
+                                        .filter(|a| a.id != id)
+                                        .map(|a| (a.name.clone(), ShapeRef::Mesh(a.id.clone()))),
+                                );
+                                for (label, shape) in with {
+                                    if ui.button(label).clicked() {
+                                        editor.apply_or_report(Edit::ReplaceAsset { id: id.clone(), with: shape });
+                                        ui.close();
+                                    }
+                                }
+                            })
+                            .response
+                            .on_hover_text("delete: its details get another shape");
+                        }
+                    });
+                });
+            });
+        });
+    }
+    ui.separator();
+}
+
+/// Adds a detail placing `asset` below the selected node (or the root).
+fn add_mesh_detail(editor: &mut Editor, asset: &greeble_graph::Asset) {
+    let parent = editor.selection().active().map(str::to_owned).filter(|s| editor.graph().node(s).is_some());
+    let position = parent
+        .as_ref()
+        .and_then(|p| editor.graph().node(p))
+        .map_or([0.0, 0.0], |p| [p.position[0] + 200.0, p.position[1] + 60.0]);
+    let template = crate::templates::Template::mesh(asset);
+    let id = editor.new_id(template.id_stem());
+    let node = template.node(id, position);
+    editor.apply_or_report(Edit::AddNode { node, from: parent });
+}
+
+/// The document's subgraphs.
+fn subgraphs(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui::TextureId>) {
+    ui.strong("Subgraphs");
     let subgraphs = editor.document().subgraphs.clone();
     if subgraphs.is_empty() {
         ui.weak("No subgraphs yet: select nodes and press Ctrl+G to group them, or import a library (File).");

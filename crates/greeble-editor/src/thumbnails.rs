@@ -7,7 +7,9 @@
 //! evaluation client (one job at a time, after the document's), and drawn
 //! when its answer arrives. Thumbnails are redrawn when the library or the
 //! settings change, once they have stayed unchanged for a moment (dragging
-//! a default does not redraw every frame).
+//! a default does not redraw every frame). A mesh's thumbnail is the mesh
+//! alone, drawn at once the first time the library shows it (nothing to
+//! evaluate), keyed by [`crate::library::asset_thumbnail_key`].
 
 use std::collections::HashMap;
 
@@ -55,6 +57,8 @@ pub struct Thumbnails {
     in_flight: Option<String>,
     /// Draws so far (the renderer's upload revision).
     draws: u64,
+    /// The geometry each mesh thumbnail was drawn from (its address), by key.
+    meshes_drawn: HashMap<String, usize>,
     /// Some thumbnail still waits to be drawn (the app wakes up for it).
     pub pending: bool,
 }
@@ -97,12 +101,48 @@ impl Thumbnails {
         meshes: &[std::sync::Arc<greeble::MeshAsset>],
     ) {
         self.in_flight = None;
+        let instances = outcome.evaluated.map(|e| e.evaluation.instances).unwrap_or_default();
+        // An answer for an older library is drawn, and drawn again later.
+        let fresh = revision == self.library_revision;
+        self.render(render_state, subgraph, &instances, meshes, fresh);
+    }
+
+    /// Draws one mesh alone into the thumbnail under `key`.
+    fn draw_mesh(
+        &mut self,
+        render_state: &egui_wgpu::RenderState,
+        key: &str,
+        mesh: &std::sync::Arc<greeble::MeshAsset>,
+    ) {
+        let shape = greeble::Shape::Mesh(greeble::MeshId(0));
+        let batch = greeble::ShapeBatch::from_parts(
+            vec![glam::Mat4::IDENTITY],
+            vec![greeble::InstanceInfo { origin: 0, depth: 0 }],
+            vec![0],
+        );
+        let mut batches = vec![greeble::ShapeBatch::default(); shape.slot() + 1];
+        if let Some(batch) = batch {
+            batches[shape.slot()] = batch;
+        }
+        let instances = greeble::Instances::from_batches(batches);
+        self.render(render_state, key, &instances, std::slice::from_ref(mesh), true);
+        self.meshes_drawn.insert(key.to_owned(), std::sync::Arc::as_ptr(mesh) as usize);
+    }
+
+    fn render(
+        &mut self,
+        render_state: &egui_wgpu::RenderState,
+        key: &str,
+        instances: &greeble::Instances,
+        meshes: &[std::sync::Arc<greeble::MeshAsset>],
+        fresh: bool,
+    ) {
         let (device, queue) = (&render_state.device, &render_state.queue);
         let renderer = self
             .renderer
             .get_or_insert_with(|| Renderer::new(device, TargetFormat { color: COLOR, depth: DEPTH, samples: 1 }));
         let depth = self.depth.get_or_insert_with(|| texture(device, DEPTH).create_view(&Default::default()));
-        let thumbnail = self.thumbnails.entry(subgraph.to_owned()).or_insert_with(|| {
+        let thumbnail = self.thumbnails.entry(key.to_owned()).or_insert_with(|| {
             let texture = texture(device, COLOR);
             let id = render_state.renderer.write().register_native_texture(
                 device,
@@ -111,13 +151,11 @@ impl Thumbnails {
             );
             Thumbnail { texture, id, fresh: false }
         });
-        // An answer for an older library is drawn, and drawn again later.
-        thumbnail.fresh = revision == self.library_revision;
-        let instances = outcome.evaluated.map(|e| e.evaluation.instances).unwrap_or_default();
+        thumbnail.fresh = fresh;
         self.draws += 1;
         renderer.set_meshes(device, meshes);
-        if let Err(e) = renderer.update_instances(device, queue, &instances, self.draws) {
-            log::warn!("the thumbnail of {subgraph} cannot be drawn: {e}");
+        if let Err(e) = renderer.update_instances(device, queue, instances, self.draws) {
+            log::warn!("the thumbnail of {key} cannot be drawn: {e}");
             return;
         }
         let mut camera = OrbitCamera::default();
@@ -137,10 +175,20 @@ impl Thumbnails {
         render_state: &egui_wgpu::RenderState,
         doc: &Document,
     ) -> HashMap<String, egui::TextureId> {
-        let gone: Vec<String> = self.thumbnails.keys().filter(|id| doc.subgraph(id).is_none()).cloned().collect();
-        for id in gone {
-            if let Some(t) = self.thumbnails.remove(&id) {
+        let keep = |key: &str| {
+            doc.subgraph(key).is_some() || doc.assets.iter().any(|a| crate::library::asset_thumbnail_key(&a.id) == key)
+        };
+        let gone: Vec<String> = self.thumbnails.keys().filter(|key| !keep(key)).cloned().collect();
+        for key in gone {
+            self.meshes_drawn.remove(&key);
+            if let Some(t) = self.thumbnails.remove(&key) {
                 render_state.renderer.write().free_texture(&t.id);
+            }
+        }
+        for asset in &doc.assets {
+            let key = crate::library::asset_thumbnail_key(&asset.id);
+            if self.meshes_drawn.get(&key) != Some(&(std::sync::Arc::as_ptr(asset.mesh()) as usize)) {
+                self.draw_mesh(render_state, &key, asset.mesh());
             }
         }
         self.thumbnails.iter().map(|(id, t)| (id.clone(), t.id)).collect()

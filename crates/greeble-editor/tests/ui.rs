@@ -286,3 +286,46 @@ fn the_roots_properties_edit_the_settings_undoably() {
     harness.state_mut().undo();
     assert_eq!(harness.state().document().settings.seed, before);
 }
+
+#[test]
+fn an_imported_mesh_is_in_the_library_and_placed_from_it_and_deleting_it_asks_for_a_replacement() {
+    let mut e = editor("paper-fig3.json");
+    let hull = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/kit/hull.glb")).unwrap();
+    let added = e.import_mesh("hull.glb", &hull, greeble_import::Grouping::WholeFile).unwrap();
+    assert_eq!(added, ["hull (282 triangles)"]);
+    assert!(e.history().undo_label().unwrap().starts_with("import"), "the import is one undoable step");
+    e.undo();
+    assert!(e.document().assets.is_empty());
+    e.redo();
+    assert_eq!(e.document().assets.len(), 1);
+    assert!(
+        e.import_mesh("broken.glb", b"glTF junk", greeble_import::Grouping::WholeFile)
+            .unwrap_err()
+            .contains("unchanged")
+    );
+    e.selection_mut().select_only("trunk");
+    let thumbnails = std::collections::HashMap::new();
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(400.0, 600.0))
+        .build_ui_state(move |ui, editor: &mut Editor| greeble_editor::library::show(ui, editor, &thumbnails), e);
+    harness.run_steps(1);
+    harness.get_by_label("282 triangles, from hull.glb");
+    harness.get_all_by_label("Add").next().expect("the mesh's Add button").click();
+    harness.run_steps(2);
+    let doc = harness.state().document().clone();
+    let placed = doc.graph.nodes.last().unwrap();
+    assert!(
+        matches!(&placed.kind, NodeKind::Detail(d) if d.shape == greeble_graph::ShapeRef::Mesh("hull".into())),
+        "{placed:?}"
+    );
+    assert!(doc.graph.wires.iter().any(|w| w.from == "trunk" && w.to == placed.id));
+    // In use: the delete button asks what its details should place instead.
+    harness.get_by_label("🗑…").click();
+    harness.run_steps(2);
+    harness.get_by_label("cube").click();
+    harness.run_steps(2);
+    let doc = harness.state().document();
+    assert!(doc.assets.is_empty());
+    let placed = doc.graph.node(&placed.id).unwrap();
+    assert!(matches!(&placed.kind, NodeKind::Detail(d) if d.shape == greeble::Shape::Cube.into()));
+}

@@ -113,6 +113,12 @@ pub enum Edit {
     AddAssets(Vec<Asset>),
     /// Removes an asset no detail places.
     RemoveAsset(String),
+    /// Gives every detail that places the asset `id` the shape `with`, then
+    /// removes the asset: deleting a mesh that is in use, in one step.
+    ReplaceAsset {
+        id: String,
+        with: crate::document::ShapeRef,
+    },
     RenameAsset {
         id: String,
         name: String,
@@ -151,6 +157,7 @@ impl Edit {
             Edit::AddAssets(assets) if assets.len() == 1 => format!("import {}", assets[0].name),
             Edit::AddAssets(assets) => format!("import {} meshes", assets.len()),
             Edit::RemoveAsset(id) => format!("delete mesh {id}"),
+            Edit::ReplaceAsset { id, with } => format!("replace mesh {id} by {with}"),
             Edit::RenameAsset { .. } => "rename mesh".into(),
         }
     }
@@ -502,6 +509,32 @@ impl Document {
                 }
                 next.assets.retain(|a| a.id != id);
                 changes.assets = true;
+            }
+            Edit::ReplaceAsset { id, with } => {
+                if next.asset(&id).is_none() {
+                    return Err(EditError::NoSuchAsset(id));
+                }
+                if let Some(other) = with.mesh()
+                    && (other == id || next.asset(other).is_none())
+                {
+                    return Err(EditError::NoSuchAsset(other.to_owned()));
+                }
+                let graphs = std::iter::once(&mut next.graph).chain(next.subgraphs.iter_mut().map(|s| &mut s.graph));
+                let mut replaced = 0;
+                for graph in graphs {
+                    for node in &mut graph.nodes {
+                        if let NodeKind::Detail(d) = &mut node.kind
+                            && d.shape.mesh() == Some(id.as_str())
+                        {
+                            d.shape = with.clone();
+                            replaced += 1;
+                        }
+                    }
+                }
+                next.assets.retain(|a| a.id != id);
+                summary = format!("deleted mesh {id}; {replaced} detail(s) now place {with}");
+                changes.assets = true;
+                changes.parameters = true;
             }
             Edit::RenameAsset { id, name } => {
                 match next.assets.iter_mut().find(|a| a.id == id) {

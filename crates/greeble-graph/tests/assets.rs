@@ -137,6 +137,14 @@ fn an_asset_in_use_cannot_be_deleted_and_imports_are_undoable_edits() {
     // The unused one can go; the original document is untouched (what undo returns to).
     let removed = applied.document.apply(Edit::RemoveAsset("hull-2".into()), None, &[]).unwrap();
     assert_eq!(removed.document, doc);
+    // Replacing it deletes it and gives its details the other shape, in one step.
+    let replaced =
+        doc.apply(Edit::ReplaceAsset { id: "hull".into(), with: ShapeRef::Primitive(Shape::Cube) }, None, &[]).unwrap();
+    assert!(replaced.document.assets.is_empty());
+    assert!(
+        matches!(&replaced.document.graph.nodes[1].kind, NodeKind::Detail(d) if d.shape == ShapeRef::Primitive(Shape::Cube))
+    );
+    assert!(replaced.document.validate().iter().all(|p| !p.is_error()));
     let renamed = doc.apply(Edit::RenameAsset { id: "hull".into(), name: "Ship hull".into() }, None, &[]).unwrap();
     assert_eq!(renamed.document.asset("hull").unwrap().name, "Ship hull");
 }

@@ -11,6 +11,14 @@ use crate::files;
 use crate::layout;
 use crate::notices::Level;
 
+/// A mesh file of several meshes, waiting for the artist to say whether it
+/// is one asset or one per mesh.
+pub(super) struct PendingImport {
+    name: String,
+    bytes: Vec<u8>,
+    meshes: usize,
+}
+
 /// A document waiting for the artist's answer before it opens.
 pub(super) struct PendingOpen {
     document: greeble_graph::Document,
@@ -24,8 +32,14 @@ fn named(name: &str, response: egui::Response) -> egui::Response {
 }
 
 impl App {
-    /// Opens a document from bytes; on failure the current one stays and a message says why.
+    /// Opens a document from bytes, or imports a mesh file (`.glb`, `.gltf`,
+    /// `.obj`) into the current one; on failure what was there stays and a
+    /// message says why.
     pub(super) fn open(&mut self, name: &str, bytes: &[u8]) {
+        if greeble_import::Format::from_file_name(name).is_some() {
+            self.import_mesh(name, bytes);
+            return;
+        }
         let text = match std::str::from_utf8(bytes) {
             Ok(text) => text,
             Err(_) => {
@@ -64,7 +78,7 @@ impl App {
     /// Asks for a file to open (the browser's picker; natively a path).
     pub(super) fn pick_file(&mut self) {
         #[cfg(target_arch = "wasm32")]
-        files::pick(&self.inbox, &self.repaint);
+        files::pick(&self.inbox, &self.repaint, ".json,application/json");
         #[cfg(not(target_arch = "wasm32"))]
         {
             self.open_path = Some(String::new());
@@ -137,6 +151,17 @@ impl App {
                 named("export/colours/shape", ui.radio_value(&mut options.materials, Materials::PerShape, "by shape"));
                 named("export/colours/depth", ui.radio_value(&mut options.materials, Materials::PerDepth, "by depth"));
             }
+            let assets = &self.editor.document().assets;
+            if !assets.is_empty() {
+                ui.separator();
+                ui.strong("Units");
+                named("export/units/greeble", ui.radio_value(&mut options.units_of, None, "Greeble's (as the viewport shows)"));
+                for (k, asset) in assets.iter().enumerate() {
+                    let label = format!("those of {}'s file (lines up with {})", asset.name, if asset.source.is_empty() { "it" } else { &asset.source });
+                    named(&format!("export/units/{}", asset.id), ui.radio_value(&mut options.units_of, Some(k), label))
+                        .on_hover_text("the export is moved and scaled so that this mesh sits exactly where it is in the file it came from");
+                }
+            }
             ui.separator();
             ui.horizontal(|ui| {
                 export = named("export/Export", ui.button("Export")).clicked();
@@ -151,6 +176,76 @@ impl App {
             self.export(&options);
         } else if cancel {
             self.export_dialog = None;
+        }
+    }
+
+    /// Imports a mesh file; a file of several meshes asks first whether
+    /// they are one asset (a hull in parts) or one each (a kit).
+    pub(super) fn import_mesh(&mut self, name: &str, bytes: &[u8]) {
+        let meshes = greeble_import::read(name, bytes, greeble_import::Grouping::PerMesh).map_or(1, |m| m.len());
+        if meshes > 1 {
+            self.pending_import = Some(PendingImport { name: name.to_owned(), bytes: bytes.to_vec(), meshes });
+            return;
+        }
+        self.finish_import(name, bytes, greeble_import::Grouping::WholeFile);
+    }
+
+    fn finish_import(&mut self, name: &str, bytes: &[u8], grouping: greeble_import::Grouping) {
+        let short = name.rsplit(['/', '\\']).next().unwrap_or(name).to_owned();
+        match self.editor.import_mesh(&short, bytes, grouping) {
+            Ok(added) if added.is_empty() => {
+                self.editor.notify(Level::Info, format!("{short}: the document already has these meshes"));
+            }
+            Ok(added) => self.editor.notify(
+                Level::Info,
+                format!(
+                    "imported {} from {short}: pick it as a detail's shape, or add it from the add menu (Shift+A); Ctrl+Z undoes",
+                    added.join(", ")
+                ),
+            ),
+            Err(message) => self.editor.notify(Level::Error, message),
+        }
+    }
+
+    /// The question for a mesh file of several meshes.
+    pub(super) fn import_dialog(&mut self, ctx: &egui::Context) {
+        let Some(pending) = &self.pending_import else { return };
+        let mut choice = None;
+        let mut cancel = false;
+        egui::Window::new(format!("Import {}", pending.name))
+            .collapsible(false)
+            .resizable(false)
+            .anchor(egui::Align2::CENTER_CENTER, egui::Vec2::ZERO)
+            .show(ctx, |ui| {
+                ui.label(format!("The file holds {} meshes.", pending.meshes));
+                ui.horizontal(|ui| {
+                    if named("import-dialog/Whole", ui.button("One asset (a model in parts)")).clicked() {
+                        choice = Some(greeble_import::Grouping::WholeFile);
+                    }
+                    if named("import-dialog/PerMesh", ui.button(format!("{} assets (a kit)", pending.meshes))).clicked()
+                    {
+                        choice = Some(greeble_import::Grouping::PerMesh);
+                    }
+                    cancel = named("import-dialog/Cancel", ui.button("Cancel")).clicked();
+                });
+                cancel |= ui.input(|i| i.key_pressed(egui::Key::Escape));
+            });
+        if let Some(grouping) = choice
+            && let Some(PendingImport { name, bytes, .. }) = self.pending_import.take()
+        {
+            self.finish_import(&name, &bytes, grouping);
+        } else if cancel {
+            self.pending_import = None;
+        }
+    }
+
+    /// Asks for a mesh file to import (the browser's picker; natively a path).
+    pub(super) fn pick_mesh(&mut self) {
+        #[cfg(target_arch = "wasm32")]
+        files::pick(&self.inbox, &self.repaint, ".glb,.gltf,.obj");
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            self.open_path = Some(String::new());
         }
     }
 

@@ -77,6 +77,7 @@ impl App {
     pub(super) fn dialogs(&mut self, ctx: &egui::Context) {
         self.group_dialog(ctx);
         self.open_dialog(ctx);
+        self.import_dialog(ctx);
         self.export_dialog(ctx);
         let Some(path) = &mut self.open_path else { return };
         let (mut open, mut cancel) = (None, false);
@@ -84,7 +85,9 @@ impl App {
             .collapsible(false)
             .anchor(egui::Align2::CENTER_CENTER, egui::Vec2::ZERO);
         window.show(ctx, |ui| {
-            ui.label("Path of a .json file (or drop one onto the window):");
+            ui.label(
+                "Path of a .json document, or of a .glb, .gltf or .obj mesh to import (or drop one onto the window):",
+            );
             ui.text_edit_singleline(path);
             ui.horizontal(|ui| {
                 if ui.button("Open").clicked() {

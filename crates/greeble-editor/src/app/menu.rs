@@ -53,6 +53,14 @@ impl App {
             self.save();
             ui.close();
         }
+        let import = item(ui, "File/ImportMesh", egui::Button::new("Import mesh…"));
+        if import
+            .on_hover_text("add a .glb, .gltf or .obj file's meshes as assets (or drop the file onto the window)")
+            .clicked()
+        {
+            self.pick_mesh();
+            ui.close();
+        }
         if item(ui, "File/Export", egui::Button::new("Export…")).clicked() {
             self.export_dialog = Some(self.export_dialog.unwrap_or_default());
             ui.close();
@@ -62,7 +70,7 @@ impl App {
         {
             let import = item(ui, "File/Import", egui::Button::new("Import subgraphs…"));
             if import.on_hover_text("add another Greeble file's subgraphs to the library").clicked() {
-                files::pick(&self.imports, ui.ctx());
+                files::pick(&self.imports, ui.ctx(), ".json,application/json");
                 ui.close();
             }
         }

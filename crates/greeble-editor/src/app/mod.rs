@@ -59,6 +59,8 @@ pub struct App {
     export_dialog: Option<crate::export::ExportOptions>,
     /// A document to open once the artist says what to do with unsaved changes.
     pending_open: Option<documents::PendingOpen>,
+    /// A mesh file of several meshes, until the artist says how to import it.
+    pending_import: Option<documents::PendingImport>,
     /// Wakes the app when something arrives from outside (a picked file).
     #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code, reason = "the browser's file picker uses it"))]
     repaint: egui::Context,
@@ -121,6 +123,7 @@ impl App {
             pending_export: None,
             export_dialog: None,
             pending_open: None,
+            pending_import: None,
             repaint: cc.egui_ctx.clone(),
             open_path: None,
             banner,
