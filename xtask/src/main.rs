@@ -226,7 +226,7 @@ fn bench_web() -> Result {
 }
 
 /// The fuzz targets of `fuzz/` (see `crates/greeble-fuzz`).
-const FUZZ_TARGETS: [&str; 4] = ["document", "graph", "link", "expression"];
+const FUZZ_TARGETS: [&str; 6] = ["document", "graph", "link", "expression", "import_gltf", "import_obj"];
 
 /// Runs every fuzz target for `seconds`, from the committed seeds, with
 /// libFuzzer's limits: an input over 1 s or 2 GB is a finding. Prints each

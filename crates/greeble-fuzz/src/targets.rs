@@ -62,6 +62,45 @@ pub fn expression(data: &[u8]) {
     }
 }
 
+/// Bytes as a dropped `.glb` (a `.gltf` when they start with `{`): import;
+/// if it imports, the document holding it round-trips and evaluates.
+pub fn import_gltf(data: &[u8]) {
+    let name = if data.first() == Some(&b'{') { "fuzz.gltf" } else { "fuzz.glb" };
+    import(name, data);
+}
+
+/// Bytes as a dropped `.obj`: import; if it imports, the document holding
+/// it round-trips and evaluates.
+pub fn import_obj(data: &[u8]) {
+    import("fuzz.obj", data);
+}
+
+fn import(name: &str, data: &[u8]) {
+    for grouping in [greeble_import::Grouping::WholeFile, greeble_import::Grouping::PerMesh] {
+        let Ok(assets) = greeble_import::read_assets(name, data, grouping) else { return };
+        let mut doc = Document::new("imported");
+        let Ok(applied) = doc.apply(greeble_graph::Edit::AddAssets(assets), None, &[]) else { continue };
+        doc = applied.document;
+        // Every mesh selection on the first asset, on a placement of it.
+        let text = format!(
+            r#"{{"format": "greeble", "version": 3, "nodes": [{{"id": "root", "kind": "root"}},
+               {{"id": "m", "kind": "detail", "shape": {{"mesh": "{}"}}, "selection": {{"kind": "centre"}}}},
+               {{"id": "f", "kind": "detail", "shape": "cube", "selection": {{"kind": "faces"}}, "size": 0.1}},
+               {{"id": "v", "kind": "detail", "shape": "cube", "selection": {{"kind": "vertices"}}, "size": 0.1}},
+               {{"id": "e", "kind": "detail", "shape": "cube", "selection": {{"kind": "edges"}}, "size": 0.1}},
+               {{"id": "s", "kind": "detail", "shape": "cube", "selection": {{"kind": "scatter", "n": 50, "spacing": 0.1}}, "size": 0.1}}],
+               "wires": [{{"from": "root", "to": "m"}}, {{"from": "m", "to": "f"}}, {{"from": "m", "to": "v"}},
+                         {{"from": "m", "to": "e"}}, {{"from": "m", "to": "s"}}]}}"#,
+            doc.assets[0].id
+        );
+        if let Ok(mut graph) = Document::from_json(&text) {
+            graph.assets = doc.assets.clone();
+            round_trip(&graph);
+            evaluate(&graph);
+        }
+    }
+}
+
 /// A plausible graph from the generator: it round-trips and evaluates.
 pub fn graph(data: &[u8]) {
     let mut input = arbitrary::Unstructured::new(data);

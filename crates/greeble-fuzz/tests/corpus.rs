@@ -44,6 +44,16 @@ fn expression_seeds() {
 }
 
 #[test]
+fn import_gltf_seeds() {
+    run("import_gltf", greeble_fuzz::targets::import_gltf);
+}
+
+#[test]
+fn import_obj_seeds() {
+    run("import_obj", greeble_fuzz::targets::import_obj);
+}
+
+#[test]
 fn graph_seeds() {
     run("graph", greeble_fuzz::targets::graph);
 }

@@ -6,8 +6,13 @@
 //!
 //! An asset is kept as read, not as fitted, so that what is saved loads
 //! again unchanged and an export can put it back in its own units.
+//!
+//! A document crosses to the evaluation worker as JSON on every edit, so
+//! both ways are cached: an asset's encoding is made once, and reading an
+//! encoding seen recently (the same strings, compared in full) reuses its
+//! geometry and core mesh instead of decoding and fitting it again.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, OnceLock};
 
 use base64::Engine;
 use base64::engine::general_purpose::STANDARD;
@@ -59,6 +64,42 @@ pub struct Asset {
 struct Geometry {
     data: MeshData,
     mesh: Arc<MeshAsset>,
+    encoded: OnceLock<Encoded>,
+}
+
+/// The base64 fields of an asset's JSON.
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct Encoded {
+    positions: String,
+    normals: Option<String>,
+    indices: String,
+    polygons: Option<String>,
+}
+
+impl Encoded {
+    fn of(data: &MeshData) -> Encoded {
+        Encoded {
+            positions: encode_f32s(data.positions.as_flattened()),
+            normals: data.normals.as_ref().map(|n| encode_f32s(n.as_flattened())),
+            indices: encode_u32s(&data.indices),
+            polygons: data.polygons.as_ref().map(|p| encode_u32s(p)),
+        }
+    }
+    fn len(&self) -> usize {
+        self.positions.len()
+            + self.indices.len()
+            + self.normals.as_ref().map_or(0, String::len)
+            + self.polygons.as_ref().map_or(0, String::len)
+    }
+}
+
+/// Geometry read recently, by its encoding; at most this many bytes of
+/// encodings are kept (the oldest go first).
+const READ_CACHE_BYTES: usize = 2 * MAX_ASSET_BYTES;
+
+fn read_cache() -> &'static Mutex<Vec<(Encoded, Option<[f32; 4]>, Arc<Geometry>)>> {
+    static CACHE: OnceLock<Mutex<Vec<(Encoded, Option<[f32; 4]>, Arc<Geometry>)>>> = OnceLock::new();
+    CACHE.get_or_init(|| Mutex::new(Vec::new()))
 }
 
 /// Why an asset cannot be made or read.
@@ -94,7 +135,8 @@ impl Asset {
             normals: data.normals.as_deref(),
             polygons: data.polygons.as_deref(),
         })?;
-        Ok(Asset { id, name, source, geometry: Arc::new(Geometry { data, mesh: Arc::new(mesh) }) })
+        let geometry = Geometry { data, mesh: Arc::new(mesh), encoded: OnceLock::new() };
+        Ok(Asset { id, name, source, geometry: Arc::new(geometry) })
     }
 
     /// The fitted core mesh, shared.
@@ -114,17 +156,18 @@ impl Asset {
     /// The asset as its JSON object.
     pub(crate) fn to_value(&self) -> Value {
         let data = self.data();
+        let encoded = self.geometry.encoded.get_or_init(|| Encoded::of(data));
         let mut map = Map::new();
         map.insert("id".into(), json!(self.id));
         map.insert("name".into(), json!(self.name));
         map.insert("source".into(), json!(self.source));
-        map.insert("positions".into(), json!(encode_f32s(data.positions.as_flattened())));
-        if let Some(normals) = &data.normals {
-            map.insert("normals".into(), json!(encode_f32s(normals.as_flattened())));
+        map.insert("positions".into(), json!(encoded.positions));
+        if let Some(normals) = &encoded.normals {
+            map.insert("normals".into(), json!(normals));
         }
-        map.insert("indices".into(), json!(encode_u32s(&data.indices)));
-        if let Some(polygons) = &data.polygons {
-            map.insert("polygons".into(), json!(encode_u32s(polygons)));
+        map.insert("indices".into(), json!(encoded.indices));
+        if let Some(polygons) = &encoded.polygons {
+            map.insert("polygons".into(), json!(polygons));
         }
         if let Some(colour) = data.base_colour {
             // Each component as its shortest decimal, which reads back as the same f32.
@@ -162,18 +205,11 @@ impl Asset {
                 MAX_ASSET_BYTES / (1024 * 1024)
             )));
         }
-        let positions =
-            decode_vec3s("positions", &text(&mut map, "positions", true).map_err(fail)?.unwrap_or_default())
-                .map_err(|e| fail(e.to_string()))?;
-        let normals = match text(&mut map, "normals", false).map_err(fail)? {
-            Some(s) => Some(decode_vec3s("normals", &s).map_err(|e| fail(e.to_string()))?),
-            None => None,
-        };
-        let indices = decode_u32s("indices", &text(&mut map, "indices", true).map_err(fail)?.unwrap_or_default())
-            .map_err(|e| fail(e.to_string()))?;
-        let polygons = match text(&mut map, "polygons", false).map_err(fail)? {
-            Some(s) => Some(decode_u32s("polygons", &s).map_err(|e| fail(e.to_string()))?),
-            None => None,
+        let encoded = Encoded {
+            positions: text(&mut map, "positions", true).map_err(fail)?.unwrap_or_default(),
+            normals: text(&mut map, "normals", false).map_err(fail)?,
+            indices: text(&mut map, "indices", true).map_err(fail)?.unwrap_or_default(),
+            polygons: text(&mut map, "polygons", false).map_err(fail)?,
         };
         let base_colour = match map.remove("base_colour") {
             None => None,
@@ -189,8 +225,38 @@ impl Asset {
         if let Some(key) = map.keys().next() {
             return Err(fail(format!("unknown asset field `{key}`")));
         }
-        let data = MeshData { positions, indices, normals, polygons, base_colour };
-        Asset::new(id.clone(), name, source, data).map_err(|e| fail(e.to_string()))
+        if let Some(geometry) = cached(&encoded, base_colour) {
+            return Ok(Asset { id, name, source, geometry });
+        }
+        let decode = || -> Result<MeshData, AssetError> {
+            Ok(MeshData {
+                positions: decode_vec3s("positions", &encoded.positions)?,
+                normals: encoded.normals.as_deref().map(|s| decode_vec3s("normals", s)).transpose()?,
+                indices: decode_u32s("indices", &encoded.indices)?,
+                polygons: encoded.polygons.as_deref().map(|s| decode_u32s("polygons", s)).transpose()?,
+                base_colour,
+            })
+        };
+        let data = decode().map_err(|e| fail(e.to_string()))?;
+        let asset = Asset::new(id.clone(), name, source, data).map_err(|e| fail(e.to_string()))?;
+        remember(encoded, base_colour, &asset.geometry);
+        Ok(asset)
+    }
+}
+
+/// The geometry of an encoding read recently, if any.
+fn cached(encoded: &Encoded, base_colour: Option<[f32; 4]>) -> Option<Arc<Geometry>> {
+    let cache = read_cache().lock().ok()?;
+    cache.iter().find(|(e, c, _)| e == encoded && *c == base_colour).map(|(_, _, g)| g.clone())
+}
+
+/// Keeps an encoding and its geometry for the next read of the same document.
+fn remember(encoded: Encoded, base_colour: Option<[f32; 4]>, geometry: &Arc<Geometry>) {
+    let Ok(mut cache) = read_cache().lock() else { return };
+    let _ = geometry.encoded.set(encoded.clone());
+    cache.push((encoded, base_colour, geometry.clone()));
+    while cache.iter().map(|(e, _, _)| e.len()).sum::<usize>() > READ_CACHE_BYTES && cache.len() > 1 {
+        cache.remove(0);
     }
 }
 
