@@ -274,3 +274,75 @@ fn a_closed_output_ends_the_command_quietly() {
         assert_eq!(stderr(&out), "", "{args:?}: no message for a closed pipe");
     }
 }
+
+fn kit(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/kit").join(name).to_str().unwrap().to_owned()
+}
+
+#[test]
+fn import_adds_meshes_atomically_and_migrates_the_document() {
+    let dir = tempfile::tempdir().unwrap();
+    // A version 2 document: importing rewrites it as version 3.
+    let doc = write(
+        &dir,
+        "ship.json",
+        r#"{"format": "greeble", "version": 2, "name": "ship", "nodes": [{"id": "root", "kind": "root"}], "wires": []}"#,
+    );
+    let o = greeble(&["import", &kit("hull.glb"), "--into", &doc, "--id", "hull"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("added asset `hull` (282 triangles)"), "{}", stderr(&o));
+    let o = greeble(&["import", &kit("bolt.obj"), "--into", &doc]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&doc).unwrap();
+    let loaded = Document::from_json(&text).unwrap();
+    assert!(text.contains("\"version\": 3"));
+    assert_eq!(loaded.assets.iter().map(|a| a.id.as_str()).collect::<Vec<_>>(), ["hull", "bolt"]);
+    assert_eq!(loaded.asset("bolt").unwrap().source, "bolt.obj");
+    // A taken id, a broken file and an unknown format are refused, and the document stays as it was.
+    for args in [vec!["import", &kit("vent.obj"), "--into", &doc, "--id", "hull"], vec!["import", &doc, "--into", &doc]]
+    {
+        let o = greeble(&args);
+        assert!(!o.status.success());
+        assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+        assert_eq!(std::fs::read_to_string(&doc).unwrap(), text);
+    }
+    let broken = dir.path().join("broken.glb");
+    std::fs::write(&broken, b"glTF\x02\x00\x00\x00\x10\x00\x00\x00").unwrap();
+    let o = greeble(&["import", broken.to_str().unwrap(), "--into", &doc]);
+    assert!(!o.status.success() && stderr(&o).contains("broken.glb"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&doc).unwrap(), text);
+    assert!(
+        std::fs::read_dir(dir.path()).unwrap().all(|e| !e.unwrap().file_name().to_string_lossy().ends_with(".tmp"))
+    );
+}
+
+#[test]
+fn commands_work_on_documents_with_assets() {
+    let hull = example("hull.json");
+    let hull = hull.to_str().unwrap();
+    let o = greeble(&["check", hull]);
+    assert!(o.status.success(), "{}", stdout(&o));
+    let stats: Value = serde_json::from_str(&stdout(&greeble(&["stats", hull, "--json"]))).unwrap();
+    assert_eq!(stats["by_mesh"]["hull"], 1);
+    assert!(stats["by_mesh"]["bolt"].as_u64().unwrap() > 100);
+    let placements: Value = serde_json::from_str(&stdout(&greeble(&["placements", hull, "--json"]))).unwrap();
+    let first = &placements[0];
+    assert_eq!(
+        (first["shape"].as_str(), first["mesh"].as_str(), first["node"].as_str()),
+        (Some("mesh"), Some("hull"), Some("hull"))
+    );
+    assert_eq!(placements.as_array().unwrap().len() as u64, stats["instances"].as_u64().unwrap());
+    let dir = tempfile::tempdir().unwrap();
+    for out in ["hull.glb", "hull.py"] {
+        let path = dir.path().join(out);
+        let o = greeble(&["export", hull, "-o", path.to_str().unwrap(), "--units-of", "hull"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let script = std::fs::read_to_string(dir.path().join("hull.py")).unwrap();
+    assert!(
+        script.contains("om.MFnMesh().create(") && script.contains("_place_mesh(0, 'hull_0'"),
+        "the Maya script builds and instances the meshes"
+    );
+    let o = greeble(&["export", hull, "-o", dir.path().join("x.glb").to_str().unwrap(), "--units-of", "nothing"]);
+    assert!(!o.status.success() && stderr(&o).contains("no asset `nothing`"), "{}", stderr(&o));
+}

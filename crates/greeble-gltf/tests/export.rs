@@ -5,7 +5,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
 
 use glam::{Mat4, Quat, Vec3};
-use greeble::{Mesh, Shape, Tessellation};
+use greeble::{Shape, Tessellation};
 use greeble_gltf::Scene;
 use greeble_gltf::gltf::{self, Layout, Materials, Options};
 use serde_json::Value;
@@ -14,6 +14,8 @@ struct Example {
     name: String,
     out: greeble::Evaluation,
     origins: Vec<String>,
+    meshes: Vec<std::sync::Arc<greeble::MeshAsset>>,
+    mesh_names: Vec<String>,
 }
 
 fn example(file: &str) -> Example {
@@ -24,12 +26,18 @@ fn example(file: &str) -> Example {
         name: doc.name.clone(),
         out: compiled.evaluate(),
         origins: compiled.origins.iter().map(ToString::to_string).collect(),
+        meshes: compiled.program.meshes().to_vec(),
+        mesh_names: doc.assets.iter().map(|a| a.name.clone()).collect(),
     }
 }
 
 impl Example {
     fn scene(&self) -> Scene<'_> {
-        Scene::new(&self.name, &self.out.instances, &self.origins)
+        Scene {
+            meshes: &self.meshes,
+            mesh_names: &self.mesh_names,
+            ..Scene::new(&self.name, &self.out.instances, &self.origins)
+        }
     }
 }
 
@@ -158,7 +166,7 @@ fn assert_geometry_matches(example: &Example, glb: &Glb) {
         .instances
         .iter_canonical()
         .map(|p| {
-            let base = Mesh::primitive(p.shape, Tessellation::EXPORT);
+            let base = example.scene().shape_mesh(p.shape, Tessellation::EXPORT);
             base.positions.iter().take(4).map(|v| p.transform.transform_point3(Vec3::from(*v))).collect()
         })
         .collect();
@@ -178,7 +186,9 @@ fn assert_geometry_matches(example: &Example, glb: &Glb) {
 
 #[test]
 fn instanced_exports_place_every_vertex_where_the_core_does() {
-    for file in ["paper-fig2.json", "paper-fig3.json", "scifi-panel.json", "greebled-tower.json", "railing.json"] {
+    for file in
+        ["paper-fig2.json", "paper-fig3.json", "scifi-panel.json", "greebled-tower.json", "railing.json", "hull.json"]
+    {
         let ex = example(file);
         let glb = export(&ex, &Options::default());
         assert_geometry_matches(&ex, &glb);
@@ -189,7 +199,7 @@ fn instanced_exports_place_every_vertex_where_the_core_does() {
 
 #[test]
 fn node_exports_place_every_vertex_where_the_core_does() {
-    for file in ["paper-fig2.json", "greebled-tower.json"] {
+    for file in ["paper-fig2.json", "greebled-tower.json", "hull.json"] {
         let ex = example(file);
         let glb = export(&ex, &Options { layout: Layout::Nodes, ..Options::default() });
         assert_geometry_matches(&ex, &glb);
@@ -297,4 +307,26 @@ fn the_maya_script_builds_the_core_placements() {
         assert_eq!(matrix.as_slice(), &p.transform.to_cols_array(), "full precision, bit for bit");
     }
     let _ = Shape::PRIMITIVES;
+}
+
+#[test]
+fn each_mesh_is_written_once_and_instanced() {
+    let ex = example("hull.json");
+    let glb = export(&ex, &Options::default());
+    let meshes = glb.json["meshes"].as_array().unwrap();
+    for name in &ex.mesh_names {
+        let count = meshes.iter().filter(|m| m["name"].as_str() == Some(name.as_str())).count();
+        assert_eq!(count, 1, "{name} is one mesh");
+    }
+    // The bolts: hundreds of placements, one mesh, instancing data.
+    let bolts = ex.out.instances.batch(greeble::Shape::Mesh(greeble::MeshId(1))).len();
+    assert!(bolts > 100);
+    let instanced: u64 = glb.json["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|n| n["extras"]["shape"] == "bolt")
+        .map(|n| n["extras"]["instances"].as_u64().unwrap())
+        .sum();
+    assert_eq!(instanced, bolts as u64);
 }

@@ -208,3 +208,39 @@ fn malformed_and_hostile_files_give_one_clear_error() {
     let centre = Vec3::new(-1.0, 1.0, 1.0);
     assert!((b - a).cross(c - a).dot((a + b + c) / 3.0 - centre) > 0.0, "the first triangle faces out");
 }
+
+#[test]
+fn an_export_in_the_hulls_units_lines_up_with_the_hulls_file() {
+    // The example places the hull at the root with size 4; exported in the
+    // hull's own units it must land on the file's vertices, so divide the
+    // size out: a document placing the hull at size 1.
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/examples/hull.json")).unwrap();
+    let mut doc = greeble_graph::Document::from_json(&text).unwrap();
+    if let greeble_graph::NodeKind::Detail(d) = &mut doc.graph.nodes[1].kind {
+        d.size = greeble_graph::Vec3Param::splat(1.0);
+    }
+    let compiled = doc.compile().unwrap();
+    let out = compiled.evaluate();
+    let names: Vec<String> = compiled.origins.iter().map(ToString::to_string).collect();
+    let mesh_names: Vec<String> = doc.assets.iter().map(|a| a.name.clone()).collect();
+    let hull = doc.asset("hull").unwrap();
+    let scene = greeble_gltf::Scene {
+        name: "hull",
+        instances: &out.instances,
+        origin_names: &names,
+        meshes: compiled.program.meshes(),
+        mesh_names: &mesh_names,
+        frame: hull.mesh().fit().to_file(),
+    };
+    let options = greeble_gltf::gltf::Options { layout: greeble_gltf::gltf::Layout::Nodes, ..Default::default() };
+    let mut bytes = Vec::new();
+    greeble_gltf::gltf::write_glb(&scene, &options, &mut bytes).unwrap();
+    // Read back one mesh per placement node, with the root's frame applied.
+    let placed = read("hull-export.glb", &bytes, Grouping::PerMesh).unwrap();
+    let exported = &placed.iter().find(|m| m.data.indices.len() == hull.data().indices.len()).unwrap().data;
+    let original = &hull.data().positions;
+    let near = |p: &[f32; 3], set: &[[f32; 3]]| set.iter().any(|q| Vec3::from(*p).distance(Vec3::from(*q)) < 1e-4);
+    assert!(exported.positions.iter().all(|p| near(p, original)), "every exported vertex is on a vertex of the file");
+    assert!(original.iter().all(|p| near(p, &exported.positions)), "and every vertex of the file is exported");
+}
