@@ -26,7 +26,9 @@ fn load(name: &str) -> Document {
 
 /// Renders a document framed from a fixed angle.
 fn render(offscreen: &mut Offscreen, doc: &Document, colors: ColorScheme) -> Vec<u8> {
-    let out = doc.compile().unwrap().evaluate();
+    let compiled = doc.compile().unwrap();
+    let out = compiled.evaluate();
+    offscreen.set_meshes(compiled.program.meshes());
     offscreen.update(&out.instances).unwrap();
     let mut camera = OrbitCamera::new(glam::Vec3::ZERO, 35f32.to_radians(), 25f32.to_radians(), 1.0);
     camera.frame(&out.instances.bounds().unwrap(), WIDTH as f32 / HEIGHT as f32);
@@ -88,9 +90,32 @@ fn compare_with_reference(name: &str, colors: ColorScheme, offscreen: &mut Offsc
 #[test]
 fn examples_match_their_references() {
     let mut offscreen = Offscreen::new().expect("an adapter (lavapipe in CI; `cargo xtask test` installs it)");
-    for name in ["paper-fig2.json", "paper-fig3.json", "scifi-panel.json", "greebled-tower.json", "railing.json"] {
+    for name in ["paper-fig2.json", "paper-fig3.json", "scifi-panel.json", "greebled-tower.json", "railing.json", "hull.json"] {
         compare_with_reference(name, ColorScheme::Shape, &mut offscreen);
     }
+}
+
+#[test]
+fn mesh_instances_are_drawn_with_their_own_triangles() {
+    let mut offscreen = Offscreen::new().expect("an adapter");
+    let doc = load("hull.json");
+    let with_meshes = render(&mut offscreen, &doc, ColorScheme::Shape);
+    // The same instances with the hull's mesh swapped for the bolt's: the
+    // hull's shape, not its box, is what was drawn.
+    let compiled = doc.compile().unwrap();
+    let mut meshes = compiled.program.meshes().to_vec();
+    meshes.swap(0, 1);
+    let out = compiled.evaluate();
+    offscreen.set_meshes(&meshes);
+    offscreen.update(&out.instances).unwrap();
+    let mut camera = OrbitCamera::new(glam::Vec3::ZERO, 35f32.to_radians(), 25f32.to_radians(), 1.0);
+    camera.frame(&out.instances.bounds().unwrap(), WIDTH as f32 / HEIGHT as f32);
+    let swapped = offscreen.render(&camera, WIDTH, HEIGHT, &ViewStyle::default()).unwrap();
+    assert!(differing_share(&with_meshes, &swapped) > 0.05, "the hull's own triangles make a large part of the image");
+    // The hull's tone (the first mesh colour) fills the middle of the frame.
+    let centre = ((HEIGHT / 2 * WIDTH + WIDTH / 2) * 4) as usize;
+    let [r, g, b] = [with_meshes[centre], with_meshes[centre + 1], with_meshes[centre + 2]];
+    assert!(r > 100 && g > 100 && b > 100 && r.abs_diff(b) < 40, "a grey steel hull at the centre: {r} {g} {b}");
 }
 
 #[test]
