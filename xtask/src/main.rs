@@ -215,7 +215,14 @@ fn browser_tests() -> Result {
     // One file at a time: each launches Chromium on SwiftShader, which needs both cores.
     node_with_app(
         &url,
-        &["--test", "--test-concurrency=1", "editor.test.mjs", "workflow.test.mjs", "everyday.test.mjs"],
+        &[
+            "--test",
+            "--test-concurrency=1",
+            "editor.test.mjs",
+            "workflow.test.mjs",
+            "everyday.test.mjs",
+            "meshes.test.mjs",
+        ],
     )
 }
 

@@ -118,6 +118,18 @@ impl Template {
         }
     }
 
+    /// A detail placing `asset` with a given selection (found by searching:
+    /// "bolt faces" finds "Bolt on faces").
+    pub fn mesh_on(asset: &Asset, selection: SelectionParam, what: &str) -> Template {
+        let name = selection_name(&selection);
+        Template {
+            label: format!("{} on {name}", capitalised(&asset.name)),
+            description: format!("the mesh {} at each of {what}", asset.name),
+            keywords: format!("detail mesh asset {} {name} {}", asset.id, name.replace('_', " ")),
+            kind: TemplateKind::Detail { shape: ShapeRef::Mesh(asset.id.clone()), selection },
+        }
+    }
+
     /// A detail of `shape` with a given selection (found by searching).
     pub fn detail_on(shape: Shape, selection: SelectionParam, what: &str) -> Template {
         let name = selection_name(&selection);
@@ -173,6 +185,11 @@ impl Template {
         for shape in Shape::PRIMITIVES {
             for (selection, what) in selections() {
                 all.push(Template::detail_on(shape, selection, what));
+            }
+        }
+        for asset in assets {
+            for (selection, what) in selections() {
+                all.push(Template::mesh_on(asset, selection, what));
             }
         }
         all

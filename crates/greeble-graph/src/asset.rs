@@ -97,8 +97,11 @@ impl Encoded {
 /// encodings are kept (the oldest go first).
 const READ_CACHE_BYTES: usize = 2 * MAX_ASSET_BYTES;
 
-fn read_cache() -> &'static Mutex<Vec<(Encoded, Option<[f32; 4]>, Arc<Geometry>)>> {
-    static CACHE: OnceLock<Mutex<Vec<(Encoded, Option<[f32; 4]>, Arc<Geometry>)>>> = OnceLock::new();
+/// An encoding, its base colour, and the geometry read from them.
+type CacheEntry = (Encoded, Option<[f32; 4]>, Arc<Geometry>);
+
+fn read_cache() -> &'static Mutex<Vec<CacheEntry>> {
+    static CACHE: OnceLock<Mutex<Vec<CacheEntry>>> = OnceLock::new();
     CACHE.get_or_init(|| Mutex::new(Vec::new()))
 }
 

@@ -10,13 +10,7 @@ use greeble_graph::MeshData;
 use crate::{ImportError, ImportedMesh};
 
 pub fn read(bytes: &[u8]) -> Result<Vec<ImportedMesh>, ImportError> {
-    let options = tobj::LoadOptions {
-        single_index: true,
-        triangulate: false,
-        ignore_points: true,
-        ignore_lines: true,
-        ..Default::default()
-    };
+    let options = tobj::LoadOptions { single_index: true, triangulate: false, ignore_points: true, ignore_lines: true };
     let mut reader = std::io::BufReader::new(bytes);
     let (models, _) = tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed))
         .map_err(|e| ImportError::Obj(e.to_string()))?;

@@ -28,7 +28,7 @@ fn gltf_parts(
     for i in indices {
         bin.extend(i.to_le_bytes());
     }
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
     let (min, max) = positions.iter().fold(([f32::MAX; 3], [f32::MIN; 3]), |(lo, hi), p| {
@@ -60,7 +60,7 @@ fn bytemuck_bytes(positions: &[[f32; 3]]) -> Vec<u8> {
 
 fn glb(doc: &serde_json::Value, bin: &[u8]) -> Vec<u8> {
     let mut json = doc.to_string().into_bytes();
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let total = 12 + 8 + json.len() + 8 + bin.len();

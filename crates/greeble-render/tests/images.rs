@@ -90,7 +90,9 @@ fn compare_with_reference(name: &str, colors: ColorScheme, offscreen: &mut Offsc
 #[test]
 fn examples_match_their_references() {
     let mut offscreen = Offscreen::new().expect("an adapter (lavapipe in CI; `cargo xtask test` installs it)");
-    for name in ["paper-fig2.json", "paper-fig3.json", "scifi-panel.json", "greebled-tower.json", "railing.json", "hull.json"] {
+    for name in
+        ["paper-fig2.json", "paper-fig3.json", "scifi-panel.json", "greebled-tower.json", "railing.json", "hull.json"]
+    {
         compare_with_reference(name, ColorScheme::Shape, &mut offscreen);
     }
 }

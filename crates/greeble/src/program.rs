@@ -261,7 +261,7 @@ fn step_parameter_key(step: &Step) -> u64 {
     // A plain scatter keeps the key it had before scatter had options, so
     // that documents place what they placed.
     let selection = match d.selection {
-        Selection::Scatter { n, spacing, facing: None } if spacing == 0.0 => format!("Scatter {{ n: {n} }}"),
+        Selection::Scatter { n, spacing: 0.0, facing: None } => format!("Scatter {{ n: {n} }}"),
         other => format!("{other:?}"),
     };
     random::key_of_str(&format!("{:?}{selection}", d.shape))
