@@ -71,8 +71,12 @@ test('a dropped hull is greebled with a dropped kit part on its up-facing faces,
     // The kit part: dropped, then put on the hull's up-facing faces from the add menu.
     await dropFile(page, 'assets/kit/bolt.obj');
     await rectOf(page, 'library/asset/bolt/add');
-    await clickOn(page, await nodeId(page, 'mesh'));
     const graph = await rectOf(page, 'graph');
+    // Frame the graph (Home) so that the new node is in view, then select it.
+    await page.mouse.move(graph.x + graph.width / 2, graph.y + graph.height / 2);
+    await page.keyboard.press('Home');
+    await page.waitForTimeout(500);
+    await clickOn(page, await nodeId(page, 'mesh'));
     await page.mouse.move(graph.x + graph.width / 2, graph.y + graph.height - 60);
     await page.keyboard.press('Shift+A');
     await page.waitForTimeout(400);
@@ -81,7 +85,7 @@ test('a dropped hull is greebled with a dropped kit part on its up-facing faces,
     const placed = await waitForStatus(page, /^([2-9]|\d\d+) instances/);
     const count = Number(/^(\d+) instances/.exec(placed)[1]);
     assert.ok(count > 2, `bolts on the hull's up-facing faces: ${placed}`);
-    assert.match(placed, /0 errors/);
+    assert.match(placed, /0 errors, 0 warnings/, 'faces follow the mesh (a bounding-box selection would warn)');
     const greebled = await shot(page, '03-greebled');
     assert.ok(changedShare(hullShot, greebled, await viewportRect(page)) > 0.001, 'the bolts are drawn');
 
@@ -96,6 +100,20 @@ test('a dropped hull is greebled with a dropped kit part on its up-facing faces,
     assert.equal(meshNames.filter((n) => n === 'bolt').length, 1, `${meshNames}`);
     const bolts = gltf.nodes.filter((n) => n.extras?.shape === 'bolt').reduce((sum, n) => sum + n.extras.instances, 0);
     assert.equal(bolts, count - 1, 'every bolt is an instance of the one bolt mesh');
+    // On the up-facing faces: every bolt stands above the hull's middle, turned upright.
+    const bin = readFileSync(path);
+    const binAt = 20 + bin.readUInt32LE(12);
+    const data = bin.subarray(binAt + 8);
+    const group = gltf.nodes.find((n) => n.extras?.shape === 'bolt');
+    const attributes = group.extensions.EXT_mesh_gpu_instancing.attributes;
+    const read = (accessor, i, size) => {
+      const view = gltf.bufferViews[gltf.accessors[accessor].bufferView];
+      return [...Array(size).keys()].map((k) => data.readFloatLE((view.byteOffset ?? 0) + 4 * (size * i + k)));
+    };
+    for (let i = 0; i < bolts; i++) {
+      const [, y] = read(attributes.TRANSLATION, i, 3);
+      assert.ok(y > 0, `bolt ${i} is on top: y = ${y}`);
+    }
   } finally {
     await browser.close();
   }

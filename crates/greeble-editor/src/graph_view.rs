@@ -395,6 +395,9 @@ impl GraphView {
                     let matching = query.split_whitespace().all(|w| label.to_lowercase().contains(&w.to_lowercase()));
                     matching.then(|| (label, description, Choice::Subgraph(id.clone())))
                 }));
+                // Entries whose label has every typed word as a whole word come
+                // first: "bolt faces" is "Bolt on faces" before "Bolt on cube_faces".
+                matches.sort_by_key(|(label, _, _)| !crate::templates::whole_words_match(label, query));
                 egui::ScrollArea::vertical().max_height(320.0).show(ui, |ui| {
                     for (label, description, choice) in &matches {
                         if ui.button(label).on_hover_text(description).clicked() {

@@ -3,7 +3,8 @@
 //! in one entry per shape and, for searches, one per shape and selection
 //! ("scatter" finds "Cube on scatter"); the document's meshes are shapes
 //! like the primitives ("Hull" places the asset `hull`). New details get
-//! the paper's up (+X, its "fwd"), written explicitly (docs/semantics.md §2).
+//! the paper's up (+X, its "fwd"), written explicitly (docs/semantics.md §2);
+//! new mesh details keep the mesh's own up (+Y) and size.
 
 use greeble::{Axis, Face, Shape};
 use greeble_graph::{
@@ -60,6 +61,13 @@ pub fn selections() -> [(SelectionParam, &'static str); 16] {
             "the middle of every sharp edge of the parent's mesh, up along the edge",
         ),
     ]
+}
+
+/// Whether every word of `query` is a whole word of `label` (case aside).
+pub fn whole_words_match(label: &str, query: &str) -> bool {
+    let label = label.to_lowercase();
+    let words: Vec<&str> = label.split_whitespace().collect();
+    query.to_lowercase().split_whitespace().all(|q| words.contains(&q))
 }
 
 /// The document name of a selection (`face_up`, `cylinder_loop`).
@@ -127,6 +135,15 @@ impl Template {
             description: format!("the mesh {} at each of {what}", asset.name),
             keywords: format!("detail mesh asset {} {name} {}", asset.id, name.replace('_', " ")),
             kind: TemplateKind::Detail { shape: ShapeRef::Mesh(asset.id.clone()), selection },
+        }
+    }
+
+    /// The size a new node of this template gets: a mesh put on a
+    /// selection is a kit part, a tenth of its parent; everything else 1.
+    fn size(&self) -> f64 {
+        match &self.kind {
+            TemplateKind::Detail { shape: ShapeRef::Mesh(_), selection } if *selection != SelectionParam::Centre => 0.1,
+            _ => 1.0,
         }
     }
 
@@ -217,9 +234,15 @@ impl Template {
         let kind = match &self.kind {
             TemplateKind::Detail { shape, selection } => {
                 let mut d = DetailNode::new(shape.clone(), selection.clone());
-                d.scale = Vec3Param::splat(0.3);
-                // The paper's "fwd", which keeps "up" up below the root.
-                d.up = Vec3Param::new(1.0, 0.0, 0.0);
+                if shape.primitive().is_some() {
+                    d.scale = Vec3Param::splat(0.3);
+                    // The paper's "fwd", which keeps "up" up below the root.
+                    d.up = Vec3Param::new(1.0, 0.0, 0.0);
+                }
+                // A mesh keeps its file's up (+Y, turned onto the normal it
+                // stands on): a hull stands as modelled, a kit part's top
+                // faces out of the face it is put on.
+                d.size = Vec3Param::splat(self.size());
                 NodeKind::Detail(d)
             }
             TemplateKind::Values => NodeKind::Values(ValuesNode {
@@ -244,6 +267,8 @@ mod tests {
         assert_eq!(found, ["Cube on scatter", "Cylinder on scatter", "Sphere on scatter"]);
         assert!(Template::searchable(&[]).iter().any(|t| t.matches("pure_branch") && t.kind == TemplateKind::Values));
         assert!(Template::menu(&[]).iter().all(|t| !t.description.is_empty()));
+        assert!(whole_words_match("Bolt on faces", "bolt faces"));
+        assert!(!whole_words_match("Bolt on cube_faces", "bolt faces"));
     }
 
     #[test]

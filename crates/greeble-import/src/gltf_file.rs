@@ -14,7 +14,7 @@ use greeble_graph::MeshData;
 use crate::{ImportError, ImportedMesh, MAX_NODE_DEPTH};
 
 pub fn read(bytes: &[u8]) -> Result<Vec<ImportedMesh>, ImportError> {
-    let file = gltf::Gltf::from_slice(bytes).map_err(|e| ImportError::Gltf(e.to_string()))?;
+    let file = parse(bytes)?;
     let buffers = buffers(&file)?;
     let scene = file.default_scene().or_else(|| file.scenes().next());
     let Some(scene) = scene else { return Ok(Vec::new()) };
@@ -44,6 +44,29 @@ pub fn read(bytes: &[u8]) -> Result<Vec<ImportedMesh>, ImportError> {
         stack.extend(children.into_iter().rev().map(|child| (child, world, depth + 1)));
     }
     Ok(meshes)
+}
+
+/// Parses and validates the file. The `gltf` crate's own validation indexes
+/// a primitive's POSITION accessor before checking that it exists (a
+/// panic, found by fuzzing), so those indices are checked here first.
+fn parse(bytes: &[u8]) -> Result<gltf::Gltf, ImportError> {
+    let unchecked = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| ImportError::Gltf(e.to_string()))?;
+    let json = unchecked.document.as_json();
+    let accessors = json.accessors.len();
+    for (m, mesh) in json.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let targets = primitive.targets.iter().flatten().flat_map(|t| [&t.positions, &t.normals, &t.tangents]);
+            let used = primitive.attributes.values().chain(primitive.indices.as_ref()).chain(targets.flatten());
+            if let Some(index) = used.map(|i| i.value()).find(|&i| i >= accessors) {
+                return Err(ImportError::Gltf(format!(
+                    "mesh {m}, primitive {p} uses accessor {index}, but the file has {accessors}"
+                )));
+            }
+        }
+    }
+    let gltf::Gltf { document, blob } = unchecked;
+    let document = gltf::Document::from_json(document.into_json()).map_err(|e| ImportError::Gltf(e.to_string()))?;
+    Ok(gltf::Gltf { document, blob })
 }
 
 /// The data of every buffer, checked against its declared length.

@@ -1,7 +1,7 @@
 //! Detail on the artist's meshes: 100k instances of a 1k-triangle part
 //! scattered (and spaced) on a 100k-triangle hull, one part per face of the
-//! hull, and the once-per-asset tables (faces, area table, BVH) built from
-//! scratch. Results are recorded in `docs/performance.md`.
+//! hull, a pick through a 500k-triangle hull, and the once-per-asset
+//! tables (faces, area table, edges) built from scratch. Results are recorded in `docs/performance.md`.
 
 #![allow(clippy::unwrap_used, clippy::expect_used, reason = "a benchmark: a failure is a bug to see, with its message")]
 
@@ -48,6 +48,16 @@ fn meshes(c: &mut Criterion) {
     group.bench_function("spaced_scatter_20k_on_100k_hull", |b| {
         b.iter(|| black_box(spaced.evaluate_into(&options, &mut reused)))
     });
+    // Picking a 500k-triangle hull (the largest asset): one ray through its
+    // BVH, built by the first pick and kept on the asset.
+    let big = Arc::new(ellipsoid(500, 500));
+    assert!(big.triangle_count() >= 498_000, "{}", big.triangle_count());
+    let one = detail(Detail::root(Shape::Mesh(MeshId(0)))).to_program_with_meshes(vec![big.clone()]).unwrap();
+    let placed = one.evaluate(&options).instances;
+    let meshes = [big.clone()];
+    let eye = glam::Vec3::new(3.0, 2.0, 6.0);
+    assert!(placed.pick(eye, -eye, &meshes).is_some());
+    group.bench_function("pick_500k_hull", |b| b.iter(|| black_box(placed.pick(black_box(eye), -eye, &meshes))));
     group.sample_size(10);
     group.bench_function("tables_of_100k_hull_from_scratch", |b| {
         b.iter(|| {
