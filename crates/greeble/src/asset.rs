@@ -113,17 +113,29 @@ pub struct MeshEdge {
 /// Cumulative triangle areas, for drawing points uniformly by area.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct AreaTable {
-    /// The triangles drawn from, and the running total of their areas.
-    triangles: Vec<u32>,
-    cumulative: Vec<f64>,
+    /// The triangles drawn from, each with the running total of the areas
+    /// up to it; its corners are copied in beside the total, so that a draw
+    /// touches one place in memory, not the index and vertex lists.
+    entries: Vec<AreaEntry>,
+    /// For each of `len` equal steps of the total, the first triangle whose
+    /// running total passes the step's start: a draw starts its search there
+    /// and is found within a step or two, not a binary search's dozen cache
+    /// misses (the same triangle either way).
+    guide: Vec<u32>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct AreaEntry {
+    cumulative: f64,
+    corners: [Vec3; 3],
 }
 
 impl AreaTable {
     pub fn total(&self) -> f64 {
-        self.cumulative.last().copied().unwrap_or(0.0)
+        self.entries.last().map_or(0.0, |e| e.cumulative)
     }
     pub fn is_empty(&self) -> bool {
-        self.triangles.is_empty() || self.total() <= 0.0
+        self.entries.is_empty() || self.total() <= 0.0
     }
 }
 
@@ -484,9 +496,19 @@ impl MeshAsset {
                 continue;
             }
             total += f64::from(area);
-            table.triangles.push(t as u32);
-            table.cumulative.push(total);
+            table.entries.push(AreaEntry { cumulative: total, corners: self.triangle(t) });
         }
+        let steps = table.entries.len();
+        let mut k = 0;
+        table.guide = (0..steps)
+            .map(|j| {
+                let start = j as f64 / steps as f64 * total;
+                while k + 1 < steps && table.entries[k].cumulative <= start {
+                    k += 1;
+                }
+                k as u32
+            })
+            .collect();
         table
     }
 
@@ -496,13 +518,56 @@ impl MeshAsset {
         if table.is_empty() {
             return None;
         }
+        // The first triangle whose running total passes the target (the
+        // inverse of the cumulative area), searched from the guide's step:
+        // the step starts at or before the target, so the result is exact.
         let target = f64::from(u[0]) * table.total();
-        let k = table.cumulative.partition_point(|&c| c <= target).min(table.triangles.len() - 1);
-        let [a, b, c] = self.triangle(table.triangles[k] as usize);
+        let last = table.entries.len() - 1;
+        let step = ((f64::from(u[0]) * table.guide.len() as f64) as usize).min(table.guide.len() - 1);
+        let mut k = table.guide[step] as usize;
+        while k < last && table.entries[k].cumulative <= target {
+            k += 1;
+        }
+        let [a, b, c] = table.entries[k].corners;
         let s = u[1].sqrt();
         let location = a * (1.0 - s) + b * (s * (1.0 - u[2])) + c * (s * u[2]);
         let normal = (b - a).cross(c - a).normalize_or(Vec3::Y);
         Some(SurfacePoint { location, normal })
+    }
+
+    /// [`MeshAsset::sample`] for many draws at once, appended to `out` in
+    /// the draws' order. The draws are visited in the order of the table
+    /// (a counting sort by guide step), so the table is read front to back
+    /// instead of once at random per draw: on a large mesh most of a
+    /// draw's time was the wait for that read. Same points as one by one.
+    pub fn sample_many(&self, table: &AreaTable, draws: &[[f32; 3]], out: &mut Vec<SurfacePoint>) {
+        if table.is_empty() || draws.is_empty() {
+            return;
+        }
+        let steps = table.guide.len();
+        let step_of = |u: f32| ((f64::from(u) * steps as f64) as usize).min(steps - 1);
+        // Counting sort of the draws by step: `order` lists draw indices step by step.
+        let mut starts = vec![0u32; steps + 1];
+        for d in draws {
+            starts[step_of(d[0]) + 1] += 1;
+        }
+        for i in 0..steps {
+            starts[i + 1] += starts[i];
+        }
+        // The draws themselves are moved into that order, so that they too are read front to back.
+        let mut order = vec![(0u32, [0.0f32; 3]); draws.len()];
+        for (i, d) in draws.iter().enumerate() {
+            let slot = &mut starts[step_of(d[0])];
+            order[*slot as usize] = (i as u32, *d);
+            *slot += 1;
+        }
+        let base = out.len();
+        out.resize(base + draws.len(), SurfacePoint { location: Vec3::ZERO, normal: Vec3::Y });
+        for &(i, draw) in &order {
+            if let Some(point) = self.sample(table, draw) {
+                out[base + i as usize] = point;
+            }
+        }
     }
 
     pub(crate) fn bvh(&self) -> &Bvh {
@@ -783,6 +848,24 @@ mod tests {
             polygons: Some(&[2, 2]),
         });
         assert_eq!(polygons.unwrap_err(), MeshError::PolygonsMismatch { covered: 4, triangles: 12 });
+    }
+
+    #[test]
+    fn the_guided_draw_picks_the_triangle_the_cumulative_areas_say() {
+        let sphere = MeshAsset::primitive(Shape::Sphere);
+        let table = sphere.areas();
+        let mut state = 1u32;
+        for _ in 0..20_000 {
+            state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            let u = (state >> 8) as f32 / (1u32 << 24) as f32;
+            let target = f64::from(u) * table.total();
+            let expected = table.entries.partition_point(|e| e.cumulative <= target).min(table.entries.len() - 1);
+            let point = sphere.sample(table, [u, 0.25, 0.5]).unwrap();
+            let [a, b, c] = table.entries[expected].corners;
+            let s = 0.5f32;
+            let on_expected = a * (1.0 - s) + b * (s * 0.5) + c * (s * 0.5);
+            assert_eq!(point.location, on_expected, "u = {u}");
+        }
     }
 
     #[test]

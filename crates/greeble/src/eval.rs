@@ -302,7 +302,9 @@ impl Evaluator<'_> {
             None => {
                 let key = if selection.is_random() { mix(node_key, u64::MAX) } else { 0 };
                 let mut stream = random::stream(if selection.is_random() { self.seed } else { 0 }, key);
-                if selection.is_pointwise() {
+                // Random points on a mesh are drawn all at once (see `points_into`).
+                let on_mesh = selection.is_random() && !parent.shape.is_primitive();
+                if selection.is_pointwise() && !on_mesh {
                     (Points::Computed { stream }, selection.point_count().unwrap_or(0) as usize)
                 } else {
                     let points = list(&mut stream);

@@ -379,9 +379,18 @@ impl Selection {
                     normal: if along_edge { e.direction } else { e.normal },
                 }))
             }
+            // A plain scatter on a mesh draws every point's numbers first, in
+            // order (the same stream as one by one), then samples them in
+            // one pass over the mesh's area table.
+            Selection::Scatter { n, .. } if self.is_pointwise() && !surface.shape.is_primitive() => {
+                let draws: Vec<[f32; 3]> = (0..n).map(|_| [unit(rng), unit(rng), unit(rng)]).collect();
+                mesh.sample_many(mesh.areas(), &draws, out);
+            }
             Selection::Scatter { n, spacing, facing } if !self.is_pointwise() => {
-                let table = mesh.area_table(facing.as_ref());
-                let draw = |rng: &mut _| mesh.sample(&table, [unit(rng), unit(rng), unit(rng)]);
+                // The whole surface's table is the asset's, built once; a facing filter's is built here.
+                let filtered = facing.map(|f| mesh.area_table(Some(&f)));
+                let table = filtered.as_ref().unwrap_or_else(|| mesh.areas());
+                let draw = |rng: &mut _| mesh.sample(table, [unit(rng), unit(rng), unit(rng)]);
                 if spacing > 0.0 {
                     poisson_disk(n, spacing, rng, draw, out);
                 } else {
@@ -462,7 +471,7 @@ fn poisson_disk<R>(
 ) {
     use std::collections::HashMap;
     let cell = |p: Vec3| (p / spacing).floor().as_ivec3();
-    let mut grid: HashMap<glam::IVec3, Vec<Vec3>> = HashMap::new();
+    let mut grid: HashMap<glam::IVec3, Vec<Vec3>, std::hash::BuildHasherDefault<CellHasher>> = HashMap::default();
     let spacing_squared = spacing * spacing;
     let draws = (u64::from(n) * 30).min(MAX_SPACED_DRAWS);
     let mut placed = 0;
@@ -482,6 +491,27 @@ fn poisson_disk<R>(
             out.push(point);
             placed += 1;
         }
+    }
+}
+
+/// A fast hasher for grid cells (the keys are small integers the input
+/// does not choose freely: points on the parent's unit surface), as rustc's
+/// FxHasher: 27 lookups per drawn point made SipHash the dart thrower's cost.
+#[derive(Default)]
+struct CellHasher(u64);
+
+impl std::hash::Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        bytes.iter().for_each(|&b| self.write_u64(u64::from(b)));
+    }
+    fn write_i32(&mut self, word: i32) {
+        self.write_u64(word as u32 as u64);
+    }
+    fn write_u64(&mut self, word: u64) {
+        self.0 = (self.0.rotate_left(5) ^ word).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
     }
 }
 

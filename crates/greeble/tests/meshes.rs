@@ -203,3 +203,15 @@ fn a_mesh_can_be_placed_as_a_kit_part_and_is_instanced() {
     let missing = detail(Detail::root(Shape::Mesh(MeshId(1)))).to_program_with_meshes(vec![Arc::new(frustum())]);
     assert!(missing.unwrap_err().message.contains("mesh 1"));
 }
+
+#[test]
+fn a_scatter_on_a_mesh_drawn_at_once_is_the_scatter_drawn_point_by_point() {
+    let hull = frustum();
+    let surface = greeble::Surface { shape: HULL, mesh: &hull };
+    let selection = Selection::scatter(500);
+    let mut at_once = Vec::new();
+    selection.points_into(surface, &mut greeble::random::stream(3, 9), &mut at_once);
+    let mut stream = greeble::random::stream(3, 9);
+    let one_by_one: Vec<_> = (0..500).filter_map(|k| selection.point(k, surface, &mut stream)).collect();
+    assert_eq!(at_once, one_by_one);
+}
