@@ -1,7 +1,8 @@
 // Exports every example in both glTF layouts with the `greeble` command,
 // validates each file with the Khronos glTF Validator, and reads it back
-// with an independent reader (glTF Transform) to check the instance count
-// and every world position against the core's placements.
+// with two independent readers (glTF Transform, and three.js's GLTFLoader,
+// which artists' web viewers use) to check the instance count and every
+// world position against the core's placements.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
@@ -11,6 +12,8 @@ import { join, resolve } from 'node:path';
 import validator from 'gltf-validator';
 import { NodeIO } from '@gltf-transform/core';
 import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
+import * as THREE from 'three';
+import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 
 const root = resolve(import.meta.dirname, '../..');
 const greeble = process.env.GREEBLE_BIN ?? join(root, 'target/debug/greeble');
@@ -55,6 +58,32 @@ async function readBack(path) {
   return positions;
 }
 
+/** Instance count and world positions as three.js's GLTFLoader reads them. */
+function readBackWithThree(path) {
+  const bytes = readFileSync(path);
+  const buffer = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
+  return new Promise((done, fail) => {
+    new GLTFLoader().parse(buffer, '', (gltf) => {
+      gltf.scene.updateMatrixWorld(true);
+      const positions = [];
+      const local = new THREE.Matrix4();
+      const at = new THREE.Vector3();
+      gltf.scene.traverse((object) => {
+        if (object.isInstancedMesh) {
+          for (let i = 0; i < object.count; i++) {
+            object.getMatrixAt(i, local);
+            at.setFromMatrixPosition(local.premultiply(object.matrixWorld));
+            positions.push(at.toArray());
+          }
+        } else if (object.isMesh) {
+          positions.push(at.setFromMatrixPosition(object.matrixWorld).toArray());
+        }
+      });
+      done(positions);
+    }, fail);
+  });
+}
+
 function sorted(points) {
   return points.map((p) => p.map((v) => Math.round(v * 1e4) / 1e4 + 0)).map((p) => p.join(',')).sort();
 }
@@ -76,6 +105,9 @@ for (const name of readdirSync(examples).filter((f) => f.endsWith('.json'))) {
       assert.equal(got.length, stats.instances, 'instance count');
       assert.equal(got.length, expected.length);
       assert.deepEqual(sorted(got), sorted(expected), 'world positions');
+      const three = await readBackWithThree(glb);
+      assert.equal(three.length, stats.instances, 'three.js: instance count');
+      assert.deepEqual(sorted(three), sorted(expected), 'three.js: world positions');
     });
   }
 }
