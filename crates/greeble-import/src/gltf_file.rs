@@ -48,8 +48,17 @@ pub fn read(bytes: &[u8]) -> Result<Vec<ImportedMesh>, ImportError> {
 
 /// Parses and validates the file. The `gltf` crate's own validation indexes
 /// a primitive's POSITION accessor before checking that it exists (a
-/// panic, found by fuzzing), so those indices are checked here first.
+/// panic, found by fuzzing), so those indices are checked here first, as is
+/// the GLB header's length.
 fn parse(bytes: &[u8]) -> Result<gltf::Gltf, ImportError> {
+    // The crate subtracts the header's size from the GLB's declared length
+    // unchecked (an overflow panic in checked builds, found by fuzzing).
+    if bytes.starts_with(b"glTF") {
+        let declared = bytes.get(8..12).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+        if declared.is_none_or(|length| length < 12) {
+            return Err(ImportError::Gltf("the GLB header is cut short or declares a length under 12 bytes".into()));
+        }
+    }
     let unchecked = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| ImportError::Gltf(e.to_string()))?;
     let json = unchecked.document.as_json();
     let accessors = json.accessors.len();
