@@ -76,7 +76,7 @@ test('a dropped hull is greebled with a dropped kit part on its up-facing faces,
     await page.mouse.move(graph.x + graph.width / 2, graph.y + graph.height / 2);
     await page.keyboard.press('Home');
     await page.waitForTimeout(500);
-    await clickOn(page, await nodeId(page, 'mesh'));
+    await clickOn(page, await nodeId(page, 'hull'));
     await page.mouse.move(graph.x + graph.width / 2, graph.y + graph.height - 60);
     await page.keyboard.press('Shift+A');
     await page.waitForTimeout(400);

@@ -218,11 +218,11 @@ impl Template {
         query.to_lowercase().split_whitespace().all(|word| haystack.contains(word))
     }
 
-    /// The stem of the new node's id (`cube`, `values`).
-    pub fn id_stem(&self) -> &'static str {
+    /// The stem of the new node's id (`cube`, `values`, a mesh's asset id).
+    pub fn id_stem(&self) -> &str {
         match &self.kind {
             TemplateKind::Detail { shape: ShapeRef::Primitive(shape), .. } => shape.name(),
-            TemplateKind::Detail { shape: ShapeRef::Mesh(_), .. } => "mesh",
+            TemplateKind::Detail { shape: ShapeRef::Mesh(id), .. } => id,
             TemplateKind::Values => "values",
             TemplateKind::Random => "random",
             TemplateKind::Done => "done",

@@ -725,8 +725,9 @@ fn fresh(base: &str, taken: impl Fn(&str) -> bool) -> String {
     (2u64..).map(|i| format!("{stem}-{i}")).find(|c| !taken(c)).unwrap_or_else(|| format!("{stem}-{}", u64::MAX))
 }
 
-/// An id made from a name: lower case, letters, digits and dashes.
-fn slug(name: &str, fallback: &str) -> String {
+/// An id made from a name: lower case, letters, digits and dashes
+/// (`fallback` when nothing is left).
+pub fn slug(name: &str, fallback: &str) -> String {
     let s: String =
         name.trim().chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '-' }).collect();
     let s = s.split('-').filter(|p| !p.is_empty()).collect::<Vec<_>>().join("-");

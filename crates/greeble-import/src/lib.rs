@@ -130,7 +130,7 @@ pub fn read_assets(file_name: &str, bytes: &[u8], grouping: Grouping) -> Result<
     read(file_name, bytes, grouping)?
         .into_iter()
         .map(|mesh| {
-            let id = slug(&mesh.name);
+            let id = greeble_graph::refactor::slug(&mesh.name, "mesh");
             Ok(Asset::new(id, mesh.name, source.clone(), mesh.data)?)
         })
         .collect()
@@ -177,12 +177,4 @@ fn file_stem(file_name: &str) -> String {
     let name = file_name.rsplit(['/', '\\']).next().unwrap_or(file_name);
     let stem = name.rsplit_once('.').map_or(name, |(stem, _)| stem);
     if stem.is_empty() { "mesh".into() } else { stem.to_owned() }
-}
-
-/// An asset id from a name: lower case letters, digits and dashes.
-pub fn slug(name: &str) -> String {
-    let s: String =
-        name.trim().chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '-' }).collect();
-    let s = s.split('-').filter(|p| !p.is_empty()).collect::<Vec<_>>().join("-");
-    if s.is_empty() { "mesh".into() } else { s }
 }
