@@ -139,6 +139,28 @@ fn read_mesh(
         if *triangles > greeble::MAX_MESH_TRIANGLES || vertex_count > 3 * greeble::MAX_MESH_TRIANGLES {
             return Err(ImportError::TooManyTriangles { count: *triangles, max: greeble::MAX_MESH_TRIANGLES });
         }
+        // The crate's readers assume the types the specification requires
+        // (an index of another type is unreachable!() there, found by fuzzing).
+        use gltf::accessor::{DataType, Dimensions};
+        let is_vec3 = |a: &gltf::Accessor<'_>| a.data_type() == DataType::F32 && a.dimensions() == Dimensions::Vec3;
+        if !is_vec3(&positions_accessor) {
+            return Err(bad(format!("primitive {p}: the positions are not three floats each")));
+        }
+        // Sparse accessors (morph-target style edits) are rare in meshes and
+        // the crate's sparse reader unwraps what the file declares: refused.
+        let sparse = [Some(positions_accessor.clone()), primitive.indices(), primitive.get(&gltf::Semantic::Normals)];
+        if sparse.iter().flatten().any(|a| a.sparse().is_some()) {
+            return Err(bad(format!(
+                "primitive {p}: sparse accessors are not supported; export the mesh without them"
+            )));
+        }
+        if let Some(indices) = primitive.indices()
+            && (indices.dimensions() != Dimensions::Scalar
+                || !matches!(indices.data_type(), DataType::U8 | DataType::U16 | DataType::U32))
+        {
+            return Err(bad(format!("primitive {p}: the indices are not unsigned integers")));
+        }
+        let normals_usable = primitive.get(&gltf::Semantic::Normals).is_some_and(|a| is_vec3(&a));
         let positions: Vec<[f32; 3]> = reader
             .read_positions()
             .ok_or_else(|| bad(format!("primitive {p}: the positions are outside their buffer")))?
@@ -166,7 +188,7 @@ fn read_mesh(
             let [a, b, c] = [triangle[0] + base, triangle[1] + base, triangle[2] + base];
             out.indices.extend(if mirrored { [a, c, b] } else { [a, b, c] });
         }
-        match (&mut normals, reader.read_normals()) {
+        match (&mut normals, reader.read_normals().filter(|_| normals_usable)) {
             (Some(all), Some(read)) => {
                 let read: Vec<[f32; 3]> = read.collect();
                 if read.len() == vertex_count {
