@@ -128,6 +128,8 @@ pub struct AreaTable {
 struct AreaEntry {
     cumulative: f64,
     corners: [Vec3; 3],
+    /// The triangle's unit normal (what a draw on it stands on).
+    normal: Vec3,
 }
 
 impl AreaTable {
@@ -496,7 +498,9 @@ impl MeshAsset {
                 continue;
             }
             total += f64::from(area);
-            table.entries.push(AreaEntry { cumulative: total, corners: self.triangle(t) });
+            let [a, b, c] = self.triangle(t);
+            let normal = (b - a).cross(c - a).normalize_or(Vec3::Y);
+            table.entries.push(AreaEntry { cumulative: total, corners: [a, b, c], normal });
         }
         let steps = table.entries.len();
         let mut k = 0;
@@ -528,10 +532,9 @@ impl MeshAsset {
         while k < last && table.entries[k].cumulative <= target {
             k += 1;
         }
-        let [a, b, c] = table.entries[k].corners;
+        let AreaEntry { corners: [a, b, c], normal, .. } = table.entries[k];
         let s = u[1].sqrt();
         let location = a * (1.0 - s) + b * (s * (1.0 - u[2])) + c * (s * u[2]);
-        let normal = (b - a).cross(c - a).normalize_or(Vec3::Y);
         Some(SurfacePoint { location, normal })
     }
 
