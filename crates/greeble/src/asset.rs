@@ -133,6 +133,25 @@ struct AreaEntry {
 }
 
 impl AreaTable {
+    /// The point of [`MeshAsset::sample`], on a table that is not empty.
+    #[inline]
+    fn draw(&self, u: [f32; 3]) -> SurfacePoint {
+        // The first triangle whose running total passes the target (the
+        // inverse of the cumulative area), searched from the guide's step:
+        // the step starts at or before the target, so the result is exact.
+        let target = f64::from(u[0]) * self.total();
+        let last = self.entries.len() - 1;
+        let step = ((f64::from(u[0]) * self.guide.len() as f64) as usize).min(self.guide.len() - 1);
+        let mut k = self.guide[step] as usize;
+        while k < last && self.entries[k].cumulative <= target {
+            k += 1;
+        }
+        let AreaEntry { corners: [a, b, c], normal, .. } = self.entries[k];
+        let s = u[1].sqrt();
+        let location = a * (1.0 - s) + b * (s * (1.0 - u[2])) + c * (s * u[2]);
+        SurfacePoint { location, normal }
+    }
+
     pub fn total(&self) -> f64 {
         self.entries.last().map_or(0.0, |e| e.cumulative)
     }
@@ -519,57 +538,44 @@ impl MeshAsset {
     /// A point drawn uniformly by area from `table`'s triangles, from three
     /// uniform numbers in [0, 1); the normal is the triangle's.
     pub fn sample(&self, table: &AreaTable, u: [f32; 3]) -> Option<SurfacePoint> {
-        if table.is_empty() {
-            return None;
-        }
-        // The first triangle whose running total passes the target (the
-        // inverse of the cumulative area), searched from the guide's step:
-        // the step starts at or before the target, so the result is exact.
-        let target = f64::from(u[0]) * table.total();
-        let last = table.entries.len() - 1;
-        let step = ((f64::from(u[0]) * table.guide.len() as f64) as usize).min(table.guide.len() - 1);
-        let mut k = table.guide[step] as usize;
-        while k < last && table.entries[k].cumulative <= target {
-            k += 1;
-        }
-        let AreaEntry { corners: [a, b, c], normal, .. } = table.entries[k];
-        let s = u[1].sqrt();
-        let location = a * (1.0 - s) + b * (s * (1.0 - u[2])) + c * (s * u[2]);
-        Some(SurfacePoint { location, normal })
+        (!table.is_empty()).then(|| table.draw(u))
     }
 
     /// [`MeshAsset::sample`] for many draws at once, appended to `out` in
     /// the draws' order. The draws are visited in the order of the table
-    /// (a counting sort by guide step), so the table is read front to back
+    /// (a counting sort by runs of guide steps), so the table is read front to back
     /// instead of once at random per draw: on a large mesh most of a
     /// draw's time was the wait for that read. Same points as one by one.
     pub fn sample_many(&self, table: &AreaTable, draws: &[[f32; 3]], out: &mut Vec<SurfacePoint>) {
         if table.is_empty() || draws.is_empty() {
             return;
         }
-        let steps = table.guide.len();
-        let step_of = |u: f32| ((f64::from(u) * steps as f64) as usize).min(steps - 1);
-        // Counting sort of the draws by step: `order` lists draw indices step by step.
-        let mut starts = vec![0u32; steps + 1];
+        // Buckets of about `DRAW_BUCKET` guide steps: a bucket's triangles
+        // (a few kilobytes) stay in cache while its draws are sampled, and
+        // the few hundred write positions of the sort stay in cache too
+        // (one bucket per step wrote all over memory).
+        const DRAW_BUCKET: usize = 32;
+        let buckets = table.guide.len().div_ceil(DRAW_BUCKET);
+        let bucket_of = |u: f32| ((f64::from(u) * buckets as f64) as usize).min(buckets - 1);
+        // Counting sort of the draws by bucket: `order` lists draw indices bucket by bucket.
+        let mut starts = vec![0u32; buckets + 1];
         for d in draws {
-            starts[step_of(d[0]) + 1] += 1;
+            starts[bucket_of(d[0]) + 1] += 1;
         }
-        for i in 0..steps {
+        for i in 0..buckets {
             starts[i + 1] += starts[i];
         }
         // The draws themselves are moved into that order, so that they too are read front to back.
         let mut order = vec![(0u32, [0.0f32; 3]); draws.len()];
         for (i, d) in draws.iter().enumerate() {
-            let slot = &mut starts[step_of(d[0])];
+            let slot = &mut starts[bucket_of(d[0])];
             order[*slot as usize] = (i as u32, *d);
             *slot += 1;
         }
         let base = out.len();
         out.resize(base + draws.len(), SurfacePoint { location: Vec3::ZERO, normal: Vec3::Y });
         for &(i, draw) in &order {
-            if let Some(point) = self.sample(table, draw) {
-                out[base + i as usize] = point;
-            }
+            out[base + i as usize] = table.draw(draw);
         }
     }
 

@@ -13,7 +13,7 @@ use glam::{Affine3A, Mat4, Vec3, Vec3A};
 use rand_core::Rng;
 
 use crate::instances::{InstanceInfo, Instances};
-use crate::placement::{local_transform, mesh_transform, spin_about_normal, world_half_extent_squared};
+use crate::placement::{LocalTransform, mesh_transform, spin_about_normal, world_half_extent_squared};
 use crate::program::{Alternative, Node, NodeId, Program};
 use crate::random::{self, mix, signed_unit, unit};
 use crate::{Shape, SurfacePoint};
@@ -317,17 +317,18 @@ impl Evaluator<'_> {
         let shape = detail.shape;
         let info = InstanceInfo { origin: *origin, depth: parent.depth };
         let varies = !variation.is_none();
+        let local_at = LocalTransform::new(parent.size, selection, detail.up, detail.scale);
         for k in 0..len {
             self.tick()?;
             let (mut local, normal) = match &mut points {
                 Points::Cached { start } => self.cached[*start + k],
                 Points::Computed { stream } => {
                     let Some(p) = selection.point(k as u32, surface, stream) else { continue };
-                    (local_transform(&p, parent.size, selection, detail.up, detail.scale), p.normal)
+                    (local_at.at(&p), p.normal)
                 }
                 Points::Listed { points } => {
                     let p = &points[k];
-                    (local_transform(p, parent.size, selection, detail.up, detail.scale), p.normal)
+                    (local_at.at(p), p.normal)
                 }
             };
             // The key is only needed for variation rolls and for the children's streams.
@@ -389,11 +390,8 @@ impl Evaluator<'_> {
         self.scratch.clear();
         // Deterministic selections never draw from the stream.
         detail.selection.points_into(surface, &mut random::stream(0, 0), &mut self.scratch);
-        self.cached.extend(
-            self.scratch
-                .iter()
-                .map(|p| (local_transform(p, parent_size, &detail.selection, detail.up, detail.scale), p.normal)),
-        );
+        let local = LocalTransform::new(parent_size, &detail.selection, detail.up, detail.scale);
+        self.cached.extend(self.scratch.iter().map(|p| (local.at(p), p.normal)));
         let entry = CacheEntry { parent_size, parent_shape, start: start as u32, len: self.scratch.len() as u32 };
         entries.push(entry);
         Some(entry)

@@ -25,37 +25,79 @@ pub const PARALLEL_EPSILON: f32 = 1e-6;
 /// `from`, or about +Y, then +X, when the axis is parallel to `from`
 /// (an extension recorded in `docs/semantics.md`).
 pub fn rotation_between(from: Vec3, to: Vec3, half_turn_axis: Vec3) -> Quat {
-    let (len_from, len_to) = (from.length(), to.length());
-    if len_from == 0.0 || len_to == 0.0 || !(len_from * len_to).is_finite() {
-        return Quat::IDENTITY;
+    RotationFrom::new(from, half_turn_axis).onto(to)
+}
+
+/// [`rotation_between`] from one direction onto many: a detail's up vector
+/// is normalised once, not once per point (the same rotations, bit for bit).
+#[derive(Clone, Copy, Debug)]
+pub struct RotationFrom {
+    unit: Vec3,
+    length: f32,
+    half_turn_axis: Vec3,
+}
+
+impl RotationFrom {
+    pub fn new(from: Vec3, half_turn_axis: Vec3) -> Self {
+        let length = from.length();
+        Self { unit: from / length, length, half_turn_axis }
     }
-    let (a, b) = (from / len_from, to / len_to);
-    let cross = a.cross(b);
-    if cross.length() <= PARALLEL_EPSILON {
-        if a.dot(b) >= 0.0 {
+
+    /// The rotation taking the direction onto `to`.
+    #[inline]
+    pub fn onto(&self, to: Vec3) -> Quat {
+        let len_to = to.length();
+        if self.length == 0.0 || len_to == 0.0 || !(self.length * len_to).is_finite() {
             return Quat::IDENTITY;
         }
-        let axis = [half_turn_axis, Vec3::Y, Vec3::X]
-            .into_iter()
-            .map(|axis| axis - a * axis.dot(a))
-            .find(|perp| perp.length() > 1e-3)
-            .map_or(Vec3::Z, Vec3::normalize);
-        return Quat::from_axis_angle(axis, std::f32::consts::PI);
+        let (a, b) = (self.unit, to / len_to);
+        let cross = a.cross(b);
+        if cross.length() <= PARALLEL_EPSILON {
+            if a.dot(b) >= 0.0 {
+                return Quat::IDENTITY;
+            }
+            let axis = [self.half_turn_axis, Vec3::Y, Vec3::X]
+                .into_iter()
+                .map(|axis| axis - a * axis.dot(a))
+                .find(|perp| perp.length() > 1e-3)
+                .map_or(Vec3::Z, Vec3::normalize);
+            return Quat::from_axis_angle(axis, std::f32::consts::PI);
+        }
+        // `Quat::from_rotation_arc(a, b)` with the cross product above reused
+        // (its steps, in its order, so the result is the same).
+        const ONE_MINUS_EPS: f32 = 1.0 - 2.0 * f32::EPSILON;
+        let dot = a.dot(b);
+        if dot > ONE_MINUS_EPS {
+            Quat::IDENTITY
+        } else if dot < -ONE_MINUS_EPS {
+            Quat::from_axis_angle(a.any_orthonormal_vector(), std::f32::consts::PI)
+        } else {
+            Quat::from_xyzw(cross.x, cross.y, cross.z, 1.0 + dot).normalize()
+        }
     }
-    Quat::from_rotation_arc(a, b)
 }
 
 /// `T(parent_size o loc) * R(up -> nrm) * Sc(scale)`: the placement of a
-/// detail relative to its parent's frame.
-pub fn local_transform(
-    point: &SurfacePoint,
+/// detail relative to its parent's frame, for each of its points under one
+/// parent size.
+#[derive(Clone, Copy, Debug)]
+pub struct LocalTransform {
     parent_size: Vec3,
-    selection: &Selection,
-    up: Vec3,
+    rotation: RotationFrom,
     scale: Vec3,
-) -> Affine3A {
-    let rotation = rotation_between(up, point.normal, selection.half_turn_axis());
-    Affine3A::from_scale_rotation_translation(scale, rotation, parent_size * point.location)
+}
+
+impl LocalTransform {
+    pub fn new(parent_size: Vec3, selection: &Selection, up: Vec3, scale: Vec3) -> Self {
+        Self { parent_size, rotation: RotationFrom::new(up, selection.half_turn_axis()), scale }
+    }
+
+    /// The local transform at `point`.
+    #[inline]
+    pub fn at(&self, point: &SurfacePoint) -> Affine3A {
+        let rotation = self.rotation.onto(point.normal);
+        Affine3A::from_scale_rotation_translation(self.scale, rotation, self.parent_size * point.location)
+    }
 }
 
 /// `frame * Sc(size)`, the mesh's world matrix, without a full multiply.
