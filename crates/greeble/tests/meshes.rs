@@ -215,3 +215,28 @@ fn a_scatter_on_a_mesh_drawn_at_once_is_the_scatter_drawn_point_by_point() {
     let one_by_one: Vec<_> = (0..500).filter_map(|k| selection.point(k, surface, &mut stream)).collect();
     assert_eq!(at_once, one_by_one);
 }
+
+/// The batch sampler sorts its draws by where they land in the area table;
+/// the points must be the one-by-one sampler's, in the draws' order.
+#[test]
+fn sampling_many_draws_at_once_gives_the_points_of_one_by_one() {
+    let sphere = greeble::Mesh::primitive(Shape::Sphere, greeble::Tessellation { segments: 40, rings: 30 });
+    let mesh = MeshAsset::new(MeshSource {
+        positions: &sphere.positions,
+        indices: &sphere.indices,
+        normals: None,
+        polygons: None,
+    })
+    .unwrap();
+    let mut state = 7u32;
+    let mut unit = || {
+        state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        (state >> 8) as f32 / (1u32 << 24) as f32
+    };
+    let mut draws: Vec<[f32; 3]> = (0..5_000).map(|_| [unit(), unit(), unit()]).collect();
+    draws.extend([[0.0; 3], [0.999_999_9, 0.5, 0.5]]);
+    let mut many = vec![];
+    mesh.sample_many(mesh.areas(), &draws, &mut many);
+    let one_by_one: Vec<_> = draws.iter().map(|&u| mesh.sample(mesh.areas(), u).unwrap()).collect();
+    assert_eq!(many, one_by_one);
+}

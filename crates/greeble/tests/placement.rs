@@ -153,3 +153,26 @@ fn canonical_order_is_depth_first_and_grouping_is_per_shape() {
     assert_eq!(bounds.min, vec3(-1.5, -1.0, -1.0));
     assert_eq!(bounds.max, vec3(1.5, 1.0, 1.0));
 }
+
+/// `RotationFrom` reuses its cross product and its up vector's length; the
+/// rotations must still be glam's shortest arc, bit for bit, on ordinary
+/// (non-parallel) pairs of unnormalised vectors.
+#[test]
+fn the_shortest_arc_is_glams_bit_for_bit() {
+    let mut state = 0x9e37_79b9_u32;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 17;
+        state ^= state << 5;
+        state as f32 / u32::MAX as f32 * 4.0 - 2.0
+    };
+    for _ in 0..10_000 {
+        let (from, to) = (vec3(next(), next(), next()), vec3(next(), next(), next()));
+        let (a, b) = (from / from.length(), to / to.length());
+        if a.cross(b).length() <= greeble::placement::PARALLEL_EPSILON {
+            continue;
+        }
+        let got = rotation_between(from, to, Vec3::Y);
+        assert_eq!(got.to_array().map(f32::to_bits), Quat::from_rotation_arc(a, b).to_array().map(f32::to_bits));
+    }
+}
