@@ -282,7 +282,7 @@ fn kit(name: &str) -> String {
 #[test]
 fn import_adds_meshes_atomically_and_migrates_the_document() {
     let dir = tempfile::tempdir().unwrap();
-    // A version 2 document: importing rewrites it as version 3.
+    // A version 2 document: importing rewrites it in the current version.
     let doc = write(
         &dir,
         "ship.json",
@@ -295,7 +295,7 @@ fn import_adds_meshes_atomically_and_migrates_the_document() {
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(&doc).unwrap();
     let loaded = Document::from_json(&text).unwrap();
-    assert!(text.contains("\"version\": 3"));
+    assert!(text.contains(&format!("\"version\": {}", greeble_graph::FORMAT_VERSION)));
     assert_eq!(loaded.assets.iter().map(|a| a.id.as_str()).collect::<Vec<_>>(), ["hull", "bolt"]);
     assert_eq!(loaded.asset("bolt").unwrap().source, "bolt.obj");
     // A taken id, a broken file and an unknown format are refused, and the document stays as it was.

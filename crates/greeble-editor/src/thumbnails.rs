@@ -117,7 +117,7 @@ impl Thumbnails {
         let shape = greeble::Shape::Mesh(greeble::MeshId(0));
         let batch = greeble::ShapeBatch::from_parts(
             vec![glam::Mat4::IDENTITY],
-            vec![greeble::InstanceInfo { origin: 0, depth: 0 }],
+            vec![greeble::InstanceInfo { origin: 0, depth: 0, material: 0 }],
             vec![0],
         );
         let mut batches = vec![greeble::ShapeBatch::default(); shape.slot() + 1];

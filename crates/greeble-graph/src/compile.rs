@@ -21,11 +21,14 @@ use std::collections::HashMap;
 
 use glam::Vec3;
 use greeble::random::{key_of_str, key_of_words, mix};
-use greeble::{Alternative, Detail, EvalOptions, MeshId, NodeId, Program, ProgramBuilder, Shape, Step, Variation};
+use greeble::{
+    Alternative, Detail, EvalOptions, Material, MeshId, NodeId, Program, ProgramBuilder, Shape, Step, Variation,
+};
 
 use crate::document::{DetailNode, Document, InstanceNode, NodeKind, ShapeRef, ValueList};
 use crate::expr::{Num, Vec3Param};
 use crate::index::GraphIndex;
+use crate::material::Srgb;
 use crate::problem::{NodeRef, Problem, ProblemKind, sort_for_display};
 use crate::selection::resolve;
 use crate::validate::count_from;
@@ -595,6 +598,22 @@ impl Compiler<'_> {
         if !(0.0..1.0).contains(&variation.scale_jitter) {
             return Err((ProblemKind::OutOfRange, format!("scale_jitter {} is not in [0, 1)", variation.scale_jitter)));
         }
+        let unit = |n: &Option<Num>, what: &str| -> Result<Option<f32>, Fail> {
+            let Some(n) = n else { return Ok(None) };
+            let v = scalar(n, what)?;
+            if (0.0..=1.0).contains(&v) {
+                Ok(Some(v))
+            } else {
+                Err((ProblemKind::OutOfRange, format!("{what} {v} is not in [0, 1]")))
+            }
+        };
+        let m = &d.material;
+        let material = Material {
+            color: m.color.map(Srgb::linear),
+            metallic: unit(&m.metallic, "metallic")?,
+            roughness: unit(&m.roughness, "roughness")?,
+            emissive: m.emissive.map(Srgb::linear),
+        };
         let name = d.key.clone().unwrap_or_else(|| here.to_string());
         let key = mix(key_of_str(&name), mix(envs.key(env), self.frames.get(key.frame).key));
         let shape = match &d.shape {
@@ -606,7 +625,7 @@ impl Compiler<'_> {
             }
         };
         let detail = Detail { shape, selection, scale, size, up };
-        Ok(Step { detail, variation, key: Some(key) })
+        Ok(Step { detail, variation, material, key: Some(key) })
     }
 }
 

@@ -11,12 +11,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::asset::Asset;
 use crate::expr::{Num, Vec3Param};
+use crate::material::MaterialParam;
 use greeble::{Face, Shape};
 
 /// The value of the top-level `"format"` field.
 pub const FORMAT_NAME: &str = "greeble";
 /// The version this build writes; older ones are migrated on load.
-pub const FORMAT_VERSION: u64 = 3;
+pub const FORMAT_VERSION: u64 = 4;
 
 /// A whole Greeble document.
 #[derive(Clone, Debug, PartialEq)]
@@ -234,6 +235,7 @@ impl NodeKind {
                     ("scale jitter".into(), &mut v.scale_jitter),
                     ("spin jitter".into(), &mut v.spin_jitter),
                 ]);
+                out.extend(d.material.nums_mut().map(|(name, n)| (name.into(), n)));
             }
             NodeKind::Values(v) => match &mut v.values {
                 ValueList::List(list) => {
@@ -381,6 +383,9 @@ pub struct DetailNode {
     pub up: Vec3Param,
     #[serde(default, skip_serializing_if = "VariationParam::is_default")]
     pub variation: VariationParam,
+    /// How its placements look; never where they go.
+    #[serde(default, skip_serializing_if = "MaterialParam::is_empty")]
+    pub material: MaterialParam,
     /// Names the node's random streams; defaults to the node's id.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub key: Option<String>,
@@ -403,6 +408,7 @@ impl DetailNode {
             size: one(),
             up: plus_y(),
             variation: VariationParam::default(),
+            material: MaterialParam::default(),
             key: None,
         }
     }

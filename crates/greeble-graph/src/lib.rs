@@ -32,6 +32,7 @@ pub mod edit;
 pub mod expr;
 pub mod index;
 pub mod json;
+pub mod material;
 pub mod migrate;
 pub mod problem;
 pub mod refactor;
@@ -49,6 +50,7 @@ pub use document::{
 pub use edit::{Applied, Changes, Edit, EditError};
 pub use expr::{Expr, ExprError, Num, Vec3Param};
 pub use json::LoadError;
+pub use material::{MaterialParam, Srgb};
 pub use problem::{NodeRef, Problem, ProblemKind, Severity};
 pub use refactor::RefactorError;
 pub use share::ShareError;

@@ -6,12 +6,14 @@
 //! - version 2: wires are their own top-level list of `{"from", "to"}`
 //!   objects (the editor's sockets and drag-to-wire edit them one at a
 //!   time, and diffs show one wire per change).
-//! - version 3 (current): documents carry meshes (`assets`), details may
+//! - version 3: documents carry meshes (`assets`), details may
 //!   place them (`"shape": {"mesh": ID}`), and the mesh selections
 //!   (`faces`, `vertices`, `edges`, scatter's `spacing` and `facing`). A
 //!   version 2 document is a version 3 document without any of these, so
 //!   its step changes nothing; the version is bumped so that an older
 //!   Greeble refuses a document it would misread.
+//! - version 4 (current): detail nodes may set a `"material"` (colour,
+//!   metallic, roughness, emissive). Like version 3, it only adds a field.
 //!
 //! Each step rewrites the JSON value of version N into version N + 1, so a
 //! document of any known version reaches the current one by the same path.
@@ -40,8 +42,8 @@ pub fn to_current(value: Value) -> Result<Value, LoadError> {
     while version < FORMAT_VERSION {
         match version {
             1 => v1_children_to_wires(&mut doc)?,
-            // Version 3 only adds fields (see the module doc).
-            2 => {}
+            // Versions 3 and 4 only add fields (see the module doc).
+            2 | 3 => {}
             _ => return Err(LoadError::UnsupportedVersion { found: json!(version) }),
         }
         version += 1;

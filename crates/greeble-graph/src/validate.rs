@@ -266,6 +266,12 @@ impl GraphCheck<'_> {
                 if let Some(j) = v.scale_jitter.as_const().filter(|j| !(0.0..1.0).contains(j)) {
                     self.error(i, ProblemKind::OutOfRange, format!("scale_jitter {j} is not in [0, 1)"));
                 }
+                for (name, n) in d.material.nums() {
+                    self.check_finite(i, name, n);
+                    if let Some(v) = n.as_const().filter(|v| !(0.0..=1.0).contains(v)) {
+                        self.error(i, ProblemKind::OutOfRange, format!("{name} {v} is not in [0, 1]"));
+                    }
+                }
             }
             NodeKind::Values(v) => {
                 if !is_identifier(&v.variable) {
@@ -563,6 +569,7 @@ pub fn read_names(kind: &NodeKind) -> BTreeSet<&str> {
                 nums.extend(v.components());
             }
             nums.extend([&d.variation.keep, &d.variation.scale_jitter, &d.variation.spin_jitter]);
+            nums.extend(d.material.nums().map(|(_, n)| n));
             match &d.selection {
                 SelectionParam::CylinderLoop { n, h } => nums.extend([n, h]),
                 SelectionParam::SphereLoop { n, p } => nums.extend([n, p]),

@@ -112,11 +112,11 @@ fn damaged_or_oversized_assets_are_refused_naming_the_asset() {
 }
 
 #[test]
-fn version_2_documents_load_as_version_3_without_assets() {
+fn version_2_documents_load_as_the_current_version_without_assets() {
     let v2 = json!({ "format": "greeble", "version": 2, "nodes": [{ "id": "root", "kind": "root" }], "wires": [] });
     let doc = Document::from_json(&v2.to_string()).unwrap();
     assert!(doc.assets.is_empty());
-    assert!(doc.to_json().contains("\"version\": 3"));
+    assert!(doc.to_json().contains(&format!("\"version\": {}", greeble_graph::FORMAT_VERSION)));
 }
 
 #[test]

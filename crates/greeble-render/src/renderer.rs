@@ -288,9 +288,9 @@ impl Renderer {
                 attributes: &wgpu::vertex_attr_array![2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4],
             }),
             Some(wgpu::VertexBufferLayout {
-                array_stride: 8,
+                array_stride: std::mem::size_of::<greeble::InstanceInfo>() as u64,
                 step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &wgpu::vertex_attr_array![6 => Uint32x2],
+                attributes: &wgpu::vertex_attr_array![6 => Uint32x3],
             }),
         ];
         let instance_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -484,7 +484,7 @@ impl Renderer {
                     })
                 };
                 slot.transforms = Some(buffer("greeble instance transforms", 64));
-                slot.info = Some(buffer("greeble instance info", 8));
+                slot.info = Some(buffer("greeble instance info", std::mem::size_of::<greeble::InstanceInfo>()));
                 slot.capacity = capacity;
                 stats.reallocations += 1;
             }

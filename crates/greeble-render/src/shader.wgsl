@@ -35,8 +35,8 @@ struct InstanceIn {
     @location(3) m1: vec4<f32>,
     @location(4) m2: vec4<f32>,
     @location(5) m3: vec4<f32>,
-    // x: origin (the program node that made it), y: depth.
-    @location(6) info: vec2<u32>,
+    // x: origin (the program node that made it), y: depth, z: material (0 none).
+    @location(6) info: vec3<u32>,
 };
 
 struct InstanceOut {

@@ -5,12 +5,12 @@
 //! also built as its own small WebAssembly module, loaded by `web/worker.js`),
 //! natively in a thread. Both run [`evaluate`]; the result travels back as
 //! one binary message ([`encode`] / [`decode`]): a JSON header (problems,
-//! origins, report, counts) followed by each shape's matrices, infos and
+//! origins, materials, report, counts) followed by each shape's matrices, infos and
 //! sequence numbers as raw little-endian bytes, so that a million instances
 //! cross as one transferable buffer without any per-number parsing.
 
 use glam::Mat4;
-use greeble::{EvalReport, Evaluation, InstanceInfo, Instances, Shape, ShapeBatch};
+use greeble::{EvalReport, Evaluation, InstanceInfo, Instances, Material, Shape, ShapeBatch};
 use greeble_graph::{Document, NodeRef, Problem, ProblemKind};
 use serde::{Deserialize, Serialize};
 
@@ -29,6 +29,8 @@ pub struct Evaluated {
     pub evaluation: Evaluation,
     /// For each instance origin, the document node that made it.
     pub origins: Vec<NodeRef>,
+    /// The program's material table ([`InstanceInfo::material`] indexes it from 1).
+    pub materials: Vec<Material>,
     /// Compilation and evaluation together.
     pub eval_ms: f64,
 }
@@ -97,7 +99,8 @@ pub fn evaluate(
     problems.extend(compiled.evaluation_problems(&report));
     let evaluation = Evaluation { instances, report };
     let eval_ms = now_ms() - start;
-    Outcome { problems, evaluated: Some(Evaluated { evaluation, origins: compiled.origins, eval_ms }) }
+    let materials = compiled.program.materials().to_vec();
+    Outcome { problems, evaluated: Some(Evaluated { evaluation, origins: compiled.origins, materials, eval_ms }) }
 }
 
 /// The message's JSON header.
@@ -111,6 +114,7 @@ struct Header {
 struct EvaluatedHeader {
     report: EvalReport,
     origins: Vec<NodeRef>,
+    materials: Vec<Material>,
     eval_ms: f64,
     /// Instances per shape, in [`Shape::slot`] order (primitives, then meshes).
     counts: Vec<usize>,
@@ -123,13 +127,14 @@ pub fn encode(outcome: &Outcome) -> Vec<u8> {
         evaluated: outcome.evaluated.as_ref().map(|e| EvaluatedHeader {
             report: e.evaluation.report,
             origins: e.origins.clone(),
+            materials: e.materials.clone(),
             eval_ms: e.eval_ms,
             counts: e.evaluation.instances.batches().map(|(_, batch)| batch.len()).collect(),
         }),
     };
     // The header is plain data with string keys: it always writes as JSON.
     let json = serde_json::to_vec(&header).unwrap_or_default();
-    let payload: usize = outcome.evaluated.as_ref().map_or(0, |e| e.evaluation.instances.len() * (64 + 8 + 4));
+    let payload: usize = outcome.evaluated.as_ref().map_or(0, |e| e.evaluation.instances.len() * (64 + size_of::<InstanceInfo>() + 4));
     let mut bytes = Vec::with_capacity(4 + json.len() + payload);
     bytes.extend_from_slice(&(json.len() as u32).to_le_bytes());
     bytes.extend_from_slice(&json);
@@ -168,13 +173,13 @@ pub fn decode(bytes: &[u8]) -> Result<Outcome, String> {
             for (batch, &count) in batches.iter_mut().zip(&h.counts) {
                 let sizes = count.checked_mul(64).ok_or("the evaluation message's counts are too large")?;
                 let transforms: Vec<Mat4> = bytemuck::pod_collect_to_vec(take(&mut at, sizes)?);
-                let info: Vec<InstanceInfo> = bytemuck::pod_collect_to_vec(take(&mut at, count * 8)?);
+                let info: Vec<InstanceInfo> = bytemuck::pod_collect_to_vec(take(&mut at, count * size_of::<InstanceInfo>())?);
                 let sequence: Vec<u32> = bytemuck::pod_collect_to_vec(take(&mut at, count * 4)?);
                 *batch = ShapeBatch::from_parts(transforms, info, sequence)
                     .ok_or("the evaluation message's lists differ in length")?;
             }
             let evaluation = Evaluation { instances: Instances::from_batches(batches), report: h.report };
-            Some(Evaluated { evaluation, origins: h.origins, eval_ms: h.eval_ms })
+            Some(Evaluated { evaluation, origins: h.origins, materials: h.materials, eval_ms: h.eval_ms })
         }
     };
     if at != bytes.len() {

@@ -3,7 +3,7 @@
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-use crate::{Selection, Shape};
+use crate::{Material, Selection, Shape};
 
 /// The paper's `Detail`: `{ shape, selection, scale, size, up }`.
 ///
@@ -52,7 +52,7 @@ impl Detail {
 
     /// Adds seeded variation (see [`Variation`]), making a [`Step`].
     pub fn vary(self, variation: Variation) -> Step {
-        Step { detail: self, variation, key: None }
+        Step { detail: self, variation, material: Material::default(), key: None }
     }
 }
 
@@ -105,8 +105,8 @@ impl Variation {
     }
 }
 
-/// What one DSL `detail` call places: a [`Detail`], its [`Variation`], and an
-/// optional random key.
+/// What one DSL `detail` call places: a [`Detail`], its [`Variation`], its
+/// [`Material`], and an optional random key.
 ///
 /// The key names the step's random streams. Without one, the key is derived
 /// from the detail's own parameters, so editing another subtree never
@@ -116,10 +116,19 @@ impl Variation {
 pub struct Step {
     pub detail: Detail,
     pub variation: Variation,
+    /// How the placements look; never changes where they go (nor the key).
+    #[serde(default)]
+    pub material: Material,
     pub key: Option<u64>,
 }
 
 impl Step {
+    /// Sets the material.
+    pub fn material(mut self, material: Material) -> Step {
+        self.material = material;
+        self
+    }
+
     /// Sets the random key.
     pub fn keyed(mut self, key: u64) -> Step {
         self.key = Some(key);
@@ -129,7 +138,7 @@ impl Step {
 
 impl From<Detail> for Step {
     fn from(detail: Detail) -> Step {
-        Step { detail, variation: Variation::default(), key: None }
+        Step { detail, variation: Variation::default(), material: Material::default(), key: None }
     }
 }
 

@@ -280,7 +280,7 @@ impl Evaluator<'_> {
 
     fn place_detail(&mut self, id: NodeId, parent: &Parent) -> ControlFlow<Stop> {
         let program = self.program;
-        let Node::Detail { step, children, origin, key } = program.node(id) else { return ControlFlow::Continue(()) };
+        let Node::Detail { step, children, origin, key, material } = program.node(id) else { return ControlFlow::Continue(()) };
         if parent.depth >= self.max_depth {
             self.report.depth_limited = true;
             self.report.depth_limited_at.get_or_insert(*origin);
@@ -315,7 +315,7 @@ impl Evaluator<'_> {
         };
         let size = Vec3A::from(detail.size);
         let shape = detail.shape;
-        let info = InstanceInfo { origin: *origin, depth: parent.depth };
+        let info = InstanceInfo { origin: *origin, depth: parent.depth, material: *material };
         let varies = !variation.is_none();
         let local_at = LocalTransform::new(parent.size, selection, detail.up, detail.scale);
         for k in 0..len {

@@ -4,7 +4,7 @@
 //! three primitives, then the program's meshes); within a shape, three parallel arrays
 //! hold the mesh world matrices (column-major `Mat4`, 64 bytes each, ready to
 //! upload as an instance vertex buffer), an [`InstanceInfo`] per instance
-//! (origin node and depth, also uploadable), and each instance's position in
+//! (origin node, depth and material, also uploadable), and each instance's position in
 //! the canonical depth-first order, so that the paper's listing order can be
 //! recovered without a second copy of the matrices.
 
@@ -21,6 +21,10 @@ pub struct InstanceInfo {
     pub origin: u32,
     /// 0 for details on the implicit root, +1 per level below.
     pub depth: u32,
+    /// The material that made the instance: 0 when its step sets none,
+    /// else `k` for the program's material `k - 1`
+    /// ([`crate::Program::materials`]).
+    pub material: u32,
 }
 
 /// All instances of one shape, in canonical order among themselves.
@@ -91,6 +95,8 @@ pub struct Placement {
     pub shape: Shape,
     pub depth: u32,
     pub origin: u32,
+    /// As [`InstanceInfo::material`].
+    pub material: u32,
     /// The mesh's world matrix.
     pub transform: Mat4,
 }
@@ -194,6 +200,7 @@ impl Instances {
                 shape: Shape::from_slot(slot),
                 depth: batch.info[i].depth,
                 origin: batch.info[i].origin,
+                material: batch.info[i].material,
                 transform: batch.transforms[i],
             })
         })

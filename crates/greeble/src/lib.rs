@@ -48,6 +48,7 @@ pub mod detail;
 pub mod dsl;
 pub mod eval;
 pub mod instances;
+pub mod material;
 pub mod mesh;
 pub mod palette;
 pub mod paper;
@@ -63,6 +64,7 @@ pub use detail::{Detail, Scale3, Step, Variation};
 pub use dsl::{DetailGen, branch, choose, choose_keyed, detail, done, pure, pure_branch, recursive};
 pub use eval::{EvalOptions, EvalReport, Evaluation};
 pub use instances::{Aabb, InstanceInfo, Instances, Placement, ShapeBatch};
+pub use material::{MAX_MATERIALS, Material, ResolvedMaterial};
 pub use mesh::{Mesh, Tessellation};
 pub use program::{Alternative, Node, NodeId, Program, ProgramBuilder, ProgramError};
 pub use selection::{

@@ -173,12 +173,12 @@ mod tests {
         let mut instances = Instances::new();
         instances.batch_mut(Shape::Cube).push(
             Mat4::from_translation(Vec3::new(0.0, 0.0, -5.0)),
-            InstanceInfo { origin: 1, depth: 1 },
+            InstanceInfo { origin: 1, depth: 1, material: 0 },
             0,
         );
         instances.batch_mut(Shape::Sphere).push(
             Mat4::from_translation(Vec3::new(0.0, 0.0, -10.0)),
-            InstanceInfo { origin: 2, depth: 1 },
+            InstanceInfo { origin: 2, depth: 1, material: 0 },
             1,
         );
         instances.batch_mut(Shape::Cylinder).push(
@@ -187,7 +187,7 @@ mod tests {
                 glam::Quat::IDENTITY,
                 Vec3::new(3.0, 0.0, -5.0),
             ),
-            InstanceInfo { origin: 3, depth: 2 },
+            InstanceInfo { origin: 3, depth: 2, material: 0 },
             2,
         );
         instances
@@ -216,7 +216,7 @@ mod tests {
         let shape = Shape::Mesh(crate::MeshId(0));
         instances.batch_mut(shape).push(
             Mat4::from_translation(Vec3::new(0.0, 0.0, -5.0)),
-            InstanceInfo { origin: 7, depth: 0 },
+            InstanceInfo { origin: 7, depth: 0, material: 0 },
             0,
         );
         // Straight down -Z through the centre: the plate (the plane y = z) is met at z = -5.

@@ -10,7 +10,7 @@ use std::sync::Arc;
 
 use crate::asset::MeshAsset;
 use crate::selection::Surface;
-use crate::{MAX_SELECTION_POINTS, Selection, Shape, Step, random};
+use crate::{MAX_MATERIALS, MAX_SELECTION_POINTS, Material, Selection, Shape, Step, random};
 
 /// The index of a node in its [`Program`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -44,6 +44,10 @@ pub enum Node {
         origin: u32,
         /// Names this node's random streams (see [`crate::random`]).
         key: u64,
+        /// Reported with every instance this node makes: 0 when the step
+        /// sets no material, else 1 + its index in [`Program::materials`]
+        /// (set by [`ProgramBuilder::finish`]).
+        material: u32,
     },
     /// Places `children` at the parent's placement (a `branch`; also the
     /// target of recursive references).
@@ -95,6 +99,8 @@ pub struct Program {
     acyclic: bool,
     /// The meshes [`Shape::Mesh`] refers to, by index.
     meshes: Vec<Arc<MeshAsset>>,
+    /// The distinct materials the steps set, in the order first set.
+    materials: Vec<Material>,
 }
 
 /// Programs are equal when their nodes are and they use the same meshes.
@@ -105,6 +111,7 @@ impl PartialEq for Program {
             && self.acyclic == other.acyclic
             && self.meshes.len() == other.meshes.len()
             && self.meshes.iter().zip(&other.meshes).all(|(a, b)| Arc::ptr_eq(a, b))
+            && self.materials == other.materials
     }
 }
 
@@ -127,6 +134,11 @@ impl Program {
     /// The mesh table, indexed by [`crate::MeshId`].
     pub fn meshes(&self) -> &[Arc<MeshAsset>] {
         &self.meshes
+    }
+    /// The material table: an instance whose [`crate::InstanceInfo::material`]
+    /// is `k > 0` was made by a step that set `materials()[k - 1]`.
+    pub fn materials(&self) -> &[Material] {
+        &self.materials
     }
     /// What a selection on a placement of `shape` stands on (the builder
     /// checked that every mesh shape is in the table).
@@ -157,7 +169,7 @@ impl ProgramBuilder {
         let id = self.next_id();
         let key = step.key.unwrap_or_else(|| step_parameter_key(&step));
         let origin = origin.unwrap_or(id.0);
-        self.nodes.push(Node::Detail { step, children: Vec::new(), origin, key });
+        self.nodes.push(Node::Detail { step, children: Vec::new(), origin, key, material: 0 });
         id
     }
 
@@ -221,7 +233,7 @@ impl ProgramBuilder {
     }
 
     /// Checks every node and returns the program, or the first problem.
-    pub fn finish(self, roots: Vec<NodeId>) -> Result<Program, ProgramError> {
+    pub fn finish(mut self, roots: Vec<NodeId>) -> Result<Program, ProgramError> {
         let count = self.nodes.len();
         let dangling = |node: NodeId, ids: &[NodeId]| {
             ids.iter().find(|c| c.index() >= count).map(|c| ProgramError {
@@ -243,7 +255,8 @@ impl ProgramBuilder {
             check_node(id, node, self.meshes.len())?;
         }
         let acyclic = check_cycles(&self.nodes)?;
-        Ok(Program { nodes: self.nodes, roots, acyclic, meshes: self.meshes })
+        let materials = intern_materials(&mut self.nodes)?;
+        Ok(Program { nodes: self.nodes, roots, acyclic, meshes: self.meshes, materials })
     }
 
     #[allow(clippy::expect_used, reason = "2^32 program nodes would need hundreds of GB; front ends cap far below")]
@@ -267,11 +280,42 @@ fn step_parameter_key(step: &Step) -> u64 {
     random::key_of_str(&format!("{:?}{selection}", d.shape))
 }
 
+/// The distinct materials of the detail nodes, each node given its slot;
+/// an error past [`MAX_MATERIALS`], naming the node that passed it.
+fn intern_materials(nodes: &mut [Node]) -> Result<Vec<Material>, ProgramError> {
+    let mut table: Vec<Material> = Vec::new();
+    for (index, node) in nodes.iter_mut().enumerate() {
+        let Node::Detail { step, material, origin, .. } = node else { continue };
+        if step.material.is_empty() {
+            continue;
+        }
+        let slot = match table.iter().position(|m| *m == step.material) {
+            Some(k) => k,
+            None if table.len() < MAX_MATERIALS => {
+                table.push(step.material);
+                table.len() - 1
+            }
+            None => {
+                return Err(ProgramError {
+                    node: NodeId(index as u32),
+                    origin: Some(*origin),
+                    message: format!("sets a material past the limit of {MAX_MATERIALS} different materials"),
+                });
+            }
+        };
+        *material = slot as u32 + 1;
+    }
+    Ok(table)
+}
+
 fn check_node(id: NodeId, node: &Node, meshes: usize) -> Result<(), ProgramError> {
     let fail = |origin: Option<u32>, message: String| Err(ProgramError { node: id, origin, message });
     match node {
         Node::Detail { step, origin, .. } => {
             let origin = Some(*origin);
+            if let Some(problem) = step.material.problem() {
+                return fail(origin, problem);
+            }
             let d = &step.detail;
             for (name, v) in [("scale", d.scale), ("size", d.size), ("up", d.up)] {
                 if !v.is_finite() {

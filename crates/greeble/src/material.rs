@@ -1,0 +1,127 @@
+//! Materials: how a detail's placements look, in glTF 2.0's
+//! metallic-roughness model (`docs/semantics.md` §7), so that the viewport,
+//! three.js and Blender agree.
+//!
+//! The core carries materials without drawing them: a [`crate::Step`] may
+//! set one, the program keeps a table of the distinct materials its steps
+//! set ([`crate::Program::materials`]), and each instance records which one
+//! made it ([`crate::InstanceInfo::material`]). The renderer and the
+//! exporters read the table; the placements never depend on it.
+
+use serde::{Deserialize, Serialize};
+
+/// The most distinct materials one program may set (the renderer keeps
+/// them in one uniform block, the exporters write one glTF material each).
+pub const MAX_MATERIALS: usize = 256;
+
+/// A detail's material. A field left `None` is the placed mesh's own (an
+/// imported part's material from its file) or, failing that, Greeble's
+/// default look for the shape.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Material {
+    /// Base colour, linear RGB, each in [0, 1].
+    pub color: Option<[f32; 3]>,
+    /// Metalness in [0, 1].
+    pub metallic: Option<f32>,
+    /// Perceptual roughness in [0, 1].
+    pub roughness: Option<f32>,
+    /// Emitted colour, linear RGB, each in [0, 1].
+    pub emissive: Option<[f32; 3]>,
+}
+
+/// A material with every field decided: what a placement is drawn and
+/// exported with.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ResolvedMaterial {
+    pub color: [f32; 3],
+    pub metallic: f32,
+    pub roughness: f32,
+    pub emissive: [f32; 3],
+}
+
+impl Material {
+    /// Whether this material sets nothing (the placement keeps its mesh's look).
+    pub fn is_empty(&self) -> bool {
+        *self == Material::default()
+    }
+
+    /// Why this material cannot be used (a component outside [0, 1], or not
+    /// finite), or `None` when it can.
+    pub fn problem(&self) -> Option<String> {
+        let unit = |v: f32| (0.0..=1.0).contains(&v);
+        let colour = |name: &str, c: Option<[f32; 3]>| {
+            c.filter(|c| !c.iter().all(|&v| unit(v))).map(|c| format!("{name} {c:?} is not a colour in [0, 1]"))
+        };
+        let factor = |name: &str, v: Option<f32>| v.filter(|&v| !unit(v)).map(|v| format!("{name} {v} is not in [0, 1]"));
+        colour("color", self.color)
+            .or_else(|| factor("metallic", self.metallic))
+            .or_else(|| factor("roughness", self.roughness))
+            .or_else(|| colour("emissive", self.emissive))
+    }
+
+    /// This material's fields over `base` (the mesh's own material, or the default look).
+    pub fn over(&self, base: ResolvedMaterial) -> ResolvedMaterial {
+        ResolvedMaterial {
+            color: self.color.unwrap_or(base.color),
+            metallic: self.metallic.unwrap_or(base.metallic),
+            roughness: self.roughness.unwrap_or(base.roughness),
+            emissive: self.emissive.unwrap_or(base.emissive),
+        }
+    }
+}
+
+impl ResolvedMaterial {
+    /// A dielectric of colour `color` (linear RGB), moderately rough and dark:
+    /// the look of a placement whose material sets nothing.
+    pub const fn plain(color: [f32; 3]) -> Self {
+        ResolvedMaterial { color, metallic: 0.0, roughness: 0.6, emissive: [0.0; 3] }
+    }
+}
+
+/// One sRGB-encoded component (as colour pickers and `#rrggbb` show it) in linear light.
+pub fn srgb_to_linear(c: f32) -> f32 {
+    if c <= 0.040_45 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+}
+
+/// One linear component, sRGB-encoded.
+pub fn linear_to_srgb(c: f32) -> f32 {
+    if c <= 0.003_130_8 { c * 12.92 } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
+}
+
+/// `#rrggbb` in linear RGB.
+pub fn linear_from_srgb8(rgb: [u8; 3]) -> [f32; 3] {
+    rgb.map(|c| srgb_to_linear(f32::from(c) / 255.0))
+}
+
+/// Linear RGB as the nearest `#rrggbb` bytes.
+pub fn srgb8_from_linear(rgb: [f32; 3]) -> [u8; 3] {
+    rgb.map(|c| (linear_to_srgb(c.clamp(0.0, 1.0)) * 255.0).round() as u8)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_srgb_byte_survives_the_trip_through_linear() {
+        for b in 0..=255u8 {
+            assert_eq!(srgb8_from_linear(linear_from_srgb8([b; 3])), [b; 3]);
+        }
+        // Mid grey in sRGB is about a fifth of the light.
+        assert!((srgb_to_linear(0.5) - 0.214).abs() < 1e-3);
+    }
+
+    #[test]
+    fn fields_left_out_come_from_the_base_and_out_of_range_values_are_named() {
+        let base = ResolvedMaterial::plain([0.5; 3]);
+        let steel = Material { metallic: Some(1.0), roughness: Some(0.3), ..Material::default() };
+        let got = steel.over(base);
+        assert_eq!((got.color, got.metallic, got.roughness, got.emissive), ([0.5; 3], 1.0, 0.3, [0.0; 3]));
+        assert_eq!(steel.problem(), None);
+        let bad = Material { roughness: Some(1.5), ..Material::default() };
+        assert_eq!(bad.problem().as_deref(), Some("roughness 1.5 is not in [0, 1]"));
+        let nan = Material { color: Some([0.1, f32::NAN, 0.0]), ..Material::default() };
+        assert!(nan.problem().is_some_and(|p| p.starts_with("color")));
+    }
+}
