@@ -53,8 +53,8 @@ enum Command {
         /// glTF only: instancing data (small) or one node per placement (for readers without EXT_mesh_gpu_instancing).
         #[arg(long, value_enum, default_value_t = LayoutArg::Instanced)]
         layout: LayoutArg,
-        /// glTF only: one default material per shape or per depth level.
-        #[arg(long, value_enum, default_value_t = ColorsArg::Shape)]
+        /// glTF only: the document's materials, or one default material per shape or per depth level.
+        #[arg(long, value_enum, default_value_t = ColorsArg::Material)]
         colors: ColorsArg,
         /// Write in the units and position of this asset's file, so that the export lines up
         /// with the file the asset was imported from.
@@ -74,7 +74,8 @@ enum Command {
         /// by default the camera frames the whole scene.
         #[arg(long, value_parser = parse_camera, allow_hyphen_values = true)]
         camera: Option<[f32; 3]>,
-        #[arg(long, value_enum, default_value_t = ColorsArg::Shape)]
+        /// The document's materials, or colours by shape or by depth level (as the viewport's "colour by").
+        #[arg(long, value_enum, default_value_t = ColorsArg::Material)]
         colors: ColorsArg,
     },
     /// Every placement in canonical (depth-first) order.
@@ -115,6 +116,7 @@ enum LayoutArg {
 
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum ColorsArg {
+    Material,
     Shape,
     Depth,
 }
@@ -413,6 +415,8 @@ fn export(
         meshes: compiled.program.meshes(),
         mesh_names: &mesh_names,
         frame,
+        materials: compiled.program.materials(),
+        mesh_materials: &compiled.mesh_materials,
     };
     let options = greeble_gltf::gltf::Options {
         layout: match layout {
@@ -420,6 +424,7 @@ fn export(
             LayoutArg::Nodes => greeble_gltf::gltf::Layout::Nodes,
         },
         materials: match colors {
+            ColorsArg::Material => greeble_gltf::gltf::Materials::FromDocument,
             ColorsArg::Shape => greeble_gltf::gltf::Materials::PerShape,
             ColorsArg::Depth => greeble_gltf::gltf::Materials::PerDepth,
         },
@@ -497,6 +502,7 @@ fn render(
     let (out, _) = evaluate(&compiled);
     let mut offscreen = Offscreen::new().map_err(|e| Failure::Message(e.to_string()))?;
     offscreen.set_meshes(compiled.program.meshes());
+    offscreen.set_materials(compiled.program.materials(), &compiled.mesh_materials);
     offscreen.update(&out.instances).map_err(|e| Failure::Message(e.to_string()))?;
     let bounds =
         out.instances.bounds().unwrap_or(greeble::Aabb { min: glam::Vec3::splat(-1.0), max: glam::Vec3::splat(1.0) });
@@ -513,6 +519,7 @@ fn render(
     };
     let style = ViewStyle {
         colors: match colors {
+            ColorsArg::Material => ColorScheme::Material,
             ColorsArg::Shape => ColorScheme::Shape,
             ColorsArg::Depth => ColorScheme::Depth,
         },

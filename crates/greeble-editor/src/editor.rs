@@ -47,6 +47,15 @@ pub struct Snapshot {
     /// The meshes its mesh instances place (the evaluated document's
     /// assets, in order: the document may have changed since).
     pub meshes: Arc<Vec<Arc<greeble::MeshAsset>>>,
+    /// The evaluated program's material table and each mesh's own material.
+    pub materials: Arc<Materials>,
+}
+
+/// The materials an evaluation's instances refer to (see [`greeble::InstanceInfo::material`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Materials {
+    pub table: Vec<greeble::Material>,
+    pub of_meshes: Vec<greeble::Material>,
 }
 
 /// A document to evaluate elsewhere, its evaluation revision and its limits.
@@ -438,6 +447,7 @@ impl Editor {
                 revision,
                 meshes: meshes
                     .unwrap_or_else(|| Arc::new(self.document.assets.iter().map(|a| a.mesh().clone()).collect())),
+                materials: Arc::new(Materials { table: evaluated.materials, of_meshes: evaluated.mesh_materials }),
             });
         }
     }

@@ -2,10 +2,11 @@
 //! Examples menu (a test checks that none is missing).
 
 /// (file name, JSON text), the first being the one the app opens on.
-pub const EXAMPLES: [(&str, &str); 5] = [
+pub const EXAMPLES: [(&str, &str); 6] = [
     ("greebled-tower.json", include_str!("../../../assets/examples/greebled-tower.json")),
     ("scifi-panel.json", include_str!("../../../assets/examples/scifi-panel.json")),
     ("railing.json", include_str!("../../../assets/examples/railing.json")),
+    ("hull.json", include_str!("../../../assets/examples/hull.json")),
     ("paper-fig2.json", include_str!("../../../assets/examples/paper-fig2.json")),
     ("paper-fig3.json", include_str!("../../../assets/examples/paper-fig3.json")),
 ];

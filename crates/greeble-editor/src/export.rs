@@ -90,6 +90,8 @@ pub fn export(editor: &Editor, options: &ExportOptions) -> Result<Vec<ExportFile
         meshes: &snapshot.meshes,
         mesh_names: &mesh_names,
         frame,
+        materials: &snapshot.materials.table,
+        mesh_materials: &snapshot.materials.of_meshes,
     };
     let gltf_options = Options { layout: options.layout, materials: options.materials, ..Options::default() };
     let stem = file_stem(&doc.name);

@@ -79,6 +79,7 @@ impl Default for Viewport {
 struct Paint {
     evaluation: Arc<Evaluation>,
     meshes: Arc<Vec<Arc<greeble::MeshAsset>>>,
+    materials: Arc<crate::editor::Materials>,
     revision: u64,
     camera: OrbitCamera,
     style: ViewStyle,
@@ -98,6 +99,7 @@ impl CallbackTrait for Paint {
     ) -> Vec<wgpu::CommandBuffer> {
         let Some(res) = resources.get_mut::<Resources>() else { return Vec::new() };
         res.renderer.set_meshes(device, &self.meshes);
+        res.renderer.set_materials(queue, &self.materials.table, &self.materials.of_meshes);
         let result = res.renderer.update_instances(device, queue, &self.evaluation.instances, self.revision);
         if let Ok(mut shown) = self.shown.lock() {
             match result {
@@ -315,6 +317,7 @@ impl Viewport {
         let paint = Paint {
             evaluation: snapshot.evaluation.clone(),
             meshes: snapshot.meshes.clone(),
+            materials: snapshot.materials.clone(),
             revision: snapshot.revision,
             camera: self.camera,
             style: self.style,
@@ -341,6 +344,7 @@ impl Viewport {
     /// The view options, for a toolbar.
     pub fn options(&mut self, ui: &mut Ui) {
         ui.label("colour by");
+        ui.selectable_value(&mut self.style.colors, ColorScheme::Material, "material");
         ui.selectable_value(&mut self.style.colors, ColorScheme::Shape, "shape");
         ui.selectable_value(&mut self.style.colors, ColorScheme::Depth, "depth");
         ui.checkbox(&mut self.style.grid, "grid");

@@ -37,11 +37,14 @@ pub enum Layout {
     Nodes,
 }
 
-/// Which default materials the meshes get.
+/// Which materials the meshes get.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Materials {
-    /// One material per primitive shape.
+    /// The document's: each node's material over the mesh's own over the
+    /// shape's default colour (one glTF material per shape and material).
     #[default]
+    FromDocument,
+    /// One material per shape, in the viewport's shape colours.
     PerShape,
     /// One material per depth level.
     PerDepth,
@@ -57,7 +60,7 @@ pub struct Options {
 
 impl Default for Options {
     fn default() -> Self {
-        Options { layout: Layout::Instanced, materials: Materials::PerShape, tessellation: Tessellation::EXPORT }
+        Options { layout: Layout::Instanced, materials: Materials::FromDocument, tessellation: Tessellation::EXPORT }
     }
 }
 
@@ -183,14 +186,27 @@ impl Geometry {
 enum MaterialKey {
     Shape(Shape),
     Depth(u32),
+    /// A shape with a material slot of the program ([`greeble::InstanceInfo::material`]).
+    Look(Shape, u32),
+}
+
+impl MaterialKey {
+    /// What tells meshes and groups of this material apart in their names.
+    fn suffix(self) -> String {
+        match self {
+            MaterialKey::Shape(_) | MaterialKey::Look(_, 0) => String::new(),
+            MaterialKey::Depth(d) => format!(" depth {d}"),
+            MaterialKey::Look(_, k) => format!(" material {k}"),
+        }
+    }
 }
 
 /// Instances placed by one EXT_mesh_gpu_instancing node.
 struct InstanceGroup {
     shape: Shape,
     origin: u32,
-    /// Set when materials are per depth (groups then never mix depths).
-    depth: Option<u32>,
+    /// Groups never mix materials.
+    material: MaterialKey,
     /// Index into `Plan::meshes`.
     mesh: usize,
     /// The turn baked into the group's mesh (none for TRS placements).
@@ -258,10 +274,11 @@ impl<'a> Plan<'a> {
         plan
     }
 
-    fn material_key(&self, shape: Shape, depth: u32) -> MaterialKey {
+    fn material_key(&self, shape: Shape, info: &greeble::InstanceInfo) -> MaterialKey {
         match self.options.materials {
+            Materials::FromDocument => MaterialKey::Look(shape, info.material),
             Materials::PerShape => MaterialKey::Shape(shape),
-            Materials::PerDepth => MaterialKey::Depth(depth),
+            Materials::PerDepth => MaterialKey::Depth(info.depth),
         }
     }
 
@@ -302,33 +319,33 @@ impl<'a> Plan<'a> {
     }
 
     fn plan_instanced(&mut self) {
-        // (shape, origin, depth?, turn) -> group index
-        type GroupKey = (Shape, u32, Option<u32>, Option<[i32; 4]>);
+        // (shape, origin, material, turn) -> group index
+        type GroupKey = (Shape, u32, MaterialKey, Option<[i32; 4]>);
         let mut index: HashMap<GroupKey, usize> = HashMap::new();
-        let mut turned_per_group: HashMap<(Shape, u32, Option<u32>), usize> = HashMap::new();
+        let mut turned_per_group: HashMap<(Shape, u32, MaterialKey), usize> = HashMap::new();
         let mut fallbacks: Vec<(u32, Shape, u32)> = Vec::new();
         for (shape, batch) in self.scene.instances.batches() {
             for (i, (m, info)) in batch.transforms().iter().zip(batch.info()).enumerate() {
-                let depth = (self.options.materials == Materials::PerDepth).then_some(info.depth);
+                let material = self.material_key(shape, info);
                 let turn = match decompose(m) {
                     Decomposed::Trs { .. } => None,
                     Decomposed::Sheared { pre_rotation, .. } => Some(pre_rotation),
                 };
-                let key = (shape, info.origin, depth, turn.map(turn_key));
+                let key = (shape, info.origin, material, turn.map(turn_key));
                 let group = match index.get(&key) {
                     Some(&g) => Some(g),
                     None => {
-                        let turned = turned_per_group.entry((shape, info.origin, depth)).or_default();
+                        let turned = turned_per_group.entry((shape, info.origin, material)).or_default();
                         if turn.is_some() && *turned >= MAX_TURNED_MESHES_PER_GROUP {
                             None
                         } else {
                             *turned += turn.is_some() as usize;
                             let geometry = self.geometry(shape, turn);
-                            let mesh = self.mesh(geometry, self.material_key(shape, info.depth));
+                            let mesh = self.mesh(geometry, material);
                             self.groups.push(InstanceGroup {
                                 shape,
                                 origin: info.origin,
-                                depth,
+                                material,
                                 mesh,
                                 pre_rotation: turn,
                                 members: Vec::new(),
@@ -370,9 +387,9 @@ impl<'a> Plan<'a> {
     fn add_node_placement(&mut self, shape: Shape, i: u32) {
         let batch = self.scene.instances.batch(shape);
         let sheared = matches!(decompose(&batch.transforms()[i as usize]), Decomposed::Sheared { .. });
-        let depth = batch.info()[i as usize].depth;
+        let material = self.material_key(shape, &batch.info()[i as usize]);
         let geometry = self.geometry(shape, None);
-        self.mesh(geometry, self.material_key(shape, depth));
+        self.mesh(geometry, material);
         self.node_placements.push((shape, i));
         self.node_sheared.push(sheared);
     }
@@ -432,16 +449,27 @@ impl<'a> Plan<'a> {
             });
         }
         for key in &self.materials {
-            let (name, colour) = match *key {
+            let plain = |[r, g, b, _]: [f32; 4]| greeble::ResolvedMaterial::plain([r, g, b]);
+            let (name, look) = match *key {
                 MaterialKey::Shape(shape) => {
-                    (format!("greeble {}", self.scene.shape_name(shape)), greeble::palette::shape_colour(shape))
+                    (format!("greeble {}", self.scene.shape_name(shape)), plain(greeble::palette::shape_colour(shape)))
                 }
-                MaterialKey::Depth(d) => (format!("greeble depth {d}"), greeble::palette::depth_colour(d)),
+                MaterialKey::Depth(d) => (format!("greeble depth {d}"), plain(greeble::palette::depth_colour(d))),
+                MaterialKey::Look(shape, 0) => {
+                    (format!("greeble {}", self.scene.shape_name(shape)), self.scene.look(shape, 0))
+                }
+                MaterialKey::Look(shape, k) => {
+                    (format!("greeble {} material {k}", self.scene.shape_name(shape)), self.scene.look(shape, k))
+                }
             };
             let mut material = json::Material { name: Some(name), ..Default::default() };
-            material.pbr_metallic_roughness.base_color_factor = json::material::PbrBaseColorFactor(colour);
-            material.pbr_metallic_roughness.metallic_factor = json::material::StrengthFactor(0.1);
-            material.pbr_metallic_roughness.roughness_factor = json::material::StrengthFactor(0.6);
+            let [r, g, b] = look.color;
+            material.pbr_metallic_roughness.base_color_factor = json::material::PbrBaseColorFactor([r, g, b, 1.0]);
+            material.pbr_metallic_roughness.metallic_factor = json::material::StrengthFactor(look.metallic);
+            material.pbr_metallic_roughness.roughness_factor = json::material::StrengthFactor(look.roughness);
+            if look.emissive != [0.0; 3] {
+                material.emissive_factor = json::material::EmissiveFactor(look.emissive);
+            }
             root.materials.push(material);
         }
         let mut geometry_accessors = Vec::new();
@@ -491,11 +519,10 @@ impl<'a> Plan<'a> {
             let (pos, nrm, idx) = geometry_accessors[geometry];
             let g = &self.geometries[geometry];
             let shape = self.scene.shape_name(g.shape);
-            let name = match (self.materials[material], g.pre_rotation) {
-                (MaterialKey::Shape(_), None) => shape.to_string(),
-                (MaterialKey::Depth(d), None) => format!("{shape} depth {d}"),
-                (MaterialKey::Shape(_), Some(_)) => format!("{shape} (turned {geometry})"),
-                (MaterialKey::Depth(d), Some(_)) => format!("{shape} depth {d} (turned {geometry})"),
+            let suffix = self.materials[material].suffix();
+            let name = match g.pre_rotation {
+                None => format!("{shape}{suffix}"),
+                Some(_) => format!("{shape}{suffix} (turned {geometry})"),
             };
             let mut attributes = std::collections::BTreeMap::new();
             attributes.insert(Valid(json::mesh::Semantic::Positions), pos);
@@ -742,10 +769,7 @@ impl<W: Write> NodeWriter<'_, '_, W> {
         self.node(&root)?;
         for (g, group) in plan.groups.iter().enumerate() {
             let origin = scene.origin_name(group.origin);
-            let mut name = origin.to_string();
-            if let Some(d) = group.depth {
-                name.push_str(&format!(" depth {d}"));
-            }
+            let mut name = format!("{origin}{}", group.material.suffix());
             if group.pre_rotation.is_some() {
                 name.push_str(&format!(" (sheared {g})"));
             }
@@ -783,7 +807,7 @@ impl<W: Write> NodeWriter<'_, '_, W> {
                 .position(|&(g, m)| {
                     plan.geometries[g].shape == shape
                         && plan.geometries[g].pre_rotation.is_none()
-                        && plan.materials[m] == plan.material_key(shape, info.depth)
+                        && plan.materials[m] == plan.material_key(shape, &info)
                 })
                 .ok_or_else(|| std::io::Error::other("no mesh planned for a placement (an exporter bug)"))?
                 as u32;

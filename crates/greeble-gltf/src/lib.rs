@@ -40,12 +40,33 @@ pub struct Scene<'a> {
     /// [`greeble::Fit::to_file`], so that the export is in that asset's own
     /// units and position and lines up with the file it was imported from.
     pub frame: Mat4,
+    /// The program's material table ([`greeble::InstanceInfo::material`]
+    /// indexes it from 1).
+    pub materials: &'a [greeble::Material],
+    /// Each mesh's own material (an imported part's, from its file), by mesh index.
+    pub mesh_materials: &'a [greeble::Material],
 }
 
 impl<'a> Scene<'a> {
     /// A scene of primitives only, in Greeble's units.
     pub fn new(name: &'a str, instances: &'a greeble::Instances, origin_names: &'a [String]) -> Scene<'a> {
-        Scene { name, instances, origin_names, meshes: &[], mesh_names: &[], frame: Mat4::IDENTITY }
+        Scene {
+            name,
+            instances,
+            origin_names,
+            meshes: &[],
+            mesh_names: &[],
+            frame: Mat4::IDENTITY,
+            materials: &[],
+            mesh_materials: &[],
+        }
+    }
+
+    /// What an instance of `shape` made with material slot `material` looks like.
+    pub fn look(&self, shape: Shape, material: u32) -> greeble::ResolvedMaterial {
+        let set = material.checked_sub(1).and_then(|k| self.materials.get(k as usize));
+        let own = shape.mesh().and_then(|id| self.mesh_materials.get(id.0 as usize));
+        greeble::material::look(shape, set, own)
     }
 
     /// What a shape is called in the file: the primitive's name, or the mesh's.

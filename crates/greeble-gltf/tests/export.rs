@@ -16,6 +16,8 @@ struct Example {
     origins: Vec<String>,
     meshes: Vec<std::sync::Arc<greeble::MeshAsset>>,
     mesh_names: Vec<String>,
+    materials: Vec<greeble::Material>,
+    mesh_materials: Vec<greeble::Material>,
 }
 
 fn example(file: &str) -> Example {
@@ -28,6 +30,8 @@ fn example(file: &str) -> Example {
         origins: compiled.origins.iter().map(ToString::to_string).collect(),
         meshes: compiled.program.meshes().to_vec(),
         mesh_names: doc.assets.iter().map(|a| a.name.clone()).collect(),
+        materials: compiled.program.materials().to_vec(),
+        mesh_materials: compiled.mesh_materials.clone(),
     }
 }
 
@@ -36,6 +40,8 @@ impl Example {
         Scene {
             meshes: &self.meshes,
             mesh_names: &self.mesh_names,
+            materials: &self.materials,
+            mesh_materials: &self.mesh_materials,
             ..Scene::new(&self.name, &self.out.instances, &self.origins)
         }
     }
@@ -258,6 +264,54 @@ fn materials_per_shape_or_per_depth() {
     let per_depth = export(&ex, &Options { materials: Materials::PerDepth, ..Options::default() });
     assert_eq!(names(&per_depth).len(), 5);
     assert_geometry_matches(&ex, &per_depth);
+}
+
+#[test]
+fn the_nodes_materials_are_written_and_their_instances_use_them() {
+    let ex = example("railing.json");
+    for layout in [Layout::Instanced, Layout::Nodes] {
+        let glb = export(&ex, &Options { layout, ..Options::default() });
+        let materials = glb.json["materials"].as_array().unwrap();
+        let named = |name: &str| materials.iter().position(|m| m["name"] == name).unwrap_or_else(|| panic!("{name}"));
+        // The rails' hazard yellow, #f2c500, in linear light; metallic and roughness as set.
+        let rails = &materials[named("greeble cube material 2")]["pbrMetallicRoughness"];
+        let colour: Vec<f64> =
+            rails["baseColorFactor"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        let expected = [0.887_9, 0.558_3, 0.0, 1.0];
+        assert!(colour.iter().zip(expected).all(|(c, e)| (c - e).abs() < 1e-3), "{colour:?}");
+        assert_eq!(
+            (rails["metallicFactor"].as_f64(), rails["roughnessFactor"].as_f64()),
+            (Some(0.30000001192092896), Some(0.44999998807907104))
+        );
+        let posts = &materials[named("greeble cylinder material 1")]["pbrMetallicRoughness"];
+        assert_eq!(posts["metallicFactor"].as_f64(), Some(1.0));
+        // The wall sets nothing: the cube's default look.
+        let wall = &materials[named("greeble cube")]["pbrMetallicRoughness"];
+        assert_eq!(wall["roughnessFactor"].as_f64(), Some(0.6000000238418579));
+        // Every rail is drawn with the rails' material: 11 posts, two rails each.
+        let mesh_material = |m: &Value| m["primitives"][0]["material"].as_u64().unwrap() as usize;
+        let rail_meshes: Vec<usize> = glb.json["meshes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| mesh_material(m) == named("greeble cube material 2"))
+            .map(|(i, _)| i)
+            .collect();
+        assert!(!rail_meshes.is_empty());
+        let nodes = glb.json["nodes"].as_array().unwrap();
+        let rails_placed: usize = nodes
+            .iter()
+            .filter(|n| n["mesh"].as_u64().is_some_and(|m| rail_meshes.contains(&(m as usize))))
+            .map(|n| {
+                n["extensions"]["EXT_mesh_gpu_instancing"]["attributes"]["TRANSLATION"]
+                    .as_u64()
+                    .map_or(1, |a| glb.json["accessors"][a as usize]["count"].as_u64().unwrap() as usize)
+            })
+            .sum();
+        assert_eq!(rails_placed, 22, "{layout:?}");
+        assert_geometry_matches(&ex, &glb);
+    }
 }
 
 #[test]

@@ -34,7 +34,7 @@ pub struct MeshData {
     pub normals: Option<Vec<[f32; 3]>>,
     /// The file's polygons as runs of consecutive triangles (OBJ faces).
     pub polygons: Option<Vec<u32>>,
-    /// The material's base colour (linear RGBA), for the materials to come.
+    /// The material's base colour (linear RGBA): the asset's own look.
     pub base_colour: Option<[f32; 4]>,
 }
 
@@ -145,6 +145,13 @@ impl Asset {
     /// The fitted core mesh, shared.
     pub fn mesh(&self) -> &Arc<MeshAsset> {
         &self.geometry.mesh
+    }
+
+    /// Its file's material as far as Greeble keeps it (the base colour):
+    /// what its placements look like where their node's material is silent.
+    pub fn own_material(&self) -> greeble::Material {
+        let color = self.geometry.data.base_colour.map(|[r, g, b, _]| [r, g, b].map(|c| c.clamp(0.0, 1.0)));
+        greeble::Material { color, ..greeble::Material::default() }
     }
 
     /// The geometry as imported.

@@ -49,6 +49,9 @@ pub struct Compiled {
     pub options: EvalOptions,
     /// For each instance `origin`, the document node that made it.
     pub origins: Vec<NodeRef>,
+    /// Each mesh's own material (its asset's, from its file), in the order
+    /// of [`Program::meshes`].
+    pub mesh_materials: Vec<Material>,
     /// The document's warnings, from validation and compilation (it went ahead regardless).
     pub warnings: Vec<Problem>,
 }
@@ -145,7 +148,8 @@ impl Document {
             // A document (a file, a share link) cannot ask for more than MAX_BUDGET.
             budget: usize::try_from(s.budget.min(crate::document::MAX_BUDGET)).unwrap_or(usize::MAX),
         };
-        Ok(Compiled { program, options, origins, warnings: problems })
+        let mesh_materials = self.assets.iter().map(crate::Asset::own_material).collect();
+        Ok(Compiled { program, options, origins, mesh_materials, warnings: problems })
     }
 }
 

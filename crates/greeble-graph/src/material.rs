@@ -57,7 +57,10 @@ impl Srgb {
     /// Parses `#rrggbb`.
     pub fn parse(text: &str) -> Result<Srgb, ColorError> {
         let bad = || ColorError(text.chars().take(40).collect());
-        let hex = text.strip_prefix('#').filter(|h| h.len() == 6 && h.bytes().all(|b| b.is_ascii_hexdigit())).ok_or_else(bad)?;
+        let hex = text
+            .strip_prefix('#')
+            .filter(|h| h.len() == 6 && h.bytes().all(|b| b.is_ascii_hexdigit()))
+            .ok_or_else(bad)?;
         let channel = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).map_err(|_| bad());
         Ok(Srgb([channel(0)?, channel(2)?, channel(4)?]))
     }

@@ -50,9 +50,8 @@ fn a_material_never_moves_a_placement_and_fields_left_out_stay_unset() {
     let rough = plate_with_rails(json!({ "roughness": 0.9 })).unwrap().compile().unwrap();
     assert!(plain.program.materials().is_empty());
     assert_eq!(rough.program.materials(), [Material { roughness: Some(0.9), ..Material::default() }]);
-    let transforms = |c: &greeble_graph::Compiled| {
-        c.evaluate().instances.iter_canonical().map(|p| p.transform).collect::<Vec<_>>()
-    };
+    let transforms =
+        |c: &greeble_graph::Compiled| c.evaluate().instances.iter_canonical().map(|p| p.transform).collect::<Vec<_>>();
     assert_eq!(transforms(&plain), transforms(&rough));
     // A node that sets nothing writes no "material" field.
     assert!(!plate_with_rails(json!({})).unwrap().to_json().contains("material"));
@@ -100,7 +99,8 @@ fn subgraph_parameters_drive_a_material_s_numbers() {
     let roughness: Vec<Option<f32>> = compiled.program.materials().iter().map(|m| m.roughness).collect();
     assert_eq!(roughness, [Some(0.9), Some(0.1)]);
     let out = compiled.evaluate();
-    let heads: Vec<u32> = out.instances.iter_canonical().filter(|p| p.shape == Shape::Sphere).map(|p| p.material).collect();
+    let heads: Vec<u32> =
+        out.instances.iter_canonical().filter(|p| p.shape == Shape::Sphere).map(|p| p.material).collect();
     assert_eq!(heads, [1, 2]);
     // Driven out of range, the instance's node is named.
     let mut wired = d.clone();

@@ -232,6 +232,8 @@ fn an_export_in_the_hulls_units_lines_up_with_the_hulls_file() {
         meshes: compiled.program.meshes(),
         mesh_names: &mesh_names,
         frame: hull.mesh().fit().to_file(),
+        materials: compiled.program.materials(),
+        mesh_materials: &compiled.mesh_materials,
     };
     let options = greeble_gltf::gltf::Options { layout: greeble_gltf::gltf::Layout::Nodes, ..Default::default() };
     let mut bytes = Vec::new();

@@ -88,6 +88,11 @@ impl Offscreen {
         self.renderer.set_meshes(&self.device, meshes);
     }
 
+    /// Sets the materials instances refer to (see [`Renderer::set_materials`]).
+    pub fn set_materials(&mut self, table: &[greeble::Material], of_meshes: &[greeble::Material]) {
+        self.renderer.set_materials(&self.queue, table, of_meshes);
+    }
+
     /// Uploads instances as a new revision, waiting for the GPU.
     pub fn update(&mut self, instances: &Instances) -> Result<UploadStats, UploadError> {
         self.revision += 1;

@@ -18,7 +18,7 @@
 use std::sync::Arc;
 
 use glam::{Mat4, Vec3};
-use greeble::{Aabb, Instances, Mesh, MeshAsset, Shape, Tessellation};
+use greeble::{Aabb, Instances, MAX_MATERIALS, Material, Mesh, MeshAsset, Shape, Tessellation};
 use wgpu::util::DeviceExt;
 
 use crate::camera::OrbitCamera;
@@ -35,7 +35,10 @@ pub struct TargetFormat {
 /// How instances are coloured.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum ColorScheme {
+    /// The nodes' materials (base and emitted colour) over each mesh's own
+    /// over the shape colours.
     #[default]
+    Material,
     Shape,
     Depth,
 }
@@ -49,7 +52,7 @@ pub struct ViewStyle {
 
 impl Default for ViewStyle {
     fn default() -> Self {
-        ViewStyle { colors: ColorScheme::Shape, grid: true }
+        ViewStyle { colors: ColorScheme::Material, grid: true }
     }
 }
 
@@ -150,6 +153,10 @@ pub struct Renderer {
     outline_pipeline: wgpu::RenderPipeline,
     frame_buffer: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
+    /// The program's material table, as [`GpuMaterial`]s.
+    materials_buffer: wgpu::Buffer,
+    /// What was written to it last (and to the draw uniforms' own looks).
+    materials: Materials,
     draw_layout: wgpu::BindGroupLayout,
     /// Per shape, in [`Shape::slot`] order: the primitives, then the meshes
     /// of [`Renderer::set_meshes`].
@@ -168,10 +175,60 @@ pub struct Renderer {
     bounds: Option<Aabb>,
 }
 
+/// A material as the shader reads it: the base colour and the emitted
+/// colour, each with `w` = 1 when the material sets it.
+#[repr(C)]
+#[derive(Clone, Copy, Default, bytemuck::Pod, bytemuck::Zeroable)]
+struct GpuMaterial {
+    colour: [f32; 4],
+    emissive: [f32; 4],
+}
+
+impl GpuMaterial {
+    fn new(m: &Material) -> GpuMaterial {
+        let set = |c: Option<[f32; 3]>| c.map_or([0.0; 4], |[r, g, b]| [r, g, b, 1.0]);
+        GpuMaterial { colour: set(m.color), emissive: set(m.emissive) }
+    }
+}
+
+/// Per draw: the shape's colour index and its own look (the mesh's
+/// material over the shape colour), which the nodes' materials override.
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct DrawUniform {
+    shape: [u32; 4],
+    base: GpuMaterial,
+}
+
+impl DrawUniform {
+    fn new(shape: Shape, own: Option<&Material>) -> DrawUniform {
+        // The colour index: 0 cube, 1 cylinder, 2 sphere, then the mesh tones, cycled.
+        let colour = match shape.mesh() {
+            None => shape.slot(),
+            Some(id) => Shape::PRIMITIVE_COUNT + id.0 as usize % greeble::palette::MESH.len(),
+        } as u32;
+        let look = greeble::material::look(shape, None, own);
+        let [r, g, b] = look.color;
+        let [er, eg, eb] = look.emissive;
+        DrawUniform {
+            shape: [colour, 0, 0, 0],
+            base: GpuMaterial { colour: [r, g, b, 1.0], emissive: [er, eg, eb, 1.0] },
+        }
+    }
+}
+
+/// The materials instances refer to, as last given to [`Renderer::set_materials`].
+#[derive(Default)]
+struct Materials {
+    table: Vec<Material>,
+    of_meshes: Vec<Material>,
+}
+
 /// What the renderer holds for one shape.
 struct ShapeSlot {
     /// Says which colour the shape has.
     draw_bind_group: wgpu::BindGroup,
+    draw_buffer: wgpu::Buffer,
     /// Per level of detail, coarse to fine (the cube and meshes have one).
     levels: Vec<GpuMesh>,
     instances: InstanceBuffers,
@@ -181,16 +238,17 @@ struct ShapeSlot {
 }
 
 impl ShapeSlot {
-    fn new(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, shape: Shape, levels: Vec<GpuMesh>) -> ShapeSlot {
-        // The colour index: 0 cube, 1 cylinder, 2 sphere, then the mesh tones, cycled.
-        let colour = match shape.mesh() {
-            None => shape.slot(),
-            Some(id) => Shape::PRIMITIVE_COUNT + id.0 as usize % greeble::palette::MESH.len(),
-        } as u32;
+    fn new(
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        shape: Shape,
+        own: Option<&Material>,
+        levels: Vec<GpuMesh>,
+    ) -> ShapeSlot {
         let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("greeble draw uniform"),
-            contents: bytemuck::cast_slice(&[colour, 0, 0, 0]),
-            usage: wgpu::BufferUsages::UNIFORM,
+            contents: bytemuck::bytes_of(&DrawUniform::new(shape, own)),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
         let draw_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("greeble draw"),
@@ -199,6 +257,7 @@ impl ShapeSlot {
         });
         ShapeSlot {
             draw_bind_group,
+            draw_buffer: buffer,
             levels,
             instances: InstanceBuffers::default(),
             highlighted: HighlightBuffer::default(),
@@ -235,33 +294,45 @@ impl Renderer {
             label: Some("greeble shader"),
             source: wgpu::ShaderSource::Wgsl(SHADER_SOURCE.into()),
         });
-        let uniform_layout = |label| {
-            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some(label),
-                entries: &[wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                }],
-            })
+        let uniform_entry = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
         };
-        let frame_layout = uniform_layout("greeble frame");
-        let draw_layout = uniform_layout("greeble draw");
+        // The frame's uniforms and the material table.
+        let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("greeble frame"),
+            entries: &[uniform_entry(0), uniform_entry(1)],
+        });
+        let draw_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("greeble draw"),
+            entries: &[uniform_entry(0)],
+        });
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("greeble frame uniform"),
             size: std::mem::size_of::<FrameUniform>() as u64,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
+        // Materials past the table's end cannot occur: a program holds at most MAX_MATERIALS.
+        let materials_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("greeble materials uniform"),
+            size: (MAX_MATERIALS * std::mem::size_of::<GpuMaterial>()) as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
         let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("greeble frame"),
             layout: &frame_layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() }],
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: materials_buffer.as_entire_binding() },
+            ],
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("greeble"),
@@ -377,7 +448,7 @@ impl Renderer {
                     Shape::Cube => vec![upload_mesh(device, &Mesh::primitive(shape, Tessellation::EXPORT))],
                     _ => LOD_TESSELLATIONS.iter().map(|t| upload_mesh(device, &Mesh::primitive(shape, *t))).collect(),
                 };
-                ShapeSlot::new(device, &draw_layout, shape, levels)
+                ShapeSlot::new(device, &draw_layout, shape, None, levels)
             })
             .collect();
         Renderer {
@@ -387,6 +458,8 @@ impl Renderer {
             outline_pipeline,
             frame_buffer,
             frame_bind_group,
+            materials_buffer,
+            materials: Materials::default(),
             draw_layout,
             slots,
             meshes: Vec::new(),
@@ -413,12 +486,32 @@ impl Renderer {
         for (k, mesh) in meshes.iter().enumerate().skip(kept) {
             let shape = Shape::Mesh(greeble::MeshId(k as u32));
             let levels = vec![upload_mesh(device, mesh.mesh())];
-            self.slots.push(ShapeSlot::new(device, &self.draw_layout, shape, levels));
+            let own = self.materials.of_meshes.get(k);
+            self.slots.push(ShapeSlot::new(device, &self.draw_layout, shape, own, levels));
         }
         self.meshes = meshes.to_vec();
         // The instances of the new slots must be uploaded again.
         self.uploaded = None;
         self.highlight = None;
+    }
+
+    /// Sets the materials the instances refer to: the program's table
+    /// ([`greeble::InstanceInfo::material`] indexes it from 1) and each
+    /// mesh's own material. Writes only when they change.
+    pub fn set_materials(&mut self, queue: &wgpu::Queue, table: &[Material], of_meshes: &[Material]) {
+        if self.materials.table == table && self.materials.of_meshes == of_meshes {
+            return;
+        }
+        let gpu: Vec<GpuMaterial> = table.iter().take(MAX_MATERIALS).map(GpuMaterial::new).collect();
+        if !gpu.is_empty() {
+            queue.write_buffer(&self.materials_buffer, 0, bytemuck::cast_slice(&gpu));
+        }
+        for (index, slot) in self.slots.iter().enumerate() {
+            let shape = Shape::from_slot(index);
+            let own = shape.mesh().and_then(|id| of_meshes.get(id.0 as usize));
+            queue.write_buffer(&slot.draw_buffer, 0, bytemuck::bytes_of(&DrawUniform::new(shape, own)));
+        }
+        self.materials = Materials { table: table.to_vec(), of_meshes: of_meshes.to_vec() };
     }
 
     pub fn target(&self) -> TargetFormat {
@@ -619,7 +712,11 @@ impl Renderer {
             key_dir: Vec3::new(0.45, 0.8, 0.35).normalize().extend(0.0).to_array(),
             fill_dir: Vec3::new(-0.6, 0.25, -0.5).normalize().extend(0.0).to_array(),
             params: [
-                (style.colors == ColorScheme::Depth) as u32 as f32,
+                match style.colors {
+                    ColorScheme::Shape => 0.0,
+                    ColorScheme::Depth => 1.0,
+                    ColorScheme::Material => 2.0,
+                },
                 srgb_in_shader as u32 as f32,
                 bounds.min.y,
                 grid_spacing,

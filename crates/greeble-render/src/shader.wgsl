@@ -8,7 +8,7 @@ struct Frame {
     // Unit directions towards the key and fill lights.
     key_dir: vec4<f32>,
     fill_dir: vec4<f32>,
-    // x: colour by depth (1) or shape (0); y: encode to sRGB in the shader (1)
+    // x: colour by shape (0), depth (1) or material (2); y: encode to sRGB in the shader (1)
     // because the target is not an sRGB format; z: grid height; w: grid spacing.
     params: vec4<f32>,
     // x: grid half-extent; y: outline width in pixels; zw: the target's size in pixels.
@@ -20,12 +20,26 @@ struct Frame {
     grid_colour: vec4<f32>,
 };
 
+// A material's base and emitted colour (linear), each with w = 1 when set.
+struct Material {
+    colour: vec4<f32>,
+    emissive: vec4<f32>,
+};
+
 struct Draw {
     // x: the colour index (0 cube, 1 cylinder, 2 sphere, 3 to 7 the mesh tones).
     shape: vec4<u32>,
+    // The shape's own look: its mesh's material over the shape colour.
+    base: Material,
+};
+
+// The program's material table (an instance's material k > 0 is entry k - 1).
+struct Materials {
+    entries: array<Material, 256>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
+@group(0) @binding(1) var<uniform> materials: Materials;
 @group(1) @binding(0) var<uniform> draw: Draw;
 
 struct InstanceIn {
@@ -44,6 +58,7 @@ struct InstanceOut {
     @location(0) normal: vec3<f32>,
     @location(1) @interpolate(flat) colour: vec4<f32>,
     @location(2) world: vec3<f32>,
+    @location(3) @interpolate(flat) emissive: vec3<f32>,
 };
 
 @vertex
@@ -60,10 +75,20 @@ fn vs_instance(v: InstanceIn) -> InstanceOut {
     out.normal = n * sign(dot(a, cross(b, c)));
     out.world = world.xyz;
     var colour = frame.shape_colours[min(draw.shape.x, 7u)];
-    if frame.params.x > 0.5 {
+    var emissive = vec3<f32>(0.0);
+    if frame.params.x > 1.5 {
+        colour = vec4<f32>(draw.base.colour.rgb, 1.0);
+        emissive = draw.base.emissive.rgb;
+        if v.info.z > 0u {
+            let m = materials.entries[min(v.info.z - 1u, 255u)];
+            colour = select(colour, vec4<f32>(m.colour.rgb, 1.0), m.colour.w > 0.5);
+            emissive = select(emissive, m.emissive.rgb, m.emissive.w > 0.5);
+        }
+    } else if frame.params.x > 0.5 {
         colour = frame.depth_colours[v.info.y % 8u];
     }
     out.colour = colour;
+    out.emissive = emissive;
     return out;
 }
 
@@ -83,7 +108,7 @@ fn fs_instance(in: InstanceOut) -> @location(0) vec4<f32> {
     let fill = max(dot(n, frame.fill_dir.xyz), 0.0) * 0.3;
     // A hemisphere ambient: sky from above, warm bounce from below.
     let sky = mix(vec3<f32>(0.10, 0.09, 0.08), vec3<f32>(0.22, 0.25, 0.30), n.y * 0.5 + 0.5);
-    let lit = in.colour.rgb * (sky + vec3<f32>(key + fill));
+    let lit = in.colour.rgb * (sky + vec3<f32>(key + fill)) + in.emissive;
     return vec4<f32>(encode(lit), 1.0);
 }
 

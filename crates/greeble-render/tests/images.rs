@@ -244,3 +244,54 @@ fn the_highlight_outlines_the_selection_and_keeps_its_colour() {
     offscreen.highlight(&out.instances, None);
     assert_eq!(offscreen.render(&camera, WIDTH, HEIGHT, &style).unwrap(), plain);
 }
+
+/// The pixel at the centre of the image (RGBA).
+fn centre_pixel(pixels: &[u8]) -> [u8; 4] {
+    let i = 4 * ((HEIGHT / 2 * WIDTH) + WIDTH / 2) as usize;
+    [pixels[i], pixels[i + 1], pixels[i + 2], pixels[i + 3]]
+}
+
+/// One cube filling the middle of the view, with `material` on it.
+fn cube_with(material: serde_json::Value) -> Document {
+    let text = serde_json::json!({
+        "format": "greeble", "version": greeble_graph::FORMAT_VERSION,
+        "nodes": [
+            { "id": "root", "kind": "root" },
+            { "id": "block", "kind": "detail", "shape": "cube", "selection": { "kind": "centre" }, "material": material }
+        ],
+        "wires": [{ "from": "root", "to": "block" }]
+    });
+    Document::from_json(&text.to_string()).unwrap()
+}
+
+/// Renders with the materials of the document set, as `greeble render` does.
+fn render_with_materials(offscreen: &mut Offscreen, doc: &Document, colors: ColorScheme) -> Vec<u8> {
+    let compiled = doc.compile().unwrap();
+    offscreen.set_materials(compiled.program.materials(), &compiled.mesh_materials);
+    render(offscreen, doc, colors)
+}
+
+#[test]
+fn a_node_s_material_colours_its_pixels_and_colour_by_shape_ignores_it() {
+    let mut offscreen = Offscreen::new().expect("an adapter");
+    let green = render_with_materials(
+        &mut offscreen,
+        &cube_with(serde_json::json!({ "color": "#00ff00" })),
+        ColorScheme::Material,
+    );
+    let [r, g, b, _] = centre_pixel(&green);
+    assert!(g > 60 && r < 10 && b < 10, "a green cube: {:?}", [r, g, b]);
+    // Emission adds light of its own: the same face, brighter and redder.
+    let glowing = cube_with(serde_json::json!({ "color": "#00ff00", "emissive": "#ff0000" }));
+    let [r2, g2, b2, _] = centre_pixel(&render_with_materials(&mut offscreen, &glowing, ColorScheme::Material));
+    assert!(r2 > 200 && g2 >= g && b2 < 10, "an emissive red on green: {:?}", [r2, g2, b2]);
+    // By shape, the cube keeps the cube's orange whatever its material.
+    let [r3, g3, b3, _] = centre_pixel(&render_with_materials(&mut offscreen, &glowing, ColorScheme::Shape));
+    assert!(r3 > g3 + 20 && g3 > b3 + 20, "the cube colour: {:?}", [r3, g3, b3]);
+    // Without a material, colouring by material is colouring by shape.
+    let plain = cube_with(serde_json::json!({}));
+    assert_eq!(
+        render_with_materials(&mut offscreen, &plain, ColorScheme::Material),
+        render_with_materials(&mut offscreen, &plain, ColorScheme::Shape)
+    );
+}

@@ -31,6 +31,8 @@ pub struct Evaluated {
     pub origins: Vec<NodeRef>,
     /// The program's material table ([`InstanceInfo::material`] indexes it from 1).
     pub materials: Vec<Material>,
+    /// Each mesh's own material, by mesh index.
+    pub mesh_materials: Vec<Material>,
     /// Compilation and evaluation together.
     pub eval_ms: f64,
 }
@@ -100,7 +102,8 @@ pub fn evaluate(
     let evaluation = Evaluation { instances, report };
     let eval_ms = now_ms() - start;
     let materials = compiled.program.materials().to_vec();
-    Outcome { problems, evaluated: Some(Evaluated { evaluation, origins: compiled.origins, materials, eval_ms }) }
+    let (origins, mesh_materials) = (compiled.origins, compiled.mesh_materials);
+    Outcome { problems, evaluated: Some(Evaluated { evaluation, origins, materials, mesh_materials, eval_ms }) }
 }
 
 /// The message's JSON header.
@@ -115,6 +118,7 @@ struct EvaluatedHeader {
     report: EvalReport,
     origins: Vec<NodeRef>,
     materials: Vec<Material>,
+    mesh_materials: Vec<Material>,
     eval_ms: f64,
     /// Instances per shape, in [`Shape::slot`] order (primitives, then meshes).
     counts: Vec<usize>,
@@ -128,13 +132,15 @@ pub fn encode(outcome: &Outcome) -> Vec<u8> {
             report: e.evaluation.report,
             origins: e.origins.clone(),
             materials: e.materials.clone(),
+            mesh_materials: e.mesh_materials.clone(),
             eval_ms: e.eval_ms,
             counts: e.evaluation.instances.batches().map(|(_, batch)| batch.len()).collect(),
         }),
     };
     // The header is plain data with string keys: it always writes as JSON.
     let json = serde_json::to_vec(&header).unwrap_or_default();
-    let payload: usize = outcome.evaluated.as_ref().map_or(0, |e| e.evaluation.instances.len() * (64 + size_of::<InstanceInfo>() + 4));
+    let payload: usize =
+        outcome.evaluated.as_ref().map_or(0, |e| e.evaluation.instances.len() * (64 + size_of::<InstanceInfo>() + 4));
     let mut bytes = Vec::with_capacity(4 + json.len() + payload);
     bytes.extend_from_slice(&(json.len() as u32).to_le_bytes());
     bytes.extend_from_slice(&json);
@@ -173,13 +179,20 @@ pub fn decode(bytes: &[u8]) -> Result<Outcome, String> {
             for (batch, &count) in batches.iter_mut().zip(&h.counts) {
                 let sizes = count.checked_mul(64).ok_or("the evaluation message's counts are too large")?;
                 let transforms: Vec<Mat4> = bytemuck::pod_collect_to_vec(take(&mut at, sizes)?);
-                let info: Vec<InstanceInfo> = bytemuck::pod_collect_to_vec(take(&mut at, count * size_of::<InstanceInfo>())?);
+                let info: Vec<InstanceInfo> =
+                    bytemuck::pod_collect_to_vec(take(&mut at, count * size_of::<InstanceInfo>())?);
                 let sequence: Vec<u32> = bytemuck::pod_collect_to_vec(take(&mut at, count * 4)?);
                 *batch = ShapeBatch::from_parts(transforms, info, sequence)
                     .ok_or("the evaluation message's lists differ in length")?;
             }
             let evaluation = Evaluation { instances: Instances::from_batches(batches), report: h.report };
-            Some(Evaluated { evaluation, origins: h.origins, materials: h.materials, eval_ms: h.eval_ms })
+            Some(Evaluated {
+                evaluation,
+                origins: h.origins,
+                materials: h.materials,
+                mesh_materials: h.mesh_materials,
+                eval_ms: h.eval_ms,
+            })
         }
     };
     if at != bytes.len() {

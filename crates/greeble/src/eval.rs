@@ -280,7 +280,9 @@ impl Evaluator<'_> {
 
     fn place_detail(&mut self, id: NodeId, parent: &Parent) -> ControlFlow<Stop> {
         let program = self.program;
-        let Node::Detail { step, children, origin, key, material } = program.node(id) else { return ControlFlow::Continue(()) };
+        let Node::Detail { step, children, origin, key, material } = program.node(id) else {
+            return ControlFlow::Continue(());
+        };
         if parent.depth >= self.max_depth {
             self.report.depth_limited = true;
             self.report.depth_limited_at.get_or_insert(*origin);

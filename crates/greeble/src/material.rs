@@ -1,5 +1,5 @@
 //! Materials: how a detail's placements look, in glTF 2.0's
-//! metallic-roughness model (`docs/semantics.md` §7), so that the viewport,
+//! metallic-roughness model (`docs/semantics.md` §3.6), so that the viewport,
 //! three.js and Blender agree.
 //!
 //! The core carries materials without drawing them: a [`crate::Step`] may
@@ -9,6 +9,8 @@
 //! exporters read the table; the placements never depend on it.
 
 use serde::{Deserialize, Serialize};
+
+use crate::Shape;
 
 /// The most distinct materials one program may set (the renderer keeps
 /// them in one uniform block, the exporters write one glTF material each).
@@ -53,7 +55,8 @@ impl Material {
         let colour = |name: &str, c: Option<[f32; 3]>| {
             c.filter(|c| !c.iter().all(|&v| unit(v))).map(|c| format!("{name} {c:?} is not a colour in [0, 1]"))
         };
-        let factor = |name: &str, v: Option<f32>| v.filter(|&v| !unit(v)).map(|v| format!("{name} {v} is not in [0, 1]"));
+        let factor =
+            |name: &str, v: Option<f32>| v.filter(|&v| !unit(v)).map(|v| format!("{name} {v} is not in [0, 1]"));
         colour("color", self.color)
             .or_else(|| factor("metallic", self.metallic))
             .or_else(|| factor("roughness", self.roughness))
@@ -72,11 +75,21 @@ impl Material {
 }
 
 impl ResolvedMaterial {
-    /// A dielectric of colour `color` (linear RGB), moderately rough and dark:
-    /// the look of a placement whose material sets nothing.
+    /// A rough, almost dielectric surface of colour `color` (linear RGB):
+    /// Greeble's default look.
     pub const fn plain(color: [f32; 3]) -> Self {
-        ResolvedMaterial { color, metallic: 0.0, roughness: 0.6, emissive: [0.0; 3] }
+        ResolvedMaterial { color, metallic: 0.1, roughness: 0.6, emissive: [0.0; 3] }
     }
+}
+
+/// What an instance of `shape` is drawn and exported with: the material its
+/// step set (`set`), over the placed mesh's own (`own`, an imported part's
+/// material from its file), over the shape's default colour.
+pub fn look(shape: Shape, set: Option<&Material>, own: Option<&Material>) -> ResolvedMaterial {
+    let [r, g, b, _] = crate::palette::shape_colour(shape);
+    let base = ResolvedMaterial::plain([r, g, b]);
+    let base = own.map_or(base, |own| own.over(base));
+    set.map_or(base, |set| set.over(base))
 }
 
 /// One sRGB-encoded component (as colour pickers and `#rrggbb` show it) in linear light.
@@ -114,7 +127,7 @@ mod tests {
 
     #[test]
     fn fields_left_out_come_from_the_base_and_out_of_range_values_are_named() {
-        let base = ResolvedMaterial::plain([0.5; 3]);
+        let base = ResolvedMaterial { roughness: 0.6, metallic: 0.0, ..ResolvedMaterial::plain([0.5; 3]) };
         let steel = Material { metallic: Some(1.0), roughness: Some(0.3), ..Material::default() };
         let got = steel.over(base);
         assert_eq!((got.color, got.metallic, got.roughness, got.emissive), ([0.5; 3], 1.0, 0.3, [0.0; 3]));
@@ -123,5 +136,18 @@ mod tests {
         assert_eq!(bad.problem().as_deref(), Some("roughness 1.5 is not in [0, 1]"));
         let nan = Material { color: Some([0.1, f32::NAN, 0.0]), ..Material::default() };
         assert!(nan.problem().is_some_and(|p| p.starts_with("color")));
+    }
+
+    #[test]
+    fn a_look_takes_each_field_from_the_step_then_the_mesh_then_the_shape() {
+        let own = Material { color: Some([0.1, 0.2, 0.3]), roughness: Some(0.2), ..Material::default() };
+        let set = Material { roughness: Some(0.9), emissive: Some([1.0, 0.0, 0.0]), ..Material::default() };
+        let got = look(Shape::Cube, Some(&set), Some(&own));
+        assert_eq!(
+            (got.color, got.metallic, got.roughness, got.emissive),
+            ([0.1, 0.2, 0.3], 0.1, 0.9, [1.0, 0.0, 0.0])
+        );
+        let [r, g, b, _] = crate::palette::shape_colour(Shape::Sphere);
+        assert_eq!(look(Shape::Sphere, None, None), ResolvedMaterial::plain([r, g, b]));
     }
 }

@@ -148,6 +148,7 @@ impl App {
                     .on_hover_text("every reader, Blender 3.x included; larger and slower for many placements");
                 ui.separator();
                 ui.strong("Colours");
+                named("export/colours/material", ui.radio_value(&mut options.materials, Materials::FromDocument, "the nodes' materials"));
                 named("export/colours/shape", ui.radio_value(&mut options.materials, Materials::PerShape, "by shape"));
                 named("export/colours/depth", ui.radio_value(&mut options.materials, Materials::PerDepth, "by depth"));
             }
