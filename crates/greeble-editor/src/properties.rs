@@ -1,7 +1,8 @@
 //! The properties panel: every parameter of the active node, as drag
 //! values, sliders for bounded ones, combo boxes and typed expressions
 //! (`0.2 * h`), each with a tooltip saying what it does in the paper's
-//! terms; and, for the root, the document's settings. Changes are collected
+//! terms; a detail's material (presets, colour pickers); and, for the root,
+//! the document's settings. Changes are collected
 //! into one edit per frame. A typed expression that does not read is kept
 //! in its field and reported as a problem of its node until it is fixed.
 
@@ -9,7 +10,9 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use eframe::egui::{self, Ui};
 use greeble::{Axis, Face, Shape};
-use greeble_graph::{Edit, Expr, FacingParam, NodeKind, Num, SelectionParam, Settings, ShapeRef, ValueList, Vec3Param};
+use greeble_graph::{
+    Edit, Expr, FacingParam, NodeKind, Num, SelectionParam, Settings, ShapeRef, Srgb, ValueList, Vec3Param,
+};
 
 use crate::editor::Editor;
 use crate::templates::{selection_name, selections};
@@ -41,6 +44,104 @@ mod tips {
     pub const DEPTH: &str = "Details are placed at most this many levels below the root (at most 256).";
     pub const MIN_SIZE: &str = "A placement smaller than this (its longest half-extent, in world units) is dropped with everything below it; 0 keeps all.";
     pub const BUDGET: &str = "Evaluation stops after this many instances and says it was truncated.";
+    pub const HUE_JITTER: &str = "Each placement's material colour turns by a seeded part of this around the colour wheel (in turns; one of 8 variants). Needs a material colour.";
+    pub const VALUE_JITTER: &str = "Each placement's material colour is darkened or lightened by a seeded factor in [1 - v, 1 + v] (one of 8 variants). Needs a material colour.";
+    pub const COLOR: &str =
+        "The base colour of its placements (sRGB, as pickers show it); unset: the mesh's own, or the shape colour.";
+    pub const METALLIC: &str = "0 is paint, plastic or rubber; 1 is bare metal (glTF's metallic factor).";
+    pub const ROUGHNESS: &str = "0 is a mirror, 1 a matte surface (glTF's roughness factor).";
+    pub const EMISSIVE: &str = "Light the surface gives off (sRGB): vents, lamps, screens. Black gives none.";
+}
+
+/// Ready-made materials: (name, colour, metallic, roughness, emissive).
+const MATERIAL_PRESETS: [(&str, [u8; 3], f64, f64, [u8; 3]); 5] = [
+    ("steel", [0x8c, 0x92, 0x99], 1.0, 0.35, [0; 3]),
+    ("painted metal", [0xf2, 0xc5, 0x00], 0.3, 0.45, [0; 3]),
+    ("dark plate", [0x3a, 0x3f, 0x45], 0.8, 0.5, [0; 3]),
+    ("rubber", [0x1e, 0x1e, 0x1e], 0.0, 0.9, [0; 3]),
+    ("glow", [0x20, 0x20, 0x20], 0.0, 0.6, [0x40, 0xd0, 0xff]),
+];
+
+/// A node's material: presets, then each field, set or left to the mesh.
+fn material_editor(ui: &mut Ui, fields: &mut Fields<'_>, m: &mut greeble_graph::MaterialParam) -> bool {
+    let mut changed = false;
+    ui.horizontal_wrapped(|ui| {
+        for (name, color, metallic, roughness, emissive) in MATERIAL_PRESETS {
+            let response = ui.button(name).on_hover_text(format!("colour, metallic {metallic}, roughness {roughness}"));
+            crate::layout::record(ui.ctx(), format!("material/{name}"), response.rect);
+            if response.clicked() {
+                *m = greeble_graph::MaterialParam {
+                    color: Some(Srgb(color)),
+                    metallic: Some(Num::Const(metallic)),
+                    roughness: Some(Num::Const(roughness)),
+                    emissive: (emissive != [0; 3]).then_some(Srgb(emissive)),
+                };
+                changed = true;
+            }
+        }
+        if !m.is_empty() {
+            let response = ui.button("none").on_hover_text("the mesh's own look (or the shape colour)");
+            crate::layout::record(ui.ctx(), "material/none".to_owned(), response.rect);
+            if response.clicked() {
+                *m = greeble_graph::MaterialParam::default();
+                changed = true;
+            }
+        }
+    });
+    changed |= colour_field(ui, "colour", tips::COLOR, &mut m.color, [0xb0, 0xb0, 0xb0]);
+    for (field, label, tip, value, default) in [
+        ("metallic", "metallic", tips::METALLIC, &mut m.metallic, 0.0),
+        ("roughness", "roughness", tips::ROUGHNESS, &mut m.roughness, 0.6),
+    ] {
+        match value {
+            Some(n) => {
+                let unset = ui
+                    .horizontal(|ui| {
+                        changed |= fields.number(ui, field, label, tip, n, Widget::Slider(0.0..=1.0));
+                        ui.small_button("×").on_hover_text("unset: the mesh's own").clicked()
+                    })
+                    .inner;
+                if unset {
+                    *value = None;
+                    changed = true;
+                }
+            }
+            None => {
+                if ui.button(format!("set {label}")).on_hover_text(tip).clicked() {
+                    *value = Some(Num::Const(default));
+                    changed = true;
+                }
+            }
+        }
+    }
+    changed |= colour_field(ui, "emissive", tips::EMISSIVE, &mut m.emissive, [0x40, 0xd0, 0xff]);
+    changed
+}
+
+/// An optional sRGB colour: a picker and a button to unset it, or a button to set it.
+fn colour_field(ui: &mut Ui, label: &str, tip: &str, colour: &mut Option<Srgb>, default: [u8; 3]) -> bool {
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        ui.label(label).on_hover_text(tip);
+        match colour {
+            Some(Srgb(rgb)) => {
+                let response = ui.color_edit_button_srgb(rgb);
+                crate::layout::record(ui.ctx(), format!("field/{label}"), response.rect);
+                changed |= response.changed();
+                if ui.small_button("×").on_hover_text("unset: the mesh's own").clicked() {
+                    *colour = None;
+                    changed = true;
+                }
+            }
+            None => {
+                if ui.button("set").on_hover_text(tip).clicked() {
+                    *colour = Some(Srgb(default));
+                    changed = true;
+                }
+            }
+        }
+    });
+    changed
 }
 
 /// How a constant is edited.
@@ -243,6 +344,13 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
                 changed |= fields.number(ui, "sj", "scale jitter", tips::SCALE_JITTER, &mut v.scale_jitter, jitter);
                 let spin = Widget::Slider(0.0..=PI);
                 changed |= fields.number(ui, "spin", "spin jitter", tips::SPIN_JITTER, &mut v.spin_jitter, spin);
+                let hue = Widget::Slider(0.0..=0.5);
+                changed |= fields.number(ui, "hue", "hue jitter", tips::HUE_JITTER, &mut v.hue_jitter, hue);
+                let value = Widget::Slider(0.0..=1.0);
+                changed |= fields.number(ui, "value", "value jitter", tips::VALUE_JITTER, &mut v.value_jitter, value);
+            });
+            egui::CollapsingHeader::new("material").default_open(true).show(ui, |ui| {
+                changed |= material_editor(ui, &mut fields, &mut d.material);
             });
             changed
         }

@@ -229,6 +229,7 @@ impl NodeSpec {
                         keep: keep.num(),
                         scale_jitter: scale_jitter.num(),
                         spin_jitter: spin_jitter.num(),
+                        ..VariationParam::default()
                     };
                 }
                 NodeKind::Detail(d)

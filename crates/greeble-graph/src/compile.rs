@@ -595,12 +595,20 @@ impl Compiler<'_> {
             keep: scalar(&d.variation.keep, "keep")?,
             scale_jitter: scalar(&d.variation.scale_jitter, "scale_jitter")?,
             spin_jitter: scalar(&d.variation.spin_jitter, "spin_jitter")?,
+            hue_jitter: scalar(&d.variation.hue_jitter, "hue_jitter")?,
+            value_jitter: scalar(&d.variation.value_jitter, "value_jitter")?,
         };
         if !(0.0..=1.0).contains(&variation.keep) {
             return Err((ProblemKind::OutOfRange, format!("keep {} is not a probability in [0, 1]", variation.keep)));
         }
         if !(0.0..1.0).contains(&variation.scale_jitter) {
             return Err((ProblemKind::OutOfRange, format!("scale_jitter {} is not in [0, 1)", variation.scale_jitter)));
+        }
+        if !(0.0..=0.5).contains(&variation.hue_jitter) {
+            return Err((ProblemKind::OutOfRange, format!("hue_jitter {} is not in [0, 0.5]", variation.hue_jitter)));
+        }
+        if !(0.0..=1.0).contains(&variation.value_jitter) {
+            return Err((ProblemKind::OutOfRange, format!("value_jitter {} is not in [0, 1]", variation.value_jitter)));
         }
         let unit = |n: &Option<Num>, what: &str| -> Result<Option<f32>, Fail> {
             let Some(n) = n else { return Ok(None) };

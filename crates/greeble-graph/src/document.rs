@@ -234,6 +234,8 @@ impl NodeKind {
                     ("keep".into(), &mut v.keep),
                     ("scale jitter".into(), &mut v.scale_jitter),
                     ("spin jitter".into(), &mut v.spin_jitter),
+                    ("hue jitter".into(), &mut v.hue_jitter),
+                    ("value jitter".into(), &mut v.value_jitter),
                 ]);
                 out.extend(d.material.nums_mut().map(|(name, n)| (name.into(), n)));
             }
@@ -422,11 +424,23 @@ pub struct VariationParam {
     pub scale_jitter: Num,
     /// Radians.
     pub spin_jitter: Num,
+    /// Turns of the colour wheel, in [0, 0.5]; varies the material's colour.
+    #[serde(skip_serializing_if = "Num::is_zero")]
+    pub hue_jitter: Num,
+    /// In [0, 1]; varies the material colour's value (brightness).
+    #[serde(skip_serializing_if = "Num::is_zero")]
+    pub value_jitter: Num,
 }
 
 impl Default for VariationParam {
     fn default() -> Self {
-        VariationParam { keep: Num::Const(1.0), scale_jitter: Num::Const(0.0), spin_jitter: Num::Const(0.0) }
+        VariationParam {
+            keep: Num::Const(1.0),
+            scale_jitter: Num::Const(0.0),
+            spin_jitter: Num::Const(0.0),
+            hue_jitter: Num::Const(0.0),
+            value_jitter: Num::Const(0.0),
+        }
     }
 }
 

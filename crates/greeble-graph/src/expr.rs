@@ -600,6 +600,11 @@ impl Num {
         }
     }
 
+    /// Whether this is the constant 0 (fields that default to 0 are then not written).
+    pub fn is_zero(&self) -> bool {
+        self.as_const() == Some(0.0)
+    }
+
     /// The constant, if this is one.
     pub fn as_const(&self) -> Option<f64> {
         match self {

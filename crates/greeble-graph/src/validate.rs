@@ -260,6 +260,14 @@ impl GraphCheck<'_> {
                 self.check_finite(i, "keep", &v.keep);
                 self.check_finite(i, "scale_jitter", &v.scale_jitter);
                 self.check_finite(i, "spin_jitter", &v.spin_jitter);
+                self.check_finite(i, "hue_jitter", &v.hue_jitter);
+                self.check_finite(i, "value_jitter", &v.value_jitter);
+                if let Some(j) = v.hue_jitter.as_const().filter(|j| !(0.0..=0.5).contains(j)) {
+                    self.error(i, ProblemKind::OutOfRange, format!("hue_jitter {j} is not in [0, 0.5]"));
+                }
+                if let Some(j) = v.value_jitter.as_const().filter(|j| !(0.0..=1.0).contains(j)) {
+                    self.error(i, ProblemKind::OutOfRange, format!("value_jitter {j} is not in [0, 1]"));
+                }
                 if let Some(keep) = v.keep.as_const().filter(|k| !(0.0..=1.0).contains(k)) {
                     self.error(i, ProblemKind::OutOfRange, format!("keep {keep} is not a probability in [0, 1]"));
                 }
@@ -568,7 +576,8 @@ pub fn read_names(kind: &NodeKind) -> BTreeSet<&str> {
             for v in [&d.scale, &d.size, &d.up] {
                 nums.extend(v.components());
             }
-            nums.extend([&d.variation.keep, &d.variation.scale_jitter, &d.variation.spin_jitter]);
+            let v = &d.variation;
+            nums.extend([&v.keep, &v.scale_jitter, &v.spin_jitter, &v.hue_jitter, &v.value_jitter]);
             nums.extend(d.material.nums().map(|(_, n)| n));
             match &d.selection {
                 SelectionParam::CylinderLoop { n, h } => nums.extend([n, h]),

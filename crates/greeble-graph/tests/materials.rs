@@ -108,3 +108,25 @@ fn subgraph_parameters_drive_a_material_s_numbers() {
     let problems = wired.compile().unwrap_err();
     assert!(problems.iter().any(|p| p.message.contains("roughness 2 is not in [0, 1]")), "{problems:?}");
 }
+
+#[test]
+fn colour_jitter_is_written_only_when_set_and_checked() {
+    let jittered = doc(
+        json!([
+            { "id": "root", "kind": "root" },
+            { "id": "bolts", "kind": "detail", "shape": "sphere", "selection": { "kind": "scatter", "n": 50 },
+              "scale": 0.05, "material": { "color": "#c04020" }, "variation": { "hue_jitter": 0.05, "value_jitter": 0.2 } }
+        ]),
+        json!([{ "from": "root", "to": "bolts" }]),
+        json!([]),
+    )
+    .unwrap();
+    let compiled = jittered.compile().unwrap();
+    assert_eq!(compiled.program.materials().len(), greeble::material::COLOR_VARIANTS);
+    let saved = jittered.to_json();
+    assert!(saved.contains("\"hue_jitter\": 0.05") && saved.contains("\"value_jitter\": 0.2"), "{saved}");
+    assert!(!plate_with_rails(json!({})).unwrap().to_json().contains("jitter"));
+    let text = saved.replace("\"hue_jitter\": 0.05", "\"hue_jitter\": 0.7");
+    let problems = Document::from_json(&text).unwrap().validate();
+    assert!(problems.iter().any(|p| p.message.contains("hue_jitter 0.7 is not in [0, 0.5]")), "{problems:?}");
+}

@@ -90,11 +90,17 @@ pub struct Variation {
     /// The detail is turned about the point's normal by an angle drawn
     /// uniformly from [-spin_jitter, spin_jitter] radians.
     pub spin_jitter: f32,
+    /// The hue of the step's material colour is turned by up to this much
+    /// either way, in turns of the colour wheel, in [0, 0.5] (one of
+    /// [`crate::material::COLOR_VARIANTS`] fixed variants, drawn per placement).
+    pub hue_jitter: f32,
+    /// Its value (brightness) is multiplied by up to 1 ± this, in [0, 1].
+    pub value_jitter: f32,
 }
 
 impl Default for Variation {
     fn default() -> Self {
-        Variation { keep: 1.0, scale_jitter: 0.0, spin_jitter: 0.0 }
+        Variation { keep: 1.0, scale_jitter: 0.0, spin_jitter: 0.0, hue_jitter: 0.0, value_jitter: 0.0 }
     }
 }
 
@@ -102,6 +108,11 @@ impl Variation {
     /// Whether this variation changes nothing.
     pub fn is_none(&self) -> bool {
         *self == Variation::default()
+    }
+
+    /// Whether the material's colour varies per placement.
+    pub fn varies_colour(&self) -> bool {
+        self.hue_jitter != 0.0 || self.value_jitter != 0.0
     }
 }
 
@@ -123,6 +134,12 @@ pub struct Step {
 }
 
 impl Step {
+    /// Sets the variation.
+    pub fn variation(mut self, variation: Variation) -> Step {
+        self.variation = variation;
+        self
+    }
+
     /// Sets the material.
     pub fn material(mut self, material: Material) -> Step {
         self.material = material;

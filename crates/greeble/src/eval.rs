@@ -13,6 +13,7 @@ use glam::{Affine3A, Mat4, Vec3, Vec3A};
 use rand_core::Rng;
 
 use crate::instances::{InstanceInfo, Instances};
+use crate::material::COLOR_VARIANTS;
 use crate::placement::{LocalTransform, mesh_transform, spin_about_normal, world_half_extent_squared};
 use crate::program::{Alternative, Node, NodeId, Program};
 use crate::random::{self, mix, signed_unit, unit};
@@ -317,8 +318,10 @@ impl Evaluator<'_> {
         };
         let size = Vec3A::from(detail.size);
         let shape = detail.shape;
-        let info = InstanceInfo { origin: *origin, depth: parent.depth, material: *material };
+        let base_info = InstanceInfo { origin: *origin, depth: parent.depth, material: *material };
         let varies = !variation.is_none();
+        // A varied colour is one of the step's colour variants, from its first slot.
+        let varies_colour = variation.varies_colour() && *material > 0 && step.material.color.is_some();
         let local_at = LocalTransform::new(parent.size, selection, detail.up, detail.scale);
         for k in 0..len {
             self.tick()?;
@@ -333,14 +336,21 @@ impl Evaluator<'_> {
                     (local_at.at(p), p.normal)
                 }
             };
+            let mut info = base_info;
             // The key is only needed for variation rolls and for the children's streams.
             let point_key = if varies || !children.is_empty() { mix(node_key, k as u64) } else { 0 };
             if varies {
                 let mut rng = random::stream(self.seed, point_key);
                 // Always draw all three so that one setting never shifts another's rolls.
                 let (keep_roll, scale_roll, spin_roll) = (unit(&mut rng), signed_unit(&mut rng), signed_unit(&mut rng));
+                // Drawn after the others, so that the placements of documents from before colour variation stay.
+                let colour_roll = unit(&mut rng);
                 if keep_roll >= variation.keep {
                     continue;
+                }
+                if varies_colour {
+                    let variant = ((colour_roll * COLOR_VARIANTS as f32) as u32).min(COLOR_VARIANTS as u32 - 1);
+                    info.material = *material + variant;
                 }
                 if variation.scale_jitter != 0.0 {
                     local.matrix3 *= 1.0 + variation.scale_jitter * scale_roll;

@@ -16,6 +16,11 @@ use crate::Shape;
 /// them in one uniform block, the exporters write one glTF material each).
 pub const MAX_MATERIALS: usize = 256;
 
+/// How many colour variants a step with colour jitter has (see
+/// [`crate::Variation::hue_jitter`]): few enough that each is one material of
+/// the program's table (and of an export), many enough to read as variety.
+pub const COLOR_VARIANTS: usize = 8;
+
 /// A detail's material. A field left `None` is the placed mesh's own (an
 /// imported part's material from its file) or, failing that, Greeble's
 /// default look for the shape.
@@ -72,6 +77,46 @@ impl Material {
             emissive: self.emissive.unwrap_or(base.emissive),
         }
     }
+}
+
+/// The colour of variant `k` (of [`COLOR_VARIANTS`]) of linear `color`: its
+/// hue turned and its value scaled by fixed fractions of the jitters, spread
+/// evenly over [-1, 1] (value in order, hue in a golden-ratio shuffle, so
+/// that the two do not move together). Computed on the sRGB-encoded colour,
+/// where equal steps look equal.
+pub fn colour_variant(color: [f32; 3], k: usize, hue_jitter: f32, value_jitter: f32) -> [f32; 3] {
+    let spread = |t: f32| 2.0 * t - 1.0;
+    let value_step = spread((k as f32 + 0.5) / COLOR_VARIANTS as f32);
+    let hue_step = spread((k as f32 * 0.618_034 + 0.5).fract());
+    let [h, s, v] = hsv_from_rgb(color.map(linear_to_srgb));
+    let h = (h + hue_jitter * hue_step).rem_euclid(1.0);
+    let v = (v * (1.0 + value_jitter * value_step)).clamp(0.0, 1.0);
+    rgb_from_hsv([h, s, v]).map(srgb_to_linear)
+}
+
+/// Hue (turns), saturation and value of an RGB colour in [0, 1].
+fn hsv_from_rgb([r, g, b]: [f32; 3]) -> [f32; 3] {
+    let max = r.max(g).max(b);
+    let range = max - r.min(g).min(b);
+    let hue = if range <= 0.0 {
+        0.0
+    } else if max == r {
+        ((g - b) / range).rem_euclid(6.0) / 6.0
+    } else if max == g {
+        ((b - r) / range + 2.0) / 6.0
+    } else {
+        ((r - g) / range + 4.0) / 6.0
+    };
+    [hue, if max > 0.0 { range / max } else { 0.0 }, max]
+}
+
+fn rgb_from_hsv([h, s, v]: [f32; 3]) -> [f32; 3] {
+    let sector = (h * 6.0).rem_euclid(6.0);
+    let f = |n: f32| {
+        let k = (n + sector).rem_euclid(6.0);
+        v - v * s * k.min(4.0 - k).clamp(0.0, 1.0)
+    };
+    [f(5.0), f(3.0), f(1.0)]
 }
 
 impl ResolvedMaterial {
@@ -136,6 +181,27 @@ mod tests {
         assert_eq!(bad.problem().as_deref(), Some("roughness 1.5 is not in [0, 1]"));
         let nan = Material { color: Some([0.1, f32::NAN, 0.0]), ..Material::default() };
         assert!(nan.problem().is_some_and(|p| p.starts_with("color")));
+    }
+
+    #[test]
+    fn colour_variants_spread_around_the_colour_and_keep_it_without_jitter() {
+        let orange = linear_from_srgb8([0xe0, 0x80, 0x20]);
+        for k in 0..COLOR_VARIANTS {
+            let same = colour_variant(orange, k, 0.0, 0.0);
+            assert!(same.iter().zip(orange).all(|(a, b)| (a - b).abs() < 1e-5), "{same:?}");
+        }
+        let values: Vec<f32> = (0..COLOR_VARIANTS)
+            .map(|k| hsv_from_rgb(colour_variant(orange, k, 0.0, 0.5).map(linear_to_srgb))[2])
+            .collect();
+        assert!(values.windows(2).all(|w| w[0] <= w[1]), "{values:?}");
+        assert!(values[0] < 0.6 && values[7] > 0.95, "{values:?}");
+        // Hue turns both ways around the wheel.
+        let hues: Vec<f32> = (0..COLOR_VARIANTS)
+            .map(|k| hsv_from_rgb(colour_variant(orange, k, 0.1, 0.0).map(linear_to_srgb))[0])
+            .collect();
+        let base = hsv_from_rgb(orange.map(linear_to_srgb))[0];
+        assert!(hues.iter().any(|&h| h < base - 0.05) && hues.iter().any(|&h| h > base + 0.05), "{hues:?} {base}");
+        assert_eq!(rgb_from_hsv(hsv_from_rgb([0.2, 0.4, 0.6])).map(|c| (c * 1e4).round()), [2000.0, 4000.0, 6000.0]);
     }
 
     #[test]

@@ -9,6 +9,7 @@
 use std::sync::Arc;
 
 use crate::asset::MeshAsset;
+use crate::material::{COLOR_VARIANTS, colour_variant};
 use crate::selection::Surface;
 use crate::{MAX_MATERIALS, MAX_SELECTION_POINTS, Material, Selection, Shape, Step, random};
 
@@ -281,7 +282,9 @@ fn step_parameter_key(step: &Step) -> u64 {
 }
 
 /// The distinct materials of the detail nodes, each node given its slot;
-/// an error past [`MAX_MATERIALS`], naming the node that passed it.
+/// an error past [`MAX_MATERIALS`], naming the node that passed it. A step
+/// whose colour varies ([`crate::Variation::varies_colour`]) has its
+/// [`COLOR_VARIANTS`] in consecutive slots, the node's slot the first.
 fn intern_materials(nodes: &mut [Node]) -> Result<Vec<Material>, ProgramError> {
     let mut table: Vec<Material> = Vec::new();
     for (index, node) in nodes.iter_mut().enumerate() {
@@ -289,11 +292,20 @@ fn intern_materials(nodes: &mut [Node]) -> Result<Vec<Material>, ProgramError> {
         if step.material.is_empty() {
             continue;
         }
-        let slot = match table.iter().position(|m| *m == step.material) {
+        let run: Vec<Material> = match step.material.color {
+            Some(color) if step.variation.varies_colour() => (0..COLOR_VARIANTS)
+                .map(|k| Material {
+                    color: Some(colour_variant(color, k, step.variation.hue_jitter, step.variation.value_jitter)),
+                    ..step.material
+                })
+                .collect(),
+            _ => vec![step.material],
+        };
+        let slot = match table.windows(run.len()).position(|w| w == run.as_slice()) {
             Some(k) => k,
-            None if table.len() < MAX_MATERIALS => {
-                table.push(step.material);
-                table.len() - 1
+            None if table.len() + run.len() <= MAX_MATERIALS => {
+                table.extend_from_slice(&run);
+                table.len() - run.len()
             }
             None => {
                 return Err(ProgramError {
@@ -360,6 +372,12 @@ fn check_node(id: NodeId, node: &Node, meshes: usize) -> Result<(), ProgramError
             }
             if !v.spin_jitter.is_finite() {
                 return fail(origin, "spin jitter is not a finite number".into());
+            }
+            if !(0.0..=0.5).contains(&v.hue_jitter) {
+                return fail(origin, format!("hue jitter {} is not in [0, 0.5]", v.hue_jitter));
+            }
+            if !(0.0..=1.0).contains(&v.value_jitter) {
+                return fail(origin, format!("value jitter {} is not in [0, 1]", v.value_jitter));
             }
         }
         Node::Group { .. } | Node::Cut { .. } => {}

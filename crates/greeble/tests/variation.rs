@@ -20,6 +20,7 @@ fn two_subtrees(sphere_count: u32) -> DetailGen<()> {
         keep: 0.5,
         scale_jitter: 0.3,
         spin_jitter: 1.0,
+        ..Variation::default()
     }));
     let spheres = detail((Shape::Sphere, Selection::cylinder_loop(sphere_count, 0.0), 0.2));
     detail(Detail::root(Shape::Cylinder)).then(branch([spheres, random_cubes]))
@@ -67,7 +68,7 @@ fn keep_keeps_about_that_share_of_points() {
 
 #[test]
 fn jitter_stays_within_its_range_and_keeps_the_point() {
-    let jitter = Variation { keep: 1.0, scale_jitter: 0.25, spin_jitter: 0.7 };
+    let jitter = Variation { keep: 1.0, scale_jitter: 0.25, spin_jitter: 0.7, ..Variation::default() };
     let program = detail(Detail::root(Shape::Cylinder))
         .then(detail(Detail::new(Shape::Cube, Selection::cylinder_loop(500, 0.0)).scale(0.1).vary(jitter)));
     let plain = detail(Detail::root(Shape::Cylinder))
@@ -126,4 +127,32 @@ fn scatter_differs_per_placement_but_is_seeded() {
     let left: Vec<Vec3> = cubes[11..].iter().map(|m| m.w_axis.truncate() + Vec3::X).collect();
     assert_ne!(left, right, "each placement draws its own points");
     assert_eq!(out, eval(&program, 77));
+}
+
+/// Colour jitter picks one of the step's colour variants per placement,
+/// seeded, and moves nothing: the placements are those without it.
+#[test]
+fn colour_jitter_varies_the_material_per_placement_and_places_the_same() {
+    let bolts = |variation: Variation| {
+        detail(Detail::root(Shape::Cylinder))
+            .then(detail(
+                Step::from(Detail::new(Shape::Sphere, Selection::scatter(200)).scale(0.05))
+                    .material(greeble::Material { color: Some([0.8, 0.3, 0.1]), ..greeble::Material::default() })
+                    .variation(variation),
+            ))
+            .to_program()
+            .unwrap()
+    };
+    let plain = bolts(Variation { keep: 0.7, ..Variation::default() });
+    let varied = bolts(Variation { keep: 0.7, hue_jitter: 0.05, value_jitter: 0.3, ..Variation::default() });
+    assert_eq!(plain.materials().len(), 1);
+    assert_eq!(varied.materials().len(), greeble::material::COLOR_VARIANTS);
+    let options = EvalOptions::default();
+    let (a, b) = (plain.evaluate(&options).instances, varied.evaluate(&options).instances);
+    let transforms = |i: &greeble::Instances| i.iter_canonical().map(|p| p.transform).collect::<Vec<_>>();
+    assert_eq!(transforms(&a), transforms(&b), "the same placements, the same points kept");
+    let used: std::collections::BTreeSet<u32> = b.iter_canonical().skip(1).map(|p| p.material).collect();
+    assert_eq!(used.into_iter().collect::<Vec<_>>(), (1..=8).collect::<Vec<_>>(), "every variant is used");
+    assert!(a.iter_canonical().skip(1).all(|p| p.material == 1));
+    assert_eq!(transforms(&b), transforms(&varied.evaluate(&options).instances), "seeded");
 }
