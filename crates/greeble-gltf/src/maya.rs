@@ -8,6 +8,11 @@
 //! unit frame), built once with OpenMaya's `MFnMesh` under a hidden group,
 //! and placed as instances of that shape. The scene's frame (an asset's
 //! own units, see [`crate::Scene::frame`]) is multiplied into every matrix.
+//! Each distinct look (a shape with a material of the document, see
+//! [`crate::Scene::look`]) becomes one `standardSurface` shader and its
+//! shading group (base colour, metalness, specular roughness, emission, in
+//! linear light as Maya's scene-linear colour management reads them), and
+//! every placement is assigned its look.
 //!
 //! Maya multiplies row vectors by matrices, so its matrix is the transpose
 //! of Greeble's, and `xform -matrix` takes it row by row: that is exactly
@@ -33,6 +38,54 @@ pub fn write_script(scene: &Scene<'_>, out: impl Write) -> io::Result<usize> {
     )?;
     writeln!(w, "# In Maya's Script Editor (Python): run this file, then call generate().")?;
     writeln!(w, "import maya.cmds as cmds")?;
+    // The distinct looks, in the order first placed.
+    let mut looks: Vec<(greeble::Shape, u32)> = Vec::new();
+    let mut look_of = std::collections::HashMap::new();
+    for p in instances.iter_canonical() {
+        look_of.entry((p.shape, p.material)).or_insert_with(|| {
+            looks.push((p.shape, p.material));
+            looks.len() - 1
+        });
+    }
+    writeln!(w)?;
+    writeln!(w, "# Each look: (shader name, base colour, metalness, roughness, emission colour), linear.")?;
+    writeln!(w, "_LOOKS = [")?;
+    for &(shape, material) in &looks {
+        let look = scene.look(shape, material);
+        let name = match material {
+            0 => format!("greeble_{}", identifier(&scene.shape_name(shape))),
+            k => format!("greeble_{}_material_{k}", identifier(&scene.shape_name(shape))),
+        };
+        let triple = |[a, b, c]: [f32; 3]| format!("({a}, {b}, {c})");
+        writeln!(
+            w,
+            "    ({}, {}, {}, {}, {}),",
+            python_str(&name),
+            triple(look.color),
+            look.metallic,
+            look.roughness,
+            triple(look.emissive)
+        )?;
+    }
+    writeln!(w, "]")?;
+    writeln!(w, "_shading_groups = {{}}")?;
+    writeln!(w)?;
+    writeln!(w)?;
+    writeln!(w, "def _shading_group(k):")?;
+    writeln!(w, "    \"\"\"The shading group of look k, made with its standardSurface on first use.\"\"\"")?;
+    writeln!(w, "    if k not in _shading_groups:")?;
+    writeln!(w, "        name, colour, metalness, roughness, emission = _LOOKS[k]")?;
+    writeln!(w, "        shader = cmds.shadingNode('standardSurface', asShader=True, name=name)")?;
+    writeln!(w, "        cmds.setAttr(shader + '.baseColor', *colour, type='double3')")?;
+    writeln!(w, "        cmds.setAttr(shader + '.metalness', metalness)")?;
+    writeln!(w, "        cmds.setAttr(shader + '.specularRoughness', roughness)")?;
+    writeln!(w, "        if any(emission):")?;
+    writeln!(w, "            cmds.setAttr(shader + '.emission', 1.0)")?;
+    writeln!(w, "            cmds.setAttr(shader + '.emissionColor', *emission, type='double3')")?;
+    writeln!(w, "        group = cmds.sets(renderable=True, noSurfaceShader=True, empty=True, name=name + 'SG')")?;
+    writeln!(w, "        cmds.connectAttr(shader + '.outColor', group + '.surfaceShader')")?;
+    writeln!(w, "        _shading_groups[k] = group")?;
+    writeln!(w, "    return _shading_groups[k]")?;
     let used: Vec<usize> = instances
         .batches()
         .filter_map(|(shape, batch)| shape.mesh().filter(|_| !batch.is_empty()).map(|id| id.0 as usize))
@@ -80,15 +133,18 @@ pub fn write_script(scene: &Scene<'_>, out: impl Write) -> io::Result<usize> {
     writeln!(w, "    return cmds.polySphere(name=name, radius=1, subdivisionsAxis=32, subdivisionsHeight=16)[0]")?;
     writeln!(w)?;
     writeln!(w)?;
-    writeln!(w, "def _place(shape, name, matrix, group):")?;
+    writeln!(w, "def _place(shape, name, matrix, group, look):")?;
     writeln!(w, "    node = _make(shape, name)")?;
     writeln!(w, "    cmds.xform(node, matrix=matrix, worldSpace=True)")?;
+    writeln!(w, "    cmds.sets(node, edit=True, forceElement=_shading_group(look))")?;
     writeln!(w, "    cmds.parent(node, group)")?;
     writeln!(w)?;
     writeln!(w)?;
-    writeln!(w, "def _place_mesh(k, name, matrix, group, library):")?;
+    writeln!(w, "def _place_mesh(k, name, matrix, group, library, look):")?;
     writeln!(w, "    node = cmds.instance(_prototype(k, library), name=name)[0]")?;
     writeln!(w, "    cmds.xform(node, matrix=matrix, worldSpace=True)")?;
+    writeln!(w, "    # Per instance: instances of one shape may look different.")?;
+    writeln!(w, "    cmds.sets(node, edit=True, forceElement=_shading_group(look))")?;
     writeln!(w, "    cmds.parent(node, group)")?;
     writeln!(w)?;
     writeln!(w)?;
@@ -112,10 +168,11 @@ pub fn write_script(scene: &Scene<'_>, out: impl Write) -> io::Result<usize> {
         let name = format!("{}_{count}", identifier(&scene.origin_name(p.origin)));
         let matrix = scene.frame * p.transform;
         let numbers: Vec<String> = matrix.to_cols_array().iter().map(|v| v.to_string()).collect();
+        let look = look_of[&(p.shape, p.material)];
         match p.shape.mesh() {
             Some(id) => writeln!(
                 w,
-                "    _place_mesh({}, {}, [{}], depth[{}], library)",
+                "    _place_mesh({}, {}, [{}], depth[{}], library, {look})",
                 id.0,
                 python_str(&name),
                 numbers.join(", "),
@@ -123,7 +180,7 @@ pub fn write_script(scene: &Scene<'_>, out: impl Write) -> io::Result<usize> {
             )?,
             None => writeln!(
                 w,
-                "    _place('{}', {}, [{}], depth[{}])",
+                "    _place('{}', {}, [{}], depth[{}], {look})",
                 p.shape.name(),
                 python_str(&name),
                 numbers.join(", "),

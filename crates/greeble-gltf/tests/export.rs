@@ -384,3 +384,46 @@ fn each_mesh_is_written_once_and_instanced() {
         .sum();
     assert_eq!(instanced, bolts as u64);
 }
+
+/// Runs a Maya script's `generate()` against `tests/fake_maya.py` (a
+/// recording stand-in for `maya.cmds` and OpenMaya) and returns what it made.
+fn run_in_fake_maya(ex: &Example) -> Value {
+    let dir = std::env::temp_dir().join(format!("greeble-maya-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("{}.py", ex.name.replace(' ', "_")));
+    let mut script = Vec::new();
+    greeble_gltf::maya::write_script(&ex.scene(), &mut script).unwrap();
+    std::fs::write(&path, script).unwrap();
+    let fake = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fake_maya.py");
+    let out =
+        std::process::Command::new("python3").arg(fake).arg(&path).output().expect("python3 runs the Maya script");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn the_maya_script_makes_a_shader_per_look_and_assigns_every_placement() {
+    let ex = example("railing.json");
+    let made = run_in_fake_maya(&ex);
+    let shaders = made["shaders"].as_object().unwrap();
+    // Wall and coping (cube), posts (steel), rails (yellow paint), caps (sphere).
+    let mut names: Vec<&str> = shaders.keys().map(String::as_str).collect();
+    names.sort_unstable();
+    assert_eq!(names, ["greeble_cube", "greeble_cube_material_2", "greeble_cylinder_material_1", "greeble_sphere"]);
+    let rails = &shaders["greeble_cube_material_2"];
+    assert_eq!(rails["metalness"].as_f64(), Some(0.3), "the shortest form of the f32");
+    let colour: Vec<f64> = rails["baseColor"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    assert!((colour[0] - 0.8879).abs() < 1e-3 && (colour[1] - 0.5583).abs() < 1e-3 && colour[2] == 0.0, "{colour:?}");
+    let assigned = made["assigned"].as_object().unwrap();
+    let count = |group: &str| assigned[group].as_array().unwrap().len();
+    assert_eq!(count("greeble_cube_material_2SG"), 22);
+    assert_eq!(count("greeble_cylinder_material_1SG"), 11);
+    let total: usize = assigned.values().map(|v| v.as_array().unwrap().len()).sum();
+    assert_eq!(total, ex.out.instances.len(), "every placement has its look");
+    // Meshes: each placement an instance of its mesh, each with its look.
+    let hull = example("hull.json");
+    let made = run_in_fake_maya(&hull);
+    assert_eq!(made["instances"].as_array().unwrap().len(), hull.out.instances.len());
+    let total: usize = made["assigned"].as_object().unwrap().values().map(|v| v.as_array().unwrap().len()).sum();
+    assert_eq!(total, hull.out.instances.len());
+}
