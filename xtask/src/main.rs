@@ -222,6 +222,7 @@ fn browser_tests() -> Result {
             "workflow.test.mjs",
             "everyday.test.mjs",
             "meshes.test.mjs",
+            "materials.test.mjs",
         ],
     )
 }

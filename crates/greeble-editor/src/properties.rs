@@ -337,6 +337,9 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
             changed |= fields.vector(ui, "scale", "scale", tips::SCALE, &mut d.scale);
             changed |= fields.vector(ui, "size", "size", tips::SIZE, &mut d.size);
             changed |= fields.direction(ui, "up", "up", tips::UP, &mut d.up);
+            egui::CollapsingHeader::new("material").default_open(true).show(ui, |ui| {
+                changed |= material_editor(ui, &mut fields, &mut d.material);
+            });
             ui.collapsing("variation (seeded)", |ui| {
                 let v = &mut d.variation;
                 changed |= fields.number(ui, "keep", "keep", tips::KEEP, &mut v.keep, Widget::Slider(0.0..=1.0));
@@ -348,9 +351,6 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
                 changed |= fields.number(ui, "hue", "hue jitter", tips::HUE_JITTER, &mut v.hue_jitter, hue);
                 let value = Widget::Slider(0.0..=1.0);
                 changed |= fields.number(ui, "value", "value jitter", tips::VALUE_JITTER, &mut v.value_jitter, value);
-            });
-            egui::CollapsingHeader::new("material").default_open(true).show(ui, |ui| {
-                changed |= material_editor(ui, &mut fields, &mut d.material);
             });
             changed
         }
