@@ -36,6 +36,8 @@ pub struct MeshData {
     pub polygons: Option<Vec<u32>>,
     /// The material's base colour (linear RGBA): the asset's own look.
     pub base_colour: Option<[f32; 4]>,
+    /// The material's metallic and roughness factors, each in [0, 1].
+    pub metallic_roughness: Option<[f32; 2]>,
 }
 
 impl MeshData {
@@ -97,8 +99,11 @@ impl Encoded {
 /// encodings are kept (the oldest go first).
 const READ_CACHE_BYTES: usize = 2 * MAX_ASSET_BYTES;
 
-/// An encoding, its base colour, and the geometry read from them.
-type CacheEntry = (Encoded, Option<[f32; 4]>, Arc<Geometry>);
+/// An asset's material as its file gave it: base colour, metallic and roughness.
+type FileLook = (Option<[f32; 4]>, Option<[f32; 2]>);
+
+/// An encoding, its file's material, and the geometry read from them.
+type CacheEntry = (Encoded, FileLook, Arc<Geometry>);
 
 fn read_cache() -> &'static Mutex<Vec<CacheEntry>> {
     static CACHE: OnceLock<Mutex<Vec<CacheEntry>>> = OnceLock::new();
@@ -150,8 +155,10 @@ impl Asset {
     /// Its file's material as far as Greeble keeps it (the base colour):
     /// what its placements look like where their node's material is silent.
     pub fn own_material(&self) -> greeble::Material {
-        let color = self.geometry.data.base_colour.map(|[r, g, b, _]| [r, g, b].map(|c| c.clamp(0.0, 1.0)));
-        greeble::Material { color, ..greeble::Material::default() }
+        let data = &self.geometry.data;
+        let color = data.base_colour.map(|[r, g, b, _]| [r, g, b].map(|c| c.clamp(0.0, 1.0)));
+        let [metallic, roughness] = data.metallic_roughness.map_or([None; 2], |f| f.map(|v| Some(v.clamp(0.0, 1.0))));
+        greeble::Material { color, metallic, roughness, ..greeble::Material::default() }
     }
 
     /// The geometry as imported.
@@ -183,6 +190,10 @@ impl Asset {
             // Each component as its shortest decimal, which reads back as the same f32.
             let shortest = colour.map(|c| c.to_string().parse::<f64>().unwrap_or(0.0));
             map.insert("base_colour".into(), json!(shortest));
+        }
+        if let Some(factors) = data.metallic_roughness {
+            let shortest = factors.map(|c| c.to_string().parse::<f64>().unwrap_or(0.0));
+            map.insert("metallic_roughness".into(), json!(shortest));
         }
         Value::Object(map)
     }
@@ -232,10 +243,22 @@ impl Asset {
                 Some(colour)
             }
         };
+        let metallic_roughness = match map.remove("metallic_roughness") {
+            None => None,
+            Some(v) => {
+                let factors: [f32; 2] = serde_json::from_value(v)
+                    .map_err(|e| fail(format!("metallic_roughness: {e} (expected [metallic, roughness])")))?;
+                if !factors.iter().all(|c| (0.0..=1.0).contains(c)) {
+                    return Err(fail("metallic_roughness: the factors must be in [0, 1]".into()));
+                }
+                Some(factors)
+            }
+        };
         if let Some(key) = map.keys().next() {
             return Err(fail(format!("unknown asset field `{key}`")));
         }
-        if let Some(geometry) = cached(&encoded, base_colour) {
+        let look = (base_colour, metallic_roughness);
+        if let Some(geometry) = cached(&encoded, look) {
             return Ok(Asset { id, name, source, geometry });
         }
         let decode = || -> Result<MeshData, AssetError> {
@@ -245,26 +268,27 @@ impl Asset {
                 indices: decode_u32s("indices", &encoded.indices)?,
                 polygons: encoded.polygons.as_deref().map(|s| decode_u32s("polygons", s)).transpose()?,
                 base_colour,
+                metallic_roughness,
             })
         };
         let data = decode().map_err(|e| fail(e.to_string()))?;
         let asset = Asset::new(id.clone(), name, source, data).map_err(|e| fail(e.to_string()))?;
-        remember(encoded, base_colour, &asset.geometry);
+        remember(encoded, look, &asset.geometry);
         Ok(asset)
     }
 }
 
 /// The geometry of an encoding read recently, if any.
-fn cached(encoded: &Encoded, base_colour: Option<[f32; 4]>) -> Option<Arc<Geometry>> {
+fn cached(encoded: &Encoded, look: FileLook) -> Option<Arc<Geometry>> {
     let cache = read_cache().lock().ok()?;
-    cache.iter().find(|(e, c, _)| e == encoded && *c == base_colour).map(|(_, _, g)| g.clone())
+    cache.iter().find(|(e, c, _)| e == encoded && *c == look).map(|(_, _, g)| g.clone())
 }
 
 /// Keeps an encoding and its geometry for the next read of the same document.
-fn remember(encoded: Encoded, base_colour: Option<[f32; 4]>, geometry: &Arc<Geometry>) {
+fn remember(encoded: Encoded, look: FileLook, geometry: &Arc<Geometry>) {
     let Ok(mut cache) = read_cache().lock() else { return };
     let _ = geometry.encoded.set(encoded.clone());
-    cache.push((encoded, base_colour, geometry.clone()));
+    cache.push((encoded, look, geometry.clone()));
     while cache.iter().map(|(e, _, _)| e.len()).sum::<usize>() > READ_CACHE_BYTES && cache.len() > 1 {
         cache.remove(0);
     }

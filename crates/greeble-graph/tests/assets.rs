@@ -22,7 +22,14 @@ fn box_data() -> MeshData {
         .collect();
     let quads = [[0, 4, 6, 2], [1, 3, 7, 5], [0, 1, 5, 4], [2, 6, 7, 3], [0, 2, 3, 1], [4, 5, 7, 6]];
     let indices = quads.iter().flat_map(|&[a, b, c, d]| [a, b, c, a, c, d]).collect();
-    MeshData { positions, indices, normals: None, polygons: None, base_colour: Some([0.8, 0.1, 0.1, 1.0]) }
+    MeshData {
+        positions,
+        indices,
+        normals: None,
+        polygons: None,
+        base_colour: Some([0.8, 0.1, 0.1, 1.0]),
+        metallic_roughness: Some([0.25, 0.5]),
+    }
 }
 
 fn hull() -> Asset {
@@ -63,6 +70,7 @@ fn a_document_with_assets_saves_and_loads_unchanged() {
     let value: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert_eq!(value["nodes"][1]["shape"], json!({ "mesh": "hull" }));
     assert_eq!(value["assets"][0]["base_colour"], json!([0.8, 0.1, 0.1, 1.0]));
+    assert_eq!(value["assets"][0]["metallic_roughness"], json!([0.25, 0.5]));
 }
 
 #[test]

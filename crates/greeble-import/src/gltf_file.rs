@@ -199,11 +199,12 @@ fn read_mesh(
             }
             _ => normals = None,
         }
-        if out.base_colour.is_none() {
-            let colour = primitive.material().pbr_metallic_roughness().base_color_factor();
-            if primitive.material().index().is_some() {
-                out.base_colour = Some(colour);
-            }
+        // The first primitive with a material gives the asset's own look.
+        if out.base_colour.is_none() && primitive.material().index().is_some() {
+            let pbr = primitive.material().pbr_metallic_roughness();
+            out.base_colour = Some(pbr.base_color_factor());
+            let factors = [pbr.metallic_factor(), pbr.roughness_factor()];
+            out.metallic_roughness = factors.iter().all(|f| (0.0..=1.0).contains(f)).then_some(factors);
         }
     }
     out.normals = normals.filter(|n| n.len() == out.positions.len());

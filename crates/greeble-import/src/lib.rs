@@ -155,6 +155,7 @@ fn merge(name: String, meshes: Vec<ImportedMesh>) -> Result<ImportedMesh, Import
         normals: all_normals.then(Vec::new),
         polygons: all_polygons.then(Vec::new),
         base_colour: meshes.iter().find_map(|m| m.data.base_colour),
+        metallic_roughness: meshes.iter().find_map(|m| m.data.metallic_roughness),
         ..MeshData::default()
     };
     for mesh in meshes {

@@ -40,7 +40,7 @@ fn gltf_parts(
         "scenes": [{ "nodes": [0] }],
         "nodes": [node],
         "meshes": [{ "name": "box", "primitives": [{ "attributes": { "POSITION": 0 }, "indices": 1, "mode": mode, "material": 0 }] }],
-        "materials": [{ "pbrMetallicRoughness": { "baseColorFactor": [0.25, 0.5, 0.75, 1.0] } }],
+        "materials": [{ "pbrMetallicRoughness": { "baseColorFactor": [0.25, 0.5, 0.75, 1.0], "metallicFactor": 0.25, "roughnessFactor": 0.75 } }],
         "accessors": [
             { "bufferView": 0, "componentType": 5126, "count": positions.len(), "type": "VEC3", "min": min, "max": max },
             { "bufferView": 1, "componentType": 5123, "count": indices.len(), "type": "SCALAR" }
@@ -91,6 +91,10 @@ fn a_glb_cube_of_twelve_triangles_has_six_faces_and_its_node_transform() {
     assert_eq!(data.indices.len(), 36);
     assert_eq!(data.positions[7], [14.0, 4.0, 4.0]);
     assert_eq!(data.base_colour, Some([0.25, 0.5, 0.75, 1.0]));
+    // The file's factors are kept, and are the asset's own look.
+    assert_eq!(data.metallic_roughness, Some([0.25, 0.75]));
+    let own = asset.own_material();
+    assert_eq!((own.color, own.metallic, own.roughness), (Some([0.25, 0.5, 0.75]), Some(0.25), Some(0.75)));
     let mesh = asset.mesh();
     assert_eq!(mesh.faces().len(), 6);
     assert_eq!(mesh.fit().centre, Vec3::new(12.0, 2.0, 2.0));
