@@ -53,6 +53,8 @@ enum NodeSpec {
         size: Option<[NumSpec; 3]>,
         up: u8,
         variation: Option<[NumSpec; 3]>,
+        /// Colour, metallic, roughness, and the two colour jitters.
+        material: Option<([u8; 3], NumSpec, NumSpec, [NumSpec; 2])>,
     },
     Values {
         name: u8,
@@ -211,7 +213,7 @@ fn kit_asset() -> Asset {
 impl NodeSpec {
     fn kind(&self, subgraphs: usize) -> NodeKind {
         match self {
-            NodeSpec::Detail { shape, selection, scale, size, up, variation } => {
+            NodeSpec::Detail { shape, selection, scale, size, up, variation, material } => {
                 let ups = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0]];
                 let [x, y, z] = ups[*up as usize % ups.len()];
                 let shape = match *shape as usize % 4 {
@@ -231,6 +233,16 @@ impl NodeSpec {
                         spin_jitter: spin_jitter.num(),
                         ..VariationParam::default()
                     };
+                }
+                if let Some((color, metallic, roughness, [hue, value])) = material {
+                    d.material = greeble_graph::MaterialParam {
+                        color: Some(greeble_graph::Srgb(*color)),
+                        metallic: Some(metallic.num()),
+                        roughness: Some(roughness.num()),
+                        emissive: None,
+                    };
+                    d.variation.hue_jitter = hue.num();
+                    d.variation.value_jitter = value.num();
                 }
                 NodeKind::Detail(d)
             }
