@@ -19,6 +19,7 @@ use greeble_graph::{Document, InstanceNode, Node, NodeKind, Settings, Subgraph, 
 use greeble_render::{OrbitCamera, Renderer, TargetFormat, ViewStyle};
 use greeble_worker::{Limits, Outcome};
 
+use crate::editor::Materials;
 use crate::evaluation::{Job, Purpose};
 
 /// The library must stay unchanged this long before thumbnails are redrawn,
@@ -101,10 +102,12 @@ impl Thumbnails {
         meshes: &[std::sync::Arc<greeble::MeshAsset>],
     ) {
         self.in_flight = None;
-        let instances = outcome.evaluated.map(|e| e.evaluation.instances).unwrap_or_default();
+        let (instances, materials) = outcome.evaluated.map_or_else(Default::default, |e| {
+            (e.evaluation.instances, Materials { table: e.materials, of_meshes: e.mesh_materials })
+        });
         // An answer for an older library is drawn, and drawn again later.
         let fresh = revision == self.library_revision;
-        self.render(render_state, subgraph, &instances, meshes, fresh);
+        self.render(render_state, subgraph, &instances, meshes, &materials, fresh);
     }
 
     /// Draws one mesh alone into the thumbnail under `key`.
@@ -113,6 +116,7 @@ impl Thumbnails {
         render_state: &egui_wgpu::RenderState,
         key: &str,
         mesh: &std::sync::Arc<greeble::MeshAsset>,
+        own: greeble::Material,
     ) {
         let shape = greeble::Shape::Mesh(greeble::MeshId(0));
         let batch = greeble::ShapeBatch::from_parts(
@@ -125,7 +129,8 @@ impl Thumbnails {
             batches[shape.slot()] = batch;
         }
         let instances = greeble::Instances::from_batches(batches);
-        self.render(render_state, key, &instances, std::slice::from_ref(mesh), true);
+        let materials = Materials { table: Vec::new(), of_meshes: vec![own] };
+        self.render(render_state, key, &instances, std::slice::from_ref(mesh), &materials, true);
         self.meshes_drawn.insert(key.to_owned(), std::sync::Arc::as_ptr(mesh) as usize);
     }
 
@@ -135,6 +140,7 @@ impl Thumbnails {
         key: &str,
         instances: &greeble::Instances,
         meshes: &[std::sync::Arc<greeble::MeshAsset>],
+        materials: &Materials,
         fresh: bool,
     ) {
         let (device, queue) = (&render_state.device, &render_state.queue);
@@ -154,6 +160,7 @@ impl Thumbnails {
         thumbnail.fresh = fresh;
         self.draws += 1;
         renderer.set_meshes(device, meshes);
+        renderer.set_materials(queue, &materials.table, &materials.of_meshes);
         if let Err(e) = renderer.update_instances(device, queue, instances, self.draws) {
             log::warn!("the thumbnail of {key} cannot be drawn: {e}");
             return;
@@ -188,7 +195,7 @@ impl Thumbnails {
         for asset in &doc.assets {
             let key = crate::library::asset_thumbnail_key(&asset.id);
             if self.meshes_drawn.get(&key) != Some(&(std::sync::Arc::as_ptr(asset.mesh()) as usize)) {
-                self.draw_mesh(render_state, &key, asset.mesh());
+                self.draw_mesh(render_state, &key, asset.mesh(), asset.own_material());
             }
         }
         self.thumbnails.iter().map(|(id, t)| (id.clone(), t.id)).collect()

@@ -152,7 +152,7 @@ impl Asset {
         &self.geometry.mesh
     }
 
-    /// Its file's material as far as Greeble keeps it (the base colour):
+    /// Its file's material as far as Greeble keeps it (base colour, metallic, roughness):
     /// what its placements look like where their node's material is silent.
     pub fn own_material(&self) -> greeble::Material {
         let data = &self.geometry.data;

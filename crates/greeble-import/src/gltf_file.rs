@@ -202,7 +202,8 @@ fn read_mesh(
         // The first primitive with a material gives the asset's own look.
         if out.base_colour.is_none() && primitive.material().index().is_some() {
             let pbr = primitive.material().pbr_metallic_roughness();
-            out.base_colour = Some(pbr.base_color_factor());
+            // glTF allows [0, 1] only; a file that says otherwise is clamped, as readers draw it.
+            out.base_colour = Some(pbr.base_color_factor().map(|c| if c.is_nan() { 0.0 } else { c.clamp(0.0, 1.0) }));
             let factors = [pbr.metallic_factor(), pbr.roughness_factor()];
             out.metallic_roughness = factors.iter().all(|f| (0.0..=1.0).contains(f)).then_some(factors);
         }

@@ -151,13 +151,13 @@ fn merge(name: String, meshes: Vec<ImportedMesh>) -> Result<ImportedMesh, Import
     }
     let all_normals = meshes.iter().all(|m| m.data.normals.is_some());
     let all_polygons = meshes.iter().all(|m| m.data.polygons.is_some());
-    let mut out = MeshData {
-        normals: all_normals.then(Vec::new),
-        polygons: all_polygons.then(Vec::new),
-        base_colour: meshes.iter().find_map(|m| m.data.base_colour),
-        metallic_roughness: meshes.iter().find_map(|m| m.data.metallic_roughness),
-        ..MeshData::default()
-    };
+    let mut out =
+        MeshData { normals: all_normals.then(Vec::new), polygons: all_polygons.then(Vec::new), ..MeshData::default() };
+    // The first mesh with a material gives the whole file's look (colour and factors together).
+    if let Some(first) = meshes.iter().find(|m| m.data.base_colour.is_some()) {
+        out.base_colour = first.data.base_colour;
+        out.metallic_roughness = first.data.metallic_roughness;
+    }
     for mesh in meshes {
         let base = u32::try_from(out.positions.len())
             .map_err(|_| ImportError::TooManyTriangles { count: triangles, max: greeble::MAX_MESH_TRIANGLES })?;

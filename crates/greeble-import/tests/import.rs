@@ -250,3 +250,19 @@ fn an_export_in_the_hulls_units_lines_up_with_the_hulls_file() {
     assert!(exported.positions.iter().all(|p| near(p, original)), "every exported vertex is on a vertex of the file");
     assert!(original.iter().all(|p| near(p, &exported.positions)), "and every vertex of the file is exported");
 }
+
+/// A material colour outside [0, 1] (glTF allows only [0, 1]; the gltf crate
+/// already refuses numbers beyond f32) is clamped on import, and the
+/// document saves and loads again unchanged.
+#[test]
+fn an_out_of_range_material_colour_is_clamped_so_the_document_saves_and_loads() {
+    let (positions, indices) = cube();
+    let (mut doc, bin) = gltf_parts(&positions, &indices, json!({ "mesh": 0 }), 4);
+    doc["materials"][0]["pbrMetallicRoughness"]["baseColorFactor"] = json!([3.5, -2.0, 0.5, 1.0]);
+    let assets = read_assets("hot.glb", &glb(&doc, &bin), Grouping::WholeFile).unwrap();
+    assert_eq!(assets[0].data().base_colour, Some([1.0, 0.0, 0.5, 1.0]));
+    let mut document = greeble_graph::Document::new("hot");
+    document.assets.extend(assets);
+    let saved = document.to_json();
+    assert_eq!(greeble_graph::Document::from_json(&saved).unwrap().to_json(), saved);
+}
