@@ -46,9 +46,19 @@ export async function rectOf(page, name, timeout = 15_000) {
   throw new Error(`${name} is never drawn; drawn: ${Object.keys(await layout(page)).join(', ')}`);
 }
 
-/** The middle of a named part of the UI. */
+/** The middle of a named part of the UI, once it has stopped moving: a
+ * click can re-lay out a panel (selecting a node shows its properties above
+ * the library) and a new window sizes itself over a frame or two, so a rect
+ * read at once may be where the part was, not where it is. */
 export async function centreOf(page, name) {
-  const r = await rectOf(page, name);
+  let r = await rectOf(page, name);
+  for (let i = 0; i < 20; i++) {
+    await page.waitForTimeout(100);
+    const next = await rectOf(page, name);
+    const same = next.x === r.x && next.y === r.y && next.width === r.width && next.height === r.height;
+    r = next;
+    if (same) break;
+  }
   return [r.x + r.width / 2, r.y + r.height / 2];
 }
 
