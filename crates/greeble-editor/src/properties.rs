@@ -53,20 +53,38 @@ mod tips {
     pub const EMISSIVE: &str = "Light the surface gives off (sRGB): vents, lamps, screens. Black gives none.";
 }
 
-/// Ready-made materials: (name, colour, metallic, roughness, emissive).
-const MATERIAL_PRESETS: [(&str, [u8; 3], f64, f64, [u8; 3]); 5] = [
-    ("steel", [0x8c, 0x92, 0x99], 1.0, 0.35, [0; 3]),
-    ("painted metal", [0xf2, 0xc5, 0x00], 0.3, 0.45, [0; 3]),
-    ("dark plate", [0x3a, 0x3f, 0x45], 0.8, 0.5, [0; 3]),
-    ("rubber", [0x1e, 0x1e, 0x1e], 0.0, 0.9, [0; 3]),
-    ("glow", [0x20, 0x20, 0x20], 0.0, 0.6, [0x40, 0xd0, 0xff]),
+/// A ready-made material (sRGB colours; an emissive of black emits nothing).
+struct MaterialPreset {
+    name: &'static str,
+    color: [u8; 3],
+    metallic: f64,
+    roughness: f64,
+    emissive: [u8; 3],
+}
+
+const fn preset(
+    name: &'static str,
+    color: [u8; 3],
+    metallic: f64,
+    roughness: f64,
+    emissive: [u8; 3],
+) -> MaterialPreset {
+    MaterialPreset { name, color, metallic, roughness, emissive }
+}
+
+const MATERIAL_PRESETS: [MaterialPreset; 5] = [
+    preset("steel", [0x8c, 0x92, 0x99], 1.0, 0.35, [0; 3]),
+    preset("painted metal", [0xf2, 0xc5, 0x00], 0.3, 0.45, [0; 3]),
+    preset("dark plate", [0x3a, 0x3f, 0x45], 0.8, 0.5, [0; 3]),
+    preset("rubber", [0x1e, 0x1e, 0x1e], 0.0, 0.9, [0; 3]),
+    preset("glow", [0x20, 0x20, 0x20], 0.0, 0.6, [0x40, 0xd0, 0xff]),
 ];
 
 /// A node's material: presets, then each field, set or left to the mesh.
 fn material_editor(ui: &mut Ui, fields: &mut Fields<'_>, m: &mut greeble_graph::MaterialParam) -> bool {
     let mut changed = false;
     ui.horizontal_wrapped(|ui| {
-        for (name, color, metallic, roughness, emissive) in MATERIAL_PRESETS {
+        for MaterialPreset { name, color, metallic, roughness, emissive } in MATERIAL_PRESETS {
             let response = ui.button(name).on_hover_text(format!("colour, metallic {metallic}, roughness {roughness}"));
             crate::layout::record(ui.ctx(), format!("material/{name}"), response.rect);
             if response.clicked() {

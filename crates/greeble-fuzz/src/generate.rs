@@ -37,6 +37,15 @@ struct SettingsSpec {
     budget: u16,
 }
 
+/// A detail's material: colour, metallic, roughness, and the two colour jitters.
+#[derive(Arbitrary, Debug)]
+struct MaterialSpec {
+    color: [u8; 3],
+    metallic: NumSpec,
+    roughness: NumSpec,
+    jitter: [NumSpec; 2],
+}
+
 #[derive(Arbitrary, Debug)]
 struct PartSpec {
     nodes: Vec<NodeSpec>,
@@ -53,8 +62,8 @@ enum NodeSpec {
         size: Option<[NumSpec; 3]>,
         up: u8,
         variation: Option<[NumSpec; 3]>,
-        /// Colour, metallic, roughness, and the two colour jitters.
-        material: Option<([u8; 3], NumSpec, NumSpec, [NumSpec; 2])>,
+        /// Boxed: large, and the other variants need none of it.
+        material: Option<Box<MaterialSpec>>,
     },
     Values {
         name: u8,
@@ -234,7 +243,7 @@ impl NodeSpec {
                         ..VariationParam::default()
                     };
                 }
-                if let Some((color, metallic, roughness, [hue, value])) = material {
+                if let Some(MaterialSpec { color, metallic, roughness, jitter: [hue, value] }) = material.as_deref() {
                     d.material = greeble_graph::MaterialParam {
                         color: Some(greeble_graph::Srgb(*color)),
                         metallic: Some(metallic.num()),

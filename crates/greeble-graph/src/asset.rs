@@ -334,6 +334,7 @@ mod tests {
             normals: None,
             polygons: Some(vec![1]),
             base_colour: Some([0.5, 0.25, 1.0, 1.0]),
+            metallic_roughness: Some([0.0, 0.8]),
         }
     }
 
