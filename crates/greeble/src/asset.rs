@@ -512,12 +512,14 @@ impl MeshAsset {
         let mut table = AreaTable::default();
         let mut total = 0.0f64;
         for t in 0..self.triangle_count() {
-            let (normal, area) = unit_normal_and_area(&self.triangle(t));
+            let corners = self.triangle(t);
+            let (normal, area) = unit_normal_and_area(&corners);
             if area <= 0.0 || facing.is_some_and(|f| !f.accepts(normal)) {
                 continue;
             }
             total += f64::from(area);
-            let [a, b, c] = self.triangle(t);
+            let [a, b, c] = corners;
+            // As `sample` has always computed it (a reciprocal, not the division above), so draws keep their bits.
             let normal = (b - a).cross(c - a).normalize_or(Vec3::Y);
             table.entries.push(AreaEntry { cumulative: total, corners: [a, b, c], normal });
         }
