@@ -381,6 +381,7 @@ impl GraphView {
             .show(ui.ctx(), |ui| {
                 let field = ui.text_edit_singleline(&mut search);
                 field.request_focus();
+                crate::layout::record(ui.ctx(), "add-menu/search", field.rect);
                 let query = search.trim();
                 let assets = &editor.document().assets;
                 let templates = if query.is_empty() { Template::menu(assets) } else { Template::searchable(assets) };
@@ -399,8 +400,11 @@ impl GraphView {
                 // first: "bolt faces" is "Bolt on faces" before "Bolt on cube_faces".
                 matches.sort_by_key(|(label, _, _)| !crate::templates::whole_words_match(label, query));
                 egui::ScrollArea::vertical().max_height(320.0).show(ui, |ui| {
-                    for (label, description, choice) in &matches {
-                        if ui.button(label).on_hover_text(description).clicked() {
+                    for (rank, (label, description, choice)) in matches.iter().enumerate() {
+                        let entry = ui.button(label);
+                        // By rank, so automation can tell which entry Enter takes.
+                        crate::layout::record(ui.ctx(), format!("add-menu/{rank}/{label}"), entry.rect);
+                        if entry.on_hover_text(description).clicked() {
                             chosen = Some(choice.clone());
                         }
                     }
