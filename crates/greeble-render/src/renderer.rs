@@ -86,6 +86,8 @@ struct FrameUniform {
     depth_colours: [[f32; 4]; 8],
     highlight_colour: [f32; 4],
     grid_colour: [f32; 4],
+    /// Metallic and roughness of everything when colouring by shape or depth.
+    plain_finish: [f32; 4],
 }
 
 #[repr(C)]
@@ -176,18 +178,37 @@ pub struct Renderer {
 }
 
 /// A material as the shader reads it: the base colour and the emitted
-/// colour, each with `w` = 1 when the material sets it.
+/// colour, each with `w` = 1 when the material sets it, and the finish
+/// (metallic, roughness, then 1 for each that is set).
 #[repr(C)]
 #[derive(Clone, Copy, Default, bytemuck::Pod, bytemuck::Zeroable)]
 struct GpuMaterial {
     colour: [f32; 4],
     emissive: [f32; 4],
+    finish: [f32; 4],
 }
 
 impl GpuMaterial {
     fn new(m: &Material) -> GpuMaterial {
         let set = |c: Option<[f32; 3]>| c.map_or([0.0; 4], |[r, g, b]| [r, g, b, 1.0]);
-        GpuMaterial { colour: set(m.color), emissive: set(m.emissive) }
+        let factor = |v: Option<f32>| v.map_or((0.0, 0.0), |v| (v, 1.0));
+        let ((metallic, metallic_set), (roughness, roughness_set)) = (factor(m.metallic), factor(m.roughness));
+        GpuMaterial {
+            colour: set(m.color),
+            emissive: set(m.emissive),
+            finish: [metallic, roughness, metallic_set, roughness_set],
+        }
+    }
+
+    /// A material with every field set.
+    fn resolved(look: &greeble::ResolvedMaterial) -> GpuMaterial {
+        let [r, g, b] = look.color;
+        let [er, eg, eb] = look.emissive;
+        GpuMaterial {
+            colour: [r, g, b, 1.0],
+            emissive: [er, eg, eb, 1.0],
+            finish: [look.metallic, look.roughness, 1.0, 1.0],
+        }
     }
 }
 
@@ -207,12 +228,9 @@ impl DrawUniform {
             None => shape.slot(),
             Some(id) => Shape::PRIMITIVE_COUNT + id.0 as usize % greeble::palette::MESH.len(),
         } as u32;
-        let look = greeble::material::look(shape, None, own);
-        let [r, g, b] = look.color;
-        let [er, eg, eb] = look.emissive;
         DrawUniform {
             shape: [colour, 0, 0, 0],
-            base: GpuMaterial { colour: [r, g, b, 1.0], emissive: [er, eg, eb, 1.0] },
+            base: GpuMaterial::resolved(&greeble::material::look(shape, None, own)),
         }
     }
 }
@@ -731,6 +749,10 @@ impl Renderer {
             depth_colours: greeble::palette::DEPTH,
             highlight_colour: [1.0, 0.85, 0.1, 1.0],
             grid_colour: [0.55, 0.6, 0.65, 1.0],
+            plain_finish: {
+                let plain = greeble::ResolvedMaterial::plain([0.0; 3]);
+                [plain.metallic, plain.roughness, 0.0, 0.0]
+            },
         };
         queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniform));
         // Choose each shape's level of detail from a typical instance's projected size.

@@ -18,12 +18,16 @@ struct Frame {
     depth_colours: array<vec4<f32>, 8>,
     highlight_colour: vec4<f32>,
     grid_colour: vec4<f32>,
+    // xy: metallic and roughness of everything when colouring by shape or depth.
+    plain_finish: vec4<f32>,
 };
 
-// A material's base and emitted colour (linear), each with w = 1 when set.
+// A material's base and emitted colour (linear), each with w = 1 when set,
+// and its finish: metallic, roughness, and z, w = 1 when each is set.
 struct Material {
     colour: vec4<f32>,
     emissive: vec4<f32>,
+    finish: vec4<f32>,
 };
 
 struct Draw {
@@ -59,6 +63,8 @@ struct InstanceOut {
     @location(1) @interpolate(flat) colour: vec4<f32>,
     @location(2) world: vec3<f32>,
     @location(3) @interpolate(flat) emissive: vec3<f32>,
+    // Metallic, roughness.
+    @location(4) @interpolate(flat) finish: vec2<f32>,
 };
 
 @vertex
@@ -76,19 +82,23 @@ fn vs_instance(v: InstanceIn) -> InstanceOut {
     out.world = world.xyz;
     var colour = frame.shape_colours[min(draw.shape.x, 7u)];
     var emissive = vec3<f32>(0.0);
+    var finish = frame.plain_finish.xy;
     if frame.params.x > 1.5 {
         colour = vec4<f32>(draw.base.colour.rgb, 1.0);
         emissive = draw.base.emissive.rgb;
+        finish = draw.base.finish.xy;
         if v.info.z > 0u {
             let m = materials.entries[min(v.info.z - 1u, 255u)];
             colour = select(colour, vec4<f32>(m.colour.rgb, 1.0), m.colour.w > 0.5);
             emissive = select(emissive, m.emissive.rgb, m.emissive.w > 0.5);
+            finish = select(finish, m.finish.xy, m.finish.zw > vec2<f32>(0.5));
         }
     } else if frame.params.x > 0.5 {
         colour = frame.depth_colours[v.info.y % 8u];
     }
     out.colour = colour;
     out.emissive = emissive;
+    out.finish = finish;
     return out;
 }
 
@@ -101,14 +111,63 @@ fn encode(linear: vec3<f32>) -> vec3<f32> {
     return select(high, low, linear <= vec3<f32>(0.0031308));
 }
 
+const PI: f32 = 3.14159265;
+
+// The light arriving from direction `d`: a hemisphere, sky from above and a
+// warm bounce from below. It is the ambient light and the environment that
+// smooth and metallic surfaces reflect.
+fn sky(d: vec3<f32>) -> vec3<f32> {
+    return mix(vec3<f32>(0.10, 0.09, 0.08), vec3<f32>(0.22, 0.25, 0.30), d.y * 0.5 + 0.5);
+}
+
+// glTF's metallic-roughness BRDF (the one three.js and Blender's Principled
+// BSDF follow) for one directional light of `intensity`: Lambert diffuse plus
+// GGX specular with the height-correlated Smith visibility and Schlick's
+// Fresnel. Intensities are the old Lambert-only ones, so pi is folded in.
+fn direct(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, intensity: f32, diffuse: vec3<f32>, f0: vec3<f32>, alpha: f32) -> vec3<f32> {
+    let n_dot_l = dot(n, l);
+    if n_dot_l <= 0.0 {
+        return vec3<f32>(0.0);
+    }
+    let h = normalize(l + v);
+    let n_dot_h = max(dot(n, h), 0.0);
+    let v_dot_h = max(dot(v, h), 0.0);
+    let n_dot_v = max(dot(n, v), 1e-4);
+    let a2 = alpha * alpha;
+    let t = n_dot_h * n_dot_h * (a2 - 1.0) + 1.0;
+    let distribution = a2 / (PI * t * t);
+    let visibility = 0.5 / (n_dot_l * sqrt(n_dot_v * n_dot_v * (1.0 - a2) + a2) + n_dot_v * sqrt(n_dot_l * n_dot_l * (1.0 - a2) + a2));
+    let fresnel = f0 + (vec3<f32>(1.0) - f0) * pow(1.0 - v_dot_h, 5.0);
+    return (diffuse + PI * distribution * visibility * fresnel) * n_dot_l * intensity;
+}
+
+// The share of the environment a surface reflects, averaged over the
+// lobe: Karis' analytic fit of the split-sum table ("Physically Based
+// Shading on Mobile", 2014), so no lookup texture is needed.
+fn environment_brdf(f0: vec3<f32>, roughness: f32, n_dot_v: f32) -> vec3<f32> {
+    let r = roughness * vec4<f32>(-1.0, -0.0275, -0.572, 0.022) + vec4<f32>(1.0, 0.0425, 1.04, -0.04);
+    let a004 = min(r.x * r.x, exp2(-9.28 * n_dot_v)) * r.x + r.y;
+    let ab = vec2<f32>(-1.04, 1.04) * a004 + r.zw;
+    return f0 * ab.x + ab.y;
+}
+
 @fragment
 fn fs_instance(in: InstanceOut) -> @location(0) vec4<f32> {
     let n = normalize(in.normal);
-    let key = max(dot(n, frame.key_dir.xyz), 0.0) * 0.85;
-    let fill = max(dot(n, frame.fill_dir.xyz), 0.0) * 0.3;
-    // A hemisphere ambient: sky from above, warm bounce from below.
-    let sky = mix(vec3<f32>(0.10, 0.09, 0.08), vec3<f32>(0.22, 0.25, 0.30), n.y * 0.5 + 0.5);
-    let lit = in.colour.rgb * (sky + vec3<f32>(key + fill)) + in.emissive;
+    let v = normalize(frame.eye.xyz - in.world);
+    let metallic = clamp(in.finish.x, 0.0, 1.0);
+    // Below about 0.08 the highlight of a directional light is a sub-pixel spark.
+    let roughness = clamp(in.finish.y, 0.08, 1.0);
+    let base = in.colour.rgb;
+    let diffuse = base * (1.0 - metallic);
+    let f0 = mix(vec3<f32>(0.04), base, metallic);
+    let alpha = roughness * roughness;
+    var lit = diffuse * sky(n) + in.emissive;
+    lit += direct(n, v, frame.key_dir.xyz, 0.85, diffuse, f0, alpha);
+    lit += direct(n, v, frame.fill_dir.xyz, 0.3, diffuse, f0, alpha);
+    // The environment in the mirror direction, blurred towards the normal's as the surface roughens.
+    let mirrored = sky(mix(reflect(-v, n), n, roughness));
+    lit += mirrored * environment_brdf(f0, roughness, max(dot(n, v), 1e-4));
     return vec4<f32>(encode(lit), 1.0);
 }
 

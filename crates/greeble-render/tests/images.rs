@@ -280,14 +280,33 @@ fn a_node_s_material_colours_its_pixels_and_colour_by_shape_ignores_it() {
         ColorScheme::Material,
     );
     let [r, g, b, _] = centre_pixel(&green);
-    assert!(g > 60 && r < 10 && b < 10, "a green cube: {:?}", [r, g, b]);
+    // Green, with a little white from the specular reflection every dielectric has.
+    assert!(g > 60 && r.max(b) < g / 4, "a green cube: {:?}", [r, g, b]);
     // Emission adds light of its own: the same face, brighter and redder.
     let glowing = cube_with(serde_json::json!({ "color": "#00ff00", "emissive": "#ff0000" }));
     let [r2, g2, b2, _] = centre_pixel(&render_with_materials(&mut offscreen, &glowing, ColorScheme::Material));
-    assert!(r2 > 200 && g2 >= g && b2 < 10, "an emissive red on green: {:?}", [r2, g2, b2]);
+    assert!(r2 > 200 && g2 >= g && b2.abs_diff(b) <= 2, "an emissive red on green: {:?}", [r2, g2, b2]);
     // By shape, the cube keeps the cube's orange whatever its material.
     let [r3, g3, b3, _] = centre_pixel(&render_with_materials(&mut offscreen, &glowing, ColorScheme::Shape));
     assert!(r3 > g3 + 20 && g3 > b3 + 20, "the cube colour: {:?}", [r3, g3, b3]);
+    // The finish: a green metal reflects only in its own colour (no white
+    // highlight, no diffuse light), so its face is darker than the matte
+    // green's and still green; smooth and rough metal differ where the key
+    // light's highlight falls.
+    let matte = cube_with(serde_json::json!({ "color": "#00ff00", "metallic": 0.0, "roughness": 1.0 }));
+    let metal = cube_with(serde_json::json!({ "color": "#00ff00", "metallic": 1.0, "roughness": 0.3 }));
+    let polished = cube_with(serde_json::json!({ "color": "#00ff00", "metallic": 1.0, "roughness": 0.1 }));
+    let matte = render_with_materials(&mut offscreen, &matte, ColorScheme::Material);
+    let metal = render_with_materials(&mut offscreen, &metal, ColorScheme::Material);
+    let polished = render_with_materials(&mut offscreen, &polished, ColorScheme::Material);
+    let ([_, matte_g, _, _], [r, g, b, _]) = (centre_pixel(&matte), centre_pixel(&metal));
+    assert!(
+        u16::from(g) * 4 < u16::from(matte_g) * 3 && r.max(b) < g / 8,
+        "a green metal face {:?}, the matte one's green {matte_g}",
+        [r, g, b]
+    );
+    let differing = metal.chunks(4).zip(polished.chunks(4)).filter(|(a, b)| pixel_difference(a, b) > 30).count();
+    assert!(differing > 200, "smooth and rough metal differ in only {differing} pixels");
     // Without a material, colouring by material is colouring by shape.
     let plain = cube_with(serde_json::json!({}));
     assert_eq!(
