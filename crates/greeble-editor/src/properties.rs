@@ -11,7 +11,8 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use eframe::egui::{self, Ui};
 use greeble::{Axis, Face, Shape};
 use greeble_graph::{
-    Edit, Expr, FacingParam, NodeKind, Num, SelectionParam, Settings, ShapeRef, Srgb, ValueList, Vec3Param,
+    Bound, ColorParam, Edit, Expr, FacingParam, NodeKind, Num, SelectionParam, Settings, ShapeRef, Srgb, ValueList,
+    Vec3Param,
 };
 
 use crate::editor::Editor;
@@ -89,10 +90,10 @@ fn material_editor(ui: &mut Ui, fields: &mut Fields<'_>, m: &mut greeble_graph::
             crate::layout::record(ui.ctx(), format!("material/{name}"), response.rect);
             if response.clicked() {
                 *m = greeble_graph::MaterialParam {
-                    color: Some(Srgb(color)),
+                    color: Some(ColorParam::Hex(Srgb(color))),
                     metallic: Some(Num::Const(metallic)),
                     roughness: Some(Num::Const(roughness)),
-                    emissive: (emissive != [0; 3]).then_some(Srgb(emissive)),
+                    emissive: (emissive != [0; 3]).then_some(ColorParam::Hex(Srgb(emissive))),
                 };
                 changed = true;
             }
@@ -106,7 +107,7 @@ fn material_editor(ui: &mut Ui, fields: &mut Fields<'_>, m: &mut greeble_graph::
             }
         }
     });
-    changed |= colour_field(ui, "colour", tips::COLOR, &mut m.color, [0xb0, 0xb0, 0xb0]);
+    changed |= colour_field(ui, fields, ColourField::BASE, &mut m.color);
     for (field, label, tip, value, default) in [
         ("metallic", "metallic", tips::METALLIC, &mut m.metallic, 0.0),
         ("roughness", "roughness", tips::ROUGHNESS, &mut m.roughness, 0.6),
@@ -132,34 +133,105 @@ fn material_editor(ui: &mut Ui, fields: &mut Fields<'_>, m: &mut greeble_graph::
             }
         }
     }
-    changed |= colour_field(ui, "emissive", tips::EMISSIVE, &mut m.emissive, [0x40, 0xd0, 0xff]);
+    changed |= colour_field(ui, fields, ColourField::EMISSIVE, &mut m.emissive);
     changed
 }
 
-/// An optional sRGB colour: a picker and a button to unset it, or a button to set it.
-fn colour_field(ui: &mut Ui, label: &str, tip: &str, colour: &mut Option<Srgb>, default: [u8; 3]) -> bool {
+/// One of a material's two colours, as its field shows it.
+struct ColourField {
+    label: &'static str,
+    tip: &'static str,
+    /// What "set" starts from.
+    default: [u8; 3],
+    emissive: bool,
+}
+
+impl ColourField {
+    const BASE: ColourField = ColourField { label: "colour", tip: tips::COLOR, default: [0xb0; 3], emissive: false };
+    const EMISSIVE: ColourField =
+        ColourField { label: "emissive", tip: tips::EMISSIVE, default: [0x40, 0xd0, 0xff], emissive: true };
+}
+
+/// What a colour field's buttons ask for.
+enum ColourAction {
+    Set,
+    Unset,
+    /// From a picked colour to numbers (its hue, saturation and value).
+    ToNumbers([u8; 3]),
+    /// From numbers back to a picker.
+    ToPicker,
+}
+
+/// An optional colour: a picker (`#rrggbb`) or three numbers (hue,
+/// saturation, value, which may read values and subgraph parameters), a
+/// button to switch between the two and one to unset it; or a button to set it.
+fn colour_field(ui: &mut Ui, fields: &mut Fields<'_>, field: ColourField, colour: &mut Option<ColorParam>) -> bool {
+    let ColourField { label, tip, default, emissive } = field;
     let mut changed = false;
+    let mut action = None;
     ui.horizontal(|ui| {
         ui.label(label).on_hover_text(tip);
         match colour {
-            Some(Srgb(rgb)) => {
+            Some(ColorParam::Hex(Srgb(rgb))) => {
                 let response = ui.color_edit_button_srgb(rgb);
                 crate::layout::record(ui.ctx(), format!("field/{label}"), response.rect);
                 changed |= response.changed();
-                if ui.small_button("×").on_hover_text("unset: the mesh's own").clicked() {
-                    *colour = None;
-                    changed = true;
+                let numbers = ui.small_button("ƒ").on_hover_text(
+                    "drive it by numbers (hue, saturation, value) that may read values and subgraph parameters",
+                );
+                if numbers.clicked() {
+                    action = Some(ColourAction::ToNumbers(*rgb));
+                }
+            }
+            Some(_) => {
+                if ui.small_button("#").on_hover_text("pick the colour instead (from the numbers' values)").clicked() {
+                    action = Some(ColourAction::ToPicker);
                 }
             }
             None => {
                 if ui.button("set").on_hover_text(tip).clicked() {
-                    *colour = Some(Srgb(default));
-                    changed = true;
+                    action = Some(ColourAction::Set);
                 }
             }
         }
+        if colour.is_some() && ui.small_button("×").on_hover_text("unset: the mesh's own").clicked() {
+            action = Some(ColourAction::Unset);
+        }
     });
-    changed
+    if let Some(c) = colour.as_mut() {
+        let names = c.channels(emissive).map(|c| c.map(|(name, _, bound)| (name, bound)));
+        if let (Some(names), ColorParam::Hsv(numbers) | ColorParam::Rgb(numbers)) = (names, &mut *c) {
+            for ((name, bound), n) in names.into_iter().zip(numbers.iter_mut()) {
+                let widget = match bound {
+                    Bound::Unit => Widget::Slider(0.0..=1.0),
+                    Bound::Turns => Widget::Drag(0.005),
+                };
+                let short = name.rsplit(' ').next().unwrap_or(name);
+                changed |= fields.number(ui, name, &format!("  {short}"), tip, n, widget);
+            }
+        }
+    }
+    let Some(action) = action else { return changed };
+    *colour = match action {
+        ColourAction::Set => Some(ColorParam::Hex(Srgb(default))),
+        ColourAction::Unset => None,
+        ColourAction::ToNumbers(rgb) => {
+            let hsv = greeble::material::hsv_from_rgb(rgb.map(|c| f32::from(c) / 255.0));
+            Some(ColorParam::Hsv(hsv.map(|c| Num::Const(f64::from(c)))))
+        }
+        // The numbers' colour when they are constants, else the default.
+        ColourAction::ToPicker => {
+            let constants = colour.as_ref().and_then(|c| match c {
+                ColorParam::Hsv(n) | ColorParam::Rgb(n) => {
+                    Some((c, [n[0].as_const()?, n[1].as_const()?, n[2].as_const()?]))
+                }
+                ColorParam::Hex(_) => None,
+            });
+            let rgb = constants.map_or(default, |(c, values)| greeble::material::srgb8_from_linear(c.linear(values)));
+            Some(ColorParam::Hex(Srgb(rgb)))
+        }
+    };
+    true
 }
 
 /// How a constant is edited.

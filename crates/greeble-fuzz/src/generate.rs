@@ -11,9 +11,9 @@ use std::collections::BTreeMap;
 use arbitrary::Arbitrary;
 use greeble::{Axis, Face, Shape};
 use greeble_graph::{
-    Asset, DetailNode, Document, Expr, FacingParam, Graph, InstanceNode, MeshData, Node, NodeKind, Num, ParamDef,
-    RandomNode, SelectionParam, Settings, ShapeRef, Subgraph, ValueList, ValueRange, ValuesNode, VariationParam,
-    Vec3Param, Wire,
+    Asset, ColorParam, DetailNode, Document, Expr, FacingParam, Graph, InstanceNode, MeshData, Node, NodeKind, Num,
+    ParamDef, RandomNode, SelectionParam, Settings, ShapeRef, Subgraph, ValueList, ValueRange, ValuesNode,
+    VariationParam, Vec3Param, Wire,
 };
 
 /// The value and parameter names expressions read.
@@ -41,6 +41,9 @@ struct SettingsSpec {
 #[derive(Arbitrary, Debug)]
 struct MaterialSpec {
     color: [u8; 3],
+    /// A colour of numbers (which may read values and parameters) instead of `color`.
+    hsv: Option<[NumSpec; 3]>,
+    emissive_rgb: Option<[NumSpec; 3]>,
     metallic: NumSpec,
     roughness: NumSpec,
     jitter: [NumSpec; 2],
@@ -243,12 +246,18 @@ impl NodeSpec {
                         ..VariationParam::default()
                     };
                 }
-                if let Some(MaterialSpec { color, metallic, roughness, jitter: [hue, value] }) = material.as_deref() {
+                if let Some(MaterialSpec { color, hsv, emissive_rgb, metallic, roughness, jitter: [hue, value] }) =
+                    material.as_deref()
+                {
+                    let numbers = |n: &[NumSpec; 3]| [n[0].num(), n[1].num(), n[2].num()];
                     d.material = greeble_graph::MaterialParam {
-                        color: Some(greeble_graph::Srgb(*color)),
+                        color: Some(
+                            hsv.as_ref()
+                                .map_or(ColorParam::Hex(greeble_graph::Srgb(*color)), |n| ColorParam::Hsv(numbers(n))),
+                        ),
                         metallic: Some(metallic.num()),
                         roughness: Some(roughness.num()),
-                        emissive: None,
+                        emissive: emissive_rgb.as_ref().map(|n| ColorParam::Rgb(numbers(n))),
                     };
                     d.variation.hue_jitter = hue.num();
                     d.variation.value_jitter = value.num();

@@ -28,7 +28,7 @@ use greeble::{
 use crate::document::{DetailNode, Document, InstanceNode, NodeKind, ShapeRef, ValueList};
 use crate::expr::{Num, Vec3Param};
 use crate::index::GraphIndex;
-use crate::material::Srgb;
+use crate::material::ColorParam;
 use crate::problem::{NodeRef, Problem, ProblemKind, sort_for_display};
 use crate::selection::resolve;
 use crate::validate::count_from;
@@ -619,12 +619,23 @@ impl Compiler<'_> {
                 Err((ProblemKind::OutOfRange, format!("{what} {v} is not in [0, 1]")))
             }
         };
+        let colour = |c: &Option<ColorParam>, emissive: bool| -> Result<Option<[f32; 3]>, Fail> {
+            let Some(c) = c else { return Ok(None) };
+            let mut values = [0.0; 3];
+            for (value, (name, n, bound)) in values.iter_mut().zip(c.channels(emissive).into_iter().flatten()) {
+                *value = f64::from(scalar(n, name)?);
+                if !bound.contains(*value) {
+                    return Err((ProblemKind::OutOfRange, format!("{name} {value} is not in [0, 1]")));
+                }
+            }
+            Ok(Some(c.linear(values)))
+        };
         let m = &d.material;
         let material = Material {
-            color: m.color.map(Srgb::linear),
+            color: colour(&m.color, false)?,
             metallic: unit(&m.metallic, "metallic")?,
             roughness: unit(&m.roughness, "roughness")?,
-            emissive: m.emissive.map(Srgb::linear),
+            emissive: colour(&m.emissive, true)?,
         };
         let name = d.key.clone().unwrap_or_else(|| here.to_string());
         let key = mix(key_of_str(&name), mix(envs.key(env), self.frames.get(key.frame).key));

@@ -50,7 +50,7 @@ pub use document::{
 pub use edit::{Applied, Changes, Edit, EditError};
 pub use expr::{Expr, ExprError, Num, Vec3Param};
 pub use json::LoadError;
-pub use material::{MaterialParam, Srgb};
+pub use material::{Bound, ColorParam, MaterialParam, Srgb};
 pub use problem::{NodeRef, Problem, ProblemKind, Severity};
 pub use refactor::RefactorError;
 pub use share::ShareError;

@@ -274,9 +274,9 @@ impl GraphCheck<'_> {
                 if let Some(j) = v.scale_jitter.as_const().filter(|j| !(0.0..1.0).contains(j)) {
                     self.error(i, ProblemKind::OutOfRange, format!("scale_jitter {j} is not in [0, 1)"));
                 }
-                for (name, n) in d.material.nums() {
+                for (name, n, bound) in d.material.nums() {
                     self.check_finite(i, name, n);
-                    if let Some(v) = n.as_const().filter(|v| !(0.0..=1.0).contains(v)) {
+                    if let Some(v) = n.as_const().filter(|&v| v.is_finite() && !bound.contains(v)) {
                         self.error(i, ProblemKind::OutOfRange, format!("{name} {v} is not in [0, 1]"));
                     }
                 }
@@ -578,7 +578,7 @@ pub fn read_names(kind: &NodeKind) -> BTreeSet<&str> {
             }
             let v = &d.variation;
             nums.extend([&v.keep, &v.scale_jitter, &v.spin_jitter, &v.hue_jitter, &v.value_jitter]);
-            nums.extend(d.material.nums().map(|(_, n)| n));
+            nums.extend(d.material.nums().map(|(_, n, _)| n));
             match &d.selection {
                 SelectionParam::CylinderLoop { n, h } => nums.extend([n, h]),
                 SelectionParam::SphereLoop { n, p } => nums.extend([n, p]),

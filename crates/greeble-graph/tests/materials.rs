@@ -110,6 +110,64 @@ fn subgraph_parameters_drive_a_material_s_numbers() {
 }
 
 #[test]
+fn subgraph_parameters_drive_a_material_s_colours() {
+    // A panel kit whose paint hue and glow strength are parameters; two
+    // instances paint red (hue 0) and blue (hue 2/3), the second glowing.
+    let d = doc(
+        json!([
+            { "id": "root", "kind": "root" },
+            { "id": "plate", "kind": "detail", "shape": "cube", "selection": { "kind": "centre" } },
+            { "id": "red", "kind": "instance", "subgraph": "panel", "params": { "paint": 0 } },
+            { "id": "blue", "kind": "instance", "subgraph": "panel", "params": { "paint": "2 / 3", "glow": 1 } },
+            { "id": "washed", "kind": "instance", "subgraph": "panel", "params": { "fade": 1.5 } }
+        ]),
+        json!([{ "from": "root", "to": "plate" }, { "from": "plate", "to": "red" }, { "from": "plate", "to": "blue" }]),
+        json!([{
+            "id": "panel", "name": "Panel",
+            "params": [{ "name": "paint", "default": 0.1 }, { "name": "glow", "default": 0 }, { "name": "fade", "default": 0 }],
+            "nodes": [
+                { "id": "in", "kind": "input" },
+                { "id": "face", "kind": "detail", "shape": "cube", "selection": { "kind": "face_up" },
+                  "material": { "color": { "hsv": ["paint", "1 - fade", 1] }, "emissive": { "rgb": [0, 0, "glow * 0.5"] } } },
+                { "id": "out", "kind": "output" }
+            ],
+            "wires": [{ "from": "in", "to": "face" }, { "from": "face", "to": "out" }]
+        }]),
+    )
+    .unwrap();
+    let compiled = d.compile().unwrap();
+    let colours: Vec<([f32; 3], [f32; 3])> =
+        compiled.program.materials().iter().map(|m| (m.color.unwrap(), m.emissive.unwrap())).collect();
+    // sRGB 0.5 is 0.2140 in linear light.
+    let half = greeble::material::srgb_to_linear(0.5);
+    assert_eq!(colours.len(), 2, "{colours:?}");
+    assert_eq!(colours[0], ([1.0, 0.0, 0.0], [0.0, 0.0, 0.0]));
+    assert_eq!(colours[1].1, [0.0, 0.0, half]);
+    let [r, g, b] = colours[1].0;
+    assert!(r.max(g) < 1e-6 && (b - 1.0).abs() < 1e-6, "blue: {:?}", colours[1].0);
+    // The document saves the numbers as written and loads unchanged.
+    let saved = d.to_json();
+    assert!(saved.contains(r#""hsv": ["#), "{saved}");
+    assert_eq!(Document::from_json(&saved).unwrap(), d);
+    // Driven out of range (a saturation of 1 - 1.5), the node whose material it is is named.
+    let mut wired = d.clone();
+    wired.graph.wires.push(greeble_graph::document::Wire { from: "plate".into(), to: "washed".into() });
+    let problems = wired.compile().unwrap_err();
+    assert!(
+        problems.iter().any(|p| p.message.contains("color saturation -0.5 is not in [0, 1]")
+            && p.node.as_ref().is_some_and(|n| n.subgraph.as_deref() == Some("panel") && n.node == "face")),
+        "{problems:?}"
+    );
+    // A constant out of range is refused before compiling; a hue wraps.
+    let problems = plate_with_rails(json!({ "color": { "hsv": [3.25, 0.5, 2] } })).unwrap().validate();
+    assert!(problems.iter().any(|p| p.message.contains("color value 2 is not in [0, 1]")), "{problems:?}");
+    assert!(!problems.iter().any(|p| p.message.contains("hue")), "{problems:?}");
+    // Names a colour reads must be bound.
+    let problems = plate_with_rails(json!({ "emissive": { "rgb": [0, "nope", 0] } })).unwrap().validate();
+    assert!(problems.iter().any(|p| p.message.contains("nope")), "{problems:?}");
+}
+
+#[test]
 fn colour_jitter_is_written_only_when_set_and_checked() {
     let jittered = doc(
         json!([

@@ -95,7 +95,7 @@ pub fn colour_variant(color: [f32; 3], k: usize, hue_jitter: f32, value_jitter: 
 }
 
 /// Hue (turns), saturation and value of an RGB colour in [0, 1].
-fn hsv_from_rgb([r, g, b]: [f32; 3]) -> [f32; 3] {
+pub fn hsv_from_rgb([r, g, b]: [f32; 3]) -> [f32; 3] {
     let max = r.max(g).max(b);
     let range = max - r.min(g).min(b);
     let hue = if range <= 0.0 {
@@ -110,7 +110,8 @@ fn hsv_from_rgb([r, g, b]: [f32; 3]) -> [f32; 3] {
     [hue, if max > 0.0 { range / max } else { 0.0 }, max]
 }
 
-fn rgb_from_hsv([h, s, v]: [f32; 3]) -> [f32; 3] {
+/// An RGB colour in [0, 1] from hue (turns, any value: it wraps), saturation and value in [0, 1].
+pub fn rgb_from_hsv([h, s, v]: [f32; 3]) -> [f32; 3] {
     let sector = (h * 6.0).rem_euclid(6.0);
     let f = |n: f32| {
         let k = (n + sector).rem_euclid(6.0);
