@@ -69,6 +69,52 @@ export async function clickOn(page, name, options = {}) {
   await page.waitForTimeout(300);
 }
 
+/** Opens the add menu with `key` over the node editor, as a person does once
+ * they see it open: waits for its search field, types `query`, waits until
+ * the first entry (the one Enter takes) matches `first`, then presses Enter.
+ * `whenOpen` runs once the menu shows (a screenshot); `at` is where the
+ * pointer is (by default low in the middle of the node editor). */
+export async function addFromMenu(page, key, query, first, whenOpen = async () => {}, at = null) {
+  const graph = await rectOf(page, 'graph');
+  const [x, y] = at ?? [graph.x + graph.width / 2, graph.y + graph.height - 60];
+  await page.mouse.move(x, y);
+  await page.keyboard.press(key);
+  try {
+    await rectOf(page, 'add-menu/search', 10_000);
+  } catch (e) {
+    const focused = await page.evaluate(() => `${document.activeElement?.tagName}#${document.activeElement?.id}`);
+    throw new Error(`${key} over the node editor opened no add menu (the page's focus is on ${focused}): ${e.message}`);
+  }
+  await whenOpen();
+  await page.keyboard.type(query);
+  const end = Date.now() + 15_000;
+  let entries = [];
+  while (Date.now() < end) {
+    entries = Object.keys(await layout(page)).filter((n) => n.startsWith('add-menu/0/'));
+    if (entries.some((n) => first.test(n.slice('add-menu/0/'.length)))) break;
+    await page.waitForTimeout(100);
+  }
+  if (!entries.some((n) => first.test(n.slice('add-menu/0/'.length)))) {
+    throw new Error(`typing "${query}" never put ${first} first: ${entries}`);
+  }
+  await page.keyboard.press('Enter');
+}
+
+/** Clicks a button of a dialog that closes it (Export, OK), again if the
+ * dialog is still there a few seconds later, as a person would when a click
+ * did not take (a slow frame can swallow it); fails if it never closes. */
+export async function clickToClose(page, name, tries = 3) {
+  for (let attempt = 0; attempt < tries; attempt++) {
+    await clickOn(page, name);
+    const end = Date.now() + 4_000;
+    while (Date.now() < end) {
+      if (!(name in (await layout(page)))) return;
+      await page.waitForTimeout(100);
+    }
+  }
+  throw new Error(`clicking ${name} ${tries} times never closed its dialog`);
+}
+
 /** The share of pixels that differ between two screenshots in a region. */
 export function changedShare(a, b, { x, y, width, height }) {
   const [pa, pb] = [PNG.sync.read(a), PNG.sync.read(b)];

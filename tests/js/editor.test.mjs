@@ -8,7 +8,7 @@ import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import { PNG } from 'pngjs';
 import validator from 'gltf-validator';
-import { BACKENDS, centreOf, changedShare, clickOn, drag, launch, menu, status, viewportRect, waitForStatus } from './editor-flow.mjs';
+import { addFromMenu, BACKENDS, centreOf, changedShare, clickOn, clickToClose, drag, launch, menu, status, viewportRect, waitForStatus } from './editor-flow.mjs';
 
 const url = process.env.GREEBLE_URL;
 const artifacts = resolve(import.meta.dirname, '../artifacts');
@@ -93,11 +93,7 @@ for (const backend of Object.keys(BACKENDS)) test(`an artist opens an example, a
 
     // Select the cube loop (click it), add a sphere below it from the menu (Space, search, Enter).
     await clickOn(page, 'node/cube-segment');
-    await page.mouse.move(200, 500);
-    await page.keyboard.press('Space');
-    await page.waitForTimeout(400);
-    await page.keyboard.type('sphere');
-    await page.keyboard.press('Enter');
+    await addFromMenu(page, 'Space', 'sphere', /^Sphere$/, async () => {}, [200, 500]);
     const added = await waitForStatus(page, /^25 instances/);
     assert.match(added, /25 instances/, 'a sphere on each of the 12 cubes');
     const withSpheres = await shot('03-added');
@@ -127,7 +123,7 @@ for (const backend of Object.keys(BACKENDS)) test(`an artist opens an example, a
 
     // Export a GLB (the dialog's defaults) and validate it.
     await menu(page, 'File', 'Export');
-    const [glb] = await Promise.all([page.waitForEvent('download'), clickOn(page, 'export/Export')]);
+    const [glb] = await Promise.all([page.waitForEvent('download'), clickToClose(page, 'export/Export')]);
     const glbPath = join(artifacts, `flow-${backend}-export.glb`);
     await glb.saveAs(glbPath);
     const report = await validator.validateBytes(new Uint8Array(readFileSync(glbPath)));

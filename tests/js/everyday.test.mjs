@@ -8,7 +8,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { changedShare, clickOn, launch, layout, menu, rectOf, status, viewportRect, waitForStatus } from './editor-flow.mjs';
+import { addFromMenu, changedShare, clickOn, clickToClose, launch, layout, menu, rectOf, status, viewportRect, waitForStatus } from './editor-flow.mjs';
 
 const url = process.env.GREEBLE_URL;
 const artifacts = resolve(import.meta.dirname, '../artifacts');
@@ -61,43 +61,17 @@ function glbJson(bytes) {
   return JSON.parse(bytes.subarray(20, 20 + length).toString('utf8'));
 }
 
-/** Opens the add menu with `key` over the node editor, as a person does once
- * they see it open: waits for its search field, types `query`, waits until
- * the first entry (the one Enter takes) matches `first`, then presses Enter. */
-async function addFromMenu(page, key, query, first, shotName) {
-  const graph = await rectOf(page, 'graph');
-  await page.mouse.move(graph.x + graph.width / 2, graph.y + graph.height - 60);
-  await page.keyboard.press(key);
-  try {
-    await rectOf(page, 'add-menu/search', 10_000);
-  } catch (e) {
-    const focused = await page.evaluate(() => `${document.activeElement?.tagName}#${document.activeElement?.id}`);
-    throw new Error(`${key} over the node editor opened no add menu (the page's focus is on ${focused}): ${e.message}`);
-  }
-  await shot(page, shotName);
-  await page.keyboard.type(query);
-  const end = Date.now() + 15_000;
-  let entries = [];
-  while (Date.now() < end) {
-    entries = Object.keys(await layout(page)).filter((n) => n.startsWith('add-menu/0/'));
-    if (entries.some((n) => first.test(n.slice('add-menu/0/'.length)))) break;
-    await page.waitForTimeout(100);
-  }
-  assert.ok(entries.some((n) => first.test(n.slice('add-menu/0/'.length))), `typing "${query}" puts ${first} first: ${entries}`);
-  await page.keyboard.press('Enter');
-}
-
 browserTest('Shift+A and Tab open the add menu, whose search finds selections', async (page) => {
   await menu(page, 'Examples', 'paper-fig3');
   await waitForStatus(page, /^13 instances/);
   await clickOn(page, 'node/cube-segment');
   // "scatter" is a selection, not a node kind: the search offers a detail scattered on its parent.
-  await addFromMenu(page, 'Shift+A', 'scatter', /scatter/i, '01-shift-a');
+  await addFromMenu(page, 'Shift+A', 'scatter', /scatter/i, () => shot(page, '01-shift-a'));
   const added = await waitForStatus(page, /add /);
   const count = Number(/^(\d+) instances/.exec(added)?.[1]);
   assert.ok(count > 13, `the scattered details are drawn: ${added}`);
   // Tab opens it too.
-  await addFromMenu(page, 'Tab', 'sphere', /^Sphere$/, '02-tab');
+  await addFromMenu(page, 'Tab', 'sphere', /^Sphere$/, () => shot(page, '02-tab'));
   const second = await waitForStatus(page, /add sphere/);
   assert.ok(Number(/^(\d+) instances/.exec(second)?.[1]) > count, `Tab's menu added a sphere: ${second}`);
 });
@@ -194,7 +168,7 @@ browserTest('the export dialog offers the layouts and names nodes as the artist 
   await rectOf(page, 'export/Export');
   await shot(page, '09-export-dialog');
   await clickOn(page, 'export/layout/nodes');
-  const [download] = await Promise.all([page.waitForEvent('download'), clickOn(page, 'export/Export')]);
+  const [download] = await Promise.all([page.waitForEvent('download'), clickToClose(page, 'export/Export')]);
   assert.equal(download.suggestedFilename(), 'paper-fig-3.glb');
   const path = join(artifacts, 'everyday-export.glb');
   await download.saveAs(path);

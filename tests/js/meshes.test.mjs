@@ -8,7 +8,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { changedShare, clickOn, launch, layout, menu, rectOf, viewportRect, waitForStatus } from './editor-flow.mjs';
+import { changedShare, clickOn, clickToClose, launch, layout, menu, rectOf, viewportRect, waitForStatus } from './editor-flow.mjs';
 
 const url = process.env.GREEBLE_URL;
 const root = resolve(import.meta.dirname, '../..');
@@ -91,7 +91,7 @@ test('a dropped hull is greebled with a dropped kit part on its up-facing faces,
 
     // Exported: each mesh once, the bolts instanced on it.
     await menu(page, 'File', 'Export');
-    const [download] = await Promise.all([page.waitForEvent('download'), clickOn(page, 'export/Export')]);
+    const [download] = await Promise.all([page.waitForEvent('download'), clickToClose(page, 'export/Export')]);
     const path = join(artifacts, 'meshes-export.glb');
     await download.saveAs(path);
     const gltf = glbJson(readFileSync(path));

@@ -230,6 +230,10 @@ struct Plan<'a> {
     node_placements: Vec<(Shape, u32)>,
     /// Whether each entry of `node_placements` needs the two-node form.
     node_sheared: Vec<bool>,
+    /// The glTF mesh of each entry of `node_placements`.
+    node_meshes: Vec<u32>,
+    /// `meshes` by (geometry, material): a million placements look theirs up.
+    mesh_index: HashMap<(usize, MaterialKey), usize>,
     bin_len: u64,
 }
 
@@ -264,6 +268,8 @@ impl<'a> Plan<'a> {
             groups: Vec::new(),
             node_placements: Vec::new(),
             node_sheared: Vec::new(),
+            node_meshes: Vec::new(),
+            mesh_index: HashMap::new(),
             bin_len: 0,
         };
         match options.layout {
@@ -301,21 +307,26 @@ impl<'a> Plan<'a> {
         self.geometries.len() - 1
     }
 
-    fn mesh(&mut self, geometry: usize, material: MaterialKey) -> usize {
-        let material = match self.materials.iter().position(|m| *m == material) {
+    fn mesh(&mut self, geometry: usize, material_key: MaterialKey) -> usize {
+        if let Some(&mesh) = self.mesh_index.get(&(geometry, material_key)) {
+            return mesh;
+        }
+        let material = match self.materials.iter().position(|m| *m == material_key) {
             Some(i) => i,
             None => {
-                self.materials.push(material);
+                self.materials.push(material_key);
                 self.materials.len() - 1
             }
         };
-        match self.meshes.iter().position(|m| *m == (geometry, material)) {
+        let mesh = match self.meshes.iter().position(|m| *m == (geometry, material)) {
             Some(i) => i,
             None => {
                 self.meshes.push((geometry, material));
                 self.meshes.len() - 1
             }
-        }
+        };
+        self.mesh_index.insert((geometry, material_key), mesh);
+        mesh
     }
 
     fn plan_instanced(&mut self) {
@@ -389,9 +400,10 @@ impl<'a> Plan<'a> {
         let sheared = matches!(decompose(&batch.transforms()[i as usize]), Decomposed::Sheared { .. });
         let material = self.material_key(shape, &batch.info()[i as usize]);
         let geometry = self.geometry(shape, None);
-        self.mesh(geometry, material);
+        let mesh = self.mesh(geometry, material);
         self.node_placements.push((shape, i));
         self.node_sheared.push(sheared);
+        self.node_meshes.push(mesh as u32);
     }
 
     fn lay_out_buffer(&mut self) {
@@ -796,45 +808,87 @@ impl<W: Write> NodeWriter<'_, '_, W> {
             node.children = Some(children);
             self.node(&node)?;
         }
+        // The placements, written by hand: there may be a million, and a
+        // `json::Node` each (with its name, `json!` extras and raw value)
+        // cost several allocations apiece, on both passes.
+        let mut names = PlacementNames::new(scene);
         for (k, (&(shape, i), &index)) in plan.node_placements.iter().zip(&placement_index).enumerate() {
             let batch = scene.instances.batch(shape);
             let info = batch.info()[i as usize];
-            let origin = scene.origin_name(info.origin);
             let sequence = batch.sequence()[i as usize];
-            let mesh = plan
-                .meshes
-                .iter()
-                .position(|&(g, m)| {
-                    plan.geometries[g].shape == shape
-                        && plan.geometries[g].pre_rotation.is_none()
-                        && plan.materials[m] == plan.material_key(shape, &info)
-                })
-                .ok_or_else(|| std::io::Error::other("no mesh planned for a placement (an exporter bug)"))?
-                as u32;
-            let mut node = named_node(format!("{origin} #{sequence}"));
-            node.extras = extras(
-                json!({ "greeble_node": origin, "shape": scene.shape_name(shape), "depth": info.depth, "index": sequence }),
-            );
+            let mesh = plan.node_meshes[k];
+            let (origin, shape_name) = names.of(info.origin, shape);
+            let w = &mut *self.w;
+            if !self.first {
+                w.write_all(b",")?;
+            }
+            self.first = false;
+            write!(
+                w,
+                r##"{{"name":"{origin} #{sequence}","extras":{{"greeble_node":"{origin}","shape":"{shape_name}","depth":{},"index":{sequence}}}"##,
+                info.depth
+            )?;
             match decompose(&batch.transforms()[i as usize]) {
                 Decomposed::Trs { translation, rotation, scale } => {
-                    set_trs(&mut node, translation, rotation, scale);
-                    node.mesh = Some(json::Index::new(mesh));
-                    self.node(&node)?;
+                    write_trs(w, translation, rotation, scale)?;
+                    write!(w, r##","mesh":{mesh}}}"##)?;
                 }
                 Decomposed::Sheared { translation, rotation, scale, pre_rotation } => {
                     debug_assert!(plan.node_sheared[k]);
-                    set_trs(&mut node, translation, rotation, scale);
-                    node.children = Some(vec![json::Index::new(index + 1)]);
-                    self.node(&node)?;
-                    let mut turn = named_node(format!("{origin} #{sequence} mesh"));
-                    turn.rotation = Some(json::scene::UnitQuaternion(pre_rotation.to_array()));
-                    turn.mesh = Some(json::Index::new(mesh));
-                    self.node(&turn)?;
+                    write_trs(w, translation, rotation, scale)?;
+                    write!(w, r##","children":[{}]}},{{"name":"{origin} #{sequence} mesh""##, index + 1)?;
+                    write_trs(w, Vec3::ZERO, pre_rotation, Vec3::ONE)?;
+                    write!(w, r##","mesh":{mesh}}}"##)?;
                 }
             }
         }
         Ok(())
     }
+}
+
+/// Each origin's and shape's name as the inside of a JSON string, escaped
+/// once and kept for the placements that share it.
+struct PlacementNames<'s> {
+    scene: &'s Scene<'s>,
+    origins: HashMap<u32, String>,
+    shapes: HashMap<Shape, String>,
+}
+
+impl<'s> PlacementNames<'s> {
+    fn new(scene: &'s Scene<'s>) -> Self {
+        PlacementNames { scene, origins: HashMap::new(), shapes: HashMap::new() }
+    }
+
+    fn of(&mut self, origin: u32, shape: Shape) -> (&str, &str) {
+        let scene = self.scene;
+        let origin = self.origins.entry(origin).or_insert_with(|| json_string_inside(&scene.origin_name(origin)));
+        let shape = self.shapes.entry(shape).or_insert_with(|| json_string_inside(&scene.shape_name(shape)));
+        (origin, shape)
+    }
+}
+
+/// `text` escaped as JSON, without the quotes around it.
+fn json_string_inside(text: &str) -> String {
+    let quoted = serde_json::to_string(text).unwrap_or_else(|_| "\"\"".to_owned());
+    quoted[1..quoted.len() - 1].to_owned()
+}
+
+/// A node's TRS fields, each left out when it is the identity's (as [`set_trs`]).
+fn write_trs(w: &mut impl Write, translation: Vec3, rotation: Quat, scale: Vec3) -> io::Result<()> {
+    let mut field = |name: &str, values: &[f32]| -> io::Result<()> {
+        write!(w, r#","{name}":"#)?;
+        serde_json::to_writer(&mut *w, values).map_err(io::Error::other)
+    };
+    if translation != Vec3::ZERO {
+        field("translation", &translation.to_array())?;
+    }
+    if rotation != Quat::IDENTITY {
+        field("rotation", &rotation.to_array())?;
+    }
+    if scale != Vec3::ONE {
+        field("scale", &scale.to_array())?;
+    }
+    Ok(())
 }
 
 fn named_node(name: String) -> json::Node {

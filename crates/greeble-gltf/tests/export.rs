@@ -252,6 +252,23 @@ fn names_and_extras_trace_back_to_graph_nodes() {
 }
 
 #[test]
+fn node_names_with_quotes_and_backslashes_are_escaped() {
+    let mut ex = example("scifi-panel.json");
+    let odd = r#"rivet "M3" \ \u0041 line
+break"#;
+    for origin in &mut ex.origins {
+        if origin == "rivets" {
+            *origin = odd.to_owned();
+        }
+    }
+    let glb = export(&ex, &Options { layout: Layout::Nodes, ..Options::default() });
+    let placed: Vec<&Value> =
+        glb.json["nodes"].as_array().unwrap().iter().filter(|n| n["extras"]["greeble_node"] == odd).collect();
+    assert_eq!(placed.len(), 48);
+    assert!(placed[0]["name"].as_str().unwrap().starts_with(&format!("{odd} #")), "{}", placed[0]["name"]);
+}
+
+#[test]
 fn materials_per_shape_or_per_depth() {
     let ex = example("paper-fig2.json");
     let per_shape = export(&ex, &Options::default());
