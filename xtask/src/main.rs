@@ -350,7 +350,47 @@ fn dist(out: &Path) -> std::result::Result<PathBuf, String> {
     }
     let size = std::fs::metadata(out.join("greeble_editor_bg.wasm")).map(|m| m.len()).unwrap_or(0);
     eprintln!("xtask: wrote {} ({:.1} MB of wasm)", out.display(), size as f64 / 1e6);
+    precompress(out)?;
     Ok(out.to_path_buf())
+}
+
+/// The files the browser downloads, which are sent compressed.
+const COMPRESSED_KINDS: [&str; 5] = ["wasm", "js", "html", "json", "svg"];
+
+/// Writes `NAME.br` (Brotli, quality 11) and `NAME.gz` (gzip, level 9)
+/// beside each file of `dir` the browser downloads, so that a static host
+/// (and `serve`) sends them compressed without compressing on each request;
+/// prints the sizes a browser downloads.
+fn precompress(dir: &Path) -> Result {
+    use std::io::Write;
+    let (mut plain, mut gzipped, mut brotli_bytes) = (0, 0, 0);
+    for entry in std::fs::read_dir(dir).map_err(|e| e.to_string())? {
+        let path = entry.map_err(|e| e.to_string())?.path();
+        let kind = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+        if !COMPRESSED_KINDS.contains(&kind) {
+            continue;
+        }
+        let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
+        gz.write_all(&bytes).and_then(|()| gz.try_finish()).map_err(|e| e.to_string())?;
+        let gz = gz.get_ref();
+        let params = brotli::enc::BrotliEncoderParams { quality: 11, lgwin: 24, ..Default::default() };
+        let mut br = Vec::new();
+        brotli::BrotliCompress(&mut &bytes[..], &mut br, &params).map_err(|e| e.to_string())?;
+        for (suffix, data) in [("gz", gz), ("br", &br)] {
+            let name = format!("{}.{suffix}", path.display());
+            std::fs::write(&name, data).map_err(|e| format!("{name}: {e}"))?;
+        }
+        (plain, gzipped, brotli_bytes) = (plain + bytes.len(), gzipped + gz.len(), brotli_bytes + br.len());
+    }
+    let mb = |n: usize| n as f64 / 1e6;
+    eprintln!(
+        "xtask: the browser downloads {:.2} MB with Brotli, {:.2} MB with gzip ({:.1} MB uncompressed)",
+        mb(brotli_bytes),
+        mb(gzipped),
+        mb(plain)
+    );
+    Ok(())
 }
 
 /// Shrinks the module with Binaryen's wasm-opt (npm `binaryen`, pinned in
@@ -408,22 +448,42 @@ fn serve(dir: &Path) -> Result {
     Ok(())
 }
 
-/// Answers GET requests for the files of `dir`, one connection at a time.
+/// Answers GET requests for the files of `dir`, one connection at a time,
+/// sending a file's precompressed copy (`precompress`) when the request
+/// accepts its encoding.
 fn serve_on(listener: std::net::TcpListener, dir: &Path) {
     use std::io::{BufRead, BufReader, Write};
     for stream in listener.incoming() {
         let Ok(mut stream) = stream else { continue };
+        let mut reader = BufReader::new(&stream);
         let mut request = String::new();
-        if BufReader::new(&stream).read_line(&mut request).is_err() {
+        if reader.read_line(&mut request).is_err() {
             continue;
+        }
+        let mut accepted = String::new();
+        loop {
+            let mut header = String::new();
+            if reader.read_line(&mut header).is_err() || header.trim().is_empty() {
+                break;
+            }
+            if let Some((key, value)) = header.split_once(':')
+                && key.trim().eq_ignore_ascii_case("accept-encoding")
+            {
+                accepted = value.trim().to_owned();
+            }
         }
         let path = request.split_whitespace().nth(1).unwrap_or("/").split('?').next().unwrap_or("/");
         let name = if path == "/" { "index.html" } else { path.trim_start_matches('/') };
         // Only plain file names from dist/: no directories, no "..".
-        let file =
-            (!name.contains("..") && !name.contains('/')).then(|| dir.join(name)).and_then(|p| std::fs::read(p).ok());
+        let file = (!name.contains("..") && !name.contains('/')).then(|| dir.join(name)).and_then(|plain| {
+            let compressed = ["br", "gzip"].into_iter().filter(|e| accepts(&accepted, e)).find_map(|encoding| {
+                let suffix = if encoding == "gzip" { "gz" } else { encoding };
+                std::fs::read(format!("{}.{suffix}", plain.display())).ok().map(|body| (body, Some(encoding)))
+            });
+            compressed.or_else(|| std::fs::read(&plain).ok().map(|body| (body, None)))
+        });
         let response = match file {
-            Some(body) => {
+            Some((body, encoding)) => {
                 let mime = match name.rsplit('.').next() {
                     Some("html") => "text/html; charset=utf-8",
                     Some("js") => "text/javascript",
@@ -432,12 +492,76 @@ fn serve_on(listener: std::net::TcpListener, dir: &Path) {
                     Some("json") => "application/json",
                     _ => "application/octet-stream",
                 };
-                let mut r = format!("HTTP/1.1 200 OK\r\nContent-Type: {mime}\r\nContent-Length: {}\r\nCache-Control: no-cache\r\nConnection: close\r\n\r\n", body.len()).into_bytes();
+                let encoding = encoding.map(|e| format!("Content-Encoding: {e}\r\n")).unwrap_or_default();
+                let mut r = format!("HTTP/1.1 200 OK\r\nContent-Type: {mime}\r\n{encoding}Vary: Accept-Encoding\r\nContent-Length: {}\r\nCache-Control: no-cache\r\nConnection: close\r\n\r\n", body.len()).into_bytes();
                 r.extend(body);
                 r
             }
             None => b"HTTP/1.1 404 Not Found\r\nContent-Length: 9\r\nConnection: close\r\n\r\nnot found".to_vec(),
         };
         let _ = stream.write_all(&response);
+    }
+}
+
+/// Whether an `Accept-Encoding` value accepts `encoding` (named, or `*`,
+/// with a quality above 0).
+fn accepts(accept_encoding: &str, encoding: &str) -> bool {
+    accept_encoding.split(',').any(|item| {
+        let mut parts = item.split(';').map(str::trim);
+        let name = parts.next().unwrap_or("");
+        let quality = parts.find_map(|p| p.strip_prefix("q=")).map_or(1.0, |q| q.parse::<f32>().unwrap_or(0.0));
+        (name.eq_ignore_ascii_case(encoding) || name == "*") && quality > 0.0
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn accept_encoding_is_read_with_its_qualities() {
+        let chromium = "gzip, deflate, br, zstd";
+        assert!(accepts(chromium, "br") && accepts(chromium, "gzip"));
+        assert!(!accepts("gzip, deflate", "br"));
+        assert!(!accepts("br;q=0, gzip", "br") && accepts("br;q=0.5", "br"));
+        assert!(accepts("*", "gzip") && !accepts("", "gzip"));
+    }
+
+    /// Serves a directory with one precompressed file and fetches it three
+    /// ways: Brotli, gzip, and neither.
+    #[test]
+    fn the_server_sends_a_precompressed_copy_when_it_is_accepted() {
+        use std::io::{Read, Write};
+        let dir = std::env::temp_dir().join(format!("greeble-serve-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let text = "greeble ".repeat(1000);
+        std::fs::write(dir.join("app.js"), &text).unwrap();
+        precompress(&dir).unwrap();
+        let listener = std::net::TcpListener::bind(("127.0.0.1", 0)).unwrap();
+        let port = listener.local_addr().unwrap().port();
+        let served = dir.clone();
+        std::thread::spawn(move || serve_on(listener, &served));
+        let get = |accept: &str| -> (String, Vec<u8>) {
+            let mut stream = std::net::TcpStream::connect(("127.0.0.1", port)).unwrap();
+            write!(stream, "GET /app.js HTTP/1.1\r\nHost: x\r\nAccept-Encoding: {accept}\r\n\r\n").unwrap();
+            let mut response = Vec::new();
+            stream.read_to_end(&mut response).unwrap();
+            let split = response.windows(4).position(|w| w == b"\r\n\r\n").unwrap();
+            (String::from_utf8(response[..split].to_vec()).unwrap(), response[split + 4..].to_vec())
+        };
+        let (head, body) = get("gzip, deflate, br");
+        assert!(head.contains("Content-Encoding: br") && head.contains("Content-Type: text/javascript"), "{head}");
+        let mut decoded = Vec::new();
+        brotli::BrotliDecompress(&mut &body[..], &mut decoded).unwrap();
+        assert_eq!(decoded, text.as_bytes());
+        let (head, body) = get("gzip");
+        assert!(head.contains("Content-Encoding: gzip"), "{head}");
+        let mut decoded = String::new();
+        flate2::read::GzDecoder::new(&body[..]).read_to_string(&mut decoded).unwrap();
+        assert_eq!(decoded, text);
+        let (head, body) = get("identity");
+        assert!(!head.contains("Content-Encoding"), "{head}");
+        assert_eq!(body, text.as_bytes());
+        std::fs::remove_dir_all(&dir).ok();
     }
 }
