@@ -9,6 +9,7 @@
 //! (the graph view, the evaluation, autosave, the renderer) compares the
 //! revision it last saw with the current one.
 
+use std::collections::HashMap;
 use std::sync::Arc;
 
 use greeble::Evaluation;
@@ -49,6 +50,9 @@ pub struct Snapshot {
     pub meshes: Arc<Vec<Arc<greeble::MeshAsset>>>,
     /// The evaluated program's material table and each mesh's own material.
     pub materials: Arc<Materials>,
+    /// How many instances each origin made (indexed like `origins`), counted
+    /// once per evaluation for the node editor's labels.
+    pub counts: Arc<Vec<usize>>,
 }
 
 /// The materials an evaluation's instances refer to (see [`greeble::InstanceInfo::material`]).
@@ -440,7 +444,16 @@ impl Editor {
         let meshes = self.requested_meshes.iter().find(|(r, _)| *r == revision).map(|(_, m)| m.clone());
         self.requested_meshes.retain(|(r, _)| *r > revision);
         if let Some(evaluated) = outcome.evaluated {
+            let mut counts = vec![0; evaluated.origins.len()];
+            for (_, batch) in evaluated.evaluation.instances.batches() {
+                for info in batch.info() {
+                    if let Some(count) = counts.get_mut(info.origin as usize) {
+                        *count += 1;
+                    }
+                }
+            }
             self.snapshot = Some(Snapshot {
+                counts: Arc::new(counts),
                 evaluation: Arc::new(evaluated.evaluation),
                 origins: Arc::new(evaluated.origins),
                 eval_ms: evaluated.eval_ms,
@@ -477,6 +490,20 @@ impl Editor {
             .iter()
             .map(|a| format!("{} ({} triangles)", a.name, a.triangle_count()))
             .collect())
+    }
+
+    /// How many instances each node of the graph being edited made in the
+    /// evaluation shown (nodes that made none are absent).
+    pub fn instance_counts(&self) -> HashMap<&str, usize> {
+        let mut counts = HashMap::new();
+        if let Some(snapshot) = &self.snapshot {
+            for (node, &count) in snapshot.origins.iter().zip(snapshot.counts.iter()) {
+                if count > 0 && node.subgraph == self.scope {
+                    *counts.entry(node.node.as_str()).or_insert(0) += count;
+                }
+            }
+        }
+        counts
     }
 
     /// The instance origin of a node of the graph being edited, for highlighting.

@@ -34,9 +34,34 @@ pub struct ViewNode {
     index: usize,
 }
 
+/// The zoom at which node text is the size of the UI's text: opening a
+/// document never frames it smaller.
+pub const READABLE_ZOOM: f32 = 1.0;
+
+/// How wide a node's text may grow before it wraps (graph units).
+const NODE_TEXT_WIDTH: f32 = 112.0;
+
 /// Graphs with more nodes than this show the nodes near the view only (a
 /// canvas of tens of thousands of nodes would take seconds per frame).
 pub const FULL_VIEW_LIMIT: usize = 400;
+
+/// The add menu's state: where it was opened (graph coordinates), its
+/// search text, and the wire it was opened for.
+struct AddMenu {
+    at: Pos2,
+    search: String,
+    wire: Option<DroppedWire>,
+}
+
+/// A wire dragged from a pin and dropped on empty space: the node the add
+/// menu makes is wired to its pin.
+#[derive(Clone, Debug, PartialEq)]
+pub enum DroppedWire {
+    /// From this node's output: the new node goes below it.
+    Below(String),
+    /// From this node's input: the new node goes above it.
+    Above(String),
+}
 
 /// The canvas and its mapping to document node ids.
 pub struct GraphView {
@@ -49,12 +74,16 @@ pub struct GraphView {
     /// How many of the graph's nodes the canvas holds.
     shown_nodes: usize,
     style: SnarlStyle,
-    /// Where the add menu was opened (graph coordinates), and its search text.
-    add_menu: Option<(Pos2, String)>,
+    /// The add menu, while it is open.
+    add_menu: Option<AddMenu>,
     /// A node to bring to the middle of the canvas next frame (a problem or a pick).
     pub frame_node: Option<String>,
-    /// Fit every node into the canvas next frame (Home, opening a document).
+    /// Fit every node into the canvas next frame (Home), however small.
     pub frame_all: bool,
+    /// For how many more frames to frame the graph at a zoom where node
+    /// text is readable (opening a document): all of it when it fits, else
+    /// from its entry. See [`GraphView::frame_readably`].
+    frame_readable: u8,
     /// Pan to bring a node into view next frame (a node just added).
     pub reveal: Option<String>,
     /// Graph space to screen, as snarl drew the last frame.
@@ -90,6 +119,8 @@ impl Default for GraphView {
             add_menu: None,
             frame_node: None,
             frame_all: false,
+            // The first frames show the startup document readably.
+            frame_readable: 5,
             reveal: None,
             to_global: Default::default(),
             node_rects: Vec::new(),
@@ -155,6 +186,18 @@ impl GraphView {
         }
     }
 
+    /// Screen pixels per graph unit, as drawn last frame (1 is [`READABLE_ZOOM`]).
+    pub fn zoom(&self) -> f32 {
+        self.to_global.scaling
+    }
+
+    /// Opens the graph readably next frame (a document just opened). It is
+    /// framed twice: first from estimated node sizes, then from the sizes
+    /// the first frame drew.
+    pub fn frame_readably(&mut self) {
+        self.frame_readable = 2;
+    }
+
     /// Where a node of the graph is on screen, as last drawn.
     pub fn node_rect(&self, id: &str) -> Option<egui::Rect> {
         self.node_rects.iter().find(|(n, _)| n == id).map(|(_, r)| *r)
@@ -193,18 +236,21 @@ impl GraphView {
                 problems.entry(node.node.clone()).or_default().push(p.clone());
             }
         }
+        let counts = editor.instance_counts().into_iter().map(|(id, n)| (id.to_owned(), n)).collect();
         let mut viewer = Viewer {
             problems,
+            counts,
             editor,
             edits: Vec::new(),
             open_menu: None,
+            dropped_wire: None,
             frame,
             to_global: self.to_global,
             rects: Vec::new(),
         };
         let response =
             SnarlWidget::new().id(Id::new(GRAPH_ID)).style(self.style).show(&mut self.snarl, &mut viewer, ui);
-        let Viewer { edits, open_menu, to_global, rects, .. } = viewer;
+        let Viewer { edits, open_menu, dropped_wire, to_global, rects, .. } = viewer;
         self.to_global = to_global;
         self.node_rects = rects;
         if released {
@@ -242,7 +288,7 @@ impl GraphView {
         {
             let at = self.to_global.inverse() * at;
             if let Some(node) = editor.instance_node(&drag.0, [at.x, at.y]) {
-                editor.apply_or_report(Edit::AddNode { node, from: None });
+                editor.apply_or_report(Edit::AddNode { node, from: None, to: None });
             }
         }
         let moves = self.moves(editor);
@@ -252,8 +298,13 @@ impl GraphView {
         if released {
             self.pressed_node = None;
         }
-        if let Some(pos) = open_menu {
-            self.add_menu = Some((pos, String::new()));
+        if let Some(at) = open_menu {
+            self.add_menu = Some(AddMenu { at, search: String::new(), wire: None });
+        }
+        if let Some(wire) = dropped_wire {
+            // Where the wire was let go (the snarl's menu position is not in graph space).
+            let at = self.to_global.inverse() * pointer.unwrap_or(response.rect.center());
+            self.add_menu = Some(AddMenu { at, search: String::new(), wire: Some(wire) });
         }
         // Keyboard: Shift+A, Tab or Space opens the add menu; X or Delete deletes; Shift+D duplicates.
         // Not while a text field (the add menu's search, a name) takes the keys.
@@ -273,7 +324,8 @@ impl GraphView {
             let selected = editor.selection().nodes().to_vec();
             if add {
                 let pointer = ui.input(|i| i.pointer.hover_pos()).unwrap_or(response.rect.center());
-                self.add_menu = Some((self.to_global.inverse() * pointer, String::new()));
+                self.add_menu =
+                    Some(AddMenu { at: self.to_global.inverse() * pointer, search: String::new(), wire: None });
             }
             if delete && !selected.is_empty() {
                 editor.apply_or_report(Edit::RemoveNodes(selected.clone()));
@@ -330,27 +382,54 @@ impl GraphView {
     /// Where to move the view this frame, as the new graph-to-screen transform.
     fn frame_target(&mut self, editor: &Editor, screen: egui::Rect) -> Option<egui::emath::TSTransform> {
         use egui::emath::TSTransform;
-        /// About the size of a node in graph space.
-        const NODE: egui::Vec2 = egui::vec2(160.0, 80.0);
         let fit = |target: egui::Rect, zoom: Option<f32>| {
             let fit = (screen.width() / target.width()).min(screen.height() / target.height());
             let scaling = zoom.unwrap_or(fit).clamp(0.2, 2.0);
             TSTransform::new(screen.center().to_vec2() - scaling * target.center().to_vec2(), scaling)
         };
-        let node_rect = |id: &str| {
-            editor.graph().node(id).map(|n| egui::Rect::from_min_size(Pos2::new(n.position[0], n.position[1]), NODE))
-        };
+        let (drawn, to_global) = (&self.node_rects, self.to_global);
+        let node_rect = |id: &str| graph_rect(drawn, to_global, editor, id);
         if let Some(id) = self.frame_node.take() {
             return Some(fit(node_rect(&id)?, Some(1.0)));
         }
-        if std::mem::take(&mut self.frame_all) {
+        let bounds = || {
             let bounds = editor
                 .graph()
                 .nodes
                 .iter()
-                .map(|n| egui::Rect::from_min_size(Pos2::new(n.position[0], n.position[1]), NODE))
+                .filter_map(|n| node_rect(&n.id))
                 .fold(egui::Rect::NOTHING, |a, b| a.union(b));
-            return bounds.is_positive().then(|| fit(bounds.expand(40.0), None));
+            bounds.is_positive().then(|| bounds.expand(40.0))
+        };
+        if std::mem::take(&mut self.frame_all) {
+            return bounds().map(|b| fit(b, None));
+        }
+        if self.frame_readable > 0 {
+            self.frame_readable -= 1;
+            let bounds = bounds()?;
+            let whole = (screen.width() / bounds.width()).min(screen.height() / bounds.height());
+            if whole >= READABLE_ZOOM {
+                return Some(fit(bounds, Some(whole.min(1.25))));
+            }
+            // Too big to read whole: readable zoom, the graph's left edge at
+            // the canvas's, its entry in the middle (the artist pans on).
+            let graph = editor.graph();
+            let entry = graph
+                .nodes
+                .iter()
+                .find(|n| matches!(n.kind, NodeKind::Root | NodeKind::Input))
+                .and_then(|n| node_rect(&n.id))
+                .map_or(bounds.center(), |r| r.center());
+            let x = screen.left() - READABLE_ZOOM * bounds.left();
+            let y = if READABLE_ZOOM * bounds.height() <= screen.height() {
+                screen.center().y - READABLE_ZOOM * bounds.center().y
+            } else {
+                // No empty room above the graph's top nor below its bottom.
+                (screen.center().y - READABLE_ZOOM * entry.y)
+                    .min(screen.top() - READABLE_ZOOM * bounds.top())
+                    .max(screen.bottom() - READABLE_ZOOM * bounds.bottom())
+            };
+            return Some(TSTransform::new(egui::vec2(x, y), READABLE_ZOOM));
         }
         if let Some(id) = self.reveal.take() {
             // Pan (keeping the zoom) just enough to bring the node into view.
@@ -365,15 +444,23 @@ impl GraphView {
         None
     }
 
-    /// The searchable add menu.
+    /// The searchable add menu. Opened for a dropped wire, it lists only the
+    /// nodes that can take the wire (a parent needs an output) and wires the
+    /// node made; else the node goes below the active one.
     fn show_add_menu(&mut self, ui: &mut Ui, editor: &mut Editor) {
-        let Some((pos, mut search)) = self.add_menu.take() else { return };
+        let Some(AddMenu { at: pos, mut search, wire }) = self.add_menu.take() else { return };
+        let needs_output = matches!(wire, Some(DroppedWire::Above(_)));
         let mut close = false;
         let mut chosen: Option<Choice> = None;
         let subgraphs: Vec<(String, String)> =
             editor.document().subgraphs.iter().map(|s| (s.id.clone(), s.name.clone())).collect();
         let at_screen = self.to_global * pos;
-        egui::Window::new("Add node")
+        let title = match &wire {
+            Some(DroppedWire::Below(_)) => "Add a node below",
+            Some(DroppedWire::Above(_)) => "Add a node above",
+            None => "Add node",
+        };
+        egui::Window::new(title)
             .id(Id::new("greeble-add-menu"))
             .fixed_pos(at_screen)
             .collapsible(false)
@@ -387,7 +474,7 @@ impl GraphView {
                 let templates = if query.is_empty() { Template::menu(assets) } else { Template::searchable(assets) };
                 let mut matches: Vec<(String, String, Choice)> = templates
                     .into_iter()
-                    .filter(|t| t.matches(query))
+                    .filter(|t| t.matches(query) && !(needs_output && t.is_leaf()))
                     .map(|t| (t.label.clone(), t.description.clone(), Choice::Template(Box::new(t))))
                     .collect();
                 matches.extend(subgraphs.iter().filter_map(|(id, name)| {
@@ -417,17 +504,30 @@ impl GraphView {
                 }
             });
         if let Some(choice) = chosen {
-            // Wired below the active node, as artists usually want, and placed to its right.
-            let parent = editor
-                .selection()
-                .active()
-                .and_then(|s| editor.graph().node(s).cloned())
-                .filter(|n| !matches!(n.kind, NodeKind::Done | NodeKind::Output));
-            // To the parent's right, below the children it already has.
-            let position = parent.as_ref().map_or([pos.x, pos.y], |p| {
-                let siblings = editor.graph().children(&p.id).count() as f32;
-                [p.position[0] + 200.0, p.position[1] + 40.0 + 90.0 * siblings]
-            });
+            let (parent, child, position) = match &wire {
+                // Where the wire was dropped.
+                Some(DroppedWire::Below(from)) => (editor.graph().node(from).cloned(), None, [pos.x, pos.y]),
+                Some(DroppedWire::Above(to)) => (None, Some(to.clone()), [pos.x, pos.y]),
+                None => {
+                    // Wired below the active node, as artists usually want, and placed to its right.
+                    let parent = editor
+                        .selection()
+                        .active()
+                        .and_then(|s| editor.graph().node(s).cloned())
+                        .filter(|n| !matches!(n.kind, NodeKind::Done | NodeKind::Output));
+                    // To the parent's right, below the children it already has (as drawn).
+                    let position = parent.as_ref().map_or([pos.x, pos.y], |p| {
+                        let graph = editor.graph();
+                        let below = graph
+                            .children(&p.id)
+                            .filter_map(|c| graph_rect(&self.node_rects, self.to_global, editor, c))
+                            .map(|r| r.bottom() + 20.0)
+                            .fold(p.position[1], f32::max);
+                        [p.position[0] + 200.0, below]
+                    });
+                    (parent, None, position)
+                }
+            };
             let node = match choice {
                 Choice::Template(t) => {
                     let id = editor.new_id(t.id_stem());
@@ -437,14 +537,32 @@ impl GraphView {
             };
             if let Some(node) = node {
                 let id = node.id.clone();
-                if editor.apply_or_report(Edit::AddNode { node, from: parent.map(|p| p.id) }) {
+                if editor.apply_or_report(Edit::AddNode { node, from: parent.map(|p| p.id), to: child }) {
                     self.reveal = Some(id);
                 }
             }
         } else if !close {
-            self.add_menu = Some((pos, search));
+            self.add_menu = Some(AddMenu { at: pos, search, wire });
         }
     }
+}
+
+/// A node's rect in graph space: at its position, of the size it was drawn
+/// last frame (`drawn`, on screen through `to_global`), or about a node's
+/// size when it was not drawn.
+fn graph_rect(
+    drawn: &[(String, egui::Rect)],
+    to_global: egui::emath::TSTransform,
+    editor: &Editor,
+    id: &str,
+) -> Option<egui::Rect> {
+    /// About the size of a node in graph space.
+    const NODE: egui::Vec2 = egui::vec2(180.0, 100.0);
+    let node = editor.graph().node(id)?;
+    let at = Pos2::new(node.position[0], node.position[1]);
+    // The size as drawn, where the document has the node now (it may have moved since).
+    let size = drawn.iter().find(|(n, _)| n == id).map(|(_, r)| (to_global.inverse() * *r).size());
+    Some(egui::Rect::from_min_size(at, size.unwrap_or(NODE)))
 }
 
 /// An entry of the add menu.
@@ -458,8 +576,12 @@ struct Viewer<'e> {
     editor: &'e mut Editor,
     /// Each node's problems (by id).
     problems: HashMap<String, Vec<greeble_graph::Problem>>,
+    /// How many instances each node made in the evaluation shown (by id).
+    counts: HashMap<String, usize>,
     edits: Vec<Edit>,
     open_menu: Option<Pos2>,
+    /// A wire dropped on empty space this frame.
+    dropped_wire: Option<DroppedWire>,
     frame: Option<egui::emath::TSTransform>,
     to_global: egui::emath::TSTransform,
     /// Each node's rect on screen, in drawing order.
@@ -546,22 +668,24 @@ impl SnarlViewer<ViewNode> for Viewer<'_> {
     fn show_input(
         &mut self,
         pin: &InPin,
-        ui: &mut Ui,
+        _ui: &mut Ui,
         snarl: &mut Snarl<ViewNode>,
     ) -> impl egui_snarl::ui::SnarlPin + 'static {
-        ui.label("on");
+        // No label: an input is always what the node is placed on, and the
+        // node's width goes to its values (documents space nodes about 180 apart).
         NamedPin { info: PinInfo::circle().with_fill(FLOW), name: format!("pin-in/{}", snarl[pin.id.node].id) }
     }
 
     fn show_output(
         &mut self,
         pin: &OutPin,
-        ui: &mut Ui,
+        _ui: &mut Ui,
         snarl: &mut Snarl<ViewNode>,
     ) -> impl egui_snarl::ui::SnarlPin + 'static {
         let view = &snarl[pin.id.node];
         let (id, values) = (&view.id, matches!(self.node(view).map(|n| &n.kind), Some(NodeKind::Values(_))));
-        ui.label(if values { "each value" } else { "below" });
+        // No label either (the node's width goes to its values): a values
+        // node's output is coloured apart, as it runs what is below once per value.
         let info = PinInfo::circle().with_fill(if values { VALUE_FLOW } else { FLOW });
         NamedPin { info, name: format!("pin-out/{id}") }
     }
@@ -579,10 +703,19 @@ impl SnarlViewer<ViewNode> for Viewer<'_> {
         snarl: &mut Snarl<ViewNode>,
     ) {
         let view = snarl[node].clone();
-        let Some(text) = self.node(&view).map(|n| summary(&n.kind)) else { return };
+        let Some(lines) = self.node(&view).map(|n| summary(&n.kind)) else { return };
         let problems = self.problems.get(&view.id).cloned().unwrap_or_default();
+        let count = self.counts.get(view.id.as_str()).copied();
         ui.vertical(|ui| {
-            ui.label(egui::RichText::new(text).small());
+            // Long values wrap rather than widen the node over its neighbours
+            // (documents space nodes about 180 units apart).
+            ui.set_max_width(NODE_TEXT_WIDTH);
+            for line in lines {
+                ui.add(egui::Label::new(line).wrap());
+            }
+            if let Some(count) = count {
+                ui.weak(instances_label(count));
+            }
             if !problems.is_empty() {
                 let error = problems.iter().any(|p| p.severity == Severity::Error);
                 let (text, colour) = if error {
@@ -644,6 +777,27 @@ impl SnarlViewer<ViewNode> for Viewer<'_> {
         }
     }
 
+    fn has_dropped_wire_menu(&mut self, _pins: egui_snarl::ui::AnyPins<'_>, _snarl: &mut Snarl<ViewNode>) -> bool {
+        true
+    }
+
+    /// A wire dropped on empty space opens the add menu for it (the snarl's
+    /// own menu closes at once: the add menu is searchable).
+    fn show_dropped_wire_menu(
+        &mut self,
+        _pos: Pos2,
+        ui: &mut Ui,
+        pins: egui_snarl::ui::AnyPins<'_>,
+        snarl: &mut Snarl<ViewNode>,
+    ) {
+        let wire = match pins {
+            egui_snarl::ui::AnyPins::Out(pins) => pins.first().map(|p| DroppedWire::Below(snarl[p.node].id.clone())),
+            egui_snarl::ui::AnyPins::In(pins) => pins.first().map(|p| DroppedWire::Above(snarl[p.node].id.clone())),
+        };
+        self.dropped_wire = wire;
+        ui.close();
+    }
+
     fn has_node_menu(&mut self, _node: &ViewNode) -> bool {
         true
     }
@@ -668,23 +822,80 @@ impl SnarlViewer<ViewNode> for Viewer<'_> {
     }
 }
 
-/// One line saying what a node does.
-pub fn summary(kind: &NodeKind) -> String {
+/// What a node does, in the lines its body shows: its kind and shape, its
+/// selection with its counts, and the values that change what it places.
+pub fn summary(kind: &NodeKind) -> Vec<String> {
+    use greeble_graph::ValueList;
+    let list = |nums: &[greeble_graph::Num]| {
+        /// A long list shows its first values and how many there are.
+        const SHOWN: usize = 4;
+        let mut text = nums.iter().take(SHOWN).map(ToString::to_string).collect::<Vec<_>>().join(", ");
+        if nums.len() > SHOWN {
+            text.push_str(&format!(", … ({} values)", nums.len()));
+        }
+        text
+    };
     match kind {
-        NodeKind::Root => "the world".into(),
-        NodeKind::Detail(d) => format!("{} on {}", d.shape, selection_name(&d.selection)),
-        NodeKind::Values(v) => format!(
-            "{} = {}",
-            v.variable,
-            match &v.values {
-                greeble_graph::ValueList::List(l) => format!("{} values", l.len()),
-                greeble_graph::ValueList::Range(_) => "a range".into(),
+        NodeKind::Root => vec!["the world".into()],
+        NodeKind::Detail(d) => {
+            let mut lines = vec![format!("{} on {}", d.shape, selection_with_counts(&d.selection))];
+            // Scale and size when they change anything (1 is their default).
+            let one = greeble_graph::Vec3Param::splat(1.0);
+            let sizes: Vec<String> = [("scale", &d.scale), ("size", &d.size)]
+                .into_iter()
+                .filter(|(_, v)| **v != one && **v != greeble_graph::Vec3Param::new(1.0, 1.0, 1.0))
+                .map(|(name, v)| format!("{name} {v}"))
+                .collect();
+            if !sizes.is_empty() {
+                lines.push(sizes.join(" · "));
             }
-        ),
-        NodeKind::Random(r) => format!("random pick ({} weights)", r.weights.len()),
-        NodeKind::Done => "nothing below".into(),
-        NodeKind::Instance(i) => format!("subgraph {}", i.subgraph),
-        NodeKind::Input => "input".into(),
-        NodeKind::Output => "output".into(),
+            lines
+        }
+        NodeKind::Values(v) => vec![match &v.values {
+            ValueList::List(l) => format!("{} = {}", v.variable, list(l)),
+            ValueList::Range(r) => format!("{} = {} values from {} to {}", v.variable, r.count, r.from, r.to),
+        }],
+        NodeKind::Random(r) if r.weights.is_empty() => vec!["random pick (equal weights)".into()],
+        NodeKind::Random(r) => vec![format!("random pick, weights {}", list(&r.weights))],
+        NodeKind::Done => vec!["nothing below".into()],
+        NodeKind::Instance(i) => {
+            let mut lines = vec![format!("subgraph {}", i.subgraph)];
+            lines.extend(i.params.iter().map(|(name, value)| format!("{name} = {value}")));
+            lines
+        }
+        NodeKind::Input => vec!["input".into()],
+        NodeKind::Output => vec!["output".into()],
     }
+}
+
+/// A selection's name with the numbers that say how many points it makes
+/// and where: "cylinder_loop n=6 h=0.5", "grid up 3×4".
+fn selection_with_counts(selection: &greeble_graph::SelectionParam) -> String {
+    use greeble_graph::SelectionParam as S;
+    let name = selection_name(selection);
+    match selection {
+        S::CubeFaces { axes } => format!("{name} {axes}"),
+        S::CylinderLoop { n, h } => format!("{name} n={n} h={h}"),
+        S::SphereLoop { n, p } => format!("{name} n={n} p={p}"),
+        S::Grid { face, n, m } => format!("{name} {} {n}×{m}", face.name()),
+        S::Row { axis, n } => format!("{name} {} n={n}", format!("{axis:?}").to_lowercase()),
+        S::Scatter { n, spacing: Some(spacing), .. } => format!("{name} n={n} spacing {spacing}"),
+        S::Scatter { n, .. } => format!("{name} n={n}"),
+        S::Faces { min_area: Some(area), .. } => format!("{name} ≥ {area}"),
+        S::Edges { min_angle: Some(angle), .. } => format!("{name} ≥ {angle}°"),
+        _ => name.to_owned(),
+    }
+}
+
+/// "1 instance", "12,345 instances".
+fn instances_label(count: usize) -> String {
+    let digits = count.to_string();
+    let mut grouped = String::new();
+    for (i, digit) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            grouped.push(',');
+        }
+        grouped.push(digit);
+    }
+    format!("{grouped} instance{}", if count == 1 { "" } else { "s" })
 }

@@ -105,7 +105,7 @@ fn add_mesh_detail(editor: &mut Editor, asset: &greeble_graph::Asset) {
     let template = crate::templates::Template::mesh(asset);
     let id = editor.new_id(template.id_stem());
     let node = template.node(id, position);
-    editor.apply_or_report(Edit::AddNode { node, from: parent });
+    editor.apply_or_report(Edit::AddNode { node, from: parent, to: None });
 }
 
 /// The document's subgraphs.
@@ -158,7 +158,7 @@ fn subgraphs(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui
                         .and_then(|p| editor.graph().node(p))
                         .map_or([0.0, 0.0], |p| [p.position[0] + 200.0, p.position[1] + 60.0]);
                     if let Some(node) = editor.instance_node(&id, position) {
-                        editor.apply_or_report(Edit::AddNode { node, from: parent });
+                        editor.apply_or_report(Edit::AddNode { node, from: parent, to: None });
                     }
                 }
             });

@@ -218,6 +218,11 @@ impl Template {
         query.to_lowercase().split_whitespace().all(|word| haystack.contains(word))
     }
 
+    /// Whether the node it makes has no output (Done): it cannot be a parent.
+    pub fn is_leaf(&self) -> bool {
+        matches!(self.kind, TemplateKind::Done)
+    }
+
     /// The stem of the new node's id (`cube`, `values`, a mesh's asset id).
     pub fn id_stem(&self) -> &str {
         match &self.kind {

@@ -43,7 +43,7 @@ fn adding_and_wiring_a_node_changes_the_instances() {
     assert_eq!(count(&e), 13);
     let id = e.new_id("sphere");
     let node = Template::detail(greeble::Shape::Sphere).node(id.clone(), [700.0, 0.0]);
-    e.apply(Edit::AddNode { node, from: Some("cube-segment".into()) }).unwrap();
+    e.apply(Edit::AddNode { node, from: Some("cube-segment".into()), to: None }).unwrap();
     assert_eq!(e.selection().active(), Some(id.as_str()));
     assert!(e.is_stale());
     e.evaluate_if_stale(|| 0.0);
@@ -170,7 +170,7 @@ fn a_subgraph_instance_can_be_added_and_its_parameters_set() {
     let before = count(&e);
     let node = e.instance_node("greeble-box", [0.0, 0.0]).expect("the tower has this subgraph");
     let id = node.id.clone();
-    e.apply(Edit::AddNode { node, from: Some("core".into()) }).unwrap();
+    e.apply(Edit::AddNode { node, from: Some("core".into()), to: None }).unwrap();
     e.evaluate_if_stale(|| 0.0);
     let with_boxes = count(&e);
     assert!(with_boxes > before, "boxes scattered on the core: {before} -> {with_boxes}");

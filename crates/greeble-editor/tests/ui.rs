@@ -10,7 +10,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::{By, Queryable};
 use greeble_editor::editor::Editor;
 use greeble_editor::examples::EXAMPLES;
-use greeble_editor::graph_view::GraphView;
+use greeble_editor::graph_view::{GraphView, READABLE_ZOOM};
 use greeble_graph::{Document, NodeKind};
 
 fn editor(name: &str) -> Editor {
@@ -98,12 +98,64 @@ fn graph_harness(name: &str) -> Harness<'static, (GraphView, Editor)> {
     let mut harness = Harness::builder()
         .with_size(egui::vec2(900.0, 600.0))
         .build_ui_state(|ui, (graph, editor): &mut (GraphView, Editor)| graph.show(ui, editor), state);
-    harness.run_steps(3);
+    harness.run_steps(6);
     harness
 }
 
 fn centre_of(harness: &Harness<'static, (GraphView, Editor)>, id: &str) -> egui::Pos2 {
     harness.state().0.node_rect(id).unwrap_or_else(|| panic!("{id} is drawn")).center()
+}
+
+#[test]
+fn a_document_opens_at_a_readable_zoom_with_its_values_and_counts_on_the_nodes() {
+    let mut harness = graph_harness("greebled-tower.json");
+    harness.state_mut().1.evaluate_if_stale(|| 0.0);
+    harness.run_steps(2);
+    let graph = &harness.state().0;
+    assert!(graph.zoom() >= READABLE_ZOOM, "node text at least the UI's size: zoom {}", graph.zoom());
+    let canvas = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(900.0, 600.0));
+    assert!(canvas.contains_rect(graph.node_rect("root").unwrap()), "the graph's entry is in view");
+    // Values on the nodes do not make them overlap their neighbours (the example spaces them 180 apart).
+    let ids: Vec<String> = harness.state().1.graph().nodes.iter().map(|n| n.id.clone()).collect();
+    for (i, a) in ids.iter().enumerate() {
+        for b in &ids[i + 1..] {
+            let (ra, rb) = (graph.node_rect(a).unwrap(), graph.node_rect(b).unwrap());
+            assert!(!ra.intersects(rb), "{a} {ra:?} overlaps {b} {rb:?}");
+        }
+    }
+    // What each node does, with its values, and what it made.
+    harness.get_by_label("cube on cylinder_loop n=14 h=h");
+    harness.get_by_label("scale 0.22 - 0.06 * h · size 0.35 × 0.8 × 1");
+    harness.get_by_label("h = 8 values from -0.8 to 0.6");
+    harness.get_by_label("amount = 0.55 + 0.3 * h");
+    harness.get_by_label("112 instances"); // 14 panels on each of 8 levels
+    assert_eq!(harness.get_all_by_label("36 instances").count(), 2, "the railing's posts and their caps");
+}
+
+#[test]
+fn a_graph_too_big_to_read_whole_opens_readable_at_its_entry() {
+    // A chain of 40 details 200 units apart: 8,000 units wide.
+    let mut nodes = vec![serde_json::json!({ "id": "root", "kind": "root", "position": [0, 0] })];
+    let mut wires = Vec::new();
+    for i in 0..40 {
+        let id = format!("d{i}");
+        nodes.push(serde_json::json!({ "id": id, "kind": "detail", "position": [200 * (i + 1), 0],
+            "shape": "cube", "selection": { "kind": "face_up" }, "scale": 0.9 }));
+        wires.push(
+            serde_json::json!({ "from": if i == 0 { "root".to_owned() } else { format!("d{}", i - 1) }, "to": id }),
+        );
+    }
+    let json = serde_json::json!({ "format": "greeble", "version": 4, "name": "long", "nodes": nodes, "wires": wires });
+    let state = (GraphView::default(), Editor::new(Document::from_json(&json.to_string()).unwrap()));
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(900.0, 600.0))
+        .build_ui_state(|ui, (graph, editor): &mut (GraphView, Editor)| graph.show(ui, editor), state);
+    harness.run_steps(3);
+    let graph = &harness.state().0;
+    assert_eq!(graph.zoom(), READABLE_ZOOM, "panning instead of shrinking the text");
+    let canvas = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(900.0, 600.0));
+    assert!(canvas.contains_rect(graph.node_rect("root").unwrap()), "the entry is in view");
+    assert!(graph.node_rect("d39").is_none_or(|r| !canvas.intersects(r)), "the far end is not");
 }
 
 /// Presses and releases the primary button at `pos` (with `modifiers`), as a mouse does.
@@ -191,6 +243,72 @@ fn right_clicking_an_input_pin_removes_its_wires_in_one_undo_step_and_says_so() 
     assert_eq!(editor.notice().unwrap().text, "removed the wire from Cylinder to segment");
     harness.state_mut().1.undo();
     assert_eq!(harness.state().1.document().graph.wires.len(), 3, "one undo brings it back");
+}
+
+/// Drags the primary button from `from` to `to` in steps, as a hand does.
+fn drag(harness: &mut Harness<'static, (GraphView, Editor)>, from: egui::Pos2, to: egui::Pos2) {
+    harness.hover_at(from);
+    harness.run_steps(1);
+    button(harness, from, true, egui::Modifiers::NONE);
+    harness.run_steps(1);
+    for k in 1..=6 {
+        harness.hover_at(from + (to - from) * (k as f32 / 6.0));
+        harness.run_steps(1);
+    }
+    button(harness, to, false, egui::Modifiers::NONE);
+    harness.run_steps(3);
+}
+
+/// A point of the canvas that no node covers, towards its bottom right.
+fn empty_spot(harness: &Harness<'static, (GraphView, Editor)>) -> egui::Pos2 {
+    let graph = &harness.state().0;
+    let ids: Vec<String> = harness.state().1.graph().nodes.iter().map(|n| n.id.clone()).collect();
+    let spot = egui::pos2(820.0, 540.0);
+    for id in ids {
+        assert!(!graph.node_rect(&id).is_some_and(|r| r.expand(20.0).contains(spot)), "{id} covers the spot");
+    }
+    spot
+}
+
+#[test]
+fn a_wire_dropped_on_empty_space_adds_the_node_it_asks_for_wired_to_it() {
+    let mut harness = graph_harness("paper-fig3.json");
+    let (pin, spot) = (recorded(&harness.ctx, "pin-out/cube-segment").center(), empty_spot(&harness));
+    // The drop in graph space, from where the root is drawn.
+    let (root, zoom) = (harness.state().0.node_rect("root").unwrap().min, harness.state().0.zoom());
+    let drop = egui::pos2(0.0, 0.0) + (spot - root) / zoom;
+    drag(&mut harness, pin, spot);
+    harness.get_by_label("Add a node below");
+    harness.get_by_role(Role::TextInput).type_text("sphere");
+    harness.run_steps(1);
+    harness.key_press(egui::Key::Enter);
+    harness.run_steps(2);
+    let editor = &harness.state().1;
+    let added = editor.document().graph.nodes.last().unwrap().clone();
+    assert!(matches!(&added.kind, NodeKind::Detail(d) if d.shape == greeble::Shape::Sphere.into()), "{added:?}");
+    assert!(editor.document().graph.wires.iter().any(|w| w.from == "cube-segment" && w.to == added.id), "wired below");
+    // Where the wire was dropped (the view pans to show all of it).
+    let at = egui::pos2(added.position[0], added.position[1]);
+    assert!(at.distance(drop) < 30.0, "placed at the drop: {at:?}, dropped at {drop:?}");
+    assert!(editor.history().undo_label().unwrap().starts_with("add"), "one undo step");
+
+    // From an input pin: a parent, so only nodes with an output are offered.
+    let mut harness = graph_harness("paper-fig3.json");
+    let (pin, spot) = (recorded(&harness.ctx, "pin-in/cube-segment").center(), empty_spot(&harness));
+    drag(&mut harness, pin, spot);
+    harness.get_by_label("Add a node above");
+    harness.get_by_role(Role::TextInput).type_text("done");
+    harness.run_steps(2);
+    assert!(harness.query_by_label("Done").is_none(), "Done has no output: it cannot be a parent");
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    harness.get_by_role(Role::TextInput).type_text("values");
+    harness.run_steps(1);
+    harness.key_press(egui::Key::Enter);
+    harness.run_steps(2);
+    let doc = harness.state().1.document();
+    let added = doc.graph.nodes.last().unwrap();
+    assert!(matches!(added.kind, NodeKind::Values(_)), "{added:?}");
+    assert!(doc.graph.wires.iter().any(|w| w.from == added.id && w.to == "cube-segment"), "wired above");
 }
 
 /// The properties panel in a harness, with `node` of an example selected.

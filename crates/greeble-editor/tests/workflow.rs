@@ -71,7 +71,7 @@ fn structure_edits_and_opening_a_file_undo() {
     assert_eq!(count(&mut e), 13);
     let id = e.new_id("sphere");
     let sphere = Template::detail(greeble::Shape::Sphere).node(id, [700.0, 0.0]);
-    e.apply(Edit::AddNode { node: sphere, from: Some("cube-segment".into()) }).unwrap();
+    e.apply(Edit::AddNode { node: sphere, from: Some("cube-segment".into()), to: None }).unwrap();
     assert_eq!(count(&mut e), 25);
     e.apply(Edit::RemoveNodes(vec!["segment".into()])).unwrap();
     assert_eq!(count(&mut e), 1);
@@ -110,7 +110,7 @@ fn grouping_makes_an_instance_that_can_be_placed_twice_and_undone() {
     if let NodeKind::Instance(i) = &mut second.kind {
         i.params.insert("height".into(), Num::Const(0.25));
     }
-    e.apply(Edit::AddNode { node: second, from: Some("trunk".into()) }).unwrap();
+    e.apply(Edit::AddNode { node: second, from: Some("trunk".into()), to: None }).unwrap();
     assert_eq!(count(&mut e), 13 + 4);
     e.undo();
     e.undo();
@@ -199,7 +199,7 @@ fn refused_and_empty_edits_leave_selection_and_redo_alone() {
     let id = e.new_id("done");
     let node = Template::done().node(id, [0.0, 0.0]);
     let done = node.id.clone();
-    e.apply(Edit::AddNode { node, from: Some("cube-segment".into()) }).unwrap();
+    e.apply(Edit::AddNode { node, from: Some("cube-segment".into()), to: None }).unwrap();
     e.undo();
     e.selection_mut().select_only("trunk");
     assert!(e.apply(Edit::Connect { from: "cube-segment".into(), to: "root".into() }).is_err());

@@ -21,10 +21,12 @@ use crate::refactor::{self, Exposed, RefactorError};
 /// One user action on the document.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Edit {
-    /// Adds a node; with `from`, also wires it below that node.
+    /// Adds a node; with `from`, also wires it below that node; with `to`,
+    /// also wires it above that node (a wire dropped from an input pin).
     AddNode {
         node: Node,
         from: Option<String>,
+        to: Option<String>,
     },
     /// Removes nodes and every wire touching them.
     RemoveNodes(Vec<String>),
@@ -288,20 +290,21 @@ impl Document {
         // An opened document is taken as it is: its problems are shown, not refused.
         let checked = !matches!(edit, Edit::Replace { .. });
         match edit {
-            Edit::AddNode { node, from } => {
+            Edit::AddNode { node, from, to } => {
                 let graph = scoped(&mut next, scope)?;
                 if graph.node(&node.id).is_some() {
                     return Err(EditError::IdTaken(node.id));
                 }
-                if let Some(from) = &from
-                    && graph.node(from).is_none()
-                {
-                    return Err(EditError::NoSuchNode(from.clone()));
+                if let Some(missing) = [&from, &to].into_iter().flatten().find(|id| graph.node(id).is_none()) {
+                    return Err(EditError::NoSuchNode(missing.clone()));
                 }
                 let id = node.id.clone();
                 graph.nodes.push(node);
                 if let Some(from) = from {
                     graph.wires.push(Wire::new(&from, &id));
+                }
+                if let Some(to) = to {
+                    graph.wires.push(Wire::new(&id, &to));
                 }
                 select = Some(vec![id]);
                 changes.structure = true;

@@ -644,6 +644,24 @@ impl Num {
     }
 }
 
+/// For people (the node editor's labels): a constant to four significant
+/// digits ("0.08333", "6"), an expression as written.
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Num::Const(v) if v.fract() == 0.0 && v.abs() < 1e15 => write!(f, "{v:.0}"),
+            Num::Const(v) => {
+                // Four significant digits, without trailing zeros.
+                let decimals = (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
+                let text = format!("{v:.decimals$}");
+                let text = if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.') } else { &text };
+                f.write_str(text)
+            }
+            Num::Expr(e) => f.write_str(e.text()),
+        }
+    }
+}
+
 impl From<f64> for Num {
     fn from(v: f64) -> Num {
         Num::Const(v)
@@ -679,6 +697,17 @@ impl<'de> Deserialize<'de> for Num {
 pub enum Vec3Param {
     Uniform(Num),
     PerAxis([Num; 3]),
+}
+
+/// For people: one number, or the three as `x × y × z`.
+impl fmt::Display for Vec3Param {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Vec3Param::Uniform(n) => write!(f, "{n}"),
+            Vec3Param::PerAxis([x, y, z]) if x == y && y == z => write!(f, "{x}"),
+            Vec3Param::PerAxis([x, y, z]) => write!(f, "{x} × {y} × {z}"),
+        }
+    }
 }
 
 impl Vec3Param {
@@ -742,6 +771,18 @@ mod tests {
 
     fn value(text: &str) -> f64 {
         Expr::parse(text).unwrap_or_else(|e| panic!("{text}: {e}")).eval(|_| Some(2.0)).unwrap()
+    }
+
+    #[test]
+    fn numbers_read_shortly_for_people() {
+        let shown = |v: f64| Num::Const(v).to_string();
+        assert_eq!(
+            [shown(6.0), shown(-2.0), shown(0.5), shown(1.0 / 12.0), shown(0.08333333432674408), shown(123.456)],
+            ["6", "-2", "0.5", "0.08333", "0.08333", "123.5"]
+        );
+        assert_eq!(Num::Expr(Expr::parse("h * 2").unwrap()).to_string(), "h * 2");
+        assert_eq!(Vec3Param::new(0.5, 0.5, 0.5).to_string(), "0.5");
+        assert_eq!(Vec3Param::new(1.0, 0.25, 2.0).to_string(), "1 × 0.25 × 2");
     }
 
     /// The values documents had under `exmex` (format versions 1 and 2), so

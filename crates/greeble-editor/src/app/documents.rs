@@ -72,7 +72,7 @@ impl App {
         self.editor.mark_saved();
         self.editor.notify(Level::Info, format!("opened {name} (Ctrl+Z goes back)"));
         self.viewport.frame_next_evaluation();
-        self.graph.frame_all = true;
+        self.graph.frame_readably();
     }
 
     /// Asks for a file to open (the browser's picker; natively a path).

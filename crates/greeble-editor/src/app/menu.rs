@@ -1,4 +1,4 @@
-//! The menu bar: File, Examples, Edit, the view options, and the
+//! The menu bar: File, Examples, Edit, Help, the view options, and the
 //! document's name.
 
 use eframe::egui::{self, Ui};
@@ -33,6 +33,15 @@ impl App {
             layout::record(ui.ctx(), "menu/Examples", examples.response.rect);
             let edit = ui.menu_button("Edit", |ui| self.edit_menu(ui));
             layout::record(ui.ctx(), "menu/Edit", edit.response.rect);
+            let help = ui.menu_button("Help", |ui| {
+                if item(ui, "Help/Keyboard shortcuts", egui::Button::new("Keyboard shortcuts").shortcut_text("?"))
+                    .clicked()
+                {
+                    self.show_shortcuts = true;
+                    ui.close();
+                }
+            });
+            layout::record(ui.ctx(), "menu/Help", help.response.rect);
             ui.separator();
             self.viewport.options(ui);
             ui.separator();

@@ -7,6 +7,7 @@
 
 mod documents;
 mod group_dialog;
+mod help;
 mod logic;
 mod menu;
 mod panels;
@@ -70,6 +71,8 @@ pub struct App {
     banner: Option<String>,
     /// The node name under the pointer in the viewport.
     hover: Option<String>,
+    /// Whether the keyboard shortcuts overlay is open.
+    show_shortcuts: bool,
     timing: Timing,
     has_renderer: bool,
     /// The GPU device and egui's renderer (for thumbnails), when there is a GPU.
@@ -90,7 +93,8 @@ impl App {
             None => (false, "no GPU"),
         };
         log::info!("drawing with {backend}");
-        cc.egui_ctx.set_theme(egui::Theme::Dark);
+        // Light or dark as the system (the browser) prefers, and as it changes.
+        cc.egui_ctx.set_theme(egui::ThemePreference::System);
         // Labels are not text to select: Ctrl+C copies nodes.
         cc.egui_ctx.all_styles_mut(|style| style.interaction.selectable_labels = false);
         #[cfg(not(target_arch = "wasm32"))]
@@ -128,6 +132,7 @@ impl App {
             open_path: None,
             banner,
             hover: None,
+            show_shortcuts: false,
             timing: Timing { last_frame_at: now_ms(), ..Timing::default() },
             has_renderer,
             render_state: cc.wgpu_render_state.clone(),
@@ -196,6 +201,8 @@ impl eframe::App for App {
         egui::Panel::left("graph").default_size(graph_width).resizable(true).show(ui, |ui| self.graph_panel(ui));
         egui::CentralPanel::default().show(ui, |ui| self.viewport_panel(ui));
         self.dialogs(ui.ctx());
+        self.shortcuts_key(ui.ctx());
+        self.shortcuts_overlay(ui.ctx());
         // After the panels, so that the document's copy wins over any widget's.
         self.shortcuts(ui.ctx());
         self.end_of_frame(ui, revisions_before, now);
