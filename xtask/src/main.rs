@@ -223,6 +223,7 @@ fn browser_tests() -> Result {
             "everyday.test.mjs",
             "meshes.test.mjs",
             "materials.test.mjs",
+            "node-editor.test.mjs",
         ],
     )
 }

@@ -38,6 +38,9 @@ pub struct ViewNode {
 /// document never frames it smaller.
 pub const READABLE_ZOOM: f32 = 1.0;
 
+/// The minimap draws at most this many nodes.
+const MINIMAP_DOTS: usize = 2_000;
+
 /// How wide a node's text may grow before it wraps (graph units).
 const NODE_TEXT_WIDTH: f32 = 112.0;
 
@@ -86,6 +89,8 @@ pub struct GraphView {
     frame_readable: u8,
     /// Pan to bring a node into view next frame (a node just added).
     pub reveal: Option<String>,
+    /// Centre the view on this graph point next frame (a click in the minimap).
+    pan_to: Option<Pos2>,
     /// Graph space to screen, as snarl drew the last frame.
     to_global: egui::emath::TSTransform,
     /// Each node's rect on screen in the last frame (for clicks and boxes).
@@ -94,6 +99,9 @@ pub struct GraphView {
     box_from: Option<Pos2>,
     /// The node the primary button went down on, while it is held.
     pressed_node: Option<String>,
+    /// The node under the pointer (not while a button is held), whose
+    /// instances the viewport highlights.
+    hovered: Option<String>,
 }
 
 impl Default for GraphView {
@@ -122,10 +130,12 @@ impl Default for GraphView {
             // The first frames show the startup document readably.
             frame_readable: 5,
             reveal: None,
+            pan_to: None,
             to_global: Default::default(),
             node_rects: Vec::new(),
             box_from: None,
             pressed_node: None,
+            hovered: None,
         }
     }
 }
@@ -184,6 +194,11 @@ impl GraphView {
         if self.built_for != Some(editor.revisions().structure) || moved {
             self.rebuild(editor, window);
         }
+    }
+
+    /// The node under the pointer, if any (its instances are highlighted).
+    pub fn hovered(&self) -> Option<&str> {
+        self.hovered.as_deref()
     }
 
     /// Screen pixels per graph unit, as drawn last frame (1 is [`READABLE_ZOOM`]).
@@ -253,6 +268,10 @@ impl GraphView {
         let Viewer { edits, open_menu, dropped_wire, to_global, rects, .. } = viewer;
         self.to_global = to_global;
         self.node_rects = rects;
+        let held = ui.input(|i| i.pointer.any_down());
+        self.hovered = pointer
+            .filter(|p| canvas.contains(*p) && !held && response.contains_pointer())
+            .and_then(|p| self.node_at(p));
         if released {
             let dragged = ui.input(|i| i.pointer.press_origin()).zip(pointer).is_some_and(|(a, b)| a.distance(b) > 4.0);
             if let (Some(from), Some(to)) = (self.box_from.take(), pointer) {
@@ -334,6 +353,7 @@ impl GraphView {
                 editor.apply_or_report(Edit::Duplicate { ids: selected, offset: [40.0, 40.0] });
             }
         }
+        self.show_minimap(ui, editor, canvas);
         self.show_add_menu(ui, editor);
     }
 
@@ -392,6 +412,10 @@ impl GraphView {
         if let Some(id) = self.frame_node.take() {
             return Some(fit(node_rect(&id)?, Some(1.0)));
         }
+        if let Some(at) = self.pan_to.take() {
+            let scaling = self.to_global.scaling;
+            return Some(TSTransform::new(screen.center().to_vec2() - scaling * at.to_vec2(), scaling));
+        }
         let bounds = || {
             let bounds = editor
                 .graph()
@@ -442,6 +466,62 @@ impl GraphView {
             }
         }
         None
+    }
+
+    /// The overview of a graph larger than the view, in the canvas's
+    /// bottom-right corner: every node as a dot, the view as a frame; a
+    /// click or drag in it centres the view there.
+    fn show_minimap(&mut self, ui: &Ui, editor: &Editor, canvas: egui::Rect) {
+        /// The overview's largest size on screen.
+        const SIZE: egui::Vec2 = egui::vec2(180.0, 120.0);
+        let graph = editor.graph();
+        let node_at = |n: &greeble_graph::Node| Pos2::new(n.position[0], n.position[1]);
+        let nodes = graph
+            .nodes
+            .iter()
+            .fold(egui::Rect::NOTHING, |r, n| r.union(egui::Rect::from_min_size(node_at(n), egui::vec2(160.0, 80.0))));
+        let view = self.to_global.inverse() * canvas;
+        // Only when some of the graph is out of view.
+        if graph.nodes.is_empty() || view.contains_rect(nodes) {
+            return;
+        }
+        let world = nodes.union(view).expand(40.0);
+        let scale = (SIZE.x / world.width()).min(SIZE.y / world.height());
+        let size = world.size() * scale;
+        let map = egui::Rect::from_min_size(canvas.max - size - egui::vec2(10.0, 10.0), size);
+        let to_map = |p: Pos2| map.min + (p - world.min) * scale;
+        let from_map = |p: Pos2| world.min + (p - map.min) / scale;
+        egui::Area::new(Id::new("graph-minimap")).order(egui::Order::Foreground).fixed_pos(map.min).show(
+            ui.ctx(),
+            |ui| {
+                let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+                let painter = ui.painter();
+                let visuals = ui.visuals();
+                painter.rect_filled(rect, 4.0, visuals.extreme_bg_color.gamma_multiply(0.85));
+                painter.rect_stroke(rect, 4.0, visuals.widgets.noninteractive.bg_stroke, egui::StrokeKind::Inside);
+                let selection = editor.selection();
+                // A sample of a huge graph's nodes is as good an overview, and keeps the frame quick.
+                let stride = graph.nodes.len().div_ceil(MINIMAP_DOTS);
+                for node in graph.nodes.iter().step_by(stride) {
+                    let colour = if selection.contains(&node.id) { SELECTED } else { visuals.weak_text_color() };
+                    let dot = egui::Rect::from_min_size(to_map(node_at(node)), egui::vec2(160.0, 80.0) * scale);
+                    painter.rect_filled(dot.intersect(rect), 1.0, colour);
+                }
+                let frame = egui::Rect::from_min_max(to_map(view.min), to_map(view.max)).intersect(rect);
+                painter.rect_stroke(
+                    frame,
+                    2.0,
+                    egui::Stroke::new(1.5, visuals.strong_text_color()),
+                    egui::StrokeKind::Inside,
+                );
+                crate::layout::record(ui.ctx(), "graph/minimap", rect);
+                if let Some(at) = response.interact_pointer_pos().filter(|_| response.clicked() || response.dragged()) {
+                    self.pan_to = Some(from_map(at));
+                    ui.ctx().request_repaint();
+                }
+                response.on_hover_text("the whole graph: click or drag to look there");
+            },
+        );
     }
 
     /// The searchable add menu. Opened for a dropped wire, it lists only the

@@ -20,6 +20,10 @@ use crate::templates::{selection_name, selections};
 
 /// What each parameter does, in the paper's terms.
 mod tips {
+    pub const NAME: &str = "What the node is called in the editor, the viewport's hover and exports; its id stays.";
+    pub const GRID_FACE: &str = "The face of the parent's unit box the grid's cells lie on.";
+    pub const ROW_AXIS: &str = "The axis of the parent's unit box the points are spaced along, end to end.";
+    pub const AXES: &str = "Distinct letters from xyz: for each, the + face then the - face of the parent's unit box.";
     pub const SHAPE: &str = "What is placed: a primitive or one of the document's meshes, unit-sized in its own frame (inside [-1, 1] on every axis; a mesh is fitted so that its largest half-extent is 1).";
     pub const SPACING: &str = "Points closer than this to an earlier one are drawn again (Poisson-disk), in the parent's unit frame; 0 allows any.";
     pub const FACING: &str = "Only where the parent's surface faces this way, within the largest angle.";
@@ -386,8 +390,8 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
     let mut name = node.name.clone().unwrap_or_default();
     if ui
         .horizontal(|ui| {
-            ui.label("name");
-            ui.text_edit_singleline(&mut name).changed()
+            ui.label("name").on_hover_text(tips::NAME);
+            ui.text_edit_singleline(&mut name).on_hover_text(tips::NAME).changed()
         })
         .inner
     {
@@ -605,7 +609,7 @@ fn selection_editor(ui: &mut Ui, fields: &mut Fields<'_>, selection: &mut Select
         SelectionParam::CubeFaces { axes } => {
             changed |= ui
                 .horizontal(|ui| {
-                    ui.label("axes").on_hover_text("distinct letters from xyz: for each, the + face then the - face");
+                    ui.label("axes").on_hover_text(tips::AXES);
                     ui.text_edit_singleline(axes).changed()
                 })
                 .inner;
@@ -620,20 +624,28 @@ fn selection_editor(ui: &mut Ui, fields: &mut Fields<'_>, selection: &mut Select
             changed |= fields.number(ui, "p", "p (-π/2 to π/2 rad)", tips::LATITUDE, p, range);
         }
         SelectionParam::Grid { face, n, m } => {
-            egui::ComboBox::from_label("face").selected_text(face_name(*face)).show_ui(ui, |ui| {
-                for f in Face::ALL {
-                    changed |= ui.selectable_value(face, f, face_name(f)).changed();
-                }
-            });
+            egui::ComboBox::from_label("face")
+                .selected_text(face_name(*face))
+                .show_ui(ui, |ui| {
+                    for f in Face::ALL {
+                        changed |= ui.selectable_value(face, f, face_name(f)).changed();
+                    }
+                })
+                .response
+                .on_hover_text(tips::GRID_FACE);
             changed |= fields.number(ui, "n", "n", tips::COUNT, n, Widget::Count);
             changed |= fields.number(ui, "m", "m", tips::COUNT, m, Widget::Count);
         }
         SelectionParam::Row { axis, n } => {
-            egui::ComboBox::from_label("axis").selected_text(axis_name(*axis)).show_ui(ui, |ui| {
-                for a in [Axis::X, Axis::Y, Axis::Z] {
-                    changed |= ui.selectable_value(axis, a, axis_name(a)).changed();
-                }
-            });
+            egui::ComboBox::from_label("axis")
+                .selected_text(axis_name(*axis))
+                .show_ui(ui, |ui| {
+                    for a in [Axis::X, Axis::Y, Axis::Z] {
+                        changed |= ui.selectable_value(axis, a, axis_name(a)).changed();
+                    }
+                })
+                .response
+                .on_hover_text(tips::ROW_AXIS);
             changed |= fields.number(ui, "n", "n", tips::COUNT, n, Widget::Count);
         }
         SelectionParam::Scatter { n, spacing, facing } => {

@@ -156,6 +156,19 @@ fn a_graph_too_big_to_read_whole_opens_readable_at_its_entry() {
     let canvas = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(900.0, 600.0));
     assert!(canvas.contains_rect(graph.node_rect("root").unwrap()), "the entry is in view");
     assert!(graph.node_rect("d39").is_none_or(|r| !canvas.intersects(r)), "the far end is not");
+
+    // The minimap shows the whole chain; a click at its right end looks there.
+    let map = recorded(&harness.ctx, "graph/minimap");
+    let far_end = egui::pos2(map.right() - 8.0, map.center().y);
+    harness.hover_at(far_end);
+    harness.run_steps(1);
+    button(&mut harness, far_end, true, egui::Modifiers::NONE);
+    button(&mut harness, far_end, false, egui::Modifiers::NONE);
+    harness.run_steps(3);
+    let graph = &harness.state().0;
+    assert_eq!(graph.zoom(), READABLE_ZOOM, "the zoom stays");
+    assert!(graph.node_rect("d39").is_some_and(|r| canvas.intersects(r)), "the far end is in view now");
+    assert!(graph.node_rect("root").is_none_or(|r| !canvas.intersects(r)), "and the entry out of it");
 }
 
 /// Presses and releases the primary button at `pos` (with `modifiers`), as a mouse does.
@@ -243,6 +256,18 @@ fn right_clicking_an_input_pin_removes_its_wires_in_one_undo_step_and_says_so() 
     assert_eq!(editor.notice().unwrap().text, "removed the wire from Cylinder to segment");
     harness.state_mut().1.undo();
     assert_eq!(harness.state().1.document().graph.wires.len(), 3, "one undo brings it back");
+}
+
+#[test]
+fn the_node_under_the_pointer_is_the_one_whose_instances_light_up() {
+    let mut harness = graph_harness("paper-fig3.json");
+    let at = centre_of(&harness, "trunk");
+    harness.hover_at(at);
+    harness.run_steps(2);
+    assert_eq!(harness.state().0.hovered(), Some("trunk"));
+    harness.hover_at(empty_spot(&harness));
+    harness.run_steps(2);
+    assert_eq!(harness.state().0.hovered(), None, "over empty canvas, nothing");
 }
 
 /// Drags the primary button from `from` to `to` in steps, as a hand does.

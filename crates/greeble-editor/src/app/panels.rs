@@ -100,7 +100,9 @@ impl App {
             });
             return;
         }
-        self.viewport.highlight = self.editor.selection().active().and_then(|id| self.editor.origin_of(id));
+        // The node under the pointer in the node editor, else the active one.
+        let highlighted = self.graph.hovered().or(self.editor.selection().active()).map(str::to_owned);
+        self.viewport.highlight = highlighted.and_then(|id| self.editor.origin_of(&id));
         let snapshot = self.editor.snapshot().cloned();
         let viewport_rect = ui.available_rect_before_wrap();
         crate::layout::record(ui.ctx(), "viewport", viewport_rect);

@@ -1,0 +1,113 @@
+// The node editor as a new artist meets it, in a real browser (headless
+// Chromium, WebGL2 on SwiftShader): the theme follows the system's light or
+// dark preference (and its changes), the shortcuts overlay opens and closes
+// from the keyboard, node text is readable on open, and a wire dragged onto
+// empty space adds the node asked for, wired. GREEBLE_URL is the served app
+// (`cargo xtask test`). Screenshots go to tests/artifacts/node-editor-*.png.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdirSync } from 'node:fs';
+import { join, resolve } from 'node:path';
+import { PNG } from 'pngjs';
+import { drag, launch, layout, rectOf, status, waitForStatus } from './editor-flow.mjs';
+
+const url = process.env.GREEBLE_URL;
+const artifacts = resolve(import.meta.dirname, '../artifacts');
+mkdirSync(artifacts, { recursive: true });
+
+/** A test with its own Chromium and a 1280x720 page of the app, the system preferring `colorScheme`. */
+function browserTest(name, colorScheme, body) {
+  test(name, { skip: !url && 'GREEBLE_URL not set' }, async () => {
+    const browser = await launch();
+    try {
+      const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, colorScheme });
+      const page = await context.newPage();
+      await page.goto(url);
+      await page.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
+      await waitForStatus(page, /instances/);
+      await body(page);
+    } finally {
+      await browser.close();
+    }
+  });
+}
+
+async function shot(page, name) {
+  await page.waitForTimeout(600);
+  return page.screenshot({ path: join(artifacts, `node-editor-${name}.png`) });
+}
+
+/** The mean brightness (0-255) of a region of a screenshot. */
+function brightness(png, { x, y, width, height }) {
+  const image = PNG.sync.read(png);
+  let sum = 0;
+  for (let j = y; j < y + height; j++) {
+    for (let i = x; i < x + width; i++) {
+      const k = (j * image.width + i) * 4;
+      sum += (image.data[k] + image.data[k + 1] + image.data[k + 2]) / 3;
+    }
+  }
+  return sum / (width * height);
+}
+
+/** The bottom-left corner of the node editor, where no node is drawn. */
+async function emptyGraphCorner(page) {
+  const graph = await rectOf(page, 'graph');
+  return { x: Math.round(graph.x) + 6, y: Math.round(graph.y + graph.height) - 36, width: 30, height: 30 };
+}
+
+browserTest('the theme follows the system preference, and its change', 'dark', async (page) => {
+  const corner = await emptyGraphCorner(page);
+  const dark = brightness(await shot(page, 'dark'), corner);
+  assert.ok(dark < 90, `a dark system gives a dark editor: brightness ${dark}`);
+  await page.emulateMedia({ colorScheme: 'light' });
+  let light = dark;
+  for (let i = 0; i < 40 && light < 160; i++) {
+    await page.waitForTimeout(250);
+    light = brightness(await page.screenshot(), corner);
+  }
+  await shot(page, 'light');
+  assert.ok(light >= 160, `switching the system to light turns the editor light: brightness ${light}`);
+});
+
+browserTest('? opens the shortcuts overlay and Escape closes it', 'light', async (page) => {
+  const viewport = await rectOf(page, 'viewport');
+  await page.mouse.move(viewport.x + viewport.width / 2, viewport.y + viewport.height / 2);
+  await page.keyboard.press('?');
+  const overlay = await rectOf(page, 'shortcuts', 10_000);
+  assert.ok(overlay.width > 300 && overlay.height > 300, `a readable overlay: ${JSON.stringify(overlay)}`);
+  await shot(page, 'shortcuts');
+  await page.keyboard.press('Escape');
+  const end = Date.now() + 10_000;
+  while ('shortcuts' in (await layout(page)) && Date.now() < end) await page.waitForTimeout(100);
+  assert.ok(!('shortcuts' in (await layout(page))), 'Escape closed it');
+});
+
+browserTest('a wire dropped on empty space adds the node typed, wired to it', 'dark', async (page) => {
+  const before = Number(/(\d+) instances/.exec(await status(page))[1]);
+  // The tower opens readable: the deck's output pin is on screen.
+  const pin = await rectOf(page, 'pin-out/deck');
+  const graph = await rectOf(page, 'graph');
+  const nodes = Object.entries(await layout(page)).filter(([n]) => n.startsWith('node/')).map(([, r]) => r);
+  // An empty spot of the node editor, as near the pin as there is.
+  let spot = null;
+  let best = Infinity;
+  for (let y = graph.y + 40; y < graph.y + graph.height - 40; y += 20) {
+    for (let x = graph.x + 40; x < graph.x + graph.width - 40; x += 20) {
+      const covered = nodes.some(([nx, ny, w, h]) => x > nx - 30 && x < nx + w + 30 && y > ny - 30 && y < ny + h + 30);
+      const d = Math.hypot(x - pin.x, y - pin.y);
+      if (!covered && d < best && d > 80) [spot, best] = [[x, y], d];
+    }
+  }
+  assert.ok(spot, 'an empty spot in the node editor');
+  await drag(page, [pin.x + pin.width / 2, pin.y + pin.height / 2], spot, 20);
+  await rectOf(page, 'add-menu/search', 10_000);
+  await shot(page, 'dropped-wire-menu');
+  await page.keyboard.type('sphere');
+  await page.waitForTimeout(500);
+  await page.keyboard.press('Enter');
+  // A sphere on the deck's top face: one more instance.
+  const text = await waitForStatus(page, new RegExp(`\\b${before + 1} instances`));
+  await shot(page, 'dropped-wire-added');
+  assert.match(text, /instances/);
+});
