@@ -1,15 +1,16 @@
 // The node editor as a new artist meets it, in a real browser (headless
 // Chromium, WebGL2 on SwiftShader): the theme follows the system's light or
 // dark preference (and its changes), the shortcuts overlay opens and closes
-// from the keyboard, node text is readable on open, and a wire dragged onto
-// empty space adds the node asked for, wired. GREEBLE_URL is the served app
+// from the keyboard, a wire dragged onto
+// empty space adds the node asked for, wired, and a selected detail draws
+// its points and normals in the viewport. GREEBLE_URL is the served app
 // (`cargo xtask test`). Screenshots go to tests/artifacts/node-editor-*.png.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import { PNG } from 'pngjs';
-import { drag, launch, layout, rectOf, status, waitForStatus } from './editor-flow.mjs';
+import { clickOn, drag, launch, layout, rectOf, status, viewportRect, waitForStatus } from './editor-flow.mjs';
 
 const url = process.env.GREEBLE_URL;
 const artifacts = resolve(import.meta.dirname, '../artifacts');
@@ -85,10 +86,13 @@ browserTest('? opens the shortcuts overlay and Escape closes it', 'light', async
 
 browserTest('a wire dropped on empty space adds the node typed, wired to it', 'dark', async (page) => {
   const before = Number(/(\d+) instances/.exec(await status(page))[1]);
-  // The tower opens readable: the deck's output pin is on screen.
-  const pin = await rectOf(page, 'pin-out/deck');
+  // The tower opens readable, from its entry: the core's output pin is on screen.
+  const pin = await rectOf(page, 'pin-out/core');
   const graph = await rectOf(page, 'graph');
-  const nodes = Object.entries(await layout(page)).filter(([n]) => n.startsWith('node/')).map(([, r]) => r);
+  // Nodes, and the minimap over the canvas's corner.
+  const nodes = Object.entries(await layout(page))
+    .filter(([n]) => n.startsWith('node/') || n === 'graph/minimap')
+    .map(([, r]) => r);
   // An empty spot of the node editor, as near the pin as there is.
   let spot = null;
   let best = Infinity;
@@ -106,8 +110,43 @@ browserTest('a wire dropped on empty space adds the node typed, wired to it', 'd
   await page.keyboard.type('sphere');
   await page.waitForTimeout(500);
   await page.keyboard.press('Enter');
-  // A sphere on the deck's top face: one more instance.
+  // A sphere on the core's top face: one more instance.
   const text = await waitForStatus(page, new RegExp(`\\b${before + 1} instances`));
   await shot(page, 'dropped-wire-added');
   assert.match(text, /instances/);
+});
+
+/** How many pixels of a region are the markers' magenta (255, 60, 230). */
+function markerPixels(png, { x, y, width, height }) {
+  const image = PNG.sync.read(png);
+  let count = 0;
+  for (let j = y; j < y + height; j++) {
+    for (let i = x; i < x + width; i++) {
+      const k = (j * image.width + i) * 4;
+      if (image.data[k] > 200 && image.data[k + 1] < 120 && image.data[k + 2] > 180) count++;
+    }
+  }
+  return count;
+}
+
+browserTest('selecting a detail draws where it stands in the viewport: points and normals', 'dark', async (page) => {
+  const viewport = await viewportRect(page);
+  const before = markerPixels(await shot(page, 'markers-none'), viewport);
+  await clickOn(page, 'node/posts');
+  let after = before;
+  for (let i = 0; i < 40 && after < before + 300; i++) {
+    await page.waitForTimeout(250);
+    after = markerPixels(await page.screenshot(), viewport);
+  }
+  await shot(page, 'markers-posts');
+  assert.ok(after >= before + 300, `the 36 posts' markers are drawn: ${before} -> ${after} marker pixels`);
+  // Clicking empty canvas clears the selection, and the markers go.
+  const corner = await emptyGraphCorner(page);
+  await page.mouse.click(corner.x + 10, corner.y + 10);
+  let cleared = after;
+  for (let i = 0; i < 40 && cleared > before + 50; i++) {
+    await page.waitForTimeout(250);
+    cleared = markerPixels(await page.screenshot(), viewport);
+  }
+  assert.ok(cleared <= before + 50, `no selection, no markers: ${cleared} marker pixels`);
 });

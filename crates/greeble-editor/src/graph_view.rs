@@ -38,6 +38,11 @@ pub struct ViewNode {
 /// document never frames it smaller.
 pub const READABLE_ZOOM: f32 = 1.0;
 
+/// About how far below a node's top its pins are, and how wide it is
+/// (graph units): a node made for a dropped wire has its pin at the drop.
+const DROPPED_PIN_DEPTH: f32 = 36.0;
+const DROPPED_NODE_WIDTH: f32 = 160.0;
+
 /// The minimap draws at most this many nodes.
 const MINIMAP_DOTS: usize = 2_000;
 
@@ -585,9 +590,14 @@ impl GraphView {
             });
         if let Some(choice) = chosen {
             let (parent, child, position) = match &wire {
-                // Where the wire was dropped.
-                Some(DroppedWire::Below(from)) => (editor.graph().node(from).cloned(), None, [pos.x, pos.y]),
-                Some(DroppedWire::Above(to)) => (None, Some(to.clone()), [pos.x, pos.y]),
+                // Its pin where the wire was dropped: the node's input for a
+                // child (the node to the right), its output for a parent (to the left).
+                Some(DroppedWire::Below(from)) => {
+                    (editor.graph().node(from).cloned(), None, [pos.x, pos.y - DROPPED_PIN_DEPTH])
+                }
+                Some(DroppedWire::Above(to)) => {
+                    (None, Some(to.clone()), [pos.x - DROPPED_NODE_WIDTH, pos.y - DROPPED_PIN_DEPTH])
+                }
                 None => {
                     // Wired below the active node, as artists usually want, and placed to its right.
                     let parent = editor

@@ -19,6 +19,7 @@ pub mod graph_view;
 pub mod history;
 pub mod layout;
 pub mod library;
+pub mod markers;
 pub mod notices;
 pub mod properties;
 pub mod selection;

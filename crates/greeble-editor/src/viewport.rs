@@ -49,6 +49,9 @@ pub struct Viewport {
     pub style: ViewStyle,
     /// The instance origin outlined (the active node's).
     pub highlight: Option<u32>,
+    /// The placements marked with their points and normals (a selected detail's).
+    pub marked: Option<crate::markers::Marked>,
+    markers: crate::markers::Markers,
     /// Frame the scene when the next evaluation arrives (after opening a file).
     pub frame_next: bool,
     framed_revision: Option<u64>,
@@ -66,6 +69,8 @@ impl Default for Viewport {
             camera: OrbitCamera::default(),
             style: ViewStyle::default(),
             highlight: None,
+            marked: None,
+            markers: Default::default(),
             frame_next: true,
             framed_revision: None,
             hovered: None,
@@ -326,6 +331,23 @@ impl Viewport {
             shown: self.shown.clone(),
         };
         ui.painter_at(rect).add(egui_wgpu::Callback::new_paint_callback(rect, paint));
+        if let Some(marked) = self.marked
+            && let Some(bounds) = snapshot.evaluation.instances.bounds()
+        {
+            let (markers, total) = self.markers.of(snapshot, marked);
+            let radius = bounds.extent().length().max(1e-3);
+            crate::markers::paint(&ui.painter_at(rect), rect, &self.camera, radius, markers);
+            if total > markers.len() {
+                let text = format!("points shown on the first {} of {total} placements", markers.len());
+                ui.painter_at(rect).text(
+                    rect.left_bottom() + egui::vec2(8.0, -8.0),
+                    egui::Align2::LEFT_BOTTOM,
+                    text,
+                    egui::FontId::proportional(12.0),
+                    egui::Color32::from_gray(220),
+                );
+            }
+        }
         picks
     }
 

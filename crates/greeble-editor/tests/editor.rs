@@ -182,3 +182,25 @@ fn a_subgraph_instance_can_be_added_and_its_parameters_set() {
     assert!(count(&e) > with_boxes);
     assert!(e.instance_node("no-such-subgraph", [0.0, 0.0]).is_none());
 }
+
+#[test]
+fn a_selected_details_markers_stand_on_its_points_with_up_turned_onto_the_normal() {
+    use greeble_editor::markers::{Marked, Markers};
+    let tower = EXAMPLES.iter().find(|(n, _)| *n == "greebled-tower.json").unwrap().1;
+    let mut e = Editor::new(Document::from_json(tower).unwrap());
+    e.evaluate_if_stale(|| 0.0);
+    // The railing posts: 36 points around the deck's top rim, `up` = +X.
+    let marked = Marked { origin: e.origin_of("posts").unwrap(), up: glam::Vec3::X };
+    let mut markers = Markers::default();
+    let (drawn, total) = markers.of(e.snapshot().unwrap(), marked);
+    assert_eq!((drawn.len(), total), (36, 36));
+    for m in drawn {
+        let radial = glam::vec3(m.at.x, 0.0, m.at.z).normalize();
+        assert!(m.normal.dot(radial) > 0.9999, "the normal points out of the rim: {m:?}");
+        assert!(m.tangent.abs_diff_eq(glam::Vec3::Y, 1e-4), "the posts' own +Y stands upright: {m:?}");
+    }
+    // Around the rim, evenly: consecutive points 10 degrees apart.
+    let angle = |m: &greeble_editor::markers::Marker| m.at.z.atan2(m.at.x);
+    let step = (angle(&drawn[1]) - angle(&drawn[0])).rem_euclid(std::f32::consts::TAU);
+    assert!((step.to_degrees() - 10.0).abs() < 1e-3, "{}", step.to_degrees());
+}

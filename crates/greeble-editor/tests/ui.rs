@@ -312,9 +312,12 @@ fn a_wire_dropped_on_empty_space_adds_the_node_it_asks_for_wired_to_it() {
     let added = editor.document().graph.nodes.last().unwrap().clone();
     assert!(matches!(&added.kind, NodeKind::Detail(d) if d.shape == greeble::Shape::Sphere.into()), "{added:?}");
     assert!(editor.document().graph.wires.iter().any(|w| w.from == "cube-segment" && w.to == added.id), "wired below");
-    // Where the wire was dropped (the view pans to show all of it).
-    let at = egui::pos2(added.position[0], added.position[1]);
-    assert!(at.distance(drop) < 30.0, "placed at the drop: {at:?}, dropped at {drop:?}");
+    // Its input pin where the wire was dropped (the view pans to show all of it).
+    let (graph, zoom) = (&harness.state().0, harness.state().0.zoom());
+    let node_on_screen = graph.node_rect(&added.id).unwrap().min;
+    let pin = recorded(&harness.ctx, &format!("pin-in/{}", added.id)).center();
+    let pin = egui::pos2(added.position[0], added.position[1]) + (pin - node_on_screen) / zoom;
+    assert!(pin.distance(drop) < 12.0, "its input at the drop: {pin:?}, dropped at {drop:?}");
     assert!(editor.history().undo_label().unwrap().starts_with("add"), "one undo step");
 
     // From an input pin: a parent, so only nodes with an output are offered.

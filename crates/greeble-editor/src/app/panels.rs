@@ -103,6 +103,14 @@ impl App {
         // The node under the pointer in the node editor, else the active one.
         let highlighted = self.graph.hovered().or(self.editor.selection().active()).map(str::to_owned);
         self.viewport.highlight = highlighted.and_then(|id| self.editor.origin_of(&id));
+        // A selected detail shows where it stands: its points, normals and `up`.
+        self.viewport.marked = self.editor.selection().active().and_then(|id| {
+            let greeble_graph::NodeKind::Detail(detail) = &self.editor.graph().node(id)?.kind else { return None };
+            let [x, y, z] = detail.up.components().map(greeble_graph::Num::as_const);
+            // An `up` read from values differs per placement: +Y stands for it.
+            let up = x.zip(y).zip(z).map_or(glam::Vec3::Y, |((x, y), z)| glam::vec3(x as f32, y as f32, z as f32));
+            Some(crate::markers::Marked { origin: self.editor.origin_of(id)?, up })
+        });
         let snapshot = self.editor.snapshot().cloned();
         let viewport_rect = ui.available_rect_before_wrap();
         crate::layout::record(ui.ctx(), "viewport", viewport_rect);
