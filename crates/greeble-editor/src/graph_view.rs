@@ -702,6 +702,10 @@ const FLOW: Color32 = Color32::from_rgb(120, 170, 230);
 const VALUE_FLOW: Color32 = Color32::from_rgb(230, 190, 90);
 
 impl Viewer<'_> {
+    fn is_reroute(&self, view: &ViewNode) -> bool {
+        matches!(self.node(view).map(|n| &n.kind), Some(NodeKind::Reroute))
+    }
+
     /// The document node a canvas node shows.
     fn node(&self, view: &ViewNode) -> Option<&greeble_graph::Node> {
         let graph = self.editor.graph();
@@ -730,7 +734,14 @@ impl SnarlViewer<ViewNode> for Viewer<'_> {
         _outputs: &[OutPin],
         snarl: &Snarl<ViewNode>,
     ) -> egui::Frame {
-        let id = &snarl[node].id;
+        let view = &snarl[node];
+        // A reroute: a small round dot.
+        let default = if self.is_reroute(view) {
+            default.corner_radius(egui::CornerRadius::same(10)).inner_margin(egui::Margin::same(2))
+        } else {
+            default
+        };
+        let id = &view.id;
         let selection = self.editor.selection();
         if selection.active() == Some(id.as_str()) {
             default.stroke(egui::Stroke::new(3.0, ACTIVE))
@@ -780,8 +791,26 @@ impl SnarlViewer<ViewNode> for Viewer<'_> {
         NamedPin { info, name: format!("pin-out/{id}") }
     }
 
-    fn has_body(&mut self, _node: &ViewNode) -> bool {
-        true
+    fn has_body(&mut self, node: &ViewNode) -> bool {
+        !self.is_reroute(node)
+    }
+
+    /// A reroute is drawn as a dot: no title, a round frame between its pins.
+    fn show_header(
+        &mut self,
+        node: NodeId,
+        _inputs: &[InPin],
+        _outputs: &[OutPin],
+        ui: &mut Ui,
+        snarl: &mut Snarl<ViewNode>,
+    ) {
+        let view = snarl[node].clone();
+        if self.is_reroute(&view) {
+            // The header's room, and a target to drag the dot by.
+            ui.add_space(4.0);
+        } else {
+            ui.label(self.title(&view));
+        }
     }
 
     fn show_body(
@@ -955,6 +984,7 @@ pub fn summary(kind: &NodeKind) -> Vec<String> {
         }
         NodeKind::Input => vec!["input".into()],
         NodeKind::Output => vec!["output".into()],
+        NodeKind::Reroute => Vec::new(),
     }
 }
 

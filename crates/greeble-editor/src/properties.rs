@@ -528,6 +528,10 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
             settings_editor(ui, editor, true);
             false
         }
+        NodeKind::Reroute => {
+            ui.weak("A reroute passes its wires through: what it is wired to stands on what its parents place.");
+            false
+        }
         _ => {
             ui.weak("This node has no parameters.");
             false

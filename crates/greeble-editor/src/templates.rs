@@ -18,6 +18,7 @@ pub enum TemplateKind {
     Detail { shape: ShapeRef, selection: SelectionParam },
     Values,
     Random,
+    Reroute,
     Done,
 }
 
@@ -187,12 +188,21 @@ impl Template {
         }
     }
 
+    pub fn reroute() -> Template {
+        Template {
+            label: "Reroute".into(),
+            description: "a dot that passes wires through, to route them tidily; changes nothing placed".into(),
+            keywords: "reroute dot pass through wire route tidy elbow".into(),
+            kind: TemplateKind::Reroute,
+        }
+    }
+
     /// The entries shown before anything is typed: the primitives, the
     /// document's meshes, then the other kinds of node.
     pub fn menu(assets: &[Asset]) -> Vec<Template> {
         let mut all: Vec<Template> = Shape::PRIMITIVES.into_iter().map(Template::detail).collect();
         all.extend(assets.iter().map(Template::mesh));
-        all.extend([Template::values(), Template::random(), Template::done()]);
+        all.extend([Template::values(), Template::random(), Template::reroute(), Template::done()]);
         all
     }
 
@@ -230,6 +240,7 @@ impl Template {
             TemplateKind::Detail { shape: ShapeRef::Mesh(id), .. } => id,
             TemplateKind::Values => "values",
             TemplateKind::Random => "random",
+            TemplateKind::Reroute => "reroute",
             TemplateKind::Done => "done",
         }
     }
@@ -255,6 +266,7 @@ impl Template {
                 values: ValueList::List(vec![0.0.into(), 0.5.into()]),
             }),
             TemplateKind::Random => NodeKind::Random(RandomNode::default()),
+            TemplateKind::Reroute => NodeKind::Reroute,
             TemplateKind::Done => NodeKind::Done,
         };
         Node { id, name: None, position, kind }

@@ -339,6 +339,42 @@ fn a_wire_dropped_on_empty_space_adds_the_node_it_asks_for_wired_to_it() {
     assert!(doc.graph.wires.iter().any(|w| w.from == added.id && w.to == "cube-segment"), "wired above");
 }
 
+#[test]
+fn a_reroute_is_a_small_dot_that_passes_its_wire_through() {
+    let mut harness = graph_harness("paper-fig3.json");
+    harness.state_mut().1.evaluate_if_stale(|| 0.0);
+    let before = harness.state().1.snapshot().unwrap().evaluation.instances.len();
+    // A reroute below the trunk, from the add menu.
+    harness.state_mut().1.selection_mut().select_only("trunk");
+    harness.hover_at(empty_spot(&harness));
+    harness.run_steps(1);
+    harness.key_press(egui::Key::Space);
+    harness.run_steps(2);
+    harness.get_by_role(Role::TextInput).type_text("reroute");
+    harness.run_steps(1);
+    harness.key_press(egui::Key::Enter);
+    harness.run_steps(4);
+    let dot = harness.state().1.document().graph.nodes.last().unwrap().clone();
+    assert_eq!(dot.kind, NodeKind::Reroute);
+    let rect = harness.state().0.node_rect(&dot.id).unwrap();
+    assert!(rect.width() < 60.0 && rect.height() < 60.0, "a dot, not a node box: {rect:?}");
+    // A sphere wired below the dot stands on the trunk, as if wired to it.
+    let (pin, spot) = (recorded(&harness.ctx, &format!("pin-out/{}", dot.id)).center(), empty_spot(&harness));
+    drag(&mut harness, pin, spot);
+    harness.get_by_role(Role::TextInput).type_text("sphere");
+    harness.run_steps(1);
+    harness.key_press(egui::Key::Enter);
+    harness.run_steps(2);
+    let editor = &mut harness.state_mut().1;
+    editor.evaluate_if_stale(|| 0.0);
+    let instances = &editor.snapshot().unwrap().evaluation.instances;
+    assert_eq!(instances.len(), before + 1, "one sphere on the trunk's top face");
+    let sphere = instances.batch(greeble::Shape::Sphere).transforms()[0];
+    let trunk = instances.batch(greeble::Shape::Cylinder).transforms()[0];
+    let top = trunk.transform_point3(glam::Vec3::Y);
+    assert!(sphere.w_axis.truncate().abs_diff_eq(top, 1e-5), "{sphere:?} on {top:?}");
+}
+
 /// The properties panel in a harness, with `node` of an example selected.
 fn properties_harness(e: Editor, node: &str) -> Harness<'static, Editor> {
     let mut e = e;

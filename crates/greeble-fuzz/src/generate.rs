@@ -86,6 +86,7 @@ enum NodeSpec {
         subgraph: u8,
         params: Vec<(u8, NumSpec)>,
     },
+    Reroute,
 }
 
 #[derive(Arbitrary, Debug)]
@@ -276,6 +277,7 @@ impl NodeSpec {
                 NodeKind::Random(RandomNode { weights: weights.iter().take(8).map(NumSpec::num).collect(), key: None })
             }
             NodeSpec::Done => NodeKind::Done,
+            NodeSpec::Reroute => NodeKind::Reroute,
             NodeSpec::Instance { subgraph, params } => {
                 // Now and then an instance of a subgraph that does not exist.
                 let id = if subgraphs == 0 || *subgraph == u8::MAX {

@@ -432,7 +432,8 @@ impl Compiler<'_> {
             tasks.extend(visits.into_iter().rev().map(Task::Visit));
         };
         match &node.kind {
-            NodeKind::Root | NodeKind::Input => {
+            // A reroute passes through: its children stand on what its parent places.
+            NodeKind::Root | NodeKind::Input | NodeKind::Reroute => {
                 let visits = child_keys(key.env);
                 push_all(tasks, Task::Concat { key, count: visits.len() }, visits);
             }

@@ -17,7 +17,7 @@ use greeble::{Face, Shape};
 /// The value of the top-level `"format"` field.
 pub const FORMAT_NAME: &str = "greeble";
 /// The version this build writes; older ones are migrated on load.
-pub const FORMAT_VERSION: u64 = 4;
+pub const FORMAT_VERSION: u64 = 5;
 
 /// A whole Greeble document.
 #[derive(Clone, Debug, PartialEq)]
@@ -178,6 +178,9 @@ pub enum NodeKind {
     Input,
     /// Inside a subgraph: where what follows the instance is grafted.
     Output,
+    /// A dot that passes wires through: what it is wired to stands on what
+    /// its parents place, as if wired to them (it means nothing to compilation).
+    Reroute,
 }
 
 impl NodeKind {
@@ -251,7 +254,7 @@ impl NodeKind {
                 out.extend(r.weights.iter_mut().enumerate().map(|(i, n)| (format!("weight {}", i + 1), n)))
             }
             NodeKind::Instance(i) => out.extend(i.params.iter_mut().map(|(name, n)| (format!("param {name}"), n))),
-            NodeKind::Root | NodeKind::Done | NodeKind::Input | NodeKind::Output => {}
+            NodeKind::Root | NodeKind::Done | NodeKind::Input | NodeKind::Output | NodeKind::Reroute => {}
         }
         out
     }
@@ -267,6 +270,7 @@ impl NodeKind {
             NodeKind::Instance(_) => "instance",
             NodeKind::Input => "input",
             NodeKind::Output => "output",
+            NodeKind::Reroute => "reroute",
         }
     }
 }

@@ -175,7 +175,9 @@ impl serde::Serialize for NodesOut<'_> {
                 NodeKind::Values(v) => BodyOut::Values(v),
                 NodeKind::Random(r) => BodyOut::Random(r),
                 NodeKind::Instance(i) => BodyOut::Instance(i),
-                NodeKind::Root | NodeKind::Done | NodeKind::Input | NodeKind::Output => BodyOut::Nothing(Nothing {}),
+                NodeKind::Root | NodeKind::Done | NodeKind::Input | NodeKind::Output | NodeKind::Reroute => {
+                    BodyOut::Nothing(Nothing {})
+                }
             },
         }))
     }
@@ -443,7 +445,7 @@ fn read_node(value: Value, index: usize, subgraph: Option<&str>) -> Result<Node,
             "values" => NodeKind::Values(serde_json::from_value(body)?),
             "random" => NodeKind::Random(serde_json::from_value(body)?),
             "instance" => NodeKind::Instance(serde_json::from_value(body)?),
-            "root" | "done" | "input" | "output" => {
+            "root" | "done" | "input" | "output" | "reroute" => {
                 if let Some(key) = body.as_object().and_then(|m| m.keys().next()) {
                     return Err(serde::de::Error::custom(format!(
                         "unknown field `{key}` (a {kind_name} node has none)"
@@ -453,12 +455,13 @@ fn read_node(value: Value, index: usize, subgraph: Option<&str>) -> Result<Node,
                     "root" => NodeKind::Root,
                     "done" => NodeKind::Done,
                     "input" => NodeKind::Input,
+                    "reroute" => NodeKind::Reroute,
                     _ => NodeKind::Output,
                 }
             }
             other => {
                 return Err(serde::de::Error::custom(format!(
-                    "unknown kind `{other}` (expected root, detail, values, random, done, instance, input or output)"
+                    "unknown kind `{other}` (expected root, detail, values, random, done, instance, input, output or reroute)"
                 )));
             }
         })

@@ -12,8 +12,10 @@
 //!   version 2 document is a version 3 document without any of these, so
 //!   its step changes nothing; the version is bumped so that an older
 //!   Greeble refuses a document it would misread.
-//! - version 4 (current): detail nodes may set a `"material"` (colour,
-//!   metallic, roughness, emissive). Like version 3, it only adds a field.
+//! - version 4: detail nodes may set a `"material"` (colour, metallic,
+//!   roughness, emissive). Like version 3, it only adds a field.
+//! - version 5 (current): the `"reroute"` node kind (the node editor's
+//!   pass-through dot). It only adds a kind.
 //!
 //! Each step rewrites the JSON value of version N into version N + 1, so a
 //! document of any known version reaches the current one by the same path.
@@ -42,8 +44,8 @@ pub fn to_current(value: Value) -> Result<Value, LoadError> {
     while version < FORMAT_VERSION {
         match version {
             1 => v1_children_to_wires(&mut doc)?,
-            // Versions 3 and 4 only add fields (see the module doc).
-            2 | 3 => {}
+            // Versions 3, 4 and 5 only add fields or kinds (see the module doc).
+            2..=4 => {}
             _ => return Err(LoadError::UnsupportedVersion { found: json!(version) }),
         }
         version += 1;

@@ -338,7 +338,7 @@ impl GraphCheck<'_> {
                     }
                 }
             },
-            NodeKind::Root | NodeKind::Done | NodeKind::Input | NodeKind::Output => {}
+            NodeKind::Root | NodeKind::Done | NodeKind::Input | NodeKind::Output | NodeKind::Reroute => {}
         }
     }
 
@@ -517,7 +517,7 @@ impl GraphCheck<'_> {
                 };
                 match &index.node(p).kind {
                     NodeKind::Detail(d) => add(&mut shapes, (d.shape.kind(), p)),
-                    NodeKind::Values(_) | NodeKind::Random(_) => {
+                    NodeKind::Values(_) | NodeKind::Random(_) | NodeKind::Reroute => {
                         for &entry in &placed_on[p] {
                             add(&mut shapes, entry);
                         }
@@ -604,7 +604,7 @@ pub fn read_names(kind: &NodeKind) -> BTreeSet<&str> {
         },
         NodeKind::Random(r) => nums.extend(&r.weights),
         NodeKind::Instance(i) => nums.extend(i.params.values()),
-        NodeKind::Root | NodeKind::Done | NodeKind::Input | NodeKind::Output => {}
+        NodeKind::Root | NodeKind::Done | NodeKind::Input | NodeKind::Output | NodeKind::Reroute => {}
     }
     nums.into_iter().flat_map(|n| n.variables()).map(String::as_str).collect()
 }

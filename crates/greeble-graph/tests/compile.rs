@@ -186,3 +186,88 @@ fn an_edit_through_the_api_is_seen_by_compile() {
     }
     assert_eq!(run(&d).instances.batch(Shape::Sphere).len(), 12);
 }
+
+/// The paper's Fig. 3 tree (with a subgraph below it), wired directly or
+/// through `reroutes` reroute dots on every wire.
+fn fig3_with(reroutes: usize) -> Document {
+    let mut nodes = vec![
+        json!({ "id": "root", "kind": "root" }),
+        json!({ "id": "trunk", "kind": "detail", "shape": "cylinder", "selection": { "kind": "centre" } }),
+        json!({ "id": "rows", "kind": "values", "variable": "h", "values": [-0.5, 0, 0.5] }),
+        detail("cubes", "cube", json!({"kind": "cylinder_loop", "n": 4, "h": "h"}), json!(0.2)),
+        json!({ "id": "pick", "kind": "random", "weights": [1, 3] }),
+        detail("ball", "sphere", json!({"kind": "face_up"}), json!(0.5)),
+        json!({ "id": "studs", "kind": "instance", "subgraph": "studs" }),
+    ];
+    let direct = [
+        ("root", "trunk"),
+        ("trunk", "rows"),
+        ("rows", "cubes"),
+        ("cubes", "pick"),
+        ("pick", "ball"),
+        ("pick", "studs"),
+    ];
+    let mut wires = Vec::new();
+    for (k, (from, to)) in direct.into_iter().enumerate() {
+        let mut at = from.to_owned();
+        for r in 0..reroutes {
+            let id = format!("reroute-{k}-{r}");
+            nodes.push(json!({ "id": id, "kind": "reroute", "position": [0, 0] }));
+            wires.push(json!({ "from": at, "to": id }));
+            at = id;
+        }
+        wires.push(json!({ "from": at, "to": to }));
+    }
+    let mut inner_wires = vec![];
+    let mut inner_nodes = vec![
+        json!({ "id": "in", "kind": "input" }),
+        detail("stud", "cylinder", json!({"kind": "grid", "face": "up", "n": 2, "m": 2}), json!(0.2)),
+    ];
+    let mut at = "in".to_owned();
+    for r in 0..reroutes {
+        let id = format!("inner-{r}");
+        inner_nodes.push(json!({ "id": id, "kind": "reroute" }));
+        inner_wires.push(json!({ "from": at, "to": id }));
+        at = id;
+    }
+    inner_wires.push(json!({ "from": at, "to": "stud" }));
+    let subgraphs = json!([{ "id": "studs", "name": "Studs", "nodes": inner_nodes, "wires": inner_wires }]);
+    let text = json!({ "format": "greeble", "version": 5, "nodes": nodes, "wires": wires, "subgraphs": subgraphs });
+    Document::from_json(&text.to_string()).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn reroutes_pass_wires_through_and_change_nothing_placed() {
+    let direct = run(&fig3_with(0));
+    assert!(direct.instances.len() > 12, "{}", direct.instances.len());
+    for reroutes in [1, 3] {
+        let rerouted = fig3_with(reroutes);
+        assert!(rerouted.validate().iter().all(|p| !p.is_error()), "{:#?}", rerouted.validate());
+        let out = run(&rerouted);
+        for shape in [Shape::Cube, Shape::Cylinder, Shape::Sphere] {
+            assert_eq!(
+                out.instances.batch(shape).transforms(),
+                direct.instances.batch(shape).transforms(),
+                "{shape} through {reroutes} reroutes per wire: the same placements, bit for bit"
+            );
+        }
+        // And the document saves and loads again unchanged.
+        assert_eq!(Document::from_json(&rerouted.to_json()).unwrap(), rerouted);
+    }
+}
+
+#[test]
+fn a_reroute_carries_its_parents_shape_to_the_suitability_check() {
+    // A cylinder loop off the equator of a sphere, through a reroute: still the warning.
+    let text = json!({ "format": "greeble", "version": 5,
+        "nodes": [
+            { "id": "root", "kind": "root" },
+            { "id": "ball", "kind": "detail", "shape": "sphere", "selection": { "kind": "centre" } },
+            { "id": "dot", "kind": "reroute" },
+            detail("ring", "cube", json!({"kind": "cylinder_loop", "n": 4, "h": 0.5}), json!(0.2))
+        ],
+        "wires": [{ "from": "root", "to": "ball" }, { "from": "ball", "to": "dot" }, { "from": "dot", "to": "ring" }] });
+    let d = Document::from_json(&text.to_string()).unwrap();
+    let warning = d.validate().into_iter().find(|p| p.kind == greeble_graph::ProblemKind::UnsuitedSelection);
+    assert!(warning.is_some_and(|p| p.message.contains("`ball`, a sphere")), "{:#?}", d.validate());
+}

@@ -63,7 +63,8 @@ fn saved_json_is_stable_and_readable() {
     let doc = Document::from_json(&text).unwrap();
     let saved = doc.to_json();
     // Pretty-printed, top-level fields first, one node field per line.
-    assert!(saved.starts_with("{\n  \"format\": \"greeble\",\n  \"version\": 4,\n"), "{saved}");
+    let head = format!("{{\n  \"format\": \"greeble\",\n  \"version\": {FORMAT_VERSION},\n");
+    assert!(saved.starts_with(&head), "{saved}");
     assert!(saved.contains("\"h\": \"height\""));
     assert_eq!(Document::from_json(&saved).unwrap().to_json(), saved);
 }
