@@ -132,6 +132,11 @@ function markerPixels(png, { x, y, width, height }) {
 browserTest('selecting a detail draws where it stands in the viewport: points and normals', 'dark', async (page) => {
   const viewport = await viewportRect(page);
   const before = markerPixels(await shot(page, 'markers-none'), viewport);
+  // Home fits the whole graph in the node editor; then the posts' node is on screen.
+  const graph = await rectOf(page, 'graph');
+  await page.mouse.move(graph.x + graph.width / 2, graph.y + 20);
+  await page.keyboard.press('Home');
+  await page.waitForTimeout(800);
   await clickOn(page, 'node/posts');
   let after = before;
   for (let i = 0; i < 40 && after < before + 300; i++) {

@@ -100,6 +100,9 @@ pub struct GraphView {
     to_global: egui::emath::TSTransform,
     /// Each node's rect on screen in the last frame (for clicks and boxes).
     node_rects: Vec<(String, egui::Rect)>,
+    /// Where the last right-click on the canvas was (graph space): the
+    /// canvas menu adds there.
+    context_at: Option<Pos2>,
     /// Where a Shift+drag box started (screen), while it is drawn.
     box_from: Option<Pos2>,
     /// The node the primary button went down on, while it is held.
@@ -139,6 +142,7 @@ impl Default for GraphView {
             to_global: Default::default(),
             node_rects: Vec::new(),
             box_from: None,
+            context_at: None,
             pressed_node: None,
             hovered: None,
         }
@@ -257,9 +261,19 @@ impl GraphView {
             }
         }
         let counts = editor.instance_counts().into_iter().map(|(id, n)| (id.to_owned(), n)).collect();
+        let frames = crate::organisation::frame_boxes(editor.graph(), |id| {
+            graph_rect(&self.node_rects, self.to_global, editor, id)
+        });
+        if ui.input(|i| i.pointer.secondary_pressed()) {
+            self.context_at = pointer.filter(|p| canvas.contains(*p)).map(|p| self.to_global.inverse() * p);
+        }
         let mut viewer = Viewer {
             problems,
             counts,
+            frames,
+            context_at: self.context_at,
+            new_comment: None,
+            frame_selection: false,
             editor,
             edits: Vec::new(),
             open_menu: None,
@@ -270,7 +284,13 @@ impl GraphView {
         };
         let response =
             SnarlWidget::new().id(Id::new(GRAPH_ID)).style(self.style).show(&mut self.snarl, &mut viewer, ui);
-        let Viewer { edits, open_menu, dropped_wire, to_global, rects, .. } = viewer;
+        let Viewer {
+            mut edits, open_menu, dropped_wire, to_global, rects, frames, new_comment, frame_selection, ..
+        } = viewer;
+        edits.extend(crate::organisation::show(ui.ctx(), editor.graph(), &frames, to_global, canvas));
+        if let Some(position) = new_comment {
+            edits.push(Edit::AddComment { text: "A note".into(), position: [position.x, position.y] });
+        }
         self.to_global = to_global;
         self.node_rects = rects;
         let held = ui.input(|i| i.pointer.any_down());
@@ -322,6 +342,9 @@ impl GraphView {
         if released {
             self.pressed_node = None;
         }
+        // The canvas shows nodes where the document has them (a frame's drag,
+        // an undo and the snarl's own drags all end up there).
+        self.sync_positions(editor);
         if let Some(at) = open_menu {
             self.add_menu = Some(AddMenu { at, search: String::new(), wire: None });
         }
@@ -333,8 +356,9 @@ impl GraphView {
         // Keyboard: Shift+A, Tab or Space opens the add menu; X or Delete deletes; Shift+D duplicates.
         // Not while a text field (the add menu's search, a name) takes the keys.
         let typing = ui.ctx().egui_wants_keyboard_input();
+        let mut frame_selected = frame_selection;
         if (response.contains_pointer() || response.has_focus()) && !typing {
-            let (add, delete, duplicate, home) = ui.input(|i| {
+            let (add, delete, duplicate, home, frame) = ui.input(|i| {
                 (
                     i.key_pressed(egui::Key::Space)
                         || i.key_pressed(egui::Key::Tab)
@@ -342,8 +366,10 @@ impl GraphView {
                     i.key_pressed(egui::Key::Delete) || (!i.modifiers.any() && i.key_pressed(egui::Key::X)),
                     i.modifiers.shift && i.key_pressed(egui::Key::D),
                     i.key_pressed(egui::Key::Home),
+                    i.modifiers.command && i.key_pressed(egui::Key::J),
                 )
             });
+            frame_selected |= frame;
             self.frame_all |= home;
             let selected = editor.selection().nodes().to_vec();
             if add {
@@ -358,8 +384,23 @@ impl GraphView {
                 editor.apply_or_report(Edit::Duplicate { ids: selected, offset: [40.0, 40.0] });
             }
         }
+        if frame_selected {
+            let nodes = editor.selection().nodes().to_vec();
+            editor.apply_or_report(Edit::AddFrame { title: "Frame".into(), nodes });
+        }
         self.show_minimap(ui, editor, canvas);
         self.show_add_menu(ui, editor);
+    }
+
+    /// Puts every canvas node where the document has it.
+    fn sync_positions(&mut self, editor: &Editor) {
+        let graph = editor.graph();
+        for node in self.snarl.nodes_info_mut() {
+            let view = &node.value;
+            if let Some(n) = graph.nodes.get(view.index).filter(|n| n.id == view.id).or_else(|| graph.node(&view.id)) {
+                node.pos = Pos2::new(n.position[0], n.position[1]);
+            }
+        }
     }
 
     /// The moves of this frame's drag as one edit: the dragged node's
@@ -672,6 +713,14 @@ struct Viewer<'e> {
     open_menu: Option<Pos2>,
     /// A wire dropped on empty space this frame.
     dropped_wire: Option<DroppedWire>,
+    /// The frames' boxes (graph space), drawn behind the nodes.
+    frames: Vec<crate::organisation::FrameBox>,
+    /// Where the canvas menu was opened (graph space).
+    context_at: Option<Pos2>,
+    /// A comment asked for from the canvas menu, where.
+    new_comment: Option<Pos2>,
+    /// "Frame the selection" was chosen from a node's menu.
+    frame_selection: bool,
     frame: Option<egui::emath::TSTransform>,
     to_global: egui::emath::TSTransform,
     /// Each node's rect on screen, in drawing order.
@@ -890,10 +939,32 @@ impl SnarlViewer<ViewNode> for Viewer<'_> {
     }
 
     fn show_graph_menu(&mut self, pos: Pos2, ui: &mut Ui, _snarl: &mut Snarl<ViewNode>) {
+        // Where the right-click was (the snarl's `pos` is not in graph space).
+        let at = self.context_at.unwrap_or(pos);
         if ui.button("Add node…").clicked() {
-            self.open_menu = Some(pos);
+            self.open_menu = Some(at);
             ui.close();
         }
+        if ui.button("Add comment").clicked() {
+            self.new_comment = Some(at);
+            ui.close();
+        }
+    }
+
+    /// The frames behind everything, over the canvas's pattern.
+    fn draw_background(
+        &mut self,
+        background: Option<&egui_snarl::ui::BackgroundPattern>,
+        viewport: &egui::Rect,
+        snarl_style: &SnarlStyle,
+        style: &egui::Style,
+        painter: &egui::Painter,
+        _snarl: &Snarl<ViewNode>,
+    ) {
+        if let Some(background) = background {
+            background.draw(viewport, snarl_style, style, painter);
+        }
+        crate::organisation::paint_frames(painter, &self.frames);
     }
 
     fn has_dropped_wire_menu(&mut self, _pins: egui_snarl::ui::AnyPins<'_>, _snarl: &mut Snarl<ViewNode>) -> bool {
@@ -932,6 +1003,10 @@ impl SnarlViewer<ViewNode> for Viewer<'_> {
         let id = snarl[node].id.clone();
         if ui.button("Duplicate").clicked() {
             self.edits.push(Edit::Duplicate { ids: vec![id.clone()], offset: [40.0, 40.0] });
+            ui.close();
+        }
+        if ui.button("Frame the selection (Ctrl+J)").clicked() {
+            self.frame_selection = true;
             ui.close();
         }
         if ui.button("Delete").clicked() {

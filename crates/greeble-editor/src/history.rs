@@ -1,13 +1,13 @@
 //! Undo and redo. A step stores what an edit changed, not a copy of the
-//! document: each list of the document (main-graph nodes, wires, subgraphs)
-//! keeps only the run that differs between before and after (a splice;
+//! document: each list of the document (main-graph nodes, wires, frames,
+//! comments, subgraphs) keeps only the run that differs between before and after (a splice;
 //! assets are shared, so a splice of them holds no copy of a mesh), so
 //! dragging one parameter costs one node per step, whatever the document's
 //! size. Steps that continue one gesture (a drag, typing in one field) merge
 //! into one until the gesture is sealed. The history is bounded in steps and
 //! in the items it holds; the oldest steps go first.
 
-use greeble_graph::{Asset, Document, Graph, Node, Settings, Subgraph, Wire};
+use greeble_graph::{Asset, Comment, Document, Frame, Graph, Node, Settings, Subgraph, Wire};
 
 /// At most this many steps are kept.
 pub const MAX_STEPS: usize = 500;
@@ -56,6 +56,8 @@ struct Change {
     settings: Option<(Settings, Settings)>,
     nodes: Option<Splice<Node>>,
     wires: Option<Splice<Wire>>,
+    frames: Option<Splice<Frame>>,
+    comments: Option<Splice<Comment>>,
     subgraphs: Option<Splice<Subgraph>>,
     assets: Option<Splice<Asset>>,
 }
@@ -67,6 +69,8 @@ impl Change {
             settings: (a.settings != b.settings).then(|| (a.settings.clone(), b.settings.clone())),
             nodes: Splice::between(&a.graph.nodes, &b.graph.nodes),
             wires: Splice::between(&a.graph.wires, &b.graph.wires),
+            frames: Splice::between(&a.graph.frames, &b.graph.frames),
+            comments: Splice::between(&a.graph.comments, &b.graph.comments),
             subgraphs: Splice::between(&a.subgraphs, &b.subgraphs),
             assets: Splice::between(&a.assets, &b.assets),
         };
@@ -74,6 +78,8 @@ impl Change {
             && change.settings.is_none()
             && change.nodes.is_none()
             && change.wires.is_none()
+            && change.frames.is_none()
+            && change.comments.is_none()
             && change.subgraphs.is_none()
             && change.assets.is_none();
         (!empty).then_some(change)
@@ -90,9 +96,11 @@ impl Change {
         if let Some(settings) = &self.settings {
             doc.settings = side(settings, forward);
         }
-        let Graph { nodes, wires } = &mut doc.graph;
+        let Graph { nodes, wires, frames, comments } = &mut doc.graph;
         self.nodes.iter().for_each(|s| s.apply(nodes, forward));
         self.wires.iter().for_each(|s| s.apply(wires, forward));
+        self.frames.iter().for_each(|s| s.apply(frames, forward));
+        self.comments.iter().for_each(|s| s.apply(comments, forward));
         self.subgraphs.iter().for_each(|s| s.apply(&mut doc.subgraphs, forward));
         self.assets.iter().for_each(|s| s.apply(&mut doc.assets, forward));
     }
@@ -101,6 +109,8 @@ impl Change {
     fn items(&self) -> usize {
         self.nodes.as_ref().map_or(0, Splice::items)
             + self.wires.as_ref().map_or(0, Splice::items)
+            + self.frames.as_ref().map_or(0, Splice::items)
+            + self.comments.as_ref().map_or(0, Splice::items)
             + self.assets.as_ref().map_or(0, Splice::items)
             + self.subgraphs.as_ref().map_or(0, |s| {
                 s.before.iter().chain(&s.after).map(|g| 1 + g.graph.nodes.len() + g.graph.wires.len()).sum()

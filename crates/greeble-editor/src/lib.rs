@@ -21,6 +21,7 @@ pub mod layout;
 pub mod library;
 pub mod markers;
 pub mod notices;
+pub mod organisation;
 pub mod properties;
 pub mod selection;
 pub mod templates;

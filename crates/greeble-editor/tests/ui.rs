@@ -375,6 +375,56 @@ fn a_reroute_is_a_small_dot_that_passes_its_wire_through() {
     assert!(sphere.w_axis.truncate().abs_diff_eq(top, 1e-5), "{sphere:?} on {top:?}");
 }
 
+#[test]
+fn a_frame_moves_its_nodes_and_a_comment_is_added_and_moved() {
+    let mut harness = graph_harness("paper-fig3.json");
+    harness.state_mut().1.selection_mut().set(vec!["trunk".into(), "segment".into()]);
+    harness.hover_at(empty_spot(&harness));
+    harness.run_steps(1);
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::J);
+    harness.run_steps(3);
+    let frame = harness.state().1.graph().frames.first().cloned().expect("a frame of the selection");
+    assert_eq!(frame.nodes, ["trunk", "segment"]);
+    let at = |h: &Harness<'static, (GraphView, Editor)>, id: &str| h.state().1.graph().node(id).unwrap().position;
+    let (trunk, segment, cubes) = (at(&harness, "trunk"), at(&harness, "segment"), at(&harness, "cube-segment"));
+    let steps = harness.state().1.history().len();
+    // Dragging the frame's title moves its nodes (in graph units), and only them.
+    let title = recorded(&harness.ctx, &format!("frame/{}", frame.id)).center();
+    let zoom = harness.state().0.zoom();
+    drag(&mut harness, title, title + egui::vec2(60.0, 90.0));
+    let moved = |was: [f32; 2], now: [f32; 2]| egui::vec2(now[0] - was[0], now[1] - was[1]) * zoom;
+    let by = moved(trunk, at(&harness, "trunk"));
+    assert!((by - egui::vec2(60.0, 90.0)).length() < 2.0, "the trunk moved by {by:?}");
+    assert!((moved(segment, at(&harness, "segment")) - by).length() < 0.01, "the segment with it");
+    assert_eq!(at(&harness, "cube-segment"), cubes, "the node outside stays");
+    assert_eq!(harness.state().1.history().len(), steps + 1, "one undo step");
+    harness.state_mut().1.undo();
+    assert_eq!((at(&harness, "trunk"), at(&harness, "segment")), (trunk, segment));
+
+    // A comment from the canvas's menu, where it was right-clicked; dragged on.
+    let spot = empty_spot(&harness);
+    harness.hover_at(spot);
+    harness.run_steps(1);
+    let (secondary, none) = (egui::PointerButton::Secondary, egui::Modifiers::NONE);
+    harness.event(egui::Event::PointerButton { pos: spot, button: secondary, pressed: true, modifiers: none });
+    harness.event(egui::Event::PointerButton { pos: spot, button: secondary, pressed: false, modifiers: none });
+    harness.run_steps(2);
+    harness.get_by_label("Add comment").click();
+    harness.run_steps(3);
+    let comment = harness.state().1.graph().comments.first().cloned().expect("a comment");
+    // At the click, in graph space (from where the root is drawn, at 0, 0: its
+    // drawn box starts a few units from its position).
+    let root = harness.state().0.node_rect("root").unwrap().min;
+    let clicked = egui::Pos2::ZERO + (spot - root) / zoom;
+    let placed = egui::pos2(comment.position[0], comment.position[1]);
+    assert!(placed.distance(clicked) < 12.0, "placed at the click: {placed:?}, clicked {clicked:?}");
+    let note = recorded(&harness.ctx, &format!("comment/{}", comment.id));
+    drag(&mut harness, note.center(), note.center() - egui::vec2(200.0, 100.0));
+    let now = harness.state().1.graph().comments[0].position;
+    let by = egui::vec2(now[0] - comment.position[0], now[1] - comment.position[1]) * zoom;
+    assert!((by + egui::vec2(200.0, 100.0)).length() < 2.0, "the comment moved by {by:?}");
+}
+
 /// The properties panel in a harness, with `node` of an example selected.
 fn properties_harness(e: Editor, node: &str) -> Harness<'static, Editor> {
     let mut e = e;

@@ -54,6 +54,10 @@ struct PartSpec {
     nodes: Vec<NodeSpec>,
     wires: Vec<(u8, u8)>,
     params: Vec<(u8, i8)>,
+    /// Frames: a colour and the nodes each holds (some past the end: missing nodes).
+    frames: Vec<([u8; 3], Vec<u8>)>,
+    /// Comments: a text choice and a position.
+    comments: Vec<(u8, i16, i16)>,
 }
 
 #[derive(Arbitrary, Debug)]
@@ -321,7 +325,30 @@ impl PartSpec {
                 Wire::new(&nodes[from].id, &nodes[to].id)
             })
             .collect();
-        Graph { nodes, wires }
+        let frames = self
+            .frames
+            .iter()
+            .take(4)
+            .enumerate()
+            .map(|(k, (color, members))| greeble_graph::Frame {
+                id: format!("frame-{k}"),
+                title: ["", "Bolts", "a \"quoted\" title"][k % 3].to_owned(),
+                color: greeble_graph::Srgb(*color),
+                nodes: members.iter().take(6).map(|&m| format!("n{m}")).collect(),
+            })
+            .collect();
+        let comments = self
+            .comments
+            .iter()
+            .take(4)
+            .enumerate()
+            .map(|(k, &(text, x, y))| greeble_graph::Comment {
+                id: format!("comment-{k}"),
+                text: ["", "note", "two\nlines", "ünïcode ✓"][text as usize % 4].to_owned(),
+                position: [f32::from(x) * 0.5, f32::from(y) * 0.25],
+            })
+            .collect();
+        Graph { nodes, wires, frames, comments }
     }
 }
 

@@ -59,11 +59,45 @@ impl Default for Settings {
     }
 }
 
-/// Nodes and the wires between them.
+/// Nodes and the wires between them, and the frames and comments that
+/// organise them in the editor (which mean nothing to what is placed).
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Graph {
     pub nodes: Vec<Node>,
     pub wires: Vec<Wire>,
+    pub frames: Vec<Frame>,
+    pub comments: Vec<Comment>,
+}
+
+/// A titled, coloured box around nodes in the editor. It is drawn around
+/// its nodes wherever they are, and moving it moves them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Frame {
+    /// Unique among the graph's frames and comments.
+    pub id: String,
+    #[serde(default)]
+    pub title: String,
+    #[serde(default = "frame_color")]
+    pub color: crate::material::Srgb,
+    /// The ids of the nodes it holds, in the graph.
+    pub nodes: Vec<String>,
+}
+
+/// The colour of a new frame: a muted blue that reads on light and dark.
+pub fn frame_color() -> crate::material::Srgb {
+    crate::material::Srgb([0x4a, 0x6a, 0x8c])
+}
+
+/// A note placed on the editor's canvas.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Comment {
+    /// Unique among the graph's frames and comments.
+    pub id: String,
+    pub text: String,
+    /// Its top-left corner, in the editor's graph coordinates.
+    pub position: [f32; 2],
 }
 
 impl Graph {
@@ -592,7 +626,7 @@ impl Document {
         Document {
             name: name.into(),
             settings: Settings::default(),
-            graph: Graph { nodes: vec![Node::new("root", NodeKind::Root)], wires: Vec::new() },
+            graph: Graph { nodes: vec![Node::new("root", NodeKind::Root)], ..Graph::default() },
             subgraphs: Vec::new(),
             assets: Vec::new(),
         }

@@ -125,6 +125,32 @@ pub enum Edit {
         id: String,
         name: String,
     },
+    /// Puts nodes of the graph being edited in a new frame.
+    AddFrame {
+        title: String,
+        nodes: Vec<String>,
+    },
+    /// Retitles or recolours a frame.
+    SetFrame {
+        id: String,
+        title: String,
+        color: crate::material::Srgb,
+    },
+    /// Removes a frame; its nodes stay where they are.
+    RemoveFrame(String),
+    AddComment {
+        text: String,
+        position: [f32; 2],
+    },
+    SetComment {
+        id: String,
+        text: String,
+    },
+    MoveComment {
+        id: String,
+        position: [f32; 2],
+    },
+    RemoveComment(String),
 }
 
 impl Edit {
@@ -161,6 +187,13 @@ impl Edit {
             Edit::RemoveAsset(id) => format!("delete mesh {id}"),
             Edit::ReplaceAsset { id, with } => format!("replace mesh {id} by {with}"),
             Edit::RenameAsset { .. } => "rename mesh".into(),
+            Edit::AddFrame { .. } => "frame nodes".into(),
+            Edit::SetFrame { .. } => "edit frame".into(),
+            Edit::RemoveFrame(_) => "remove frame".into(),
+            Edit::AddComment { .. } => "add comment".into(),
+            Edit::SetComment { .. } => "edit comment".into(),
+            Edit::MoveComment { .. } => "move comment".into(),
+            Edit::RemoveComment(_) => "remove comment".into(),
         }
     }
 
@@ -176,6 +209,9 @@ impl Edit {
             Edit::SetParamDefault { subgraph, name, .. } => Some(format!("default {subgraph} {name}")),
             Edit::RenameSubgraph { id, .. } => Some(format!("subgraph name {id}")),
             Edit::RenameAsset { id, .. } => Some(format!("asset name {id}")),
+            Edit::SetFrame { id, .. } => Some(format!("frame {id}")),
+            Edit::SetComment { id, .. } => Some(format!("comment {id}")),
+            Edit::MoveComment { id, .. } => Some(format!("move comment {id}")),
             _ => None,
         }
     }
@@ -243,6 +279,12 @@ pub enum EditError {
     NoScope,
     #[error("no node `{0}`")]
     NoSuchNode(String),
+    #[error("no frame `{0}`")]
+    NoSuchFrame(String),
+    #[error("no comment `{0}`")]
+    NoSuchComment(String),
+    #[error("select the nodes to put in a frame first")]
+    NothingToFrame,
     #[error("a node with id `{0}` already exists")]
     IdTaken(String),
     #[error("`{0}` is where this graph starts; it stays")]
@@ -323,6 +365,11 @@ impl Document {
                     graph.nodes.iter().filter(|n| gone.contains(n.id.as_str())).map(|n| n.label().to_owned()).collect();
                 graph.nodes.retain(|n| !gone.contains(n.id.as_str()));
                 graph.wires.retain(|w| !gone.contains(w.from.as_str()) && !gone.contains(w.to.as_str()));
+                // Frames let go of the nodes; a frame left empty goes too.
+                for frame in &mut graph.frames {
+                    frame.nodes.retain(|n| !gone.contains(n.as_str()));
+                }
+                graph.frames.retain(|f| !f.nodes.is_empty());
                 summary = format!("deleted {}", list_for_people(&removed));
                 select = Some(Vec::new());
                 changes.structure = true;
@@ -388,6 +435,64 @@ impl Document {
                     None => return Err(EditError::NoSuchNode(id)),
                 }
                 changes.parameters = true;
+            }
+            Edit::AddFrame { title, nodes } => {
+                let graph = scoped(&mut next, scope)?;
+                if let Some(missing) = nodes.iter().find(|id| graph.node(id).is_none()) {
+                    return Err(EditError::NoSuchNode(missing.clone()));
+                }
+                if nodes.is_empty() {
+                    return Err(EditError::NothingToFrame);
+                }
+                let id = organisation_id(graph, "frame");
+                graph.frames.push(crate::document::Frame { id, title, color: crate::document::frame_color(), nodes });
+                changes.layout = true;
+            }
+            Edit::SetFrame { id, title, color } => {
+                let frame = scoped(&mut next, scope)?.frames.iter_mut().find(|f| f.id == id);
+                let frame = frame.ok_or(EditError::NoSuchFrame(id))?;
+                (frame.title, frame.color) = (title, color);
+                changes.names = true;
+            }
+            Edit::RemoveFrame(id) => {
+                let graph = scoped(&mut next, scope)?;
+                let before = graph.frames.len();
+                graph.frames.retain(|f| f.id != id);
+                if graph.frames.len() == before {
+                    return Err(EditError::NoSuchFrame(id));
+                }
+                changes.layout = true;
+            }
+            Edit::AddComment { text, position } => {
+                if !position.iter().all(|c| c.is_finite()) {
+                    return Err(EditError::NotFinite { what: "the comment's position".into() });
+                }
+                let graph = scoped(&mut next, scope)?;
+                let id = organisation_id(graph, "comment");
+                graph.comments.push(crate::document::Comment { id, text, position });
+                changes.layout = true;
+            }
+            Edit::SetComment { id, text } => {
+                let comment = scoped(&mut next, scope)?.comments.iter_mut().find(|c| c.id == id);
+                comment.ok_or(EditError::NoSuchComment(id))?.text = text;
+                changes.names = true;
+            }
+            Edit::MoveComment { id, position } => {
+                if !position.iter().all(|c| c.is_finite()) {
+                    return Err(EditError::NotFinite { what: format!("the position of `{id}`") });
+                }
+                let comment = scoped(&mut next, scope)?.comments.iter_mut().find(|c| c.id == id);
+                comment.ok_or(EditError::NoSuchComment(id))?.position = position;
+                changes.layout = true;
+            }
+            Edit::RemoveComment(id) => {
+                let graph = scoped(&mut next, scope)?;
+                let before = graph.comments.len();
+                graph.comments.retain(|c| c.id != id);
+                if graph.comments.len() == before {
+                    return Err(EditError::NoSuchComment(id));
+                }
+                changes.layout = true;
             }
             Edit::SetName { id, name } => {
                 match scoped(&mut next, scope)?.nodes.iter_mut().find(|n| n.id == id) {
@@ -634,4 +739,11 @@ fn list_for_people(items: &[String]) -> String {
         [a, b, c] => format!("{a}, {b} and {c}"),
         many => format!("{} nodes ({}, {}, …)", many.len(), many[0], many[1]),
     }
+}
+
+/// A fresh id for a frame or comment of `graph`: `stem-1`, `stem-2`, …
+fn organisation_id(graph: &crate::document::Graph, stem: &str) -> String {
+    let taken: HashSet<&str> =
+        graph.frames.iter().map(|f| f.id.as_str()).chain(graph.comments.iter().map(|c| c.id.as_str())).collect();
+    (1..).map(|k| format!("{stem}-{k}")).find(|id| !taken.contains(id.as_str())).unwrap_or_else(|| stem.to_owned())
 }

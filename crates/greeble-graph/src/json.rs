@@ -133,6 +133,12 @@ impl serde::Serialize for Out<'_> {
         map.serialize_entry("settings", &doc.settings)?;
         map.serialize_entry("nodes", &NodesOut(&doc.graph.nodes))?;
         map.serialize_entry("wires", &doc.graph.wires)?;
+        if !doc.graph.frames.is_empty() {
+            map.serialize_entry("frames", &doc.graph.frames)?;
+        }
+        if !doc.graph.comments.is_empty() {
+            map.serialize_entry("comments", &doc.graph.comments)?;
+        }
         if !doc.subgraphs.is_empty() {
             let subgraphs: Vec<SubgraphOut<'_>> = doc.subgraphs.iter().map(SubgraphOut).collect();
             map.serialize_entry("subgraphs", &subgraphs)?;
@@ -157,6 +163,12 @@ impl serde::Serialize for SubgraphOut<'_> {
         map.serialize_entry("params", &sub.params)?;
         map.serialize_entry("nodes", &NodesOut(&sub.graph.nodes))?;
         map.serialize_entry("wires", &sub.graph.wires)?;
+        if !sub.graph.frames.is_empty() {
+            map.serialize_entry("frames", &sub.graph.frames)?;
+        }
+        if !sub.graph.comments.is_empty() {
+            map.serialize_entry("comments", &sub.graph.comments)?;
+        }
         map.end()
     }
 }
@@ -403,6 +415,21 @@ fn read_graph(map: &mut Map<String, Value>, subgraph: Option<&str>, problems: &m
             Ok(wires) => graph.wires = wires,
             Err(e) => problems.malformed(None, format!("{place}wires: {e}")),
         },
+    }
+    if let Some(v) = map.remove("frames") {
+        match serde_json::from_value(v) {
+            Ok(frames) => graph.frames = frames,
+            Err(e) => problems.malformed(None, format!("{place}frames: {e}")),
+        }
+    }
+    if let Some(v) = map.remove("comments") {
+        match serde_json::from_value::<Vec<crate::document::Comment>>(v) {
+            Ok(comments) if comments.iter().any(|c| !c.position.iter().all(|x| x.is_finite())) => {
+                problems.malformed(None, format!("{place}comments: a position must be finite numbers within ±3.4e38"))
+            }
+            Ok(comments) => graph.comments = comments,
+            Err(e) => problems.malformed(None, format!("{place}comments: {e}")),
+        }
     }
     graph
 }

@@ -43,9 +43,9 @@ pub mod validate;
 pub use asset::{Asset, AssetError, MAX_ASSET_BYTES, MeshData};
 pub use compile::Compiled;
 pub use document::{
-    DetailNode, Document, FORMAT_NAME, FORMAT_VERSION, FacingParam, Graph, InstanceNode, MAX_BUDGET, Node, NodeKind,
-    ParamDef, RandomNode, SelectionParam, Settings, ShapeRef, Subgraph, ValueList, ValueRange, ValuesNode,
-    VariationParam, Wire,
+    Comment, DetailNode, Document, FORMAT_NAME, FORMAT_VERSION, FacingParam, Frame, Graph, InstanceNode, MAX_BUDGET,
+    Node, NodeKind, ParamDef, RandomNode, SelectionParam, Settings, ShapeRef, Subgraph, ValueList, ValueRange,
+    ValuesNode, VariationParam, Wire,
 };
 pub use edit::{Applied, Changes, Edit, EditError};
 pub use expr::{Expr, ExprError, Num, Vec3Param};

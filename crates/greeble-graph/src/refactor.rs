@@ -258,7 +258,7 @@ pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) ->
         id: subgraph_id.clone(),
         name: name.to_owned(),
         params,
-        graph: Graph { nodes: inner, wires: inner_wires },
+        graph: Graph { nodes: inner, wires: inner_wires, ..Graph::default() },
     });
     if let Some(new_error) = crate::edit::new_errors(&doc.validate(), &next.validate()).next() {
         return Err(RefactorError::WouldBreak(Box::new(new_error.clone())));
@@ -593,7 +593,7 @@ pub fn copy_fragment(doc: &Document, graph: &Graph, ids: &[String]) -> Option<St
     let fragment = Document {
         name: doc.name.clone(),
         settings: doc.settings.clone(),
-        graph: Graph { nodes, wires },
+        graph: Graph { nodes, wires, ..Graph::default() },
         subgraphs,
         assets,
     };

@@ -137,6 +137,7 @@ impl GraphCheck<'_> {
         }
         self.check_entry_nodes();
         self.check_wires();
+        self.check_organisation();
         for i in 0..index.len() {
             self.check_fields(i);
         }
@@ -189,6 +190,27 @@ impl GraphCheck<'_> {
                         self.error(i, ProblemKind::MisplacedNode, message);
                     }
                 }
+            }
+        }
+    }
+
+    /// Frames and comments: unique ids, and frames holding nodes of this
+    /// graph (a missing one is only a warning: it is drawn around the rest).
+    fn check_organisation(&mut self) {
+        let graph = self.index.graph;
+        let mut ids = HashSet::new();
+        let all = graph.frames.iter().map(|f| f.id.as_str()).chain(graph.comments.iter().map(|c| c.id.as_str()));
+        for id in all {
+            if !ids.insert(id) {
+                self.graph_error(ProblemKind::DuplicateId, format!("two frames or comments have the id `{id}`"));
+            }
+        }
+        for frame in &graph.frames {
+            for member in frame.nodes.iter().filter(|m| self.index.index_of(m).is_none()) {
+                let place = self.subgraph.map_or(String::new(), |s| format!("subgraph `{s}`: "));
+                let message =
+                    format!("{place}frame `{}` holds `{member}`, which is not a node of this graph", frame.id);
+                self.problems.push(Problem::warning(ProblemKind::DanglingWire, None, message));
             }
         }
     }

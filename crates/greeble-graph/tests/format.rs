@@ -93,3 +93,46 @@ fn every_number_reads_back_exactly() {
         assert_eq!(list[0].as_const().map(f64::to_bits), Some(value.to_bits()), "{value:e}");
     }
 }
+
+#[test]
+fn frames_and_comments_are_saved_checked_and_mean_nothing_to_what_is_placed() {
+    let text = json!({ "format": "greeble", "version": 5,
+        "nodes": [
+            { "id": "root", "kind": "root" },
+            { "id": "a", "kind": "detail", "shape": "cube", "selection": { "kind": "centre" } },
+            { "id": "b", "kind": "detail", "shape": "sphere", "selection": { "kind": "face_up" }, "scale": 0.3 }
+        ],
+        "wires": [{ "from": "root", "to": "a" }, { "from": "a", "to": "b" }],
+        "frames": [{ "id": "frame-1", "title": "Body \"A\"", "color": "#336699", "nodes": ["a", "b"] }],
+        "comments": [{ "id": "comment-1", "text": "two\nlines ✓", "position": [10.5, -20] }] });
+    let doc = Document::from_json(&text.to_string()).unwrap();
+    assert_eq!(doc.graph.frames[0].nodes, ["a", "b"]);
+    assert_eq!(doc.graph.frames[0].color, greeble_graph::Srgb([0x33, 0x66, 0x99]));
+    assert_eq!(doc.graph.comments[0].position, [10.5, -20.0]);
+    assert_eq!(Document::from_json(&doc.to_json()).unwrap(), doc, "saved and loaded again unchanged");
+    // Nothing placed changes without them.
+    let mut bare = doc.clone();
+    (bare.graph.frames, bare.graph.comments) = (Vec::new(), Vec::new());
+    let placed = |d: &Document| d.compile().unwrap().evaluate().instances;
+    assert_eq!(placed(&doc), placed(&bare));
+    // Deleting a node lets go of it; a frame left empty goes.
+    let applied = doc.apply(greeble_graph::Edit::RemoveNodes(vec!["b".into()]), None, &[]).unwrap();
+    assert_eq!(applied.document.graph.frames[0].nodes, ["a"]);
+    let applied = applied.document.apply(greeble_graph::Edit::RemoveNodes(vec!["a".into()]), None, &[]).unwrap();
+    assert!(applied.document.graph.frames.is_empty());
+    assert_eq!(applied.document.graph.comments.len(), 1, "comments stay");
+
+    // A frame of a missing node is a warning naming both; a bad field or position is refused, naming it.
+    let mut dangling = text.clone();
+    dangling["frames"][0]["nodes"] = json!(["a", "ghost"]);
+    let problems = Document::from_json(&dangling.to_string()).unwrap().validate();
+    assert!(problems.iter().any(|p| !p.is_error() && p.message.contains("`frame-1` holds `ghost`")), "{problems:#?}");
+    let mut unknown = text.clone();
+    unknown["frames"][0]["colour"] = json!("#ffffff");
+    let err = Document::from_json(&unknown.to_string()).unwrap_err().to_string();
+    assert!(err.contains("frames") && err.contains("colour"), "{err}");
+    let mut far = text.clone();
+    far["comments"][0]["position"] = json!([1e39, 0]);
+    let err = Document::from_json(&far.to_string()).unwrap_err().to_string();
+    assert!(err.contains("comments") && err.contains("finite"), "{err}");
+}

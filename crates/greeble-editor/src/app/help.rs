@@ -18,6 +18,8 @@ pub const SHORTCUTS: [(&str, &[(&str, &str)]); 3] = [
             ("Shift+drag on empty space", "select the nodes in a box (Ctrl: remove them)"),
             ("X or Delete", "delete the selected nodes"),
             ("Shift+D", "duplicate the selected nodes"),
+            ("Ctrl+J", "put the selected nodes in a frame (drag its title to move them)"),
+            ("right-click empty space", "add a node or a comment there"),
             ("Home", "fit the whole graph in view"),
             ("right-click a pin", "remove its wires"),
             ("drag empty space, scroll", "pan"),

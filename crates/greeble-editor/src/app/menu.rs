@@ -134,5 +134,10 @@ impl App {
             self.ungroup();
             ui.close();
         }
+        if ui.add(egui::Button::new("Frame the selection").shortcut_text("Ctrl+J")).clicked() {
+            let nodes = self.editor.selection().nodes().to_vec();
+            self.editor.apply_or_report(greeble_graph::Edit::AddFrame { title: "Frame".into(), nodes });
+            ui.close();
+        }
     }
 }

@@ -1,0 +1,162 @@
+//! The node editor's frames and comments: a frame is drawn behind its
+//! nodes (a titled, coloured box around wherever they are) and dragged by
+//! its title, which moves its nodes; a comment is a note on the canvas,
+//! dragged where it helps. Both become [`Edit`]s; what they hold lives in
+//! the document's graph (`Graph::frames`, `Graph::comments`).
+
+use eframe::egui::{self, Color32, Id, Pos2, Rect};
+use egui::emath::TSTransform;
+use greeble_graph::{Edit, Graph, Srgb};
+
+/// Room around a frame's nodes, and the height of its title band (graph units).
+const MARGIN: f32 = 16.0;
+const TITLE: f32 = 26.0;
+/// How wide a comment grows before its text wraps (points).
+const COMMENT_WIDTH: f32 = 220.0;
+
+/// A frame as drawn this frame: its id and its box in graph space.
+pub struct FrameBox {
+    pub id: String,
+    pub title: String,
+    pub color: Color32,
+    pub rect: Rect,
+}
+
+fn colour(srgb: Srgb) -> Color32 {
+    Color32::from_rgb(srgb.0[0], srgb.0[1], srgb.0[2])
+}
+
+/// Each frame's box around its nodes (`node_rect` gives a node's rect in
+/// graph space); a frame none of whose nodes exist is not drawn.
+pub fn frame_boxes(graph: &Graph, node_rect: impl Fn(&str) -> Option<Rect>) -> Vec<FrameBox> {
+    graph
+        .frames
+        .iter()
+        .filter_map(|frame| {
+            let around = frame.nodes.iter().filter_map(|n| node_rect(n)).reduce(Rect::union)?;
+            let rect = Rect::from_min_max(
+                around.min - egui::vec2(MARGIN, MARGIN + TITLE),
+                around.max + egui::vec2(MARGIN, MARGIN),
+            );
+            Some(FrameBox { id: frame.id.clone(), title: frame.title.clone(), color: colour(frame.color), rect })
+        })
+        .collect()
+}
+
+/// Paints the frames' boxes, in graph space, behind the nodes.
+pub fn paint_frames(painter: &egui::Painter, frames: &[FrameBox]) {
+    for frame in frames {
+        painter.rect_filled(frame.rect, 8.0, frame.color.gamma_multiply(0.35));
+        painter.rect_stroke(frame.rect, 8.0, egui::Stroke::new(1.5, frame.color), egui::StrokeKind::Inside);
+    }
+}
+
+/// The frames' titles (drag one to move the frame's nodes; right-click to
+/// retitle, recolour or remove it) and the comments (drag to move;
+/// right-click to edit or remove). Returns the edits the artist made.
+pub fn show(
+    ctx: &egui::Context,
+    graph: &Graph,
+    frames: &[FrameBox],
+    to_global: TSTransform,
+    canvas: Rect,
+) -> Vec<Edit> {
+    let mut edits = Vec::new();
+    for frame in frames {
+        let at = to_global * frame.rect.min;
+        if !canvas.contains(at) && !canvas.intersects(to_global * frame.rect) {
+            continue;
+        }
+        let area = egui::Area::new(Id::new(("frame-title", &frame.id)))
+            .order(egui::Order::Foreground)
+            .fixed_pos(at + egui::vec2(8.0, 4.0))
+            .constrain_to(canvas);
+        area.show(ctx, |ui| {
+            let title = if frame.title.is_empty() { "Frame" } else { frame.title.as_str() };
+            let label = egui::Label::new(
+                egui::RichText::new(format!("▣ {title}")).strong().color(ui.visuals().strong_text_color()),
+            )
+            .sense(egui::Sense::click_and_drag())
+            .selectable(false);
+            let response = ui.add(label).on_hover_text("drag to move the frame with its nodes; right-click to edit");
+            crate::layout::record(ctx, format!("frame/{}", frame.id), response.rect);
+            let delta = response.drag_delta() / to_global.scaling;
+            if response.dragged()
+                && delta != egui::Vec2::ZERO
+                && let Some(f) = graph.frames.iter().find(|f| f.id == frame.id)
+            {
+                let moves = f
+                    .nodes
+                    .iter()
+                    .filter_map(|id| {
+                        graph.node(id).map(|n| (id.clone(), [n.position[0] + delta.x, n.position[1] + delta.y]))
+                    })
+                    .collect();
+                edits.push(Edit::MoveNodes(moves));
+            }
+            response.context_menu(|ui| frame_menu(ui, graph, &frame.id, &mut edits));
+        });
+    }
+    for comment in &graph.comments {
+        let at = to_global * Pos2::new(comment.position[0], comment.position[1]);
+        if !canvas.expand(COMMENT_WIDTH).contains(at) {
+            continue;
+        }
+        let area = egui::Area::new(Id::new(("comment", &comment.id)))
+            .order(egui::Order::Foreground)
+            .fixed_pos(at)
+            .constrain_to(canvas);
+        area.show(ctx, |ui| {
+            let note = egui::Frame::popup(ui.style()).fill(Color32::from_rgb(0xf2, 0xe2, 0x9b)).show(ui, |ui| {
+                ui.set_max_width(COMMENT_WIDTH);
+                let text = if comment.text.is_empty() { "(empty comment)" } else { comment.text.as_str() };
+                ui.add(
+                    egui::Label::new(egui::RichText::new(text).color(Color32::from_gray(30))).wrap().selectable(false),
+                )
+            });
+            let response = ui
+                .interact(note.response.rect, Id::new(("comment-drag", &comment.id)), egui::Sense::click_and_drag())
+                .on_hover_text("drag to move; right-click to edit");
+            crate::layout::record(ctx, format!("comment/{}", comment.id), note.response.rect);
+            let delta = response.drag_delta() / to_global.scaling;
+            if response.dragged() && delta != egui::Vec2::ZERO {
+                let position = [comment.position[0] + delta.x, comment.position[1] + delta.y];
+                edits.push(Edit::MoveComment { id: comment.id.clone(), position });
+            }
+            response.context_menu(|ui| {
+                let mut text = comment.text.clone();
+                ui.label("Comment:");
+                if ui.add(egui::TextEdit::multiline(&mut text).desired_width(COMMENT_WIDTH)).changed() {
+                    edits.push(Edit::SetComment { id: comment.id.clone(), text });
+                }
+                if ui.button("Remove comment").clicked() {
+                    edits.push(Edit::RemoveComment(comment.id.clone()));
+                    ui.close();
+                }
+            });
+        });
+    }
+    edits
+}
+
+/// A frame's context menu: its title, its colour, and removing it.
+fn frame_menu(ui: &mut egui::Ui, graph: &Graph, id: &str, edits: &mut Vec<Edit>) {
+    let Some(frame) = graph.frames.iter().find(|f| f.id == id) else { return };
+    let (mut title, mut rgb) = (frame.title.clone(), frame.color.0);
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        ui.label("title");
+        changed |= ui.text_edit_singleline(&mut title).changed();
+    });
+    ui.horizontal(|ui| {
+        ui.label("colour");
+        changed |= ui.color_edit_button_srgb(&mut rgb).changed();
+    });
+    if changed {
+        edits.push(Edit::SetFrame { id: id.to_owned(), title, color: Srgb(rgb) });
+    }
+    if ui.button("Remove frame (its nodes stay)").clicked() {
+        edits.push(Edit::RemoveFrame(id.to_owned()));
+        ui.close();
+    }
+}
