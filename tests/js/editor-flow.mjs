@@ -51,6 +51,7 @@ export async function rectOf(page, name, timeout = 15_000) {
  * the library) and a new window sizes itself over a frame or two, so a rect
  * read at once may be where the part was, not where it is. */
 export async function centreOf(page, name) {
+  if (/^(node|pin-in|pin-out)\//.test(name)) await bringIntoView(page, name);
   let r = await rectOf(page, name);
   for (let i = 0; i < 20; i++) {
     await page.waitForTimeout(100);
@@ -60,6 +61,46 @@ export async function centreOf(page, name) {
     if (same) break;
   }
   return [r.x + r.width / 2, r.y + r.height / 2];
+}
+
+/** Pans the node editor, as a person would, until a node (or a pin) is
+ * inside it: the editor opens graphs at a readable zoom, so a graph wider
+ * than its pane is partly out of view. Drags an empty spot of the canvas. */
+export async function bringIntoView(page, name) {
+  for (let attempt = 0; attempt < 4; attempt++) {
+    const [r, graph] = [await rectOf(page, name), await rectOf(page, 'graph')];
+    const margin = 24;
+    const inside = r.x >= graph.x + margin && r.y >= graph.y + margin &&
+      r.x + r.width <= graph.x + graph.width - margin && r.y + r.height <= graph.y + graph.height - margin;
+    if (inside) return;
+    const drawn = await layout(page);
+    const covers = Object.entries(drawn)
+      .filter(([n]) => /^(node|comment|frame)\//.test(n) || n === 'graph/minimap')
+      .map(([, q]) => q);
+    const free = (x, y) => x > graph.x + 10 && x < graph.x + graph.width - 10 && y > graph.y + 10 &&
+      y < graph.y + graph.height - 10 && !covers.some(([qx, qy, w, h]) => x > qx - 12 && x < qx + w + 12 && y > qy - 12 && y < qy + h + 12);
+    // Move the part's centre to the pane's, as far as one drag from a free spot allows.
+    const [dx, dy] = [graph.x + graph.width / 2 - (r.x + r.width / 2), graph.y + graph.height / 2 - (r.y + r.height / 2)];
+    let from = null;
+    for (let y = graph.y + 20; y < graph.y + graph.height - 20 && !from; y += 16) {
+      for (let x = graph.x + 20; x < graph.x + graph.width - 20 && !from; x += 16) {
+        if (free(x, y) && free(x + dx, y + dy)) from = [x, y];
+      }
+    }
+    if (!from) {
+      // No free spot allows the whole move: go half way and look again.
+      for (let y = graph.y + 20; y < graph.y + graph.height - 20 && !from; y += 16) {
+        for (let x = graph.x + 20; x < graph.x + graph.width - 20 && !from; x += 16) {
+          if (free(x, y) && free(x + dx / 2, y + dy / 2)) from = [x, y];
+        }
+      }
+      if (!from) throw new Error(`no free spot in the node editor to pan ${name} into view`);
+      await drag(page, from, [from[0] + dx / 2, from[1] + dy / 2], 10);
+    } else {
+      await drag(page, from, [from[0] + dx, from[1] + dy], 10);
+    }
+    await page.waitForTimeout(300);
+  }
 }
 
 /** Clicks a named part of the UI, as a person would. */

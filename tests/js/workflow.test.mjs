@@ -206,6 +206,11 @@ browserTest('share links open in a fresh browser; autosave survives a reload; a 
 browserTest('wires are dragged between pins, a bad wire is refused, a box selects several nodes', async ({ context }) => {
   const page = await newPage(context);
   await fig3WithSphere(page);
+  // The graph is wider than its pane at a readable zoom: Home fits all of it, as a person does to wire far apart nodes.
+  const pane = await rectOf(page, 'graph');
+  await page.mouse.move(pane.x + pane.width / 2, pane.y + 30);
+  await page.keyboard.press('Home');
+  await page.waitForTimeout(800);
 
   // Drag from the cylinder's output pin to the sphere's input pin: a sphere on the cylinder too.
   const sphere = Object.keys(await layout(page)).find((k) => k.startsWith('node/sphere')).slice('node/'.length);
