@@ -80,7 +80,7 @@ pub fn show(
             .selectable(false);
             let response = ui.add(label).on_hover_text("drag to move the frame with its nodes; right-click to edit");
             crate::layout::record(ctx, format!("frame/{}", frame.id), response.rect);
-            let delta = response.drag_delta() / to_global.scaling;
+            let delta = dragged_by(ui, &response) / to_global.scaling;
             if response.dragged()
                 && delta != egui::Vec2::ZERO
                 && let Some(f) = graph.frames.iter().find(|f| f.id == frame.id)
@@ -118,7 +118,7 @@ pub fn show(
                 .interact(note.response.rect, Id::new(("comment-drag", &comment.id)), egui::Sense::click_and_drag())
                 .on_hover_text("drag to move; right-click to edit");
             crate::layout::record(ctx, format!("comment/{}", comment.id), note.response.rect);
-            let delta = response.drag_delta() / to_global.scaling;
+            let delta = dragged_by(ui, &response) / to_global.scaling;
             if response.dragged() && delta != egui::Vec2::ZERO {
                 let position = [comment.position[0] + delta.x, comment.position[1] + delta.y];
                 edits.push(Edit::MoveComment { id: comment.id.clone(), position });
@@ -137,6 +137,17 @@ pub fn show(
         });
     }
     edits
+}
+
+/// How far a drag moved this frame (screen points). Its first frame counts
+/// from where the button went down, so that what is dragged keeps up with
+/// the pointer past egui's drag threshold.
+fn dragged_by(ui: &egui::Ui, response: &egui::Response) -> egui::Vec2 {
+    let origin = ui.input(|i| i.pointer.press_origin());
+    match (response.drag_started(), origin, response.interact_pointer_pos()) {
+        (true, Some(origin), Some(now)) => now - origin,
+        _ => response.drag_delta(),
+    }
 }
 
 /// A frame's context menu: its title, its colour, and removing it.
