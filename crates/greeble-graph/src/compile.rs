@@ -28,7 +28,7 @@ use greeble::{
 use crate::document::{DetailNode, Document, InstanceNode, NodeKind, ShapeRef, ValueList};
 use crate::expr::{Num, Vec3Param};
 use crate::index::GraphIndex;
-use crate::material::ColorParam;
+use crate::material::{Bound, ColorParam};
 use crate::problem::{NodeRef, Problem, ProblemKind, sort_for_display};
 use crate::selection::resolve;
 use crate::validate::count_from;
@@ -614,20 +614,13 @@ impl Compiler<'_> {
         let unit = |n: &Option<Num>, what: &str| -> Result<Option<f32>, Fail> {
             let Some(n) = n else { return Ok(None) };
             let v = scalar(n, what)?;
-            if (0.0..=1.0).contains(&v) {
-                Ok(Some(v))
-            } else {
-                Err((ProblemKind::OutOfRange, format!("{what} {v} is not in [0, 1]")))
-            }
+            Bound::Unit.check(what, f64::from(v)).map(|_| Some(v)).map_err(|m| (ProblemKind::OutOfRange, m))
         };
         let colour = |c: &Option<ColorParam>, emissive: bool| -> Result<Option<[f32; 3]>, Fail> {
             let Some(c) = c else { return Ok(None) };
             let mut values = [0.0; 3];
             for (value, (name, n, bound)) in values.iter_mut().zip(c.channels(emissive).into_iter().flatten()) {
-                *value = f64::from(scalar(n, name)?);
-                if !bound.contains(*value) {
-                    return Err((ProblemKind::OutOfRange, format!("{name} {value} is not in [0, 1]")));
-                }
+                *value = bound.check(name, f64::from(scalar(n, name)?)).map_err(|m| (ProblemKind::OutOfRange, m))?;
             }
             Ok(Some(c.linear(values)))
         };

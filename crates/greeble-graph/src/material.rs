@@ -41,6 +41,17 @@ impl Bound {
             Bound::Turns => v.is_finite(),
         }
     }
+
+    /// `v` as the value of the channel `name`, or why it is refused
+    /// ("roughness 1.5 is not in [0, 1]"): the one message validation and
+    /// compilation both give.
+    pub fn check(self, name: &str, v: f64) -> Result<f64, String> {
+        match self {
+            _ if self.contains(v) => Ok(v),
+            Bound::Unit => Err(format!("{name} {v} is not in [0, 1]")),
+            Bound::Turns => Err(format!("{name} {v} is not a finite number")),
+        }
+    }
 }
 
 impl MaterialParam {

@@ -298,8 +298,8 @@ impl GraphCheck<'_> {
                 }
                 for (name, n, bound) in d.material.nums() {
                     self.check_finite(i, name, n);
-                    if let Some(v) = n.as_const().filter(|&v| v.is_finite() && !bound.contains(v)) {
-                        self.error(i, ProblemKind::OutOfRange, format!("{name} {v} is not in [0, 1]"));
+                    if let Some(Err(message)) = n.as_const().filter(|v| v.is_finite()).map(|v| bound.check(name, v)) {
+                        self.error(i, ProblemKind::OutOfRange, message);
                     }
                 }
             }
