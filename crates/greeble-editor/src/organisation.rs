@@ -80,18 +80,21 @@ pub fn show(
             .selectable(false);
             let response = ui.add(label).on_hover_text("drag to move the frame with its nodes; right-click to edit");
             crate::layout::record(ctx, format!("frame/{}", frame.id), response.rect);
-            let delta = dragged_by(ui, &response) / to_global.scaling;
-            if response.dragged()
-                && delta != egui::Vec2::ZERO
+            // Where its nodes were when the drag began, plus how far the pointer has gone since.
+            let start = Id::new(("frame-drag", &frame.id));
+            if response.drag_started()
                 && let Some(f) = graph.frames.iter().find(|f| f.id == frame.id)
+                && let Some(origin) = ui.input(|i| i.pointer.press_origin())
             {
-                let moves = f
-                    .nodes
-                    .iter()
-                    .filter_map(|id| {
-                        graph.node(id).map(|n| (id.clone(), [n.position[0] + delta.x, n.position[1] + delta.y]))
-                    })
-                    .collect();
+                let at: Vec<(String, [f32; 2])> =
+                    f.nodes.iter().filter_map(|id| graph.node(id).map(|n| (id.clone(), n.position))).collect();
+                ctx.data_mut(|d| d.insert_temp(start, (origin, std::sync::Arc::new(at))));
+            }
+            if let Some((origin, at)) =
+                ctx.data(|d| d.get_temp::<(Pos2, std::sync::Arc<Vec<(String, [f32; 2])>>)>(start))
+                && let Some(by) = dragged_since(ui, &response, origin, to_global.scaling)
+            {
+                let moves = at.iter().map(|(id, p)| (id.clone(), [p[0] + by.x, p[1] + by.y])).collect();
                 edits.push(Edit::MoveNodes(moves));
             }
             response.context_menu(|ui| frame_menu(ui, graph, &frame.id, &mut edits));
@@ -118,10 +121,16 @@ pub fn show(
                 .interact(note.response.rect, Id::new(("comment-drag", &comment.id)), egui::Sense::click_and_drag())
                 .on_hover_text("drag to move; right-click to edit");
             crate::layout::record(ctx, format!("comment/{}", comment.id), note.response.rect);
-            let delta = dragged_by(ui, &response) / to_global.scaling;
-            if response.dragged() && delta != egui::Vec2::ZERO {
-                let position = [comment.position[0] + delta.x, comment.position[1] + delta.y];
-                edits.push(Edit::MoveComment { id: comment.id.clone(), position });
+            let start = Id::new(("comment-drag-start", &comment.id));
+            if response.drag_started()
+                && let Some(origin) = ui.input(|i| i.pointer.press_origin())
+            {
+                ctx.data_mut(|d| d.insert_temp(start, (origin, comment.position)));
+            }
+            if let Some((origin, from)) = ctx.data(|d| d.get_temp::<(Pos2, [f32; 2])>(start))
+                && let Some(by) = dragged_since(ui, &response, origin, to_global.scaling)
+            {
+                edits.push(Edit::MoveComment { id: comment.id.clone(), position: [from[0] + by.x, from[1] + by.y] });
             }
             response.context_menu(|ui| {
                 let mut text = comment.text.clone();
@@ -139,15 +148,16 @@ pub fn show(
     edits
 }
 
-/// How far a drag moved this frame (screen points). Its first frame counts
-/// from where the button went down, so that what is dragged keeps up with
-/// the pointer past egui's drag threshold.
-fn dragged_by(ui: &egui::Ui, response: &egui::Response) -> egui::Vec2 {
-    let origin = ui.input(|i| i.pointer.press_origin());
-    match (response.drag_started(), origin, response.interact_pointer_pos()) {
-        (true, Some(origin), Some(now)) => now - origin,
-        _ => response.drag_delta(),
+/// While `response` is dragged (and on the frame it is let go), how far
+/// the pointer is from `origin` (where the button went down, kept when
+/// the drag began: egui forgets it on release), in graph units. What is
+/// dragged is put at its start plus this, so it ends where the pointer let
+/// go however the pointer's events were batched into frames.
+fn dragged_since(ui: &egui::Ui, response: &egui::Response, origin: Pos2, zoom: f32) -> Option<egui::Vec2> {
+    if !(response.dragged() || response.drag_stopped()) {
+        return None;
     }
+    Some((ui.input(|i| i.pointer.latest_pos())? - origin) / zoom)
 }
 
 /// A frame's context menu: its title, its colour, and removing it.
