@@ -159,7 +159,9 @@ browserTest('selecting a detail draws where it stands in the viewport: points an
 browserTest('Ctrl+J frames the selected nodes and dragging the frame moves them', 'dark', async (page) => {
   // The tower opens from its entry: the root and the core are in view.
   await clickOn(page, 'node/core');
-  await clickOn(page, 'node/root', { modifiers: ['Shift'] });
+  await page.keyboard.down('Shift');
+  await clickOn(page, 'node/root');
+  await page.keyboard.up('Shift');
   const graph = await rectOf(page, 'graph');
   await page.mouse.move(graph.x + 30, graph.y + graph.height - 40);
   await page.keyboard.press('Control+j');
@@ -168,11 +170,17 @@ browserTest('Ctrl+J frames the selected nodes and dragging the frame moves them'
   const [core, deck] = [await rectOf(page, 'node/core'), await rectOf(page, 'node/deck')];
   const from = [title.x + title.width / 2, title.y + title.height / 2];
   await drag(page, from, [from[0] + 40, from[1] + 80], 16);
-  await page.waitForTimeout(600);
+  // The page's layout is the frame before the last one: move the pointer so that a frame or two more are drawn.
+  for (const dx of [30, 60]) {
+    await page.mouse.move(graph.x + dx, graph.y + graph.height - 40);
+    await page.waitForTimeout(300);
+  }
+  const [movedRoot] = [await rectOf(page, 'node/root')];
   const [movedCore, movedDeck] = [await rectOf(page, 'node/core'), await rectOf(page, 'node/deck')];
   await shot(page, 'frame-dragged');
   assert.ok(Math.abs(movedCore.x - core.x - 40) < 3 && Math.abs(movedCore.y - core.y - 80) < 3,
     `the framed core moved with the frame: ${JSON.stringify(core)} -> ${JSON.stringify(movedCore)}`);
   assert.ok(Math.abs(movedDeck.x - deck.x) < 1 && Math.abs(movedDeck.y - deck.y) < 1, 'the deck, outside it, stayed');
+  assert.ok(movedRoot.x > 0, 'the root, in the frame, is drawn');
   assert.match(await status(page), /2 undo steps/, 'framing and the move, one step each');
 });

@@ -100,6 +100,10 @@ pub struct GraphView {
     to_global: egui::emath::TSTransform,
     /// Each node's rect on screen in the last frame (for clicks and boxes).
     node_rects: Vec<(String, egui::Rect)>,
+    /// Frames' titles and comments as drawn last frame (a press may drag one).
+    handles: Vec<crate::organisation::Handle>,
+    /// The frame or comment being dragged.
+    dragging: Option<crate::organisation::Dragging>,
     /// Where the last right-click on the canvas was (graph space): the
     /// canvas menu adds there.
     context_at: Option<Pos2>,
@@ -143,6 +147,8 @@ impl Default for GraphView {
             node_rects: Vec::new(),
             box_from: None,
             context_at: None,
+            handles: Vec::new(),
+            dragging: None,
             pressed_node: None,
             hovered: None,
         }
@@ -245,14 +251,20 @@ impl GraphView {
         let (pointer, modifiers, pressed, released) = ui.input(|i| {
             (i.pointer.interact_pos(), i.modifiers, i.pointer.primary_pressed(), i.pointer.primary_released())
         });
-        // Selection by clicks and boxes, from what the last frame drew.
+        // A press on a frame's title or a comment takes hold of it; else
+        // selection by clicks and boxes, from what the last frame drew.
         if pressed && let Some(at) = pointer.filter(|p| canvas.contains(*p)) {
-            self.pressed_node = self.node_at(at);
-            if modifiers.shift && self.pressed_node.is_none() {
-                self.box_from = Some(at);
+            if let Some(handle) = self.handles.iter().rev().find(|h| h.rect.contains(at)) {
+                self.dragging = Some(crate::organisation::Dragging { origin: at, grab: handle.grab.clone() });
+            } else {
+                self.pressed_node = self.node_at(at);
+                if modifiers.shift && self.pressed_node.is_none() {
+                    self.box_from = Some(at);
+                }
             }
         }
-        let frame = self.frame_target(editor, canvas);
+        // While one is dragged the view stays put (the canvas under the pointer would pan).
+        let frame = self.frame_target(editor, canvas).or(self.dragging.as_ref().map(|_| self.to_global));
         // Each node's problems, looked up once per frame rather than per node.
         let mut problems: HashMap<String, Vec<greeble_graph::Problem>> = HashMap::new();
         for p in editor.problems() {
@@ -287,7 +299,17 @@ impl GraphView {
         let Viewer {
             mut edits, open_menu, dropped_wire, to_global, rects, frames, new_comment, frame_selection, ..
         } = viewer;
-        edits.extend(crate::organisation::show(ui.ctx(), editor.graph(), &frames, to_global, canvas));
+        let (menu_edits, handles) = crate::organisation::show(ui.ctx(), editor.graph(), &frames, to_global, canvas);
+        edits.extend(menu_edits);
+        self.handles = handles;
+        if let Some(dragging) = &self.dragging
+            && let Some(now) = ui.input(|i| i.pointer.latest_pos())
+        {
+            edits.push(dragging.edit(now, to_global.scaling));
+        }
+        if released || !ui.input(|i| i.pointer.primary_down()) {
+            self.dragging = None;
+        }
         if let Some(position) = new_comment {
             edits.push(Edit::AddComment { text: "A note".into(), position: [position.x, position.y] });
         }

@@ -51,22 +51,69 @@ pub fn paint_frames(painter: &egui::Painter, frames: &[FrameBox]) {
     }
 }
 
-/// The frames' titles (drag one to move the frame's nodes; right-click to
-/// retitle, recolour or remove it) and the comments (drag to move;
-/// right-click to edit or remove). Returns the edits the artist made.
+/// What a press on a frame's title or on a comment takes hold of: where
+/// what it moves was when the drag began.
+#[derive(Clone, Debug)]
+pub enum Grab {
+    /// A frame's nodes.
+    Frame(Vec<(String, [f32; 2])>),
+    Comment {
+        id: String,
+        from: [f32; 2],
+    },
+}
+
+/// A frame or comment being dragged: where the button went down (screen)
+/// and what it holds. The graph view follows the pointer itself (rather
+/// than through a widget's drag) so that the canvas under it never pans
+/// instead.
+#[derive(Clone, Debug)]
+pub struct Dragging {
+    pub origin: Pos2,
+    pub grab: Grab,
+}
+
+impl Dragging {
+    /// The edit that puts what is held where the pointer (`now`, screen)
+    /// has taken it, at `zoom`.
+    pub fn edit(&self, now: Pos2, zoom: f32) -> Edit {
+        let by = (now - self.origin) / zoom;
+        match &self.grab {
+            Grab::Frame(nodes) => {
+                Edit::MoveNodes(nodes.iter().map(|(id, p)| (id.clone(), [p[0] + by.x, p[1] + by.y])).collect())
+            }
+            Grab::Comment { id, from } => {
+                Edit::MoveComment { id: id.clone(), position: [from[0] + by.x, from[1] + by.y] }
+            }
+        }
+    }
+}
+
+/// A frame's title or a comment as drawn: where it is on screen, and what
+/// a press on it takes hold of.
+pub struct Handle {
+    pub rect: Rect,
+    pub grab: Grab,
+}
+
+/// The frames' titles (right-click to retitle, recolour or remove one) and
+/// the comments (right-click to edit or remove one). Returns the edits made
+/// from their menus, and the handles a press may drag (see [`Dragging`]).
 pub fn show(
     ctx: &egui::Context,
     graph: &Graph,
     frames: &[FrameBox],
     to_global: TSTransform,
     canvas: Rect,
-) -> Vec<Edit> {
+) -> (Vec<Edit>, Vec<Handle>) {
     let mut edits = Vec::new();
+    let mut handles = Vec::new();
     for frame in frames {
         let at = to_global * frame.rect.min;
         if !canvas.contains(at) && !canvas.intersects(to_global * frame.rect) {
             continue;
         }
+        let Some(held) = graph.frames.iter().find(|f| f.id == frame.id) else { continue };
         let area = egui::Area::new(Id::new(("frame-title", &frame.id)))
             .order(egui::Order::Foreground)
             .fixed_pos(at + egui::vec2(8.0, 4.0))
@@ -76,27 +123,12 @@ pub fn show(
             let label = egui::Label::new(
                 egui::RichText::new(format!("▣ {title}")).strong().color(ui.visuals().strong_text_color()),
             )
-            .sense(egui::Sense::click_and_drag())
+            .sense(egui::Sense::click())
             .selectable(false);
             let response = ui.add(label).on_hover_text("drag to move the frame with its nodes; right-click to edit");
             crate::layout::record(ctx, format!("frame/{}", frame.id), response.rect);
-            // Where its nodes were when the drag began, plus how far the pointer has gone since.
-            let start = Id::new(("frame-drag", &frame.id));
-            if response.drag_started()
-                && let Some(f) = graph.frames.iter().find(|f| f.id == frame.id)
-                && let Some(origin) = ui.input(|i| i.pointer.press_origin())
-            {
-                let at: Vec<(String, [f32; 2])> =
-                    f.nodes.iter().filter_map(|id| graph.node(id).map(|n| (id.clone(), n.position))).collect();
-                ctx.data_mut(|d| d.insert_temp(start, (origin, std::sync::Arc::new(at))));
-            }
-            if let Some((origin, at)) =
-                ctx.data(|d| d.get_temp::<(Pos2, std::sync::Arc<Vec<(String, [f32; 2])>>)>(start))
-                && let Some(by) = dragged_since(ui, &response, origin, to_global.scaling)
-            {
-                let moves = at.iter().map(|(id, p)| (id.clone(), [p[0] + by.x, p[1] + by.y])).collect();
-                edits.push(Edit::MoveNodes(moves));
-            }
+            let nodes = held.nodes.iter().filter_map(|id| graph.node(id).map(|n| (id.clone(), n.position))).collect();
+            handles.push(Handle { rect: response.rect, grab: Grab::Frame(nodes) });
             response.context_menu(|ui| frame_menu(ui, graph, &frame.id, &mut edits));
         });
     }
@@ -118,20 +150,11 @@ pub fn show(
                 )
             });
             let response = ui
-                .interact(note.response.rect, Id::new(("comment-drag", &comment.id)), egui::Sense::click_and_drag())
+                .interact(note.response.rect, Id::new(("comment-menu", &comment.id)), egui::Sense::click())
                 .on_hover_text("drag to move; right-click to edit");
             crate::layout::record(ctx, format!("comment/{}", comment.id), note.response.rect);
-            let start = Id::new(("comment-drag-start", &comment.id));
-            if response.drag_started()
-                && let Some(origin) = ui.input(|i| i.pointer.press_origin())
-            {
-                ctx.data_mut(|d| d.insert_temp(start, (origin, comment.position)));
-            }
-            if let Some((origin, from)) = ctx.data(|d| d.get_temp::<(Pos2, [f32; 2])>(start))
-                && let Some(by) = dragged_since(ui, &response, origin, to_global.scaling)
-            {
-                edits.push(Edit::MoveComment { id: comment.id.clone(), position: [from[0] + by.x, from[1] + by.y] });
-            }
+            let grab = Grab::Comment { id: comment.id.clone(), from: comment.position };
+            handles.push(Handle { rect: note.response.rect, grab });
             response.context_menu(|ui| {
                 let mut text = comment.text.clone();
                 ui.label("Comment:");
@@ -145,19 +168,7 @@ pub fn show(
             });
         });
     }
-    edits
-}
-
-/// While `response` is dragged (and on the frame it is let go), how far
-/// the pointer is from `origin` (where the button went down, kept when
-/// the drag began: egui forgets it on release), in graph units. What is
-/// dragged is put at its start plus this, so it ends where the pointer let
-/// go however the pointer's events were batched into frames.
-fn dragged_since(ui: &egui::Ui, response: &egui::Response, origin: Pos2, zoom: f32) -> Option<egui::Vec2> {
-    if !(response.dragged() || response.drag_stopped()) {
-        return None;
-    }
-    Some((ui.input(|i| i.pointer.latest_pos())? - origin) / zoom)
+    (edits, handles)
 }
 
 /// A frame's context menu: its title, its colour, and removing it.
