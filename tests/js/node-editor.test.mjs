@@ -167,7 +167,7 @@ browserTest('Ctrl+J frames the selected nodes and dragging the frame moves them'
   await page.keyboard.press('Control+j');
   const title = await rectOf(page, 'frame/frame-1', 10_000);
   await shot(page, 'framed');
-  const [core, deck] = [await rectOf(page, 'node/core'), await rectOf(page, 'node/deck')];
+  const [core, deck, root] = [await rectOf(page, 'node/core'), await rectOf(page, 'node/deck'), await rectOf(page, 'node/root')];
   const from = [title.x + title.width / 2, title.y + title.height / 2];
   await drag(page, from, [from[0] + 40, from[1] + 80], 16);
   // The page's layout is the frame before the last one: move the pointer so that a frame or two more are drawn.
@@ -181,6 +181,6 @@ browserTest('Ctrl+J frames the selected nodes and dragging the frame moves them'
   assert.ok(Math.abs(movedCore.x - core.x - 40) < 3 && Math.abs(movedCore.y - core.y - 80) < 3,
     `the framed core moved with the frame: ${JSON.stringify(core)} -> ${JSON.stringify(movedCore)}`);
   assert.ok(Math.abs(movedDeck.x - deck.x) < 1 && Math.abs(movedDeck.y - deck.y) < 1, 'the deck, outside it, stayed');
-  assert.ok(movedRoot.x > 0, 'the root, in the frame, is drawn');
+  assert.ok(Math.abs(movedRoot.x - root.x - 40) < 3 && Math.abs(movedRoot.y - root.y - 80) < 3, 'the root moved with it');
   assert.match(await status(page), /2 undo steps/, 'framing and the move, one step each');
 });
