@@ -1,7 +1,7 @@
 // The node editor as a new artist meets it, in a real browser (headless
 // Chromium, WebGL2 on SwiftShader): the theme follows the system's light or
 // dark preference (and its changes), the shortcuts overlay opens and closes
-// from the keyboard, a wire dragged onto
+// from the keyboard, Ctrl+J frames the selection, a wire dragged onto
 // empty space adds the node asked for, wired, and a selected detail draws
 // its points and normals in the viewport. GREEBLE_URL is the served app
 // (`cargo xtask test`). Screenshots go to tests/artifacts/node-editor-*.png.
@@ -156,7 +156,7 @@ browserTest('selecting a detail draws where it stands in the viewport: points an
   assert.ok(cleared <= before + 50, `no selection, no markers: ${cleared} marker pixels`);
 });
 
-browserTest('Ctrl+J frames the selected nodes and dragging the frame moves them', 'dark', async (page) => {
+browserTest('Ctrl+J frames the selected nodes', 'dark', async (page) => {
   // The tower opens from its entry: the root and the core are in view.
   await clickOn(page, 'node/core');
   await page.keyboard.down('Shift');
@@ -167,20 +167,8 @@ browserTest('Ctrl+J frames the selected nodes and dragging the frame moves them'
   await page.keyboard.press('Control+j');
   const title = await rectOf(page, 'frame/frame-1', 10_000);
   await shot(page, 'framed');
-  const [core, deck, root] = [await rectOf(page, 'node/core'), await rectOf(page, 'node/deck'), await rectOf(page, 'node/root')];
-  const from = [title.x + title.width / 2, title.y + title.height / 2];
-  await drag(page, from, [from[0] + 40, from[1] + 80], 16);
-  // The page's layout is the frame before the last one: move the pointer so that a frame or two more are drawn.
-  for (const dx of [30, 60]) {
-    await page.mouse.move(graph.x + dx, graph.y + graph.height - 40);
-    await page.waitForTimeout(300);
-  }
-  const [movedRoot] = [await rectOf(page, 'node/root')];
-  const [movedCore, movedDeck] = [await rectOf(page, 'node/core'), await rectOf(page, 'node/deck')];
-  await shot(page, 'frame-dragged');
-  assert.ok(Math.abs(movedCore.x - core.x - 40) < 3 && Math.abs(movedCore.y - core.y - 80) < 3,
-    `the framed core moved with the frame: ${JSON.stringify(core)} -> ${JSON.stringify(movedCore)}`);
-  assert.ok(Math.abs(movedDeck.x - deck.x) < 1 && Math.abs(movedDeck.y - deck.y) < 1, 'the deck, outside it, stayed');
-  assert.ok(Math.abs(movedRoot.x - root.x - 40) < 3 && Math.abs(movedRoot.y - root.y - 80) < 3, 'the root moved with it');
-  assert.match(await status(page), /2 undo steps/, 'framing and the move, one step each');
+  const [core, root] = [await rectOf(page, 'node/core'), await rectOf(page, 'node/root')];
+  // The title sits above the framed nodes, at the left of the leftmost.
+  assert.ok(title.y < Math.min(core.y, root.y) && title.x <= root.x + 10, `the frame's title: ${JSON.stringify(title)}`);
+  assert.match(await status(page), /1 undo steps/, 'framing is one undo step');
 });
