@@ -98,8 +98,8 @@ pub struct GraphView {
     pan_to: Option<Pos2>,
     /// Graph space to screen, as snarl drew the last frame.
     to_global: egui::emath::TSTransform,
-    /// Each node's rect on screen in the last frame (for clicks and boxes).
-    node_rects: Vec<(String, egui::Rect)>,
+    /// Each node's index and its rect as drawn last frame.
+    places: NodePlaces,
     /// Frames' titles and comments as drawn last frame (a press may drag one).
     handles: Vec<crate::organisation::Handle>,
     /// The frame or comment being dragged.
@@ -144,7 +144,7 @@ impl Default for GraphView {
             reveal: None,
             pan_to: None,
             to_global: Default::default(),
-            node_rects: Vec::new(),
+            places: NodePlaces::default(),
             box_from: None,
             context_at: None,
             handles: Vec::new(),
@@ -191,6 +191,7 @@ impl GraphView {
             }
         }
         self.shown_nodes = self.ids.len();
+        self.places.index = graph.nodes.iter().enumerate().rev().map(|(i, n)| (n.id.clone(), i)).collect();
         self.built_for = Some(editor.revisions().structure);
         self.window = (graph.nodes.len() > FULL_VIEW_LIMIT).then_some(window);
     }
@@ -230,12 +231,12 @@ impl GraphView {
 
     /// Where a node of the graph is on screen, as last drawn.
     pub fn node_rect(&self, id: &str) -> Option<egui::Rect> {
-        self.node_rects.iter().find(|(n, _)| n == id).map(|(_, r)| *r)
+        self.places.drawn(id)
     }
 
     fn node_at(&self, at: Pos2) -> Option<String> {
         // The last drawn is on top.
-        self.node_rects.iter().rev().find(|(_, r)| r.contains(at)).map(|(n, _)| n.clone())
+        self.places.drawn.iter().rev().find(|(_, r)| r.contains(at)).map(|(n, _)| n.clone())
     }
 
     pub fn show(&mut self, ui: &mut Ui, editor: &mut Editor) {
@@ -248,14 +249,25 @@ impl GraphView {
         }
         let canvas = ui.available_rect_before_wrap();
         self.refresh(editor, canvas);
-        let (pointer, modifiers, pressed, released) = ui.input(|i| {
-            (i.pointer.interact_pos(), i.modifiers, i.pointer.primary_pressed(), i.pointer.primary_released())
+        let (pointer, modifiers, pressed, released, press_origin) = ui.input(|i| {
+            let p = &i.pointer;
+            (p.interact_pos(), i.modifiers, p.primary_pressed(), p.primary_released(), p.press_origin())
         });
         // A press on a frame's title or a comment takes hold of it; else
-        // selection by clicks and boxes, from what the last frame drew.
-        if pressed && let Some(at) = pointer.filter(|p| canvas.contains(*p)) {
+        // selection by clicks and boxes, from what the last frame drew. From
+        // where the button went down: the pointer may have moved since in
+        // the same frame (a browser sends a press and moves together).
+        if pressed && let Some(at) = press_origin.or(pointer).filter(|p| canvas.contains(*p)) {
             if let Some(handle) = self.handles.iter().rev().find(|h| h.rect.contains(at)) {
-                self.dragging = Some(crate::organisation::Dragging { origin: at, grab: handle.grab.clone() });
+                let (graph, places) = (editor.graph(), &self.places);
+                let position = |id: &str| places.node(graph, id).map(|n| n.position);
+                self.dragging = crate::organisation::Dragging::new(at, &handle.held, graph, position);
+                // egui gives a drag to what is under the pointer where it is
+                // now, and after a quick move that is the canvas, which would
+                // pan: the drag is the handle's, where the button went down.
+                if self.dragging.is_some() {
+                    ui.ctx().set_dragged_id(handle.widget);
+                }
             } else {
                 self.pressed_node = self.node_at(at);
                 if modifiers.shift && self.pressed_node.is_none() {
@@ -263,8 +275,7 @@ impl GraphView {
                 }
             }
         }
-        // While one is dragged the view stays put (the canvas under the pointer would pan).
-        let frame = self.frame_target(editor, canvas).or(self.dragging.as_ref().map(|_| self.to_global));
+        let frame = self.frame_target(editor, canvas);
         // Each node's problems, looked up once per frame rather than per node.
         let mut problems: HashMap<String, Vec<greeble_graph::Problem>> = HashMap::new();
         for p in editor.problems() {
@@ -274,7 +285,7 @@ impl GraphView {
         }
         let counts = editor.instance_counts().into_iter().map(|(id, n)| (id.to_owned(), n)).collect();
         let frames = crate::organisation::frame_boxes(editor.graph(), |id| {
-            graph_rect(&self.node_rects, self.to_global, editor, id)
+            self.places.graph_rect(editor.graph(), self.to_global, id)
         });
         if ui.input(|i| i.pointer.secondary_pressed()) {
             self.context_at = pointer.filter(|p| canvas.contains(*p)).map(|p| self.to_global.inverse() * p);
@@ -314,7 +325,7 @@ impl GraphView {
             edits.push(Edit::AddComment { text: "A note".into(), position: [position.x, position.y] });
         }
         self.to_global = to_global;
-        self.node_rects = rects;
+        self.places.set_drawn(rects);
         let held = ui.input(|i| i.pointer.any_down());
         self.hovered = pointer
             .filter(|p| canvas.contains(*p) && !held && response.contains_pointer())
@@ -324,7 +335,7 @@ impl GraphView {
             if let (Some(from), Some(to)) = (self.box_from.take(), pointer) {
                 let area = egui::Rect::from_two_pos(from, to);
                 let inside: std::collections::HashSet<&str> =
-                    self.node_rects.iter().filter(|(_, r)| area.intersects(*r)).map(|(n, _)| n.as_str()).collect();
+                    self.places.drawn.iter().filter(|(_, r)| area.intersects(*r)).map(|(n, _)| n.as_str()).collect();
                 // In document order (drawing order changes as nodes are brought to the top).
                 let boxed: Vec<String> = editor
                     .graph()
@@ -365,8 +376,11 @@ impl GraphView {
             self.pressed_node = None;
         }
         // The canvas shows nodes where the document has them (a frame's drag,
-        // an undo and the snarl's own drags all end up there).
-        self.sync_positions(editor);
+        // an undo and the snarl's own drags all end up there); a canvas whose
+        // structure changed this frame is rebuilt next frame instead.
+        if self.built_for == Some(editor.revisions().structure) {
+            self.sync_positions(editor);
+        }
         if let Some(at) = open_menu {
             self.add_menu = Some(AddMenu { at, search: String::new(), wire: None });
         }
@@ -419,7 +433,7 @@ impl GraphView {
         let graph = editor.graph();
         for node in self.snarl.nodes_info_mut() {
             let view = &node.value;
-            if let Some(n) = graph.nodes.get(view.index).filter(|n| n.id == view.id).or_else(|| graph.node(&view.id)) {
+            if let Some(n) = graph.nodes.get(view.index).filter(|n| n.id == view.id) {
                 node.pos = Pos2::new(n.position[0], n.position[1]);
             }
         }
@@ -475,8 +489,8 @@ impl GraphView {
             let scaling = zoom.unwrap_or(fit).clamp(0.2, 2.0);
             TSTransform::new(screen.center().to_vec2() - scaling * target.center().to_vec2(), scaling)
         };
-        let (drawn, to_global) = (&self.node_rects, self.to_global);
-        let node_rect = |id: &str| graph_rect(drawn, to_global, editor, id);
+        let (places, to_global, graph) = (&self.places, self.to_global, editor.graph());
+        let node_rect = |id: &str| places.graph_rect(graph, to_global, id);
         if let Some(id) = self.frame_node.take() {
             return Some(fit(node_rect(&id)?, Some(1.0)));
         }
@@ -484,15 +498,7 @@ impl GraphView {
             let scaling = self.to_global.scaling;
             return Some(TSTransform::new(screen.center().to_vec2() - scaling * at.to_vec2(), scaling));
         }
-        let bounds = || {
-            let bounds = editor
-                .graph()
-                .nodes
-                .iter()
-                .filter_map(|n| node_rect(&n.id))
-                .fold(egui::Rect::NOTHING, |a, b| a.union(b));
-            bounds.is_positive().then(|| bounds.expand(40.0))
-        };
+        let bounds = || places.bounds(graph, to_global).map(|b| b.expand(40.0));
         if std::mem::take(&mut self.frame_all) {
             return bounds().map(|b| fit(b, None));
         }
@@ -543,14 +549,10 @@ impl GraphView {
         /// The overview's largest size on screen.
         const SIZE: egui::Vec2 = egui::vec2(180.0, 120.0);
         let graph = editor.graph();
-        let node_at = |n: &greeble_graph::Node| Pos2::new(n.position[0], n.position[1]);
-        let nodes = graph
-            .nodes
-            .iter()
-            .fold(egui::Rect::NOTHING, |r, n| r.union(egui::Rect::from_min_size(node_at(n), egui::vec2(160.0, 80.0))));
+        let Some(nodes) = self.places.bounds(graph, self.to_global) else { return };
         let view = self.to_global.inverse() * canvas;
         // Only when some of the graph is out of view.
-        if graph.nodes.is_empty() || view.contains_rect(nodes) {
+        if view.contains_rect(nodes) {
             return;
         }
         let world = nodes.union(view).expand(40.0);
@@ -558,6 +560,7 @@ impl GraphView {
         let size = world.size() * scale;
         let map = egui::Rect::from_min_size(canvas.max - size - egui::vec2(10.0, 10.0), size);
         let to_map = |p: Pos2| map.min + (p - world.min) * scale;
+        let (places, to_global) = (&self.places, self.to_global);
         let from_map = |p: Pos2| world.min + (p - map.min) / scale;
         egui::Area::new(Id::new("graph-minimap")).order(egui::Order::Foreground).fixed_pos(map.min).show(
             ui.ctx(),
@@ -572,7 +575,8 @@ impl GraphView {
                 let stride = graph.nodes.len().div_ceil(MINIMAP_DOTS);
                 for node in graph.nodes.iter().step_by(stride) {
                     let colour = if selection.contains(&node.id) { SELECTED } else { visuals.weak_text_color() };
-                    let dot = egui::Rect::from_min_size(to_map(node_at(node)), egui::vec2(160.0, 80.0) * scale);
+                    let drawn = places.rect_of(node, to_global);
+                    let dot = egui::Rect::from_min_max(to_map(drawn.min), to_map(drawn.max));
                     painter.rect_filled(dot.intersect(rect), 1.0, colour);
                 }
                 let frame = egui::Rect::from_min_max(to_map(view.min), to_map(view.max)).intersect(rect);
@@ -673,7 +677,7 @@ impl GraphView {
                         let graph = editor.graph();
                         let below = graph
                             .children(&p.id)
-                            .filter_map(|c| graph_rect(&self.node_rects, self.to_global, editor, c))
+                            .filter_map(|c| self.places.graph_rect(graph, self.to_global, c))
                             .map(|r| r.bottom() + 20.0)
                             .fold(p.position[1], f32::max);
                         [p.position[0] + 200.0, below]
@@ -700,22 +704,65 @@ impl GraphView {
     }
 }
 
-/// A node's rect in graph space: at its position, of the size it was drawn
-/// last frame (`drawn`, on screen through `to_global`), or about a node's
-/// size when it was not drawn.
-fn graph_rect(
-    drawn: &[(String, egui::Rect)],
-    to_global: egui::emath::TSTransform,
-    editor: &Editor,
-    id: &str,
-) -> Option<egui::Rect> {
-    /// About the size of a node in graph space.
+/// Where the graph's nodes are, for what a frame asks of every node or
+/// member (frames' boxes, the graph's bounds, the minimap): lookups, never
+/// scans, so a frame's work stays linear in the graph's size.
+#[derive(Default)]
+struct NodePlaces {
+    /// Each node's index in the graph by id (the first with an id), built
+    /// with the canvas: valid until the structure changes, which rebuilds it.
+    index: HashMap<String, usize>,
+    /// Each drawn node's rect on screen last frame, in drawing order (the
+    /// last is on top).
+    drawn: Vec<(String, egui::Rect)>,
+    /// Where each node is in `drawn`.
+    drawn_at: HashMap<String, usize>,
+}
+
+impl NodePlaces {
+    /// About the size of a node in graph space, for one not drawn yet.
     const NODE: egui::Vec2 = egui::vec2(180.0, 100.0);
-    let node = editor.graph().node(id)?;
-    let at = Pos2::new(node.position[0], node.position[1]);
-    // The size as drawn, where the document has the node now (it may have moved since).
-    let size = drawn.iter().find(|(n, _)| n == id).map(|(_, r)| (to_global.inverse() * *r).size());
-    Some(egui::Rect::from_min_size(at, size.unwrap_or(NODE)))
+
+    fn set_drawn(&mut self, drawn: Vec<(String, egui::Rect)>) {
+        self.drawn_at = drawn.iter().enumerate().map(|(i, (id, _))| (id.clone(), i)).collect();
+        self.drawn = drawn;
+    }
+
+    /// A node's rect on screen as drawn last frame.
+    fn drawn(&self, id: &str) -> Option<egui::Rect> {
+        self.drawn_at.get(id).map(|&i| self.drawn[i].1)
+    }
+
+    fn node<'g>(&self, graph: &'g greeble_graph::Graph, id: &str) -> Option<&'g greeble_graph::Node> {
+        self.index.get(id).and_then(|&i| graph.nodes.get(i)).filter(|n| n.id == id)
+    }
+
+    /// A node's rect in graph space: at its position, of the size it was
+    /// drawn last frame (on screen through `to_global`), or about a node's
+    /// size when it was not drawn.
+    fn graph_rect(
+        &self,
+        graph: &greeble_graph::Graph,
+        to_global: egui::emath::TSTransform,
+        id: &str,
+    ) -> Option<egui::Rect> {
+        let node = self.node(graph, id)?;
+        Some(self.rect_of(node, to_global))
+    }
+
+    fn rect_of(&self, node: &greeble_graph::Node, to_global: egui::emath::TSTransform) -> egui::Rect {
+        let at = Pos2::new(node.position[0], node.position[1]);
+        // The size as drawn, where the document has the node now (it may have moved since).
+        let size = self.drawn(&node.id).map(|r| (to_global.inverse() * r).size());
+        egui::Rect::from_min_size(at, size.unwrap_or(Self::NODE))
+    }
+
+    /// The box around every node of the graph (graph space).
+    fn bounds(&self, graph: &greeble_graph::Graph, to_global: egui::emath::TSTransform) -> Option<egui::Rect> {
+        let bounds =
+            graph.nodes.iter().map(|n| self.rect_of(n, to_global)).fold(egui::Rect::NOTHING, egui::Rect::union);
+        bounds.is_positive().then_some(bounds)
+    }
 }
 
 /// An entry of the add menu.
@@ -777,10 +824,10 @@ impl Viewer<'_> {
         matches!(self.node(view).map(|n| &n.kind), Some(NodeKind::Reroute))
     }
 
-    /// The document node a canvas node shows.
+    /// The document node a canvas node shows (the canvas is rebuilt for the
+    /// structure before it is drawn, so its indices hold).
     fn node(&self, view: &ViewNode) -> Option<&greeble_graph::Node> {
-        let graph = self.editor.graph();
-        graph.nodes.get(view.index).filter(|n| n.id == view.id).or_else(|| graph.node(&view.id))
+        self.editor.graph().nodes.get(view.index).filter(|n| n.id == view.id)
     }
 }
 

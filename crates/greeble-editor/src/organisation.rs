@@ -13,6 +13,10 @@ const MARGIN: f32 = 16.0;
 const TITLE: f32 = 26.0;
 /// How wide a comment grows before its text wraps (points).
 const COMMENT_WIDTH: f32 = 220.0;
+/// At most this many frame titles and this many comments are drawn, those
+/// first in the document among the ones in view (each is an egui area: a
+/// hostile document piling thousands into view must not stall the frame).
+pub const MAX_DRAWN: usize = 200;
 
 /// A frame as drawn this frame: its id and its box in graph space.
 pub struct FrameBox {
@@ -51,29 +55,47 @@ pub fn paint_frames(painter: &egui::Painter, frames: &[FrameBox]) {
     }
 }
 
-/// What a press on a frame's title or on a comment takes hold of: where
-/// what it moves was when the drag began.
-#[derive(Clone, Debug)]
-pub enum Grab {
+/// What a frame's title or a comment moves when dragged.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Held {
     /// A frame's nodes.
+    Frame(String),
+    Comment(String),
+}
+
+/// What a drag holds: where what it moves was when it began.
+#[derive(Clone, Debug)]
+enum Grab {
     Frame(Vec<(String, [f32; 2])>),
-    Comment {
-        id: String,
-        from: [f32; 2],
-    },
+    Comment { id: String, from: [f32; 2] },
 }
 
 /// A frame or comment being dragged: where the button went down (screen)
-/// and what it holds. The graph view follows the pointer itself (rather
-/// than through a widget's drag) so that the canvas under it never pans
-/// instead.
+/// and where what it moves was then. The graph view follows the pointer
+/// itself, from the press, so the move is the pointer's exactly.
 #[derive(Clone, Debug)]
 pub struct Dragging {
-    pub origin: Pos2,
-    pub grab: Grab,
+    origin: Pos2,
+    grab: Grab,
 }
 
 impl Dragging {
+    /// Takes hold of a frame's nodes or a comment where the button went
+    /// down (`origin`, screen); `position` is where a node of the graph is.
+    pub fn new(origin: Pos2, held: &Held, graph: &Graph, position: impl Fn(&str) -> Option<[f32; 2]>) -> Option<Self> {
+        let grab = match held {
+            Held::Frame(id) => {
+                let frame = graph.frames.iter().find(|f| f.id == *id)?;
+                Grab::Frame(frame.nodes.iter().filter_map(|n| Some((n.clone(), position(n)?))).collect())
+            }
+            Held::Comment(id) => {
+                let comment = graph.comments.iter().find(|c| c.id == *id)?;
+                Grab::Comment { id: id.clone(), from: comment.position }
+            }
+        };
+        Some(Dragging { origin, grab })
+    }
+
     /// The edit that puts what is held where the pointer (`now`, screen)
     /// has taken it, at `zoom`.
     pub fn edit(&self, now: Pos2, zoom: f32) -> Edit {
@@ -89,16 +111,18 @@ impl Dragging {
     }
 }
 
-/// A frame's title or a comment as drawn: where it is on screen, and what
-/// a press on it takes hold of.
+/// A frame's title or a comment as drawn: where it is on screen, its
+/// widget, and what a press on it takes hold of.
 pub struct Handle {
     pub rect: Rect,
-    pub grab: Grab,
+    pub widget: Id,
+    pub held: Held,
 }
 
 /// The frames' titles (right-click to retitle, recolour or remove one) and
-/// the comments (right-click to edit or remove one). Returns the edits made
-/// from their menus, and the handles a press may drag (see [`Dragging`]).
+/// the comments (right-click to edit or remove one). Returns
+/// the edits made from their menus, and the handles a press may drag (see
+/// [`Dragging`]).
 pub fn show(
     ctx: &egui::Context,
     graph: &Graph,
@@ -108,12 +132,9 @@ pub fn show(
 ) -> (Vec<Edit>, Vec<Handle>) {
     let mut edits = Vec::new();
     let mut handles = Vec::new();
-    for frame in frames {
+    let in_view = frames.iter().filter(|f| canvas.intersects(to_global * f.rect));
+    for frame in in_view.take(MAX_DRAWN) {
         let at = to_global * frame.rect.min;
-        if !canvas.contains(at) && !canvas.intersects(to_global * frame.rect) {
-            continue;
-        }
-        let Some(held) = graph.frames.iter().find(|f| f.id == frame.id) else { continue };
         let area = egui::Area::new(Id::new(("frame-title", &frame.id)))
             .order(egui::Order::Foreground)
             .fixed_pos(at + egui::vec2(8.0, 4.0))
@@ -123,20 +144,18 @@ pub fn show(
             let label = egui::Label::new(
                 egui::RichText::new(format!("▣ {title}")).strong().color(ui.visuals().strong_text_color()),
             )
-            .sense(egui::Sense::click())
+            .sense(egui::Sense::click_and_drag())
             .selectable(false);
             let response = ui.add(label).on_hover_text("drag to move the frame with its nodes; right-click to edit");
             crate::layout::record(ctx, format!("frame/{}", frame.id), response.rect);
-            let nodes = held.nodes.iter().filter_map(|id| graph.node(id).map(|n| (id.clone(), n.position))).collect();
-            handles.push(Handle { rect: response.rect, grab: Grab::Frame(nodes) });
+            handles.push(Handle { rect: response.rect, widget: response.id, held: Held::Frame(frame.id.clone()) });
             response.context_menu(|ui| frame_menu(ui, graph, &frame.id, &mut edits));
         });
     }
-    for comment in &graph.comments {
-        let at = to_global * Pos2::new(comment.position[0], comment.position[1]);
-        if !canvas.expand(COMMENT_WIDTH).contains(at) {
-            continue;
-        }
+    let at = |c: &greeble_graph::Comment| to_global * Pos2::new(c.position[0], c.position[1]);
+    let in_view = graph.comments.iter().filter(|c| canvas.expand(COMMENT_WIDTH).contains(at(c)));
+    for comment in in_view.take(MAX_DRAWN) {
+        let at = at(comment);
         let area = egui::Area::new(Id::new(("comment", &comment.id)))
             .order(egui::Order::Foreground)
             .fixed_pos(at)
@@ -150,11 +169,11 @@ pub fn show(
                 )
             });
             let response = ui
-                .interact(note.response.rect, Id::new(("comment-menu", &comment.id)), egui::Sense::click())
+                .interact(note.response.rect, Id::new(("comment-menu", &comment.id)), egui::Sense::click_and_drag())
                 .on_hover_text("drag to move; right-click to edit");
             crate::layout::record(ctx, format!("comment/{}", comment.id), note.response.rect);
-            let grab = Grab::Comment { id: comment.id.clone(), from: comment.position };
-            handles.push(Handle { rect: note.response.rect, grab });
+            let held = Held::Comment(comment.id.clone());
+            handles.push(Handle { rect: note.response.rect, widget: response.id, held });
             response.context_menu(|ui| {
                 let mut text = comment.text.clone();
                 ui.label("Comment:");

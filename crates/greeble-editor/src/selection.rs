@@ -2,12 +2,21 @@
 //! acts on (Delete, Ctrl+G, Ctrl+C, the add menu's parent), in the order
 //! they were selected. The last one is the active node (as in Blender):
 //! the properties panel shows it and it is drawn distinct from the others.
+//!
+//! Every frame asks whether each drawn node is selected, and a selection
+//! may hold a whole graph (Ctrl+A, a box around thousands), so membership
+//! is a set lookup and every change is linear in what it touches.
+
+use std::collections::HashSet;
 
 use greeble_graph::Graph;
 
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Selection {
+    /// In selection order, the active one last.
     nodes: Vec<String>,
+    /// The same ids, for membership.
+    members: HashSet<String>,
 }
 
 impl Selection {
@@ -22,7 +31,7 @@ impl Selection {
     }
 
     pub fn contains(&self, id: &str) -> bool {
-        self.nodes.iter().any(|n| n == id)
+        self.members.contains(id)
     }
 
     pub fn is_empty(&self) -> bool {
@@ -35,17 +44,21 @@ impl Selection {
 
     /// A plain click: only this node.
     pub fn select_only(&mut self, id: &str) {
-        self.nodes.clear();
-        self.nodes.push(id.to_owned());
+        self.set(vec![id.to_owned()]);
     }
 
     /// A Shift or Ctrl click: an unselected node is added (and becomes
     /// active), a selected one becomes active, the active one is deselected.
     pub fn toggle(&mut self, id: &str) {
+        if self.members.insert(id.to_owned()) {
+            self.nodes.push(id.to_owned());
+            return;
+        }
         match self.nodes.iter().position(|n| n == id) {
-            None => self.nodes.push(id.to_owned()),
+            None => {}
             Some(i) if i + 1 == self.nodes.len() => {
                 self.nodes.pop();
+                self.members.remove(id);
             }
             Some(i) => {
                 let node = self.nodes.remove(i);
@@ -56,32 +69,44 @@ impl Selection {
 
     /// Adds nodes (a box selection with Shift); the last added becomes active.
     pub fn extend(&mut self, ids: impl IntoIterator<Item = String>) {
-        for id in ids {
-            self.nodes.retain(|n| *n != id);
-            self.nodes.push(id);
-        }
+        let added: Vec<String> = ids.into_iter().collect();
+        let mut nodes = std::mem::take(&mut self.nodes);
+        nodes.extend(added);
+        // Each node where it was added last, so the last added is active.
+        let mut seen = HashSet::new();
+        let mut order: Vec<String> = nodes.into_iter().rev().filter(|n| seen.insert(n.clone())).collect();
+        order.reverse();
+        self.nodes = order;
+        self.members = seen;
     }
 
     /// Removes nodes (a box selection with Ctrl).
     pub fn remove_all(&mut self, ids: &[String]) {
-        self.nodes.retain(|n| !ids.contains(n));
+        for id in ids {
+            self.members.remove(id);
+        }
+        let members = &self.members;
+        self.nodes.retain(|n| members.contains(n));
     }
 
     /// Exactly these nodes, the last active.
     pub fn set(&mut self, ids: Vec<String>) {
+        let mut members = HashSet::with_capacity(ids.len());
         self.nodes = ids;
-        let mut seen = std::collections::HashSet::new();
-        self.nodes.retain(|n| seen.insert(n.clone()));
+        self.nodes.retain(|n| members.insert(n.clone()));
+        self.members = members;
     }
 
     pub fn clear(&mut self) {
         self.nodes.clear();
+        self.members.clear();
     }
 
     /// Forgets nodes the graph no longer has (after undo, delete).
     pub fn retain_existing(&mut self, graph: &Graph) {
-        let ids: std::collections::HashSet<&str> = graph.nodes.iter().map(|n| n.id.as_str()).collect();
+        let ids: HashSet<&str> = graph.nodes.iter().map(|n| n.id.as_str()).collect();
         self.nodes.retain(|n| ids.contains(n.as_str()));
+        self.members.retain(|n| ids.contains(n.as_str()));
     }
 }
 
@@ -106,5 +131,20 @@ mod tests {
         assert_eq!(s.active(), Some("c"), "a selected node becomes active");
         s.toggle("c");
         assert_eq!(ids(&s), ["a"], "the active node is deselected");
+        assert!(!s.contains("c") && s.contains("a"));
+    }
+
+    #[test]
+    fn extending_keeps_each_node_once_where_it_was_added_last() {
+        let mut s = Selection::default();
+        s.set(vec!["a".into(), "b".into(), "a".into()]);
+        assert_eq!(ids(&s), ["a", "b"], "a repeated id is kept where it came first");
+        s.extend(["c".to_owned(), "a".to_owned()]);
+        assert_eq!((ids(&s), s.active()), (vec!["b", "c", "a"], Some("a")));
+        s.remove_all(&["b".to_owned(), "z".to_owned()]);
+        assert_eq!(ids(&s), ["c", "a"]);
+        assert!(!s.contains("b") && s.contains("c"));
+        s.clear();
+        assert!(s.is_empty() && !s.contains("a"));
     }
 }

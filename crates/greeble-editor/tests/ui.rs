@@ -271,16 +271,35 @@ fn the_node_under_the_pointer_is_the_one_whose_instances_light_up() {
 }
 
 /// Drags the primary button from `from` to `to` in steps, as a hand does.
+/// Drags as a person does in a browser: the press and a first small move
+/// arrive in the same frame.
 fn drag(harness: &mut Harness<'static, (GraphView, Editor)>, from: egui::Pos2, to: egui::Pos2) {
+    drag_moving_first(harness, from, to, 2.0);
+}
+
+/// Drags with the press and a first move of `first` points toward `to` in
+/// one frame, as a browser reports a quick drag (the harness runs a frame
+/// per queued event, so both go into the next frame's input together).
+/// egui looks for what is under the pointer at the moved position.
+fn drag_moving_first(
+    harness: &mut Harness<'static, (GraphView, Editor)>,
+    from: egui::Pos2,
+    to: egui::Pos2,
+    first: f32,
+) {
     harness.hover_at(from);
     harness.run_steps(1);
-    button(harness, from, true, egui::Modifiers::NONE);
+    let (button, modifiers) = (egui::PointerButton::Primary, egui::Modifiers::NONE);
+    let first = from + (to - from).normalized() * first;
+    let events = &mut harness.input_mut().events;
+    events.push(egui::Event::PointerButton { pos: from, button, pressed: true, modifiers });
+    events.push(egui::Event::PointerMoved(first));
     harness.run_steps(1);
-    for k in 1..=6 {
+    for k in 2..=6 {
         harness.hover_at(from + (to - from) * (k as f32 / 6.0));
         harness.run_steps(1);
     }
-    button(harness, to, false, egui::Modifiers::NONE);
+    harness.event(egui::Event::PointerButton { pos: to, button, pressed: false, modifiers });
     harness.run_steps(3);
 }
 
@@ -391,7 +410,10 @@ fn a_frame_moves_its_nodes_and_a_comment_is_added_and_moved() {
     // Dragging the frame's title moves its nodes (in graph units), and only them.
     let title = recorded(&harness.ctx, &format!("frame/{}", frame.id)).center();
     let zoom = harness.state().0.zoom();
-    drag(&mut harness, title, title + egui::vec2(60.0, 90.0));
+    let outside = harness.state().0.node_rect("cube-segment").unwrap();
+    // Quickly: in the press's frame the pointer is already off the title.
+    drag_moving_first(&mut harness, title, title + egui::vec2(60.0, 90.0), 20.0);
+    assert_eq!(harness.state().0.node_rect("cube-segment"), Some(outside), "the canvas did not pan");
     let moved = |was: [f32; 2], now: [f32; 2]| egui::vec2(now[0] - was[0], now[1] - was[1]) * zoom;
     let by = moved(trunk, at(&harness, "trunk"));
     assert!((by - egui::vec2(60.0, 90.0)).length() < 2.0, "the trunk moved by {by:?}");
@@ -419,7 +441,8 @@ fn a_frame_moves_its_nodes_and_a_comment_is_added_and_moved() {
     let placed = egui::pos2(comment.position[0], comment.position[1]);
     assert!(placed.distance(clicked) < 12.0, "placed at the click: {placed:?}, clicked {clicked:?}");
     let note = recorded(&harness.ctx, &format!("comment/{}", comment.id));
-    drag(&mut harness, note.center(), note.center() - egui::vec2(200.0, 100.0));
+    drag_moving_first(&mut harness, note.center(), note.center() - egui::vec2(200.0, 100.0), 20.0);
+    assert_eq!(harness.state().0.node_rect("root").unwrap().min, root, "the canvas did not pan");
     let now = harness.state().1.graph().comments[0].position;
     let by = egui::vec2(now[0] - comment.position[0], now[1] - comment.position[1]) * zoom;
     assert!((by + egui::vec2(200.0, 100.0)).length() < 2.0, "the comment moved by {by:?}");
