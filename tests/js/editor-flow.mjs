@@ -2,8 +2,12 @@
 // canvas (egui draws everything, so a person's clicks are coordinates) and
 // how to read what the app says (its status line is mirrored into the
 // page's aria-live region #status).
+import { test } from 'node:test';
 import { PNG } from 'pngjs';
 import { chromium } from 'playwright-core';
+
+/** The served app (`cargo xtask test` sets it); without it the browser tests are skipped. */
+export const APP_URL = process.env.GREEBLE_URL;
 
 /** Chromium flags per graphics backend, both on SwiftShader. WebGPU needs
  * ANGLE on SwiftShader too (--use-angle=swiftshader): without it the canvas
@@ -154,6 +158,39 @@ export async function clickToClose(page, name, tries = 3) {
     }
   }
   throw new Error(`clicking ${name} ${tries} times never closed its dialog`);
+}
+
+/** A test with its own Chromium (WebGL2) and a 1280x720 page of the app,
+ * opened and evaluated; `contextOptions` go to the browser context (a colour
+ * scheme, downloads). The browser closes whatever happens. */
+export function pageTest(name, contextOptions, body) {
+  test(name, { skip: !APP_URL && 'GREEBLE_URL not set' }, async () => {
+    const browser = await launch();
+    try {
+      const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, ...contextOptions });
+      const page = await context.newPage();
+      await page.goto(APP_URL);
+      await page.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
+      await waitForStatus(page, /instances/);
+      await body(page);
+    } finally {
+      await browser.close();
+    }
+  });
+}
+
+/** The sum of `value(r, g, b)` over a region of a screenshot (a PNG's bytes):
+ * with a 0/1 value, how many pixels are of a kind. */
+export function regionSum(png, { x, y, width, height }, value) {
+  const image = PNG.sync.read(png);
+  let sum = 0;
+  for (let j = y; j < y + height; j++) {
+    for (let i = x; i < x + width; i++) {
+      const k = (j * image.width + i) * 4;
+      sum += value(image.data[k], image.data[k + 1], image.data[k + 2]);
+    }
+  }
+  return sum;
 }
 
 /** The share of pixels that differ between two screenshots in a region. */

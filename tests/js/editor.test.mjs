@@ -6,9 +6,8 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { PNG } from 'pngjs';
 import validator from 'gltf-validator';
-import { addFromMenu, BACKENDS, centreOf, changedShare, clickOn, clickToClose, drag, launch, menu, status, viewportRect, waitForStatus } from './editor-flow.mjs';
+import { addFromMenu, BACKENDS, centreOf, changedShare, clickOn, clickToClose, drag, launch, menu, regionSum, status, viewportRect, waitForStatus } from './editor-flow.mjs';
 
 const url = process.env.GREEBLE_URL;
 const artifacts = resolve(import.meta.dirname, '../artifacts');
@@ -16,18 +15,11 @@ mkdirSync(artifacts, { recursive: true });
 
 /** Counts pixels of a screenshot region that are saturated colours (orange
  * cubes, blue cylinders), not the dark background or the UI's greys. */
-async function colourfulPixels(page, { x, y, width, height }) {
-  const png = PNG.sync.read(await page.screenshot());
-  let count = 0;
-  for (let j = y; j < y + height; j++) {
-    for (let i = x; i < x + width; i++) {
-      const k = (j * png.width + i) * 4;
-      const [r, g, b] = [png.data[k], png.data[k + 1], png.data[k + 2]];
-      const max = Math.max(r, g, b), min = Math.min(r, g, b);
-      if (max - min > 60 && max > 90) count++;
-    }
-  }
-  return count;
+async function colourfulPixels(page, rect) {
+  return regionSum(await page.screenshot(), rect, (r, g, b) => {
+    const max = Math.max(r, g, b), min = Math.min(r, g, b);
+    return max - min > 60 && max > 90 ? 1 : 0;
+  });
 }
 
 // What the status bar names each backend; the app must really draw with it

@@ -4,31 +4,17 @@
 // opening over unsaved work, the title naming saves, and the export dialog.
 // GREEBLE_URL is the served app (`cargo xtask test`). Screenshots go to
 // tests/artifacts/everyday-*.png.
-import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { addFromMenu, changedShare, clickOn, clickToClose, launch, layout, menu, rectOf, status, viewportRect, waitForStatus } from './editor-flow.mjs';
+import { addFromMenu, changedShare, clickOn, clickToClose, layout, menu, pageTest, rectOf, status, viewportRect, waitForStatus } from './editor-flow.mjs';
 
-const url = process.env.GREEBLE_URL;
 const artifacts = resolve(import.meta.dirname, '../artifacts');
 mkdirSync(artifacts, { recursive: true });
 
-/** A test with its own Chromium and a 1280x720 page of the app that may download files. */
+/** A test with its own page of the app, which may download files. */
 function browserTest(name, body) {
-  test(name, { skip: !url && 'GREEBLE_URL not set' }, async () => {
-    const browser = await launch();
-    try {
-      const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, acceptDownloads: true });
-      const page = await context.newPage();
-      await page.goto(url);
-      await page.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
-      await waitForStatus(page, /instances/);
-      await body(page);
-    } finally {
-      await browser.close();
-    }
-  });
+  pageTest(name, { acceptDownloads: true }, body);
 }
 
 async function shot(page, name) {

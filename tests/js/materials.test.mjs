@@ -2,14 +2,11 @@
 // an artist uses them: select a node, pick a material preset, see the
 // viewport take its colour, undo it. GREEBLE_URL is the served app (`cargo
 // xtask test`). Screenshots go to tests/artifacts/materials-*.png.
-import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { PNG } from 'pngjs';
-import { changedShare, clickOn, launch, menu, viewportRect, waitForStatus } from './editor-flow.mjs';
+import { changedShare, clickOn, menu, pageTest, regionSum, viewportRect, waitForStatus } from './editor-flow.mjs';
 
-const url = process.env.GREEBLE_URL;
 const artifacts = resolve(import.meta.dirname, '../artifacts');
 mkdirSync(artifacts, { recursive: true });
 
@@ -19,46 +16,29 @@ async function shot(page, name) {
 }
 
 /** The share of a region's pixels that are a clear blue-cyan (the glow preset's emission). */
-function cyanShare(png, { x, y, width, height }) {
-  const image = PNG.sync.read(png);
-  let cyan = 0;
-  for (let j = y; j < y + height; j++) {
-    for (let i = x; i < x + width; i++) {
-      const k = (j * image.width + i) * 4;
-      const [r, g, b] = [image.data[k], image.data[k + 1], image.data[k + 2]];
-      if (b > 150 && g > 100 && b > r + 60) cyan++;
-    }
-  }
-  return cyan / (width * height);
+function cyanShare(png, rect) {
+  const cyan = regionSum(png, rect, (r, g, b) => (b > 150 && g > 100 && b > r + 60 ? 1 : 0));
+  return cyan / (rect.width * rect.height);
 }
 
-test('a material preset colours the selected node in the viewport, and undo takes it back', { skip: !url && 'GREEBLE_URL not set' }, async () => {
-  const browser = await launch();
-  try {
-    const page = await (await browser.newContext({ viewport: { width: 1280, height: 720 } })).newPage();
-    await page.goto(url);
-    await page.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
-    await waitForStatus(page, /instances/);
-    await menu(page, 'Examples', 'railing');
-    const count = (await waitForStatus(page, /^\d+ instances/)).split(' ')[0];
-    const viewport = await viewportRect(page);
-    await clickOn(page, 'node/wall');
-    const plain = await shot(page, '01-wall-selected');
-    assert.ok(cyanShare(plain, viewport) < 0.001, 'nothing glows before');
+pageTest('a material preset colours the selected node in the viewport, and undo takes it back', {}, async (page) => {
+  await menu(page, 'Examples', 'railing');
+  const count = (await waitForStatus(page, /^\d+ instances/)).split(' ')[0];
+  const viewport = await viewportRect(page);
+  await clickOn(page, 'node/wall');
+  const plain = await shot(page, '01-wall-selected');
+  assert.ok(cyanShare(plain, viewport) < 0.001, 'nothing glows before');
 
-    await clickOn(page, 'material/glow');
-    await waitForStatus(page, new RegExp(`^${count} instances`));
-    const glowing = await shot(page, '02-wall-glows');
-    const changed = changedShare(plain, glowing, viewport);
-    assert.ok(changed > 0.02, `the wall's pixels change (${changed})`);
-    const cyan = cyanShare(glowing, viewport);
-    assert.ok(cyan > 0.02, `the wall glows cyan (${cyan} of the viewport)`);
+  await clickOn(page, 'material/glow');
+  await waitForStatus(page, new RegExp(`^${count} instances`));
+  const glowing = await shot(page, '02-wall-glows');
+  const changed = changedShare(plain, glowing, viewport);
+  assert.ok(changed > 0.02, `the wall's pixels change (${changed})`);
+  const cyan = cyanShare(glowing, viewport);
+  assert.ok(cyan > 0.02, `the wall glows cyan (${cyan} of the viewport)`);
 
-    await page.keyboard.press('Control+z');
-    await waitForStatus(page, new RegExp(`^${count} instances`));
-    const undone = await shot(page, '03-undone');
-    assert.ok(cyanShare(undone, viewport) < 0.001, 'undo takes the material back');
-  } finally {
-    await browser.close();
-  }
+  await page.keyboard.press('Control+z');
+  await waitForStatus(page, new RegExp(`^${count} instances`));
+  const undone = await shot(page, '03-undone');
+  assert.ok(cyanShare(undone, viewport) < 0.001, 'undo takes the material back');
 });

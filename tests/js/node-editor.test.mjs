@@ -1,36 +1,22 @@
 // The node editor as a new artist meets it, in a real browser (headless
 // Chromium, WebGL2 on SwiftShader): the theme follows the system's light or
 // dark preference (and its changes), the shortcuts overlay opens and closes
-// from the keyboard, Ctrl+J frames the selection, a wire dragged onto
+// from the keyboard, Ctrl+J frames the selection (dragging the frame moves
+// its nodes, not the canvas), a wire dragged onto
 // empty space adds the node asked for, wired, and a selected detail draws
 // its points and normals in the viewport. GREEBLE_URL is the served app
 // (`cargo xtask test`). Screenshots go to tests/artifacts/node-editor-*.png.
-import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { PNG } from 'pngjs';
-import { clickOn, drag, launch, layout, rectOf, status, viewportRect, waitForStatus } from './editor-flow.mjs';
+import { clickOn, drag, layout, pageTest, rectOf, regionSum, status, viewportRect, waitForStatus } from './editor-flow.mjs';
 
-const url = process.env.GREEBLE_URL;
 const artifacts = resolve(import.meta.dirname, '../artifacts');
 mkdirSync(artifacts, { recursive: true });
 
-/** A test with its own Chromium and a 1280x720 page of the app, the system preferring `colorScheme`. */
+/** A test with its own page of the app, the system preferring `colorScheme`. */
 function browserTest(name, colorScheme, body) {
-  test(name, { skip: !url && 'GREEBLE_URL not set' }, async () => {
-    const browser = await launch();
-    try {
-      const context = await browser.newContext({ viewport: { width: 1280, height: 720 }, colorScheme });
-      const page = await context.newPage();
-      await page.goto(url);
-      await page.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
-      await waitForStatus(page, /instances/);
-      await body(page);
-    } finally {
-      await browser.close();
-    }
-  });
+  pageTest(name, { colorScheme }, body);
 }
 
 async function shot(page, name) {
@@ -39,16 +25,8 @@ async function shot(page, name) {
 }
 
 /** The mean brightness (0-255) of a region of a screenshot. */
-function brightness(png, { x, y, width, height }) {
-  const image = PNG.sync.read(png);
-  let sum = 0;
-  for (let j = y; j < y + height; j++) {
-    for (let i = x; i < x + width; i++) {
-      const k = (j * image.width + i) * 4;
-      sum += (image.data[k] + image.data[k + 1] + image.data[k + 2]) / 3;
-    }
-  }
-  return sum / (width * height);
+function brightness(png, rect) {
+  return regionSum(png, rect, (r, g, b) => (r + g + b) / 3) / (rect.width * rect.height);
 }
 
 /** The bottom-left corner of the node editor, where no node is drawn. */
@@ -117,16 +95,8 @@ browserTest('a wire dropped on empty space adds the node typed, wired to it', 'd
 });
 
 /** How many pixels of a region are the markers' magenta (255, 60, 230). */
-function markerPixels(png, { x, y, width, height }) {
-  const image = PNG.sync.read(png);
-  let count = 0;
-  for (let j = y; j < y + height; j++) {
-    for (let i = x; i < x + width; i++) {
-      const k = (j * image.width + i) * 4;
-      if (image.data[k] > 200 && image.data[k + 1] < 120 && image.data[k + 2] > 180) count++;
-    }
-  }
-  return count;
+function markerPixels(png, rect) {
+  return regionSum(png, rect, (r, g, b) => (r > 200 && g < 120 && b > 180 ? 1 : 0));
 }
 
 browserTest('selecting a detail draws where it stands in the viewport: points and normals', 'dark', async (page) => {
@@ -156,7 +126,7 @@ browserTest('selecting a detail draws where it stands in the viewport: points an
   assert.ok(cleared <= before + 50, `no selection, no markers: ${cleared} marker pixels`);
 });
 
-browserTest('Ctrl+J frames the selected nodes', 'dark', async (page) => {
+browserTest('Ctrl+J frames the selected nodes and dragging the frame moves them', 'dark', async (page) => {
   // The tower opens from its entry: the root and the core are in view.
   await clickOn(page, 'node/core');
   await page.keyboard.down('Shift');
@@ -167,8 +137,23 @@ browserTest('Ctrl+J frames the selected nodes', 'dark', async (page) => {
   await page.keyboard.press('Control+j');
   const title = await rectOf(page, 'frame/frame-1', 10_000);
   await shot(page, 'framed');
-  const [core, root] = [await rectOf(page, 'node/core'), await rectOf(page, 'node/root')];
+  const [core, deck, root] = [await rectOf(page, 'node/core'), await rectOf(page, 'node/deck'), await rectOf(page, 'node/root')];
   // The title sits above the framed nodes, at the left of the leftmost.
   assert.ok(title.y < Math.min(core.y, root.y) && title.x <= root.x + 10, `the frame's title: ${JSON.stringify(title)}`);
   assert.match(await status(page), /1 undo steps/, 'framing is one undo step');
+  // A quick drag (the browser sends the press and several moves in one frame).
+  const from = [title.x + title.width / 2, title.y + title.height / 2];
+  await drag(page, from, [from[0] + 40, from[1] + 80], 16);
+  // The page's layout is the frame before the last one: move the pointer so that a frame or two more are drawn.
+  for (const dx of [30, 60]) {
+    await page.mouse.move(graph.x + dx, graph.y + graph.height - 40);
+    await page.waitForTimeout(300);
+  }
+  const [movedCore, movedDeck, movedRoot] = [await rectOf(page, 'node/core'), await rectOf(page, 'node/deck'), await rectOf(page, 'node/root')];
+  await shot(page, 'frame-dragged');
+  const by = (a, b) => `${JSON.stringify(a)} -> ${JSON.stringify(b)}`;
+  assert.ok(Math.abs(movedCore.x - core.x - 40) < 2 && Math.abs(movedCore.y - core.y - 80) < 2, `the framed core moved with the pointer: ${by(core, movedCore)}`);
+  assert.ok(Math.abs(movedRoot.x - root.x - 40) < 2 && Math.abs(movedRoot.y - root.y - 80) < 2, `the framed root too: ${by(root, movedRoot)}`);
+  assert.ok(Math.abs(movedDeck.x - deck.x) < 1 && Math.abs(movedDeck.y - deck.y) < 1, `the deck, outside it, stayed (the canvas did not pan): ${by(deck, movedDeck)}`);
+  assert.match(await status(page), /2 undo steps/, 'framing and the move, one step each');
 });

@@ -50,10 +50,13 @@ pub struct Snapshot {
     pub meshes: Arc<Vec<Arc<greeble::MeshAsset>>>,
     /// The evaluated program's material table and each mesh's own material.
     pub materials: Arc<Materials>,
-    /// How many instances each origin made (indexed like `origins`), counted
-    /// once per evaluation for the node editor's labels.
-    pub counts: Arc<Vec<usize>>,
+    /// How many instances each node made, for the node editor's labels.
+    pub counts: Arc<NodeCounts>,
 }
+
+/// Instances made per node: by graph (`None`: the main graph, else the
+/// subgraph's id), then by node id.
+pub type NodeCounts = HashMap<Option<String>, HashMap<String, usize>>;
 
 /// The materials an evaluation's instances refer to (see [`greeble::InstanceInfo::material`]).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -444,12 +447,12 @@ impl Editor {
         let meshes = self.requested_meshes.iter().find(|(r, _)| *r == revision).map(|(_, m)| m.clone());
         self.requested_meshes.retain(|(r, _)| *r > revision);
         if let Some(evaluated) = outcome.evaluated {
-            let mut counts = vec![0; evaluated.origins.len()];
-            for (_, batch) in evaluated.evaluation.instances.batches() {
-                for info in batch.info() {
-                    if let Some(count) = counts.get_mut(info.origin as usize) {
-                        *count += 1;
-                    }
+            // Per node (a node of a subgraph has an origin per instance of it).
+            let mut counts: NodeCounts = HashMap::new();
+            for (node, &count) in evaluated.origins.iter().zip(&evaluated.origin_counts) {
+                if count > 0 {
+                    let scope = counts.entry(node.subgraph.clone()).or_default();
+                    *scope.entry(node.node.clone()).or_insert(0) += count;
                 }
             }
             self.snapshot = Some(Snapshot {
@@ -492,18 +495,10 @@ impl Editor {
             .collect())
     }
 
-    /// How many instances each node of the graph being edited made in the
-    /// evaluation shown (nodes that made none are absent).
-    pub fn instance_counts(&self) -> HashMap<&str, usize> {
-        let mut counts = HashMap::new();
-        if let Some(snapshot) = &self.snapshot {
-            for (node, &count) in snapshot.origins.iter().zip(snapshot.counts.iter()) {
-                if count > 0 && node.subgraph == self.scope {
-                    *counts.entry(node.node.as_str()).or_insert(0) += count;
-                }
-            }
-        }
-        counts
+    /// How many instances a node of the graph being edited made in the
+    /// evaluation shown (`None`: none).
+    pub fn instance_count(&self, id: &str) -> Option<usize> {
+        self.snapshot.as_ref()?.counts.get(&self.scope)?.get(id).copied()
     }
 
     /// The instance origin of a node of the graph being edited, for highlighting.

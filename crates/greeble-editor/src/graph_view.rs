@@ -283,7 +283,6 @@ impl GraphView {
                 problems.entry(node.node.clone()).or_default().push(p.clone());
             }
         }
-        let counts = editor.instance_counts().into_iter().map(|(id, n)| (id.to_owned(), n)).collect();
         let frames = crate::organisation::frame_boxes(editor.graph(), |id| {
             self.places.graph_rect(editor.graph(), self.to_global, id)
         });
@@ -292,7 +291,6 @@ impl GraphView {
         }
         let mut viewer = Viewer {
             problems,
-            counts,
             frames,
             context_at: self.context_at,
             new_comment: None,
@@ -776,8 +774,6 @@ struct Viewer<'e> {
     editor: &'e mut Editor,
     /// Each node's problems (by id).
     problems: HashMap<String, Vec<greeble_graph::Problem>>,
-    /// How many instances each node made in the evaluation shown (by id).
-    counts: HashMap<String, usize>,
     edits: Vec<Edit>,
     open_menu: Option<Pos2>,
     /// A wire dropped on empty space this frame.
@@ -942,7 +938,7 @@ impl SnarlViewer<ViewNode> for Viewer<'_> {
         let view = snarl[node].clone();
         let Some(lines) = self.node(&view).map(|n| summary(&n.kind)) else { return };
         let problems = self.problems.get(&view.id).cloned().unwrap_or_default();
-        let count = self.counts.get(view.id.as_str()).copied();
+        let count = self.editor.instance_count(&view.id);
         ui.vertical(|ui| {
             // Long values wrap rather than widen the node over its neighbours
             // (documents space nodes about 180 units apart).

@@ -325,18 +325,23 @@ impl PartSpec {
                 Wire::new(&nodes[from].id, &nodes[to].id)
             })
             .collect();
-        let frames = self
-            .frames
-            .iter()
-            .take(4)
-            .enumerate()
-            .map(|(k, (color, members))| greeble_graph::Frame {
+        // A node is in one frame at most, and a frame holds one at least
+        // (documents that break either are refused); some ids name no node.
+        let mut framed = std::collections::HashSet::new();
+        let mut frames = Vec::new();
+        for (k, (color, members)) in self.frames.iter().take(4).enumerate() {
+            let members: Vec<String> =
+                members.iter().take(6).filter(|&&m| framed.insert(m)).map(|&m| format!("n{m}")).collect();
+            if members.is_empty() || framed.len() > nodes.len() {
+                continue;
+            }
+            frames.push(greeble_graph::Frame {
                 id: format!("frame-{k}"),
                 title: ["", "Bolts", "a \"quoted\" title"][k % 3].to_owned(),
                 color: greeble_graph::Srgb(*color),
-                nodes: members.iter().take(6).map(|&m| format!("n{m}")).collect(),
-            })
-            .collect();
+                nodes: members,
+            });
+        }
         let comments = self
             .comments
             .iter()

@@ -411,9 +411,7 @@ impl Document {
                     graph.nodes.iter().enumerate().map(|(i, n)| (n.id.as_str(), i)).collect();
                 let mut targets = Vec::with_capacity(moves.len());
                 for (id, position) in &moves {
-                    if !position.iter().all(|c| c.is_finite()) {
-                        return Err(EditError::NotFinite { what: format!("the position of `{id}`") });
-                    }
+                    finite_position(position, || format!("the position of `{id}`"))?;
                     targets.push((
                         index.get(id.as_str()).copied().ok_or_else(|| EditError::NoSuchNode(id.clone()))?,
                         *position,
@@ -441,9 +439,17 @@ impl Document {
                 if let Some(missing) = nodes.iter().find(|id| graph.node(id).is_none()) {
                     return Err(EditError::NoSuchNode(missing.clone()));
                 }
+                let mut seen = HashSet::new();
+                let nodes: Vec<String> = nodes.into_iter().filter(|n| seen.insert(n.clone())).collect();
                 if nodes.is_empty() {
                     return Err(EditError::NothingToFrame);
                 }
+                // A node is in one frame at most: the new frame takes it from
+                // its old one, and a frame left empty goes.
+                for frame in &mut graph.frames {
+                    frame.nodes.retain(|n| !seen.contains(n));
+                }
+                graph.frames.retain(|f| !f.nodes.is_empty());
                 let id = organisation_id(graph, "frame");
                 graph.frames.push(crate::document::Frame { id, title, color: crate::document::frame_color(), nodes });
                 changes.layout = true;
@@ -455,18 +461,13 @@ impl Document {
                 changes.names = true;
             }
             Edit::RemoveFrame(id) => {
-                let graph = scoped(&mut next, scope)?;
-                let before = graph.frames.len();
-                graph.frames.retain(|f| f.id != id);
-                if graph.frames.len() == before {
+                if !remove_by_id(&mut scoped(&mut next, scope)?.frames, &id, |f| &f.id) {
                     return Err(EditError::NoSuchFrame(id));
                 }
                 changes.layout = true;
             }
             Edit::AddComment { text, position } => {
-                if !position.iter().all(|c| c.is_finite()) {
-                    return Err(EditError::NotFinite { what: "the comment's position".into() });
-                }
+                finite_position(&position, || "the comment's position".into())?;
                 let graph = scoped(&mut next, scope)?;
                 let id = organisation_id(graph, "comment");
                 graph.comments.push(crate::document::Comment { id, text, position });
@@ -478,18 +479,13 @@ impl Document {
                 changes.names = true;
             }
             Edit::MoveComment { id, position } => {
-                if !position.iter().all(|c| c.is_finite()) {
-                    return Err(EditError::NotFinite { what: format!("the position of `{id}`") });
-                }
+                finite_position(&position, || format!("the position of `{id}`"))?;
                 let comment = scoped(&mut next, scope)?.comments.iter_mut().find(|c| c.id == id);
                 comment.ok_or(EditError::NoSuchComment(id))?.position = position;
                 changes.layout = true;
             }
             Edit::RemoveComment(id) => {
-                let graph = scoped(&mut next, scope)?;
-                let before = graph.comments.len();
-                graph.comments.retain(|c| c.id != id);
-                if graph.comments.len() == before {
+                if !remove_by_id(&mut scoped(&mut next, scope)?.comments, &id, |c| &c.id) {
                     return Err(EditError::NoSuchComment(id));
                 }
                 changes.layout = true;
@@ -742,6 +738,19 @@ fn list_for_people(items: &[String]) -> String {
 }
 
 /// A fresh id for a frame or comment of `graph`: `stem-1`, `stem-2`, …
+/// A position an edit puts something at must be finite numbers (`what`
+/// names it in the error).
+fn finite_position(position: &[f32; 2], what: impl FnOnce() -> String) -> Result<(), EditError> {
+    if position.iter().all(|c| c.is_finite()) { Ok(()) } else { Err(EditError::NotFinite { what: what() }) }
+}
+
+/// Removes the item with this id from a list; false when there is none.
+fn remove_by_id<T>(items: &mut Vec<T>, id: &str, id_of: impl Fn(&T) -> &String) -> bool {
+    let before = items.len();
+    items.retain(|item| id_of(item) != id);
+    items.len() != before
+}
+
 fn organisation_id(graph: &crate::document::Graph, stem: &str) -> String {
     let taken: HashSet<&str> =
         graph.frames.iter().map(|f| f.id.as_str()).chain(graph.comments.iter().map(|c| c.id.as_str())).collect();

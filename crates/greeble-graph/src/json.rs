@@ -417,8 +417,11 @@ fn read_graph(map: &mut Map<String, Value>, subgraph: Option<&str>, problems: &m
         },
     }
     if let Some(v) = map.remove("frames") {
-        match serde_json::from_value(v) {
-            Ok(frames) => graph.frames = frames,
+        match serde_json::from_value::<Vec<crate::document::Frame>>(v) {
+            Ok(frames) => match frames_problem(&frames, graph.nodes.len()) {
+                Some(problem) => problems.malformed(None, format!("{place}frames: {problem}")),
+                None => graph.frames = frames,
+            },
             Err(e) => problems.malformed(None, format!("{place}frames: {e}")),
         }
     }
@@ -432,6 +435,35 @@ fn read_graph(map: &mut Map<String, Value>, subgraph: Option<&str>, problems: &m
         }
     }
     graph
+}
+
+/// What is wrong with a graph's frames, if anything: a node is in one
+/// frame at most, and a frame holds a node (the editor draws every frame
+/// around its nodes each frame, so this keeps that work within the graph's
+/// size whatever a document lists).
+fn frames_problem(frames: &[crate::document::Frame], nodes: usize) -> Option<String> {
+    let mut holder: std::collections::HashMap<&str, &str> = std::collections::HashMap::new();
+    for frame in frames {
+        if frame.nodes.is_empty() {
+            return Some(format!("frame `{}` holds no nodes", frame.id));
+        }
+        for node in &frame.nodes {
+            if let Some(first) = holder.insert(node, &frame.id) {
+                return Some(if first == frame.id {
+                    format!("frame `{}` holds `{node}` twice", frame.id)
+                } else {
+                    format!(
+                        "frame `{}` holds `{node}`, which frame `{first}` holds (a node is in one frame at most)",
+                        frame.id
+                    )
+                });
+            }
+        }
+        if holder.len() > nodes {
+            return Some(format!("frame `{}` holds more nodes than the graph's {nodes}", frame.id));
+        }
+    }
+    None
 }
 
 #[allow(clippy::result_large_err, reason = "a problem is the error, read once per malformed node")]

@@ -136,3 +136,40 @@ fn frames_and_comments_are_saved_checked_and_mean_nothing_to_what_is_placed() {
     let err = Document::from_json(&far.to_string()).unwrap_err().to_string();
     assert!(err.contains("comments") && err.contains("finite"), "{err}");
 }
+
+/// The editor draws every frame around its nodes each frame: a document may
+/// not make that more work than its graph's size.
+#[test]
+fn a_node_is_in_one_frame_at_most_and_framing_it_again_takes_it_from_its_old_frame() {
+    let doc = |frames: serde_json::Value| {
+        json!({ "format": "greeble", "version": 5,
+            "nodes": [
+                { "id": "root", "kind": "root" },
+                { "id": "a", "kind": "detail", "shape": "cube", "selection": { "kind": "centre" } },
+                { "id": "b", "kind": "detail", "shape": "sphere", "selection": { "kind": "face_up" } }
+            ],
+            "wires": [{ "from": "root", "to": "a" }, { "from": "a", "to": "b" }],
+            "frames": frames })
+        .to_string()
+    };
+    let refused = |frames: serde_json::Value| Document::from_json(&doc(frames)).unwrap_err().to_string();
+    let two = json!([{ "id": "f1", "nodes": ["a"] }, { "id": "f2", "nodes": ["b", "a"] }]);
+    let err = refused(two);
+    assert!(err.contains("frame `f2` holds `a`, which frame `f1` holds"), "{err}");
+    let err = refused(json!([{ "id": "f1", "nodes": ["a", "b", "a"] }]));
+    assert!(err.contains("frame `f1` holds `a` twice"), "{err}");
+    let err = refused(json!([{ "id": "f1", "nodes": [] }]));
+    assert!(err.contains("frame `f1` holds no nodes"), "{err}");
+    let ghosts: Vec<String> = (0..4).map(|k| format!("ghost-{k}")).collect();
+    let err = refused(json!([{ "id": "f1", "nodes": ghosts }]));
+    assert!(err.contains("frame `f1` holds more nodes than the graph's 3"), "{err}");
+
+    // Framing a framed node moves it; the frame left empty goes.
+    let framed = Document::from_json(&doc(json!([{ "id": "f1", "nodes": ["a"] }, { "id": "f2", "nodes": ["b"] }])));
+    let edit = greeble_graph::Edit::AddFrame { title: "Both".into(), nodes: vec!["a".into(), "b".into(), "a".into()] };
+    let applied = framed.unwrap().apply(edit, None, &[]).unwrap().document;
+    let frames: Vec<(&str, &[String])> =
+        applied.graph.frames.iter().map(|f| (f.id.as_str(), f.nodes.as_slice())).collect();
+    assert_eq!(frames, [("frame-1", &["a".to_owned(), "b".to_owned()][..])]);
+    assert_eq!(Document::from_json(&applied.to_json()).unwrap(), applied, "and it loads again");
+}

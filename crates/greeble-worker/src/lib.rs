@@ -5,7 +5,7 @@
 //! also built as its own small WebAssembly module, loaded by `web/worker.js`),
 //! natively in a thread. Both run [`evaluate`]; the result travels back as
 //! one binary message ([`encode`] / [`decode`]): a JSON header (problems,
-//! origins, materials, report, counts) followed by each shape's matrices, infos and
+//! origins and their instance counts, materials, report, counts) followed by each shape's matrices, infos and
 //! sequence numbers as raw little-endian bytes, so that a million instances
 //! cross as one transferable buffer without any per-number parsing.
 
@@ -29,6 +29,9 @@ pub struct Evaluated {
     pub evaluation: Evaluation,
     /// For each instance origin, the document node that made it.
     pub origins: Vec<NodeRef>,
+    /// For each instance origin, how many instances it made (counted here,
+    /// off the UI thread, which shows them on the nodes).
+    pub origin_counts: Vec<usize>,
     /// The program's material table ([`InstanceInfo::material`] indexes it from 1).
     pub materials: Vec<Material>,
     /// Each mesh's own material, by mesh index.
@@ -103,7 +106,16 @@ pub fn evaluate(
     let eval_ms = now_ms() - start;
     let materials = compiled.program.materials().to_vec();
     let (origins, mesh_materials) = (compiled.origins, compiled.mesh_materials);
-    Outcome { problems, evaluated: Some(Evaluated { evaluation, origins, materials, mesh_materials, eval_ms }) }
+    let mut origin_counts = vec![0; origins.len()];
+    for (_, batch) in evaluation.instances.batches() {
+        for info in batch.info() {
+            if let Some(count) = origin_counts.get_mut(info.origin as usize) {
+                *count += 1;
+            }
+        }
+    }
+    let evaluated = Evaluated { evaluation, origins, origin_counts, materials, mesh_materials, eval_ms };
+    Outcome { problems, evaluated: Some(evaluated) }
 }
 
 /// The message's JSON header.
@@ -117,6 +129,7 @@ struct Header {
 struct EvaluatedHeader {
     report: EvalReport,
     origins: Vec<NodeRef>,
+    origin_counts: Vec<usize>,
     materials: Vec<Material>,
     mesh_materials: Vec<Material>,
     eval_ms: f64,
@@ -131,6 +144,7 @@ pub fn encode(outcome: &Outcome) -> Vec<u8> {
         evaluated: outcome.evaluated.as_ref().map(|e| EvaluatedHeader {
             report: e.evaluation.report,
             origins: e.origins.clone(),
+            origin_counts: e.origin_counts.clone(),
             materials: e.materials.clone(),
             mesh_materials: e.mesh_materials.clone(),
             eval_ms: e.eval_ms,
@@ -189,6 +203,7 @@ pub fn decode(bytes: &[u8]) -> Result<Outcome, String> {
             Some(Evaluated {
                 evaluation,
                 origins: h.origins,
+                origin_counts: h.origin_counts,
                 materials: h.materials,
                 mesh_materials: h.mesh_materials,
                 eval_ms: h.eval_ms,
@@ -241,6 +256,19 @@ mod tests {
             // A cut message is refused, never misread.
             assert!(decode(&bytes[..bytes.len() - 3]).is_err());
             assert!(decode(&bytes[..2]).is_err());
+        }
+    }
+
+    #[test]
+    fn each_origin_counts_the_instances_it_made() {
+        let evaluated = evaluate(&example("paper-fig3"), &Limits::default(), || 0.0, None).evaluated.unwrap();
+        assert_eq!(evaluated.origin_counts.len(), evaluated.origins.len());
+        assert_eq!(evaluated.origin_counts.iter().sum::<usize>(), evaluated.evaluation.instances.len());
+        for (origin, &count) in evaluated.origin_counts.iter().enumerate() {
+            let batches = evaluated.evaluation.instances.batches();
+            let made: usize =
+                batches.map(|(_, b)| b.info().iter().filter(|i| i.origin as usize == origin).count()).sum();
+            assert_eq!(count, made, "origin {origin} ({:?})", evaluated.origins[origin]);
         }
     }
 
