@@ -193,6 +193,23 @@ export function regionSum(png, { x, y, width, height }, value) {
   return sum;
 }
 
+/** The rects of named parts once the drawing has settled: the page's layout
+ * is a frame or two behind what was done (each frame draws what the last one
+ * changed, and mirrors the frame before it), and a slow renderer may fold
+ * several inputs into one frame, so the pointer is nudged (at `spot`, away
+ * from what is read) until two reads in a row agree. */
+export async function settledRects(page, names, spot) {
+  let last = null;
+  for (let round = 0; round < 20; round++) {
+    await page.mouse.move(spot[0] + (round % 2) * 6, spot[1]);
+    await page.waitForTimeout(300);
+    const now = await Promise.all(names.map((name) => rectOf(page, name)));
+    if (round >= 2 && JSON.stringify(now) === JSON.stringify(last)) return now;
+    last = now;
+  }
+  return last;
+}
+
 /** The share of pixels that differ between two screenshots in a region. */
 export function changedShare(a, b, { x, y, width, height }) {
   const [pa, pb] = [PNG.sync.read(a), PNG.sync.read(b)];

@@ -9,7 +9,7 @@
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { clickOn, drag, layout, pageTest, rectOf, regionSum, status, viewportRect, waitForStatus } from './editor-flow.mjs';
+import { clickOn, drag, layout, pageTest, rectOf, regionSum, settledRects, status, viewportRect, waitForStatus } from './editor-flow.mjs';
 
 const artifacts = resolve(import.meta.dirname, '../artifacts');
 mkdirSync(artifacts, { recursive: true });
@@ -144,12 +144,7 @@ browserTest('Ctrl+J frames the selected nodes and dragging the frame moves them'
   // A quick drag (the browser sends the press and several moves in one frame).
   const from = [title.x + title.width / 2, title.y + title.height / 2];
   await drag(page, from, [from[0] + 40, from[1] + 80], 16);
-  // The page's layout is the frame before the last one: move the pointer so that a frame or two more are drawn.
-  for (const dx of [30, 60]) {
-    await page.mouse.move(graph.x + dx, graph.y + graph.height - 40);
-    await page.waitForTimeout(300);
-  }
-  const [movedCore, movedDeck, movedRoot] = [await rectOf(page, 'node/core'), await rectOf(page, 'node/deck'), await rectOf(page, 'node/root')];
+  const [movedCore, movedDeck, movedRoot] = await settledRects(page, ['node/core', 'node/deck', 'node/root'], [graph.x + 30, graph.y + graph.height - 40]);
   await shot(page, 'frame-dragged');
   const by = (a, b) => `${JSON.stringify(a)} -> ${JSON.stringify(b)}`;
   assert.ok(Math.abs(movedCore.x - core.x - 40) < 2 && Math.abs(movedCore.y - core.y - 80) < 2, `the framed core moved with the pointer: ${by(core, movedCore)}`);

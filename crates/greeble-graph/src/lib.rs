@@ -39,6 +39,7 @@ pub mod refactor;
 pub mod selection;
 pub mod share;
 pub mod validate;
+pub mod variations;
 
 pub use asset::{Asset, AssetError, MAX_ASSET_BYTES, MeshData};
 pub use compile::Compiled;

@@ -1,0 +1,56 @@
+//! The whole app in a harness (no GPU: the viewport says so), for what
+//! only the app's arrangement of panels and areas decides.
+
+use eframe::egui;
+use egui_kittest::Harness;
+use greeble_editor::app::App;
+
+/// Where the app drew each of `names` in the frame just run.
+fn drawn<const N: usize>(harness: &Harness<'static, App>, names: [&str; N]) -> [egui::Rect; N] {
+    let layout = greeble_editor::layout::take(&harness.ctx);
+    names.map(|name| {
+        layout.iter().rev().find(|(n, _)| n == name).map(|(_, r)| *r).unwrap_or_else(|| panic!("{name} was drawn"))
+    })
+}
+
+fn press(harness: &mut Harness<'static, App>, pos: egui::Pos2, pressed: bool, modifiers: egui::Modifiers) {
+    harness.event(egui::Event::PointerButton { pos, button: egui::PointerButton::Primary, pressed, modifiers });
+}
+
+fn click(harness: &mut Harness<'static, App>, at: egui::Pos2, modifiers: egui::Modifiers) {
+    harness.hover_at(at);
+    harness.run_steps(1);
+    harness.event(egui::Event::ModifiersChanged(modifiers));
+    press(harness, at, true, modifiers);
+    press(harness, at, false, modifiers);
+    harness.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+    harness.run_steps(3);
+}
+
+#[test]
+fn dragging_a_frames_title_moves_its_nodes_and_not_the_canvas() {
+    let mut harness = Harness::builder().with_size(egui::vec2(1280.0, 720.0)).build_eframe(|cc| App::new(cc));
+    harness.run_steps(8);
+    let [core] = drawn(&harness, ["node/core"]);
+    click(&mut harness, core.center(), egui::Modifiers::NONE);
+    let [root] = drawn(&harness, ["node/root"]);
+    click(&mut harness, root.center(), egui::Modifiers::SHIFT);
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::J);
+    harness.run_steps(4);
+    let [title, core, root, deck] = drawn(&harness, ["frame/frame-1", "node/core", "node/root", "node/deck"]);
+    let from = title.center();
+    harness.hover_at(from);
+    harness.run_steps(1);
+    press(&mut harness, from, true, egui::Modifiers::NONE);
+    harness.run_steps(1);
+    for k in 1..=8 {
+        harness.hover_at(from + egui::vec2(5.0, 10.0) * k as f32);
+        harness.run_steps(1);
+    }
+    press(&mut harness, from + egui::vec2(40.0, 80.0), false, egui::Modifiers::NONE);
+    harness.run_steps(4);
+    let [moved_core, moved_root, moved_deck] = drawn(&harness, ["node/core", "node/root", "node/deck"]);
+    assert_eq!(moved_deck.min, deck.min, "the canvas did not pan");
+    assert!((moved_core.min - core.min - egui::vec2(40.0, 80.0)).length() < 1.0, "{core:?} -> {moved_core:?}");
+    assert!((moved_root.min - root.min - egui::vec2(40.0, 80.0)).length() < 1.0, "{root:?} -> {moved_root:?}");
+}
