@@ -135,16 +135,18 @@ browserTest('Ctrl+J frames the selected nodes and dragging the frame moves them'
   const graph = await rectOf(page, 'graph');
   await page.mouse.move(graph.x + 30, graph.y + graph.height - 40);
   await page.keyboard.press('Control+j');
-  const title = await rectOf(page, 'frame/frame-1', 10_000);
+  await rectOf(page, 'frame/frame-1', 10_000);
+  // Where the title is once drawn (an area's first frame is laid out, not placed).
+  const spot = [graph.x + 30, graph.y + graph.height - 40];
+  const [title, core, deck, root] = await settledRects(page, ['frame/frame-1', 'node/core', 'node/deck', 'node/root'], spot);
   await shot(page, 'framed');
-  const [core, deck, root] = [await rectOf(page, 'node/core'), await rectOf(page, 'node/deck'), await rectOf(page, 'node/root')];
   // The title sits above the framed nodes, at the left of the leftmost.
   assert.ok(title.y < Math.min(core.y, root.y) && title.x <= root.x + 10, `the frame's title: ${JSON.stringify(title)}`);
   assert.match(await status(page), /1 undo steps/, 'framing is one undo step');
-  // A quick drag (the browser sends the press and several moves in one frame).
+  // A quick drag: the browser sends the press and several moves in one frame.
   const from = [title.x + title.width / 2, title.y + title.height / 2];
   await drag(page, from, [from[0] + 40, from[1] + 80], 16);
-  const [movedCore, movedDeck, movedRoot] = await settledRects(page, ['node/core', 'node/deck', 'node/root'], [graph.x + 30, graph.y + graph.height - 40]);
+  const [movedCore, movedDeck, movedRoot] = await settledRects(page, ['node/core', 'node/deck', 'node/root'], spot);
   await shot(page, 'frame-dragged');
   const by = (a, b) => `${JSON.stringify(a)} -> ${JSON.stringify(b)}`;
   assert.ok(Math.abs(movedCore.x - core.x - 40) < 2 && Math.abs(movedCore.y - core.y - 80) < 2, `the framed core moved with the pointer: ${by(core, movedCore)}`);

@@ -1,6 +1,9 @@
-//! The `greeble` command: check, measure, list, export, render and share
-//! Greeble documents, and import meshes into them, for pipelines and tests. Every failure is one line on stderr and a non-zero
-//! exit; nothing here panics on user data.
+//! The `greeble` command: check, measure, list, export, render, vary and
+//! share Greeble documents, and import meshes into them, for pipelines and
+//! tests. Every failure is one line on stderr and a non-zero exit; nothing
+//! here panics on user data.
+
+mod variations;
 
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -16,7 +19,7 @@ use serde_json::json;
 #[command(
     name = "greeble",
     version,
-    about = "Procedural incidental detail: check, measure, list, export, render and share Greeble documents"
+    about = "Procedural incidental detail: check, measure, list, export, render, vary and share Greeble documents"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -78,6 +81,41 @@ enum Command {
         #[arg(long, value_enum, default_value_t = ColorsArg::Material)]
         colors: ColorsArg,
     },
+    /// Variants of a document (docs/variations.md): DIR/variant-NN.json and
+    /// DIR/contact-sheet.png, a labelled grid of their renders.
+    Variations {
+        file: PathBuf,
+        /// How many variants.
+        #[arg(short = 'n', long = "count", default_value_t = 12)]
+        count: usize,
+        /// The generation's seed (the same seed and settings give the same variants).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// The directory to write to (made when missing).
+        #[arg(short, long)]
+        output: PathBuf,
+        /// The chance of a new document seed, 0 to 1.
+        #[arg(long, default_value_t = 0.5)]
+        reseed: f64,
+        /// The chance that each number moves, and how far (up to ±50% at 1).
+        #[arg(long, default_value_t = 0.3)]
+        jitter: f64,
+        /// The chance of structural changes (shapes, selections, branches), 0 to 1.
+        #[arg(long, default_value_t = 0.3)]
+        structure: f64,
+        /// Vary this subgraph (by id) rather than the main graph.
+        #[arg(long)]
+        subgraph: Option<String>,
+        /// Keep a node (ID) or one of its numbers (ID:LABEL, e.g. core:scale) as it is; repeatable.
+        #[arg(long)]
+        pin: Vec<String>,
+        /// Cross with another document as well (branches of one grafted into another); repeatable.
+        #[arg(long)]
+        with: Vec<PathBuf>,
+        /// Write the documents only, no contact sheet (needs no graphics adapter).
+        #[arg(long)]
+        no_sheet: bool,
+    },
     /// Every placement in canonical (depth-first) order.
     Placements {
         file: PathBuf,
@@ -115,7 +153,7 @@ enum LayoutArg {
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
-enum ColorsArg {
+pub(crate) enum ColorsArg {
     Material,
     Shape,
     Depth,
@@ -130,6 +168,16 @@ enum Failure {
     Message(String),
     /// Standard output was closed (`| head`): end quietly, as Unix tools do.
     ClosedOutput,
+}
+
+impl Failure {
+    /// What to say for it.
+    fn message(self) -> String {
+        match self {
+            Failure::Message(message) => message,
+            Failure::ClosedOutput => "the output was closed".into(),
+        }
+    }
 }
 
 impl From<std::io::Error> for Failure {
@@ -166,6 +214,18 @@ fn main() -> ExitCode {
         Command::Import { mesh, into, id, per_mesh } => import(&mesh, &into, id.as_deref(), per_mesh),
         Command::Render { file, output, width, height, camera, colors } => {
             render(&file, &output, [width, height], camera, colors)
+        }
+        Command::Variations { file, count, seed, output, reseed, jitter, structure, subgraph, pin, with, no_sheet } => {
+            let settings = greeble_graph::variations::VariationSettings {
+                count,
+                seed,
+                reseed,
+                jitter,
+                structure,
+                scope: subgraph,
+                pins: variations::pins(&pin),
+            };
+            vary(&file, &with, &settings, &output, !no_sheet)
         }
     };
     match result {
@@ -497,10 +557,26 @@ fn render(
     camera: Option<[f32; 3]>,
     colors: ColorsArg,
 ) -> Result<ExitCode, Failure> {
-    use greeble_render::{ColorScheme, Offscreen, OrbitCamera, ViewStyle};
     let compiled = compile(path)?;
     let (out, _) = evaluate(&compiled);
-    let mut offscreen = Offscreen::new().map_err(|e| Failure::Message(e.to_string()))?;
+    let mut offscreen = greeble_render::Offscreen::new().map_err(|e| Failure::Message(e.to_string()))?;
+    let pixels = render_pixels(&mut offscreen, &compiled, &out, size, camera, colors)?;
+    write_png(output, size, &pixels)?;
+    eprintln!("greeble: rendered {} instances to {} on {}", out.instances.len(), output.display(), offscreen.adapter());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// An evaluation drawn offscreen (RGBA pixels), the camera framing the
+/// whole scene unless `camera` (yaw, pitch, distance) says where it is.
+fn render_pixels(
+    offscreen: &mut greeble_render::Offscreen,
+    compiled: &Compiled,
+    out: &Evaluation,
+    size: [u32; 2],
+    camera: Option<[f32; 3]>,
+    colors: ColorsArg,
+) -> Result<Vec<u8>, Failure> {
+    use greeble_render::{ColorScheme, OrbitCamera, ViewStyle};
     offscreen.set_meshes(compiled.program.meshes());
     offscreen.set_materials(compiled.program.materials(), &compiled.mesh_materials);
     offscreen.update(&out.instances).map_err(|e| Failure::Message(e.to_string()))?;
@@ -525,17 +601,38 @@ fn render(
         },
         ..ViewStyle::default()
     };
-    let pixels = offscreen.render(&view, size[0], size[1], &style).map_err(|e| Failure::Message(e.to_string()))?;
+    offscreen.render(&view, size[0], size[1], &style).map_err(|e| Failure::Message(e.to_string()))
+}
+
+/// Writes RGBA pixels as an sRGB PNG, atomically.
+fn write_png(output: &Path, size: [u32; 2], pixels: &[u8]) -> Result<(), Failure> {
     atomic_write(output, |file| {
         let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), size[0], size[1]);
         encoder.set_color(png::ColorType::Rgba);
         encoder.set_depth(png::BitDepth::Eight);
         encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
         let mut writer = encoder.write_header().map_err(std::io::Error::other)?;
-        writer.write_image_data(&pixels).map_err(std::io::Error::other)?;
+        writer.write_image_data(pixels).map_err(std::io::Error::other)?;
         writer.finish().map_err(std::io::Error::other)
-    })?;
-    eprintln!("greeble: rendered {} instances to {} on {}", out.instances.len(), output.display(), offscreen.adapter());
+    })
+}
+
+fn vary(
+    path: &Path,
+    with: &[PathBuf],
+    settings: &greeble_graph::variations::VariationSettings,
+    output: &Path,
+    sheet: bool,
+) -> Result<ExitCode, Failure> {
+    let mut parents = vec![load(path)?];
+    for other in with {
+        parents.push(load(other)?);
+    }
+    let lines = variations::write(&parents, settings, output, sheet)
+        .map_err(|e| Failure::Message(format!("{}: {e}", path.display())))?;
+    for line in lines {
+        say!("{line}");
+    }
     Ok(ExitCode::SUCCESS)
 }
 

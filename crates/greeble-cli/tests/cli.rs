@@ -346,3 +346,58 @@ fn commands_work_on_documents_with_assets() {
     let o = greeble(&["export", hull, "-o", dir.path().join("x.glb").to_str().unwrap(), "--units-of", "nothing"]);
     assert!(!o.status.success() && stderr(&o).contains("no asset `nothing`"), "{}", stderr(&o));
 }
+
+#[test]
+fn variations_writes_the_variant_documents_and_a_labelled_contact_sheet() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = example("greebled-tower.json");
+    let run = |out: &std::path::Path, seed: &str| {
+        greeble(&["variations", src.to_str().unwrap(), "-n", "5", "--seed", seed, "-o", out.to_str().unwrap()])
+    };
+    let (first, again) = (dir.path().join("a"), dir.path().join("b"));
+    let out = run(&first, "7");
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(stdout(&out).lines().count(), 5, "a line per variant: {}", stdout(&out));
+    assert!(stdout(&out).starts_with("variant-01.json: "), "{}", stdout(&out));
+    for k in 1..=5 {
+        let text = std::fs::read_to_string(first.join(format!("variant-{k:02}.json"))).unwrap();
+        let doc = greeble_graph::Document::from_json(&text).unwrap();
+        assert!(!doc.validate().iter().any(|p| p.is_error()), "variant {k}");
+    }
+    // Five tiles in a 3 x 2 grid of 256 x (192 + 22).
+    let png = std::fs::read(first.join("contact-sheet.png")).unwrap();
+    assert_eq!(u32::from_be_bytes(png[16..20].try_into().unwrap()), 3 * 256);
+    assert_eq!(u32::from_be_bytes(png[20..24].try_into().unwrap()), 2 * (192 + 22));
+    // The same seed writes the same documents.
+    assert!(run(&again, "7").status.success());
+    for k in 1..=5 {
+        let name = format!("variant-{k:02}.json");
+        assert_eq!(std::fs::read(first.join(&name)).unwrap(), std::fs::read(again.join(&name)).unwrap(), "{name}");
+    }
+    // Pins and bad strengths.
+    let pinned = dir.path().join("pinned");
+    let out = greeble(&[
+        "variations",
+        src.to_str().unwrap(),
+        "-n",
+        "3",
+        "-o",
+        pinned.to_str().unwrap(),
+        "--no-sheet",
+        "--pin",
+        "core",
+        "--jitter",
+        "1",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(!pinned.join("contact-sheet.png").exists());
+    let original = greeble_graph::Document::from_json(&std::fs::read_to_string(&src).unwrap()).unwrap();
+    for k in 1..=3 {
+        let text = std::fs::read_to_string(pinned.join(format!("variant-{k:02}.json"))).unwrap();
+        let doc = greeble_graph::Document::from_json(&text).unwrap();
+        assert_eq!(doc.graph.node("core"), original.graph.node("core"), "the pinned core stays");
+    }
+    let bad = greeble(&["variations", src.to_str().unwrap(), "-o", pinned.to_str().unwrap(), "--jitter", "2"]);
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(stderr(&bad).contains("jitter strength 2 is not in [0, 1]"), "{}", stderr(&bad));
+}

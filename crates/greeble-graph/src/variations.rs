@@ -20,9 +20,7 @@ use std::collections::{BTreeMap, BTreeSet, HashSet};
 
 use serde::{Deserialize, Serialize};
 
-use crate::document::{
-    Document, Graph, InstanceNode, Node, NodeKind, SelectionParam, ShapeRef, Wire,
-};
+use crate::document::{Document, Graph, InstanceNode, Node, NodeKind, SelectionParam, ShapeRef, Wire};
 use crate::expr::Num;
 use crate::problem::ProblemKind;
 
@@ -59,7 +57,15 @@ pub struct VariationSettings {
 
 impl Default for VariationSettings {
     fn default() -> Self {
-        VariationSettings { count: 12, seed: 1, reseed: 0.5, jitter: 0.3, structure: 0.3, scope: None, pins: Pins::default() }
+        VariationSettings {
+            count: 12,
+            seed: 1,
+            reseed: 0.5,
+            jitter: 0.3,
+            structure: 0.3,
+            scope: None,
+            pins: Pins::default(),
+        }
     }
 }
 
@@ -220,7 +226,8 @@ fn mutate(document: &mut Document, settings: &VariationSettings, rng: &mut Rng, 
 /// is a count (a whole number).
 fn jitterable(label: &str) -> Option<bool> {
     const COUNTS: [&str; 3] = ["selection.n", "selection.m", "count"];
-    const AMOUNTS: [&str; 8] = ["scale", "size", "selection.h", "selection.p", "selection.spacing", "keep", "from", "to"];
+    const AMOUNTS: [&str; 8] =
+        ["scale", "size", "selection.h", "selection.p", "selection.spacing", "keep", "from", "to"];
     const NUMBERED: [&str; 3] = ["weight ", "value ", "param "];
     let base = label.split('.').next().unwrap_or(label);
     if COUNTS.contains(&label) {
@@ -275,7 +282,8 @@ struct Links {
 impl Links {
     fn of(graph: &Graph) -> Links {
         let index: BTreeMap<&str, usize> = graph.nodes.iter().enumerate().map(|(i, n)| (n.id.as_str(), i)).collect();
-        let mut links = Links { children: vec![Vec::new(); graph.nodes.len()], parents: vec![Vec::new(); graph.nodes.len()] };
+        let mut links =
+            Links { children: vec![Vec::new(); graph.nodes.len()], parents: vec![Vec::new(); graph.nodes.len()] };
         for w in &graph.wires {
             if let (Some(&from), Some(&to)) = (index.get(w.from.as_str()), index.get(w.to.as_str())) {
                 links.children[from].push(to);
@@ -333,8 +341,10 @@ fn swap_shape(graph: &mut Graph, meshes: &[String], pins: &Pins, rng: &mut Rng) 
     let &i = rng.pick(&details)?;
     let node = &mut graph.nodes[i];
     let NodeKind::Detail(detail) = &mut node.kind else { return None };
-    let mut shapes: Vec<ShapeRef> =
-        [greeble::Shape::Cube, greeble::Shape::Cylinder, greeble::Shape::Sphere].into_iter().map(ShapeRef::from).collect();
+    let mut shapes: Vec<ShapeRef> = [greeble::Shape::Cube, greeble::Shape::Cylinder, greeble::Shape::Sphere]
+        .into_iter()
+        .map(ShapeRef::from)
+        .collect();
     shapes.extend(meshes.iter().map(|m| ShapeRef::Mesh(m.clone())));
     shapes.retain(|s| *s != detail.shape);
     let shape = rng.pick(&shapes)?.clone();
@@ -369,7 +379,11 @@ fn selections(n: f64) -> Vec<SelectionParam> {
         SelectionParam::CubeFaces { axes: "xyz".into() },
         SelectionParam::CylinderLoop { n: c(n), h: c(0.0) },
         SelectionParam::SphereLoop { n: c(n), p: c(0.0) },
-        SelectionParam::Grid { face: greeble::Face::Up, n: c(n.sqrt().round().max(1.0)), m: c(n.sqrt().round().max(1.0)) },
+        SelectionParam::Grid {
+            face: greeble::Face::Up,
+            n: c(n.sqrt().round().max(1.0)),
+            m: c(n.sqrt().round().max(1.0)),
+        },
         SelectionParam::Row { axis: greeble::Axis::X, n: c(n) },
         SelectionParam::scatter(n),
         SelectionParam::Faces { facing: None, min_area: None },
@@ -393,12 +407,7 @@ fn change_selection(graph: &mut Graph, pins: &Pins, rng: &mut Rng) -> Option<Str
         *s != detail.selection && crate::selection::selection_for_check(s).is_some_and(|core| core.suits(shape))
     });
     let selection = rng.pick(&options)?.clone();
-    let message = format!(
-        "`{}`: {} → {}",
-        node.id,
-        selection_label(&detail.selection),
-        selection_label(&selection)
-    );
+    let message = format!("`{}`: {} → {}", node.id, selection_label(&detail.selection), selection_label(&selection));
     detail.selection = selection;
     Some(message)
 }
@@ -502,9 +511,8 @@ fn remove_branch(graph: &mut Graph, pins: &Pins, rng: &mut Rng) -> Option<String
 /// place in its parent's order).
 fn swap_branches(graph: &mut Graph, pins: &Pins, rng: &mut Rng) -> Option<String> {
     let links = Links::of(graph);
-    let free = |i: usize| {
-        links.branch(i, MAX_BRANCH_NODES).is_some_and(|b| b.iter().all(|&n| !pins.node(&graph.nodes[n].id)))
-    };
+    let free =
+        |i: usize| links.branch(i, MAX_BRANCH_NODES).is_some_and(|b| b.iter().all(|&n| !pins.node(&graph.nodes[n].id)));
     let tops: Vec<usize> =
         (0..graph.nodes.len()).filter(|&i| movable(&graph.nodes[i]) && links.parents[i].len() == 1).collect();
     let &a = rng.pick(&tops)?;
@@ -544,7 +552,14 @@ fn insert_instance(graph: &mut Graph, subgraphs: &[String], rng: &mut Rng) -> Op
 /// Crosses `document` with `other`: a branch of `other`'s graph replaces
 /// one of `document`'s (the assets and subgraphs it uses come along when
 /// `document` lacks them).
-fn cross(document: &mut Document, other: &Document, scope: Option<&str>, pins: &Pins, rng: &mut Rng, changes: &mut Vec<String>) {
+fn cross(
+    document: &mut Document,
+    other: &Document,
+    scope: Option<&str>,
+    pins: &Pins,
+    rng: &mut Rng,
+    changes: &mut Vec<String>,
+) {
     let Some(donor) = other.graph_of(scope) else { return };
     let donor_links = Links::of(donor);
     let donors: Vec<usize> = (0..donor.nodes.len()).filter(|&i| movable(&donor.nodes[i])).collect();

@@ -36,7 +36,8 @@ fn a_thousand_variants_of_every_example_are_valid_documents_within_the_budget() 
                 // What it saves it loads again unchanged.
                 assert_eq!(&Document::from_json(&v.to_json()).unwrap(), v, "{name} #{k}");
                 changed += usize::from(*v != doc);
-                structural += usize::from(v.graph.nodes.len() != doc.graph.nodes.len() || v.graph.wires != doc.graph.wires);
+                structural +=
+                    usize::from(v.graph.nodes.len() != doc.graph.nodes.len() || v.graph.wires != doc.graph.wires);
             }
         }
         assert!(changed > 900, "{name}: only {changed} of 1000 variants differ from the document");
@@ -48,7 +49,11 @@ fn a_thousand_variants_of_every_example_are_valid_documents_within_the_budget() 
 fn the_same_document_seed_and_settings_give_the_same_variants_and_another_seed_others() {
     let doc = example("greebled-tower");
     let json = |seed| -> Vec<String> {
-        variations(std::slice::from_ref(&doc), &strong(12, seed)).unwrap().iter().map(|v| v.document.to_json()).collect()
+        variations(std::slice::from_ref(&doc), &strong(12, seed))
+            .unwrap()
+            .iter()
+            .map(|v| v.document.to_json())
+            .collect()
     };
     assert_eq!(json(7), json(7));
     assert_ne!(json(7), json(8));
@@ -125,7 +130,10 @@ fn crossing_two_documents_grafts_a_branch_of_one_into_the_other() {
 fn bad_settings_are_refused_saying_which() {
     let doc = example("paper-fig2");
     let err = |s: VariationSettings| variations(std::slice::from_ref(&doc), &s).unwrap_err();
-    assert_eq!(err(VariationSettings { jitter: 1.5, ..Default::default() }).to_string(), "jitter strength 1.5 is not in [0, 1]");
+    assert_eq!(
+        err(VariationSettings { jitter: 1.5, ..Default::default() }).to_string(),
+        "jitter strength 1.5 is not in [0, 1]"
+    );
     assert_eq!(err(VariationSettings { count: MAX_VARIANTS + 1, ..Default::default() }), VariationError::TooMany(257));
     let scoped = VariationSettings { scope: Some("nothing".into()), ..Default::default() };
     assert_eq!(err(scoped).to_string(), "there is no subgraph `nothing` to vary");
