@@ -224,6 +224,7 @@ fn browser_tests() -> Result {
             "meshes.test.mjs",
             "materials.test.mjs",
             "node-editor.test.mjs",
+            "variations.test.mjs",
         ],
     )
 }

@@ -1,6 +1,8 @@
 //! The whole app in a harness (no GPU: the viewport says so), for what
 //! only the app's arrangement of panels and areas decides.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use eframe::egui;
 use egui_kittest::Harness;
 use greeble_editor::app::App;

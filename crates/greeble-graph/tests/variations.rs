@@ -3,6 +3,8 @@
 //! variants, pins hold, and crossing two documents grafts one's branch
 //! into the other.
 
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
 use greeble_graph::variations::{MAX_VARIANTS, Pins, VariationError, VariationSettings, variations};
 use greeble_graph::{Document, NodeKind};
 

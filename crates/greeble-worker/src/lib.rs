@@ -237,6 +237,37 @@ pub fn evaluate_json(document: &str, limits: &str) -> Vec<u8> {
     encode(&outcome)
 }
 
+/// Variants of `parents` (a JSON list of documents) made with `settings`
+/// (JSON: `greeble_graph::variations::VariationSettings`), as the JSON
+/// list `[{"document": ..., "changes": [...]}]`, each document as
+/// [`Document::to_json`] writes it; or `{"error": "..."}`.
+pub fn variations_json(parents: &str, settings: &str) -> String {
+    let made = (|| -> Result<serde_json::Value, String> {
+        let texts: Vec<serde_json::Value> =
+            serde_json::from_str(parents).map_err(|e| format!("the parents are not a JSON list: {e}"))?;
+        let parents = texts
+            .iter()
+            .map(|t| Document::from_json(&t.to_string()).map_err(|e| e.to_string()))
+            .collect::<Result<Vec<_>, _>>()?;
+        let settings: greeble_graph::variations::VariationSettings =
+            serde_json::from_str(settings).map_err(|e| format!("the settings cannot be read: {e}"))?;
+        let variants = greeble_graph::variations::variations(&parents, &settings).map_err(|e| e.to_string())?;
+        Ok(variants
+            .into_iter()
+            .map(|v| serde_json::json!({ "document": v.document.to_json(), "changes": v.changes }))
+            .collect())
+    })();
+    made.unwrap_or_else(|error| serde_json::json!({ "error": error })).to_string()
+}
+
+/// [`variations_json`] for the browser (and for the test that compares it
+/// with the native command, byte for byte).
+#[cfg(target_arch = "wasm32")]
+#[wasm_bindgen::prelude::wasm_bindgen(js_name = variations_json)]
+pub fn variations_json_for_js(parents: &str, settings: &str) -> String {
+    variations_json(parents, settings)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -270,6 +301,23 @@ mod tests {
                 batches.map(|(_, b)| b.info().iter().filter(|i| i.origin as usize == origin).count()).sum();
             assert_eq!(count, made, "origin {origin} ({:?})", evaluated.origins[origin]);
         }
+    }
+
+    #[test]
+    fn variations_cross_as_json_documents_or_an_error() {
+        let doc = example("paper-fig3");
+        let parents = serde_json::json!([serde_json::from_str::<serde_json::Value>(&doc.to_json()).unwrap()]);
+        let made: serde_json::Value =
+            serde_json::from_str(&variations_json(&parents.to_string(), r#"{"count": 3, "seed": 5}"#)).unwrap();
+        let settings = greeble_graph::variations::VariationSettings { count: 3, seed: 5, ..Default::default() };
+        let native = greeble_graph::variations::variations(&[doc], &settings).unwrap();
+        for (json, variant) in made.as_array().unwrap().iter().zip(&native) {
+            assert_eq!(json["document"].as_str().unwrap(), variant.document.to_json());
+        }
+        let error: serde_json::Value = serde_json::from_str(&variations_json("[]", "{}")).unwrap();
+        assert_eq!(error["error"], "there is no document to vary");
+        let error: serde_json::Value = serde_json::from_str(&variations_json("[]", r#"{"counts": 3}"#)).unwrap();
+        assert!(error["error"].as_str().unwrap().contains("unknown field `counts`"), "{error}");
     }
 
     #[test]
