@@ -58,6 +58,30 @@ pub struct Snapshot {
 /// subgraph's id), then by node id.
 pub type NodeCounts = HashMap<Option<String>, HashMap<String, usize>>;
 
+impl Snapshot {
+    /// What an evaluation of revision `revision` shows, the instances
+    /// placing `meshes`.
+    pub fn new(evaluated: greeble_worker::Evaluated, revision: u64, meshes: Arc<Vec<Arc<greeble::MeshAsset>>>) -> Self {
+        // Per node (a node of a subgraph has an origin per instance of it).
+        let mut counts: NodeCounts = HashMap::new();
+        for (node, &count) in evaluated.origins.iter().zip(&evaluated.origin_counts) {
+            if count > 0 {
+                let scope = counts.entry(node.subgraph.clone()).or_default();
+                *scope.entry(node.node.clone()).or_insert(0) += count;
+            }
+        }
+        Snapshot {
+            counts: Arc::new(counts),
+            evaluation: Arc::new(evaluated.evaluation),
+            origins: Arc::new(evaluated.origins),
+            eval_ms: evaluated.eval_ms,
+            revision,
+            meshes,
+            materials: Arc::new(Materials { table: evaluated.materials, of_meshes: evaluated.mesh_materials }),
+        }
+    }
+}
+
 /// The materials an evaluation's instances refer to (see [`greeble::InstanceInfo::material`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Materials {
@@ -447,24 +471,9 @@ impl Editor {
         let meshes = self.requested_meshes.iter().find(|(r, _)| *r == revision).map(|(_, m)| m.clone());
         self.requested_meshes.retain(|(r, _)| *r > revision);
         if let Some(evaluated) = outcome.evaluated {
-            // Per node (a node of a subgraph has an origin per instance of it).
-            let mut counts: NodeCounts = HashMap::new();
-            for (node, &count) in evaluated.origins.iter().zip(&evaluated.origin_counts) {
-                if count > 0 {
-                    let scope = counts.entry(node.subgraph.clone()).or_default();
-                    *scope.entry(node.node.clone()).or_insert(0) += count;
-                }
-            }
-            self.snapshot = Some(Snapshot {
-                counts: Arc::new(counts),
-                evaluation: Arc::new(evaluated.evaluation),
-                origins: Arc::new(evaluated.origins),
-                eval_ms: evaluated.eval_ms,
-                revision,
-                meshes: meshes
-                    .unwrap_or_else(|| Arc::new(self.document.assets.iter().map(|a| a.mesh().clone()).collect())),
-                materials: Arc::new(Materials { table: evaluated.materials, of_meshes: evaluated.mesh_materials }),
-            });
+            let meshes =
+                meshes.unwrap_or_else(|| Arc::new(self.document.assets.iter().map(|a| a.mesh().clone()).collect()));
+            self.snapshot = Some(Snapshot::new(evaluated, revision, meshes));
         }
     }
 

@@ -17,6 +17,9 @@ pub enum Purpose {
     Document(u64),
     /// A library thumbnail: the subgraph, and the library revision it was drawn for.
     Thumbnail { subgraph: String, revision: u64 },
+    /// A candidate for a variant of the gallery: its generation's number,
+    /// the variant's index and the candidate's attempt.
+    Variant { generation: u64, index: usize, attempt: u64 },
 }
 
 /// A document to evaluate, within limits.

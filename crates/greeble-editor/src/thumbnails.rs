@@ -28,6 +28,9 @@ const SETTLE_MS: f64 = 300.0;
 
 /// Thumbnail size in pixels.
 pub const SIZE: u32 = 96;
+/// The keys of the variations gallery's thumbnails start so (the gallery
+/// frees them when their generation goes).
+pub const VARIANT_KEY: &str = "variant/";
 /// A thumbnail shows at most this many instances.
 const BUDGET: u64 = 50_000;
 /// A thumbnail's evaluation stops after this long.
@@ -110,6 +113,25 @@ impl Thumbnails {
         self.render(render_state, subgraph, &instances, meshes, &materials, fresh);
     }
 
+    /// Draws a variant of the gallery from its evaluation, under `key`.
+    pub fn draw_variant(
+        &mut self,
+        render_state: &egui_wgpu::RenderState,
+        key: &str,
+        snapshot: &crate::editor::Snapshot,
+    ) {
+        self.render(render_state, key, &snapshot.evaluation.instances, &snapshot.meshes, &snapshot.materials, true);
+    }
+
+    /// Frees the thumbnails under `keys` (a gallery generation that went).
+    pub fn forget(&mut self, render_state: &egui_wgpu::RenderState, keys: &[String]) {
+        for key in keys {
+            if let Some(t) = self.thumbnails.remove(key) {
+                render_state.renderer.write().free_texture(&t.id);
+            }
+        }
+    }
+
     /// Draws one mesh alone into the thumbnail under `key`.
     fn draw_mesh(
         &mut self,
@@ -183,7 +205,9 @@ impl Thumbnails {
         doc: &Document,
     ) -> HashMap<String, egui::TextureId> {
         let keep = |key: &str| {
-            doc.subgraph(key).is_some() || doc.assets.iter().any(|a| crate::library::asset_thumbnail_key(&a.id) == key)
+            key.starts_with(VARIANT_KEY)
+                || doc.subgraph(key).is_some()
+                || doc.assets.iter().any(|a| crate::library::asset_thumbnail_key(&a.id) == key)
         };
         let gone: Vec<String> = self.thumbnails.keys().filter(|key| !keep(key)).cloned().collect();
         for key in gone {

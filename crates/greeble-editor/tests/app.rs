@@ -56,3 +56,41 @@ fn dragging_a_frames_title_moves_its_nodes_and_not_the_canvas() {
     assert!((moved_core.min - core.min - egui::vec2(40.0, 80.0)).length() < 1.0, "{core:?} -> {moved_core:?}");
     assert!((moved_root.min - root.min - egui::vec2(40.0, 80.0)).length() < 1.0, "{root:?} -> {moved_root:?}");
 }
+
+#[test]
+fn the_variations_window_makes_the_commands_variants_off_the_ui_thread_and_adopting_one_is_one_undo_step() {
+    let mut harness = Harness::builder().with_size(egui::vec2(1280.0, 720.0)).build_eframe(|cc| App::new(cc));
+    harness.run_steps(8);
+    let original = harness.state().editor().document().clone();
+    let [edit] = drawn(&harness, ["menu/Edit"]);
+    click(&mut harness, edit.center(), egui::Modifiers::NONE);
+    let [entry] = drawn(&harness, ["menu/Edit/Variations"]);
+    click(&mut harness, entry.center(), egui::Modifiers::NONE);
+    // The variants arrive as the evaluation threads answer.
+    let count = harness.state().gallery().settings.count;
+    for _ in 0..600 {
+        if harness.state().gallery().generations.first().is_some_and(|g| g.made() == count) {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        harness.run_steps(1);
+    }
+    let generation = &harness.state().gallery().generations[0];
+    assert_eq!(generation.made(), count, "every variant is made");
+    // The same variants as `greeble variations` with the generation's settings.
+    let expected =
+        greeble_graph::variations::variations(std::slice::from_ref(&original), &generation.settings).unwrap();
+    for (k, variant) in expected.iter().enumerate() {
+        let made = harness.state().gallery().made(0, k).unwrap();
+        assert_eq!(made.document.to_json(), variant.document.to_json(), "variant {}", k + 1);
+    }
+    // Clicking a variant adopts it, as one undo step.
+    harness.run_steps(2);
+    let [tile] = drawn(&harness, ["variations/variant/3"]);
+    click(&mut harness, tile.center(), egui::Modifiers::NONE);
+    assert_eq!(harness.state().editor().document(), &expected[2].document, "variant 3 adopted");
+    assert_eq!(harness.state().editor().history().undo_label(), Some("adopt variant 3"));
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run_steps(3);
+    assert_eq!(harness.state().editor().document(), &original, "undo takes it back");
+}

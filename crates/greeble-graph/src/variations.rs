@@ -27,7 +27,7 @@ use crate::problem::ProblemKind;
 /// At most this many variants are made at once.
 pub const MAX_VARIANTS: usize = 256;
 /// A variant's candidates are drawn at most this many times.
-const ATTEMPTS: u64 = 12;
+pub const ATTEMPTS: u64 = 12;
 /// Branches of more nodes than this are not duplicated or grafted (a
 /// variation is a nudge, not a copy of the document).
 const MAX_BRANCH_NODES: usize = 64;
@@ -111,44 +111,65 @@ pub enum VariationError {
 }
 
 /// `settings.count` variants of `parents` (one: mutated; several: crossed,
-/// then mutated). Each parent must evaluate.
+/// then mutated). Each parent must evaluate. Each variant is the first of
+/// its [`candidate`]s that is [`Quality::acceptable`], else its parent.
 pub fn variations(parents: &[Document], settings: &VariationSettings) -> Result<Vec<Variant>, VariationError> {
-    check_settings(settings)?;
-    let first = parents.first().ok_or(VariationError::NoParents)?;
-    let scope = settings.scope.as_deref();
-    if let Some(id) = scope
-        && parents.iter().any(|p| p.subgraph(id).is_none())
-    {
-        return Err(VariationError::NoSuchScope(id.to_owned()));
-    }
+    check(parents, settings)?;
     let mut baselines = Vec::with_capacity(parents.len());
     for parent in parents {
         baselines.push(Quality::of(parent).map_err(VariationError::Invalid)?);
     }
     let mut variants = Vec::with_capacity(settings.count);
-    for k in 0..settings.count as u64 {
-        let mut made = None;
-        for attempt in 0..ATTEMPTS {
-            let mut rng = Rng::new(settings.seed, k * ATTEMPTS + attempt);
-            let which = (k as usize) % parents.len();
-            let (mut document, mut changes) = (parents[which].clone(), Vec::new());
-            if parents.len() > 1 {
-                let other = (which + 1 + rng.below(parents.len() - 1)) % parents.len();
-                cross(&mut document, &parents[other], scope, &settings.pins, &mut rng, &mut changes);
-            }
-            mutate(&mut document, settings, &mut rng, &mut changes);
-            if Quality::of(&document).is_ok_and(|q| q.acceptable(&baselines[which])) {
-                made = Some(Variant { document, changes });
-                break;
-            }
-        }
-        // Nothing drawn held up: the parent itself, said so (always valid).
-        variants.push(made.unwrap_or_else(|| Variant {
-            document: first.clone(),
-            changes: vec!["unchanged: no mutation drawn kept the document valid".into()],
-        }));
+    for k in 0..settings.count {
+        let which = parent_of(parents, k);
+        let made = (0..ATTEMPTS).find_map(|attempt| {
+            let variant = candidate(parents, settings, k, attempt);
+            let quality = Quality::of(&variant.document).ok()?;
+            quality.acceptable(&baselines[which]).then_some(variant)
+        });
+        variants.push(made.unwrap_or_else(|| unchanged(&parents[which])));
     }
     Ok(variants)
+}
+
+/// Why variants of `parents` cannot be made with `settings`, if they cannot.
+pub fn check(parents: &[Document], settings: &VariationSettings) -> Result<(), VariationError> {
+    check_settings(settings)?;
+    if parents.is_empty() {
+        return Err(VariationError::NoParents);
+    }
+    if let Some(id) = settings.scope.as_deref()
+        && parents.iter().any(|p| p.subgraph(id).is_none())
+    {
+        return Err(VariationError::NoSuchScope(id.to_owned()));
+    }
+    Ok(())
+}
+
+/// Which parent variant `k` starts from.
+pub fn parent_of(parents: &[Document], k: usize) -> usize {
+    k % parents.len().max(1)
+}
+
+/// Candidate `attempt` (0 to [`ATTEMPTS`] - 1) for variant `k`: its
+/// parent crossed (with several parents) and mutated, from its own random
+/// stream. Whether it is kept is [`Quality::acceptable`]'s to say, from its
+/// evaluation, which a caller may run elsewhere (the editor's worker).
+pub fn candidate(parents: &[Document], settings: &VariationSettings, k: usize, attempt: u64) -> Variant {
+    let mut rng = Rng::new(settings.seed, k as u64 * ATTEMPTS + attempt);
+    let which = parent_of(parents, k);
+    let (mut document, mut changes) = (parents[which].clone(), Vec::new());
+    if parents.len() > 1 {
+        let other = (which + 1 + rng.below(parents.len() - 1)) % parents.len();
+        cross(&mut document, &parents[other], settings.scope.as_deref(), &settings.pins, &mut rng, &mut changes);
+    }
+    mutate(&mut document, settings, &mut rng, &mut changes);
+    Variant { document, changes }
+}
+
+/// The variant when no candidate held up: its parent, saying so.
+pub fn unchanged(parent: &Document) -> Variant {
+    Variant { document: parent.clone(), changes: vec!["unchanged: no mutation drawn kept the document valid".into()] }
 }
 
 fn check_settings(settings: &VariationSettings) -> Result<(), VariationError> {
@@ -166,27 +187,38 @@ fn check_settings(settings: &VariationSettings) -> Result<(), VariationError> {
 /// What a document must keep to be a variant: it evaluates, within the
 /// budget, with instances to show, and no more selections off their
 /// parents' surfaces than its parent had.
-struct Quality {
-    instances: usize,
-    unsuited: usize,
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Quality {
+    pub instances: usize,
+    pub unsuited: usize,
 }
 
 impl Quality {
-    fn of(document: &Document) -> Result<Quality, String> {
+    /// Validates, compiles and evaluates `document` here.
+    pub fn of(document: &Document) -> Result<Quality, String> {
         let problems = document.validate();
         if let Some(error) = problems.iter().find(|p| p.is_error()) {
             return Err(error.message.clone());
         }
-        let unsuited = problems.iter().filter(|p| p.kind == ProblemKind::UnsuitedSelection).count();
         let compiled = document.compile().map_err(|p| p.first().map_or_else(String::new, |p| p.message.clone()))?;
-        let report = compiled.evaluate().report;
-        if report.truncated {
-            return Err(format!("it makes more than its budget of {} instances", document.settings.budget));
+        Quality::judge(&problems, &compiled.evaluate().report, document.settings.budget)
+    }
+
+    /// From a document's validation problems and its evaluation's report
+    /// (made anywhere, with the document's own budget `budget`).
+    pub fn judge(problems: &[crate::Problem], report: &greeble::EvalReport, budget: u64) -> Result<Quality, String> {
+        if let Some(error) = problems.iter().find(|p| p.is_error()) {
+            return Err(error.message.clone());
         }
+        if report.truncated || report.interrupted {
+            return Err(format!("it makes more than its budget of {budget} instances"));
+        }
+        let unsuited = problems.iter().filter(|p| p.kind == ProblemKind::UnsuitedSelection).count();
         Ok(Quality { instances: report.instances, unsuited })
     }
 
-    fn acceptable(&self, parent: &Quality) -> bool {
+    /// Whether a candidate of this quality may stand for a parent of `parent`'s.
+    pub fn acceptable(&self, parent: &Quality) -> bool {
         self.unsuited <= parent.unsuited && (self.instances > 0 || parent.instances == 0)
     }
 }

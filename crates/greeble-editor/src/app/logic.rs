@@ -81,6 +81,8 @@ impl App {
                 document: request.document,
                 limits: request.limits,
             })
+        } else if let Some(job) = self.gallery.next_job() {
+            Some(job)
         } else if self.has_renderer {
             self.thumbnails.next_job(self.editor.document(), self.editor.revisions().document, now)
         } else {
@@ -105,6 +107,12 @@ impl App {
                 if let Some(render_state) = &self.render_state {
                     let meshes: Vec<_> = self.editor.document().assets.iter().map(|a| a.mesh().clone()).collect();
                     self.thumbnails.draw(render_state, &subgraph, revision, answer.outcome, &meshes);
+                }
+            }
+            Purpose::Variant { generation, index, attempt } => {
+                let made = self.gallery.take(generation, index, attempt, answer.outcome);
+                if let (Some((key, snapshot)), Some(render_state)) = (made, &self.render_state) {
+                    self.thumbnails.draw_variant(render_state, &key, &snapshot);
                 }
             }
         }

@@ -139,5 +139,14 @@ impl App {
             self.editor.apply_or_report(greeble_graph::Edit::AddFrame { title: "Frame".into(), nodes });
             ui.close();
         }
+        ui.separator();
+        let variations = item(ui, "Edit/Variations", egui::Button::new("Variations…"));
+        if variations.on_hover_text("a gallery of mutated versions of the document to pick from").clicked() {
+            self.show_variations = true;
+            if self.gallery.generations.is_empty() {
+                self.vary_document();
+            }
+            ui.close();
+        }
     }
 }

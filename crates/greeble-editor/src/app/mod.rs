@@ -13,6 +13,7 @@ mod menu;
 mod panels;
 mod shortcuts;
 mod status;
+mod variations;
 
 use eframe::egui::{self, Ui};
 
@@ -49,6 +50,9 @@ pub struct App {
     viewport: Viewport,
     evaluation: EvalClient,
     thumbnails: Thumbnails,
+    /// The variations gallery, and whether its window is open.
+    gallery: crate::gallery::Gallery,
+    show_variations: bool,
     /// Documents picked or dropped onto the window.
     inbox: Inbox,
     /// Libraries picked through File > Import subgraphs.
@@ -121,6 +125,8 @@ impl App {
             viewport: Viewport::default(),
             evaluation: EvalClient::new(&cc.egui_ctx),
             thumbnails: Thumbnails::default(),
+            gallery: Default::default(),
+            show_variations: false,
             inbox: Inbox::default(),
             imports: Inbox::default(),
             group_dialog: None,
@@ -203,6 +209,7 @@ impl eframe::App for App {
         self.dialogs(ui.ctx());
         self.shortcuts_key(ui.ctx());
         self.shortcuts_overlay(ui.ctx());
+        self.variations_window(ui.ctx());
         // After the panels, so that the document's copy wins over any widget's.
         self.shortcuts(ui.ctx());
         self.end_of_frame(ui, revisions_before, now);
@@ -210,6 +217,16 @@ impl eframe::App for App {
 }
 
 impl App {
+    /// The editor (for tests, which look at the document as the app leaves it).
+    pub fn editor(&self) -> &Editor {
+        &self.editor
+    }
+
+    /// The variations gallery (for tests).
+    pub fn gallery(&self) -> &crate::gallery::Gallery {
+        &self.gallery
+    }
+
     /// Ends a gesture when nothing is held, and keeps painting until an edit is on screen.
     fn end_of_frame(&mut self, ui: &Ui, before: crate::editor::Revisions, now: f64) {
         // A gesture (drag, typing in a field) ends when the pointer is up and

@@ -111,7 +111,8 @@ impl App {
             let up = x.zip(y).zip(z).map_or(glam::Vec3::Y, |((x, y), z)| glam::vec3(x as f32, y as f32, z as f32));
             Some(crate::markers::Marked { origin: self.editor.origin_of(id)?, up })
         });
-        let snapshot = self.editor.snapshot().cloned();
+        // A variant hovered in the gallery shows instead of the document.
+        let snapshot = self.gallery.preview().or(self.editor.snapshot()).cloned();
         let viewport_rect = ui.available_rect_before_wrap();
         crate::layout::record(ui.ctx(), "viewport", viewport_rect);
         let picks = self.viewport.show(ui, snapshot.as_ref());
