@@ -1,9 +1,11 @@
-// Variations are the same in the browser as natively, byte for byte: the
-// served app's evaluation worker module (WebAssembly, the one the editor
-// runs) makes the variants of every example, and `greeble variations` (the
-// native command) makes them with the same seed and strengths; each
-// variant's JSON must be identical. GREEBLE_URL is the served app (`cargo
-// xtask test`); GREEBLE_BIN the native command (target/debug/greeble by default).
+// Variations in the browser: the gallery opens from the Edit menu, its
+// thumbnails arrive, a click adopts a variant (the saved document is the
+// native command's variant, byte for byte) and undo takes it back; and the
+// served app's evaluation worker module (WebAssembly) makes the same
+// variants of every example as `greeble variations` (the native command).
+// GREEBLE_URL is the served app (`cargo xtask test`); GREEBLE_BIN the native
+// command (target/debug/greeble by default). Screenshots go to
+// tests/artifacts/variations-*.png.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
@@ -11,12 +13,13 @@ import { mkdtempSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { APP_URL } from './editor-flow.mjs';
+import { APP_URL, menu, pageTest, rectOf, regionSum, status, waitForStatus } from './editor-flow.mjs';
 
 const root = resolve(import.meta.dirname, '../..');
 const greeble = process.env.GREEBLE_BIN ?? join(root, 'target/debug/greeble');
 const examples = join(root, 'assets/examples');
 const SETTINGS = { count: 12, seed: 7, reseed: 0.5, jitter: 0.6, structure: 0.8 };
+const artifacts = resolve(import.meta.dirname, '../artifacts');
 
 /** The served worker module, loaded into Node from its bytes. */
 async function servedWorker() {
@@ -32,11 +35,11 @@ async function servedWorker() {
 }
 
 /** The native command's variants of `files` (the first varied, the others crossed in). */
-function nativeVariants(files) {
+function nativeVariants(files, settings = SETTINGS) {
   const out = mkdtempSync(join(tmpdir(), 'greeble-variations-'));
   const crossed = files.slice(1).flatMap((f) => ['--with', f]);
-  execFileSync(greeble, ['variations', files[0], '-n', String(SETTINGS.count), '--seed', String(SETTINGS.seed),
-    '--reseed', String(SETTINGS.reseed), '--jitter', String(SETTINGS.jitter), '--structure', String(SETTINGS.structure),
+  execFileSync(greeble, ['variations', files[0], '-n', String(settings.count), '--seed', String(settings.seed),
+    '--reseed', String(settings.reseed), '--jitter', String(settings.jitter), '--structure', String(settings.structure),
     '--no-sheet', '-o', out, ...crossed], { stdio: ['ignore', 'pipe', 'pipe'] });
   return readdirSync(out).filter((n) => n.endsWith('.json')).sort().map((n) => readFileSync(join(out, n), 'utf8'));
 }
@@ -56,4 +59,37 @@ test('the browser\'s worker and the native command make the same variants, byte 
     const distinct = new Set(native);
     assert.ok(distinct.size >= SETTINGS.count - 2, `${files}: ${distinct.size} distinct variants`);
   }
+});
+
+/** How many pixels of a region are the thumbnails' saturated colours (not the tile's grey). */
+function colourful(png, rect) {
+  return regionSum(png, rect, (r, g, b) => (Math.max(r, g, b) - Math.min(r, g, b) > 50 ? 1 : 0));
+}
+
+pageTest('the gallery shows variants as they arrive, a click adopts one and undo takes it back', { acceptDownloads: true }, async (page) => {
+  const before = await status(page);
+  const count = before.split(' ')[0];
+  await menu(page, 'Edit', 'Variations');
+  // Its thumbnails arrive one by one; the third is drawn once it is made.
+  const tile = await rectOf(page, 'variations/variant/3', 20_000);
+  const region = { x: Math.round(tile.x), y: Math.round(tile.y), width: Math.floor(tile.width), height: Math.floor(tile.width) };
+  let drawn = 0;
+  for (let i = 0; i < 120 && drawn < 200; i++) {
+    await page.waitForTimeout(500);
+    drawn = colourful(await page.screenshot(), region);
+  }
+  await page.screenshot({ path: join(artifacts, 'variations-gallery.png') });
+  assert.ok(drawn >= 200, `the third variant's thumbnail is drawn: ${drawn} coloured pixels`);
+  // Adopting it is one undo step; the document is the command's third variant of the example.
+  await page.mouse.click(tile.x + tile.width / 2, tile.y + tile.width / 2);
+  await waitForStatus(page, /1 undo steps/);
+  await page.screenshot({ path: join(artifacts, 'variations-adopted.png') });
+  const [download] = await Promise.all([page.waitForEvent('download'), page.keyboard.press('Control+s')]);
+  const saved = join(mkdtempSync(join(tmpdir(), 'greeble-adopted-')), 'adopted.json');
+  await download.saveAs(saved);
+  const defaults = { count: 12, seed: 1, reseed: 0.5, jitter: 0.3, structure: 0.3 };
+  const native = nativeVariants([join(examples, 'greebled-tower.json')], defaults);
+  assert.equal(readFileSync(saved, 'utf8'), native[2], 'the adopted variant is the native command\'s, byte for byte');
+  await page.keyboard.press('Control+z');
+  await waitForStatus(page, new RegExp(`^${count} instances .*0 undo steps`));
 });
