@@ -84,9 +84,13 @@ fn the_variations_window_makes_the_commands_variants_off_the_ui_thread_and_adopt
         let made = harness.state().gallery().made(0, k).unwrap();
         assert_eq!(made.document.to_json(), variant.document.to_json(), "variant {}", k + 1);
     }
-    // Clicking a variant adopts it, as one undo step.
+    // Hovering a variant previews it in the viewport; clicking adopts it, as one undo step.
     harness.run_steps(2);
     let [tile] = drawn(&harness, ["variations/variant/3"]);
+    harness.hover_at(tile.center());
+    harness.run_steps(2);
+    let previewed = harness.state().gallery().preview().map(|s| s.revision);
+    assert_eq!(previewed, harness.state().gallery().made(0, 2).map(|m| m.snapshot.revision), "variant 3 previewed");
     click(&mut harness, tile.center(), egui::Modifiers::NONE);
     assert_eq!(harness.state().editor().document(), &expected[2].document, "variant 3 adopted");
     assert_eq!(harness.state().editor().history().undo_label(), Some("adopt variant 3"));

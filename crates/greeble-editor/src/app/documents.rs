@@ -283,7 +283,13 @@ impl App {
 
     /// Puts a link holding the document on the clipboard.
     pub(super) fn copy_share_link(&mut self, ctx: &egui::Context) {
-        match greeble_graph::share::encode(self.editor.document()) {
+        let document = self.editor.document().clone();
+        self.copy_share_link_of(ctx, &document);
+    }
+
+    /// Puts a link holding `document` on the clipboard (the document, or a variant).
+    pub(super) fn copy_share_link_of(&mut self, ctx: &egui::Context, document: &greeble_graph::Document) {
+        match greeble_graph::share::encode(document) {
             Ok(fragment) => {
                 #[cfg(target_arch = "wasm32")]
                 let url = format!("{}#{fragment}", crate::web::page_url());

@@ -14,6 +14,12 @@ use crate::notices::Level;
 /// How large a variant's thumbnail is shown (points).
 const TILE: f32 = 96.0;
 
+/// How a variant is kept without adopting it.
+enum Keep {
+    File,
+    Link,
+}
+
 impl App {
     /// Starts a generation from the document as it is now.
     pub(super) fn vary_document(&mut self) {
@@ -44,6 +50,8 @@ impl App {
 
     /// The window, while it is open.
     pub(super) fn variations_window(&mut self, ctx: &egui::Context) {
+        // The viewport previews what this frame finds under the pointer, if anything.
+        self.gallery.hovered = None;
         if !self.show_variations {
             return;
         }
@@ -52,7 +60,6 @@ impl App {
             Some(render_state) => self.thumbnails.textures(render_state, self.editor.document()),
             None => Default::default(),
         };
-        self.gallery.hovered = None;
         egui::Window::new("Variations")
             .id(egui::Id::new("variations"))
             .open(&mut open)
@@ -157,6 +164,7 @@ impl App {
         let mut adopt = None;
         let mut breed = None;
         let mut mark = None;
+        let mut keep = None;
         let mut hovered = None;
         ui.horizontal_wrapped(|ui| {
             for (k, slot) in generation.slots.iter().enumerate() {
@@ -216,6 +224,14 @@ impl App {
                         adopt = Some(k);
                         ui.close();
                     }
+                    if ui.button("Save as a file").clicked() {
+                        keep = Some((k, Keep::File));
+                        ui.close();
+                    }
+                    if ui.button("Copy share link").clicked() {
+                        keep = Some((k, Keep::Link));
+                        ui.close();
+                    }
                 });
             }
         });
@@ -228,6 +244,21 @@ impl App {
         {
             let document = made.document.clone();
             self.editor.replace(document, &format!("adopt variant {}", k + 1));
+        }
+        if let Some((k, how)) = keep
+            && let Some(made) = self.gallery.made(g, k)
+        {
+            let document = made.document.clone();
+            match how {
+                Keep::Link => self.copy_share_link_of(ui.ctx(), &document),
+                Keep::File => {
+                    let name = format!("{}-variant-{}.json", crate::export::file_stem(&document.name), k + 1);
+                    match crate::files::save(&name, "application/json", document.to_json().as_bytes()) {
+                        Ok(message) => self.editor.notify(Level::Info, message),
+                        Err(e) => self.editor.notify(Level::Error, e),
+                    }
+                }
+            }
         }
         if let Some(k) = breed
             && let Some(made) = self.gallery.made(g, k)
