@@ -81,8 +81,15 @@ pageTest('the gallery shows variants as they arrive, a click adopts one and undo
   await page.screenshot({ path: join(artifacts, 'variations-gallery.png') });
   assert.ok(drawn >= 200, `the third variant's thumbnail is drawn: ${drawn} coloured pixels`);
   // Adopting it is one undo step; the document is the command's third variant of the example.
-  await page.mouse.click(tile.x + tile.width / 2, tile.y + tile.width / 2);
-  await waitForStatus(page, /1 undo steps/);
+  await page.mouse.move(tile.x + tile.width / 2, tile.y + tile.width / 2);
+  await waitForStatus(page, /previewing a variant/);
+  await page.mouse.down();
+  await page.mouse.up();
+  // Off the gallery the viewport shows the document again: the adopted variant.
+  const viewport = await rectOf(page, 'viewport');
+  await page.mouse.move(viewport.x + viewport.width / 2, viewport.y + viewport.height - 20);
+  const adopted = await waitForStatus(page, /1 undo steps/);
+  assert.ok(!adopted.includes('previewing'), adopted);
   await page.screenshot({ path: join(artifacts, 'variations-adopted.png') });
   const [download] = await Promise.all([page.waitForEvent('download'), page.keyboard.press('Control+s')]);
   const saved = join(mkdtempSync(join(tmpdir(), 'greeble-adopted-')), 'adopted.json');

@@ -9,6 +9,9 @@ use eframe::egui::{self, Color32, Ui};
 use super::App;
 use crate::notices::{Level, Notice};
 
+/// What the status says while the viewport previews a variant.
+const PREVIEWING: &str = "previewing a variant (click it to adopt it)";
+
 /// Everything the status line says, gathered at the start of a frame.
 pub struct Status {
     /// Instances on screen, when the viewport draws an evaluation.
@@ -16,6 +19,8 @@ pub struct Status {
     /// The budget cut what is shown.
     pub truncated: bool,
     pub evaluating: bool,
+    /// The viewport shows a variant of the gallery (hovered), not the document.
+    pub previewing: bool,
     /// The viewport does not show the document as it is (and why, naming the node).
     pub older: Option<String>,
     /// Instances that could not be drawn (GPU limits or memory).
@@ -41,7 +46,9 @@ impl Status {
     pub fn gather(app: &App) -> Status {
         let editor = &app.editor;
         let shown = app.viewport.shown();
-        let snapshot = editor.snapshot();
+        // What the viewport is asked to draw: a hovered variant, or the document's evaluation.
+        let preview = app.gallery.preview();
+        let snapshot = preview.or(editor.snapshot());
         let (shown_count, truncated, eval_ms, revision) = match (&shown.revision, snapshot) {
             (Some(r), Some(s)) if *r == s.revision => {
                 (Some(shown.instances), s.evaluation.report.truncated, Some(s.eval_ms), Some(*r))
@@ -59,12 +66,14 @@ impl Status {
         let drawing =
             app.has_renderer && shown.error.is_none() && snapshot.is_some_and(|s| shown.revision != Some(s.revision));
         let evaluating = editor.is_stale() || drawing;
+        let previewing = preview.is_some();
         // The same words as the notice over the viewport.
         let older = if !evaluating && revision.is_some() { editor.stale_reason() } else { None };
         Status {
             shown: shown_count,
             truncated,
             evaluating,
+            previewing,
             older,
             not_drawn: shown.error.clone(),
             eval_ms,
@@ -94,6 +103,9 @@ impl Status {
         }
         if self.evaluating {
             parts.push("evaluating".into());
+        }
+        if self.previewing {
+            parts.push(PREVIEWING.into());
         }
         if let Some(older) = &self.older {
             parts.push(older.clone());
@@ -140,6 +152,10 @@ impl Status {
                 ui.separator();
                 ui.add(egui::Spinner::new().size(12.0));
                 ui.label("evaluating");
+            }
+            if self.previewing {
+                ui.separator();
+                ui.colored_label(WARN, PREVIEWING);
             }
             if let Some(older) = &self.older {
                 ui.separator();
