@@ -69,15 +69,22 @@ function colourful(png, rect) {
 pageTest('the gallery shows variants as they arrive, a click adopts one and undo takes it back', { acceptDownloads: true }, async (page) => {
   const before = await status(page);
   const count = before.split(' ')[0];
+  const opened = Date.now();
   await menu(page, 'Edit', 'Variations');
-  // Its thumbnails arrive one by one; the third is drawn once it is made.
-  const tile = await rectOf(page, 'variations/variant/3', 20_000);
-  const region = { x: Math.round(tile.x), y: Math.round(tile.y), width: Math.floor(tile.width), height: Math.floor(tile.width) };
-  let drawn = 0;
-  for (let i = 0; i < 120 && drawn < 200; i++) {
-    await page.waitForTimeout(500);
-    drawn = colourful(await page.screenshot(), region);
-  }
+  // Its thumbnails arrive one by one (the time to the first is printed, not asserted).
+  const regionOf = (r) => ({ x: Math.round(r.x), y: Math.round(r.y), width: Math.floor(r.width), height: Math.floor(r.width) });
+  const [first, tile] = [await rectOf(page, 'variations/variant/1', 20_000), await rectOf(page, 'variations/variant/3')];
+  const thumbnail = async (r) => {
+    for (let i = 0; i < 240; i++) {
+      const drawn = colourful(await page.screenshot(), regionOf(r));
+      if (drawn >= 200) return drawn;
+      await page.waitForTimeout(250);
+    }
+    return 0;
+  };
+  assert.ok(await thumbnail(first) >= 200, 'the first thumbnail is drawn');
+  console.log(`the first variant's thumbnail was on screen ${Date.now() - opened} ms after the menu was clicked`);
+  const drawn = await thumbnail(tile);
   await page.screenshot({ path: join(artifacts, 'variations-gallery.png') });
   assert.ok(drawn >= 200, `the third variant's thumbnail is drawn: ${drawn} coloured pixels`);
   // Adopting it is one undo step; the document is the command's third variant of the example.

@@ -1,5 +1,5 @@
-//! The Variations window (Edit › Variations…): the strengths and pins of
-//! the next generation, the gallery of the generation shown (thumbnails as
+//! The Variations window (Edit › Variations…): the strengths and pins (the
+//! selected nodes, or single numbers of the active one) of the next generation, the gallery of the generation shown (thumbnails as
 //! they arrive), the way to earlier generations, and what a variant offers:
 //! hover to preview it in the viewport, click to adopt it (one undo step),
 //! "More like this" to breed from it, marks to cross several.
@@ -103,10 +103,37 @@ impl App {
             if pin.on_hover_text("pinned nodes never change in a variant: their kind, numbers and wire in").clicked() {
                 pins.nodes.extend(selected);
             }
-            if !pins.nodes.is_empty() {
-                ui.weak(format!("{} pinned", pins.nodes.len()));
+            // One number of the active node.
+            let active = self.editor.selection().active().and_then(|id| self.editor.graph().node(id)).cloned();
+            if let Some(mut node) = active {
+                let labels: Vec<String> = node.kind.numbers_mut().into_iter().map(|(label, _)| label).collect();
+                let combo = egui::ComboBox::from_id_salt("pin-a-number").selected_text("Pin a number of it");
+                combo.show_ui(ui, |ui| {
+                    for label in labels {
+                        let key = (node.id.clone(), label.clone());
+                        let mut pinned = pins.numbers.contains(&key);
+                        if ui.checkbox(&mut pinned, &label).changed() {
+                            if pinned {
+                                pins.numbers.insert(key);
+                            } else {
+                                pins.numbers.remove(&key);
+                            }
+                        }
+                    }
+                });
+            }
+            let pinned = pins.nodes.len() + pins.numbers.len();
+            if pinned > 0 {
+                let names: Vec<String> = pins
+                    .nodes
+                    .iter()
+                    .cloned()
+                    .chain(pins.numbers.iter().map(|(node, label)| format!("{node} {label}")))
+                    .collect();
+                ui.weak(format!("{pinned} pinned")).on_hover_text(names.join("\n"));
                 if ui.small_button("clear").clicked() {
                     pins.nodes.clear();
+                    pins.numbers.clear();
                 }
             }
         });
