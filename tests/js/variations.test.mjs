@@ -95,8 +95,7 @@ pageTest('the gallery shows variants as they arrive, a click adopts one and undo
   // Off the gallery the viewport shows the document again: the adopted variant.
   const viewport = await rectOf(page, 'viewport');
   await page.mouse.move(viewport.x + viewport.width / 2, viewport.y + viewport.height - 20);
-  const adopted = await waitForStatus(page, /1 undo steps/);
-  assert.ok(!adopted.includes('previewing'), adopted);
+  await waitForStatus(page, /^(?!.*previewing).*1 undo steps/);
   await page.screenshot({ path: join(artifacts, 'variations-adopted.png') });
   const [download] = await Promise.all([page.waitForEvent('download'), page.keyboard.press('Control+s')]);
   const saved = join(mkdtempSync(join(tmpdir(), 'greeble-adopted-')), 'adopted.json');
