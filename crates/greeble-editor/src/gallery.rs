@@ -152,8 +152,10 @@ impl Gallery {
 
     /// The next candidate to evaluate: of the newest running generation,
     /// its first variant waiting. Candidates that do not validate are
-    /// passed over here, without evaluating them.
-    pub fn next_job(&mut self) -> Option<Job> {
+    /// passed over here, without evaluating them. `allowance` caps the
+    /// instances as it caps the document's own evaluation (what the browser
+    /// can hold); within it, candidates are judged as the command judges them.
+    pub fn next_job(&mut self, allowance: u64) -> Option<Job> {
         let generation = self.generations.iter_mut().rev().find(|g| g.running())?;
         if generation.slots.iter().any(|s| matches!(s, Slot::Evaluating { .. })) {
             return None;
@@ -177,8 +179,7 @@ impl Gallery {
             let document = candidate.document.clone();
             generation.slots[k] = Slot::Evaluating { attempt, candidate, problems };
             let purpose = Purpose::Variant { generation: generation.number, index: k, attempt };
-            // The document's own budget, as the command uses: a capped one would judge differently.
-            let limits = Limits { max_instances: None, deadline_ms: DEADLINE_MS };
+            let limits = Limits { max_instances: Some(allowance), deadline_ms: DEADLINE_MS };
             return Some(Job { purpose, document, limits });
         }
         None
@@ -197,31 +198,30 @@ impl Gallery {
         let revision = self.revisions;
         let generation = self.generations.iter_mut().find(|g| g.number == generation)?;
         let slot = generation.slots.get_mut(index)?;
-        let Slot::Evaluating { attempt: expected, candidate, problems } = slot else { return None };
-        if *expected != attempt {
+        if !matches!(slot, Slot::Evaluating { attempt: expected, .. } if *expected == attempt) {
             return None;
         }
+        let Slot::Evaluating { candidate, problems, .. } = std::mem::replace(slot, Slot::Stopped) else { return None };
         let baseline = &generation.baselines[variations::parent_of(&generation.parents, index)];
         let budget = candidate.document.settings.budget;
         let kept = outcome.evaluated.filter(|e| {
-            let quality = Quality::judge(problems, &e.evaluation.report, budget);
+            let quality = Quality::judge(&problems, &e.evaluation.report, budget);
             attempt == ATTEMPTS || quality.is_ok_and(|q| q.acceptable(baseline))
         });
         let Some(evaluated) = kept else {
-            *slot = Slot::Waiting { attempt: attempt + 1 };
+            // Drawn again; past the parent itself (which did not evaluate in time), stopped.
+            if attempt < ATTEMPTS {
+                *slot = Slot::Waiting { attempt: attempt + 1 };
+            }
             return None;
         };
         self.revisions += 1;
         let meshes = Arc::new(candidate.document.assets.iter().map(|a| a.mesh().clone()).collect());
         let snapshot = Snapshot::new(evaluated, revision, meshes);
         let key = format!("{}{}/{index}", crate::thumbnails::VARIANT_KEY, generation.number);
-        let variant = std::mem::replace(candidate, variations::unchanged(&Document::new("")));
-        *slot = Slot::Made(Made {
-            document: variant.document,
-            changes: variant.changes,
-            snapshot: snapshot.clone(),
-            key: key.clone(),
-        });
+        let made = Made { document: candidate.document, changes: candidate.changes, snapshot: snapshot.clone(), key };
+        let key = made.key.clone();
+        *slot = Slot::Made(made);
         Some((key, snapshot))
     }
 

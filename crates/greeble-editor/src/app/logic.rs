@@ -81,7 +81,7 @@ impl App {
                 document: request.document,
                 limits: request.limits,
             })
-        } else if let Some(job) = self.gallery.next_job() {
+        } else if let Some(job) = self.gallery.next_job(self.editor.allowance()) {
             Some(job)
         } else if self.has_renderer {
             self.thumbnails.next_job(self.editor.document(), self.editor.revisions().document, now)
