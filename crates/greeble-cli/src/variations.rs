@@ -5,8 +5,8 @@
 
 use std::path::Path;
 
-use greeble_graph::Document;
-use greeble_graph::variations::{Pins, VariationSettings, variations};
+use greeble_graph::variations::{Pins, VariationError, VariationSettings, check, each_variation};
+use greeble_graph::{Compiled, Document};
 
 /// A contact sheet's tile: a render and, below it, its label.
 const TILE: [u32; 2] = [256, 192];
@@ -35,52 +35,76 @@ pub fn write(
     dir: &Path,
     sheet: bool,
 ) -> Result<Vec<String>, String> {
-    let variants = variations(parents, settings).map_err(|e| e.to_string())?;
+    check(parents, settings).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot make {}: {e}", dir.display()))?;
-    let mut lines = Vec::with_capacity(variants.len());
-    for (k, variant) in variants.iter().enumerate() {
+    let mut sheet = sheet.then(|| ContactSheet::new(settings.count)).transpose()?;
+    let mut lines = Vec::with_capacity(settings.count);
+    each_variation(parents, settings, |variant, compiled, evaluation| {
+        let k = lines.len();
         let name = format!("variant-{:02}.json", k + 1);
         crate::atomic_write(&dir.join(&name), |file| {
             std::io::Write::write_all(file, variant.document.to_json().as_bytes())
         })
-        .map_err(|e| e.message())?;
+        .map_err(|e| Message(e.message()))?;
+        if let Some(sheet) = &mut sheet {
+            sheet.draw(k, compiled, evaluation).map_err(Message)?;
+        }
         let changes = if variant.changes.is_empty() { "as it was".to_owned() } else { variant.changes.join("; ") };
         lines.push(format!("{name}: {changes}"));
-    }
-    if sheet {
-        let documents: Vec<&Document> = variants.iter().map(|v| &v.document).collect();
-        let (size, pixels) = contact_sheet(&documents)?;
-        crate::write_png(&dir.join("contact-sheet.png"), size, &pixels).map_err(|e| e.message())?;
+        Ok(())
+    })
+    .map_err(|Message(m)| m)?;
+    if let Some(sheet) = sheet {
+        crate::write_png(&dir.join("contact-sheet.png"), sheet.size, &sheet.pixels).map_err(|e| e.message())?;
     }
     Ok(lines)
 }
 
+/// The command's error message (variations' own errors in their words).
+struct Message(String);
+
+impl From<VariationError> for Message {
+    fn from(e: VariationError) -> Message {
+        Message(e.to_string())
+    }
+}
+
 /// The variants rendered in a grid (as square as it goes), each labelled
-/// `#N` below its render: the sheet's size and RGBA pixels.
-fn contact_sheet(documents: &[&Document]) -> Result<([u32; 2], Vec<u8>), String> {
-    let count = documents.len().max(1) as u32;
-    let columns = (1..=count).find(|c| c * c >= count).unwrap_or(1);
-    let rows = count.div_ceil(columns);
-    let cell = [TILE[0], TILE[1] + LABEL_HEIGHT];
-    let size = [columns * cell[0], rows * cell[1]];
-    let mut sheet: Vec<u8> = PAPER.repeat((size[0] * size[1]) as usize);
-    let mut offscreen = greeble_render::Offscreen::new().map_err(|e| e.to_string())?;
-    for (k, document) in documents.iter().enumerate() {
-        let compiled = document.compile().map_err(|p| format!("variant {}: {}", k + 1, p[0]))?;
-        let evaluation = compiled.evaluate();
-        let tile = crate::render_pixels(&mut offscreen, &compiled, &evaluation, TILE, None, crate::ColorsArg::Material)
-            .map_err(|e| e.message())?;
-        let (column, row) = (k as u32 % columns, k as u32 / columns);
-        let origin = [column * cell[0], row * cell[1]];
+/// `#N` below its render, drawn as they are made.
+struct ContactSheet {
+    offscreen: greeble_render::Offscreen,
+    columns: u32,
+    size: [u32; 2],
+    /// RGBA.
+    pixels: Vec<u8>,
+}
+
+impl ContactSheet {
+    fn new(count: usize) -> Result<ContactSheet, String> {
+        let count = count.max(1) as u32;
+        let columns = (1..=count).find(|c| c * c >= count).unwrap_or(1);
+        let rows = count.div_ceil(columns);
+        let size = [columns * TILE[0], rows * (TILE[1] + LABEL_HEIGHT)];
+        let offscreen = greeble_render::Offscreen::new().map_err(|e| e.to_string())?;
+        Ok(ContactSheet { offscreen, columns, size, pixels: PAPER.repeat((size[0] * size[1]) as usize) })
+    }
+
+    /// Draws variant `k` (from 0) into its tile.
+    fn draw(&mut self, k: usize, compiled: &Compiled, evaluation: &greeble::Evaluation) -> Result<(), String> {
+        let tile =
+            crate::render_pixels(&mut self.offscreen, compiled, evaluation, TILE, None, crate::ColorsArg::Material)
+                .map_err(|e| e.message())?;
+        let (column, row) = (k as u32 % self.columns, k as u32 / self.columns);
+        let origin = [column * TILE[0], row * (TILE[1] + LABEL_HEIGHT)];
+        let stride = (TILE[0] * 4) as usize;
         for y in 0..TILE[1] {
             let from = (y * TILE[0] * 4) as usize;
-            let to = (((origin[1] + y) * size[0] + origin[0]) * 4) as usize;
-            sheet[to..to + (TILE[0] * 4) as usize].copy_from_slice(&tile[from..from + (TILE[0] * 4) as usize]);
+            let to = (((origin[1] + y) * self.size[0] + origin[0]) * 4) as usize;
+            self.pixels[to..to + stride].copy_from_slice(&tile[from..from + stride]);
         }
-        let label = format!("#{}", k + 1);
-        draw_text(&mut sheet, size[0], [origin[0] + 8, origin[1] + TILE[1] + 4], &label);
+        draw_text(&mut self.pixels, self.size[0], [origin[0] + 8, origin[1] + TILE[1] + 4], &format!("#{}", k + 1));
+        Ok(())
     }
-    Ok((size, sheet))
 }
 
 /// 5 x 7 glyphs for the labels, one row per byte (bit 4 is the left column).

@@ -270,8 +270,5 @@ impl Gallery {
 /// The quality a variant's own variants must keep: from its validation and
 /// the evaluation it was made with.
 pub fn quality_of(document: &Document, snapshot: &Snapshot) -> Quality {
-    let problems = document.validate();
-    let report = &snapshot.evaluation.report;
-    let unsuited = problems.iter().filter(|p| p.kind == greeble_graph::ProblemKind::UnsuitedSelection).count();
-    Quality { instances: report.instances, unsuited }
+    Quality::counted(&document.validate(), &snapshot.evaluation.report)
 }

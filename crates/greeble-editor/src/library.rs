@@ -5,8 +5,6 @@
 //! open it in place and delete it, and its exposed parameters (rename,
 //! default, reorder, remove, add).
 
-use std::collections::HashMap;
-
 use eframe::egui::{self, Ui};
 
 use greeble_graph::{Edit, ShapeRef};
@@ -21,13 +19,13 @@ pub fn asset_thumbnail_key(id: &str) -> String {
     format!("asset:{id}")
 }
 
-pub fn show(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui::TextureId>) {
+pub fn show(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::TextureIds) {
     assets(ui, editor, thumbnails);
     subgraphs(ui, editor, thumbnails);
 }
 
 /// The document's meshes.
-fn assets(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui::TextureId>) {
+fn assets(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::TextureIds) {
     ui.strong("Meshes");
     let assets = editor.document().assets.clone();
     if assets.is_empty() {
@@ -109,7 +107,7 @@ fn add_mesh_detail(editor: &mut Editor, asset: &greeble_graph::Asset) {
 }
 
 /// The document's subgraphs.
-fn subgraphs(ui: &mut Ui, editor: &mut Editor, thumbnails: &HashMap<String, egui::TextureId>) {
+fn subgraphs(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::TextureIds) {
     ui.strong("Subgraphs");
     let subgraphs = editor.document().subgraphs.clone();
     if subgraphs.is_empty() {

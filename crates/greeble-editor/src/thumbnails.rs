@@ -45,6 +45,10 @@ struct Thumbnail {
     fresh: bool,
 }
 
+/// The thumbnails egui can show, by key (a subgraph's id, an asset's
+/// thumbnail key, a variant's key).
+pub type TextureIds = HashMap<String, egui::TextureId>;
+
 /// The textures, keyed by subgraph id.
 #[derive(Default)]
 pub struct Thumbnails {
@@ -199,11 +203,7 @@ impl Thumbnails {
 
     /// The thumbnail of each subgraph of `doc` that has one; frees those of
     /// subgraphs that are gone.
-    pub fn textures(
-        &mut self,
-        render_state: &egui_wgpu::RenderState,
-        doc: &Document,
-    ) -> HashMap<String, egui::TextureId> {
+    pub fn textures(&mut self, render_state: &egui_wgpu::RenderState, doc: &Document) -> TextureIds {
         let keep = |key: &str| {
             key.starts_with(VARIANT_KEY)
                 || doc.subgraph(key).is_some()

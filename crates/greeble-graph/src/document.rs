@@ -135,6 +135,18 @@ impl Graph {
         path.reverse();
         path
     }
+
+    /// Removes the nodes `gone` names, their wires and their places in
+    /// frames (a frame left empty goes too): what deleting them means
+    /// wherever it happens (an edit, a variation).
+    pub fn remove_nodes(&mut self, gone: &std::collections::HashSet<&str>) {
+        self.nodes.retain(|n| !gone.contains(n.id.as_str()));
+        self.wires.retain(|w| !gone.contains(w.from.as_str()) && !gone.contains(w.to.as_str()));
+        for frame in &mut self.frames {
+            frame.nodes.retain(|n| !gone.contains(n.as_str()));
+        }
+        self.frames.retain(|f| !f.nodes.is_empty());
+    }
 }
 
 /// A reusable piece of graph with exposed parameters.

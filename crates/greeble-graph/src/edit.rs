@@ -363,13 +363,7 @@ impl Document {
                 }
                 let removed: Vec<String> =
                     graph.nodes.iter().filter(|n| gone.contains(n.id.as_str())).map(|n| n.label().to_owned()).collect();
-                graph.nodes.retain(|n| !gone.contains(n.id.as_str()));
-                graph.wires.retain(|w| !gone.contains(w.from.as_str()) && !gone.contains(w.to.as_str()));
-                // Frames let go of the nodes; a frame left empty goes too.
-                for frame in &mut graph.frames {
-                    frame.nodes.retain(|n| !gone.contains(n.as_str()));
-                }
-                graph.frames.retain(|f| !f.nodes.is_empty());
+                graph.remove_nodes(&gone);
                 summary = format!("deleted {}", list_for_people(&removed));
                 select = Some(Vec::new());
                 changes.structure = true;
@@ -712,7 +706,7 @@ fn scoped<'d>(next: &'d mut Document, scope: Option<&str>) -> Result<&'d mut Gra
 }
 
 /// `base` if it is free, else `stem-2`, `stem-3`, …
-fn fresh_id(base: &str, taken: &HashSet<String>) -> String {
+pub(crate) fn fresh_id(base: &str, taken: &HashSet<String>) -> String {
     if !taken.contains(base) {
         return base.to_owned();
     }

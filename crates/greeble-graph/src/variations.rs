@@ -20,8 +20,11 @@ use std::collections::{BTreeMap, BTreeSet, HashSet};
 
 use serde::{Deserialize, Serialize};
 
+use crate::compile::Compiled;
 use crate::document::{Document, Graph, InstanceNode, Node, NodeKind, SelectionParam, ShapeRef, Wire};
+use crate::edit::fresh_id;
 use crate::expr::Num;
+use crate::index::GraphIndex;
 use crate::problem::ProblemKind;
 
 /// At most this many variants are made at once.
@@ -114,22 +117,45 @@ pub enum VariationError {
 /// then mutated). Each parent must evaluate. Each variant is the first of
 /// its [`candidate`]s that is [`Quality::acceptable`], else its parent.
 pub fn variations(parents: &[Document], settings: &VariationSettings) -> Result<Vec<Variant>, VariationError> {
+    let mut variants = Vec::with_capacity(settings.count);
+    each_variation(parents, settings, |variant, _, _| {
+        variants.push(variant);
+        Ok::<(), VariationError>(())
+    })?;
+    Ok(variants)
+}
+
+/// The variants of [`variations`], handed to `each` one at a time in order
+/// with the program and evaluation that judged them (so that a caller that
+/// draws them does not evaluate them again, and holds one evaluation at a
+/// time); an error from `each` stops there.
+pub fn each_variation<E: From<VariationError>>(
+    parents: &[Document],
+    settings: &VariationSettings,
+    mut each: impl FnMut(Variant, &Compiled, &greeble::Evaluation) -> Result<(), E>,
+) -> Result<(), E> {
     check(parents, settings)?;
     let mut baselines = Vec::with_capacity(parents.len());
     for parent in parents {
-        baselines.push(Quality::of(parent).map_err(VariationError::Invalid)?);
+        baselines.push(Quality::evaluated(parent).map_err(VariationError::Invalid)?);
     }
-    let mut variants = Vec::with_capacity(settings.count);
     for k in 0..settings.count {
         let which = parent_of(parents, k);
+        let parent_quality = &baselines[which].0;
         let made = (0..ATTEMPTS).find_map(|attempt| {
             let variant = candidate(parents, settings, k, attempt);
-            let quality = Quality::of(&variant.document).ok()?;
-            quality.acceptable(&baselines[which]).then_some(variant)
+            let (quality, compiled, evaluation) = Quality::evaluated(&variant.document).ok()?;
+            quality.acceptable(parent_quality).then_some((variant, compiled, evaluation))
         });
-        variants.push(made.unwrap_or_else(|| unchanged(&parents[which])));
+        match made {
+            Some((variant, compiled, evaluation)) => each(variant, &compiled, &evaluation)?,
+            None => {
+                let (_, compiled, evaluation) = &baselines[which];
+                each(unchanged(&parents[which]), compiled, evaluation)?;
+            }
+        }
     }
-    Ok(variants)
+    Ok(())
 }
 
 /// Why variants of `parents` cannot be made with `settings`, if they cannot.
@@ -196,12 +222,19 @@ pub struct Quality {
 impl Quality {
     /// Validates, compiles and evaluates `document` here.
     pub fn of(document: &Document) -> Result<Quality, String> {
+        Quality::evaluated(document).map(|(quality, _, _)| quality)
+    }
+
+    /// [`Quality::of`], with the program and evaluation it judged.
+    pub fn evaluated(document: &Document) -> Result<(Quality, Compiled, greeble::Evaluation), String> {
         let problems = document.validate();
         if let Some(error) = problems.iter().find(|p| p.is_error()) {
             return Err(error.message.clone());
         }
         let compiled = document.compile().map_err(|p| p.first().map_or_else(String::new, |p| p.message.clone()))?;
-        Quality::judge(&problems, &compiled.evaluate().report, document.settings.budget)
+        let evaluation = compiled.evaluate();
+        let quality = Quality::judge(&problems, &evaluation.report, document.settings.budget)?;
+        Ok((quality, compiled, evaluation))
     }
 
     /// From a document's validation problems and its evaluation's report
@@ -213,8 +246,14 @@ impl Quality {
         if report.truncated || report.interrupted {
             return Err(format!("it makes more than its budget of {budget} instances"));
         }
+        Ok(Quality::counted(problems, report))
+    }
+
+    /// What a parent's variants must keep, counted without judging it: a
+    /// parent stands as it is, even when its evaluation was cut short.
+    pub fn counted(problems: &[crate::Problem], report: &greeble::EvalReport) -> Quality {
         let unsuited = problems.iter().filter(|p| p.kind == ProblemKind::UnsuitedSelection).count();
-        Ok(Quality { instances: report.instances, unsuited })
+        Quality { instances: report.instances, unsuited }
     }
 
     /// Whether a candidate of this quality may stand for a parent of `parent`'s.
@@ -305,60 +344,39 @@ fn jitter(graph: &mut Graph, strength: f64, pins: &Pins, rng: &mut Rng, changes:
     }
 }
 
-/// Children and parents by node index (wires to missing nodes left out).
-struct Links {
-    children: Vec<Vec<usize>>,
-    parents: Vec<Vec<usize>>,
-}
-
-impl Links {
-    fn of(graph: &Graph) -> Links {
-        let index: BTreeMap<&str, usize> = graph.nodes.iter().enumerate().map(|(i, n)| (n.id.as_str(), i)).collect();
-        let mut links =
-            Links { children: vec![Vec::new(); graph.nodes.len()], parents: vec![Vec::new(); graph.nodes.len()] };
-        for w in &graph.wires {
-            if let (Some(&from), Some(&to)) = (index.get(w.from.as_str()), index.get(w.to.as_str())) {
-                links.children[from].push(to);
-                links.parents[to].push(from);
-            }
-        }
-        links
-    }
-
-    /// A node and everything below it, in first-reached order (at most
-    /// `limit` nodes: `None` when there are more).
-    fn branch(&self, top: usize, limit: usize) -> Option<Vec<usize>> {
-        let mut seen = BTreeSet::from([top]);
-        let mut order = vec![top];
-        let mut at = 0;
-        while at < order.len() {
-            for &c in &self.children[order[at]] {
-                if seen.insert(c) {
-                    order.push(c);
-                    if order.len() > limit {
-                        return None;
-                    }
+/// A node and everything below it, in first-reached order (at most
+/// `limit` nodes: `None` when there are more).
+fn branch(links: &GraphIndex<'_>, top: usize, limit: usize) -> Option<Vec<usize>> {
+    let mut seen = BTreeSet::from([top]);
+    let mut order = vec![top];
+    let mut at = 0;
+    while at < order.len() {
+        for &c in &links.children[order[at]] {
+            if seen.insert(c) {
+                order.push(c);
+                if order.len() > limit {
+                    return None;
                 }
             }
-            at += 1;
         }
-        Some(order)
+        at += 1;
     }
+    Some(order)
+}
 
-    /// The nodes below `top` (and it) that nothing outside reaches: what
-    /// removing the branch removes.
-    fn exclusive_branch(&self, top: usize, limit: usize) -> Option<Vec<usize>> {
-        let all = self.branch(top, limit)?;
-        let mut kept: BTreeSet<usize> = BTreeSet::from([top]);
-        // In first-reached order a node's parents inside the branch come first
-        // unless the branch has a cycle, which validation refuses anyway.
-        for &n in &all[1..] {
-            if self.parents[n].iter().all(|p| kept.contains(p)) {
-                kept.insert(n);
-            }
+/// The nodes below `top` (and it) that nothing outside reaches: what
+/// removing the branch removes.
+fn exclusive_branch(links: &GraphIndex<'_>, top: usize, limit: usize) -> Option<Vec<usize>> {
+    let all = branch(links, top, limit)?;
+    let mut kept: BTreeSet<usize> = BTreeSet::from([top]);
+    // In first-reached order a node's parents inside the branch come first
+    // unless the branch has a cycle, which validation refuses anyway.
+    for &n in &all[1..] {
+        if links.parents[n].iter().all(|p| kept.contains(p)) {
+            kept.insert(n);
         }
-        Some(all.into_iter().filter(|n| kept.contains(n)).collect())
     }
+    Some(all.into_iter().filter(|n| kept.contains(n)).collect())
 }
 
 /// Nodes a structural change may start from: not the entry, not an output.
@@ -387,7 +405,7 @@ fn swap_shape(graph: &mut Graph, meshes: &[String], pins: &Pins, rng: &mut Rng) 
 
 /// The shape a node is placed on: its nearest detail above (through values,
 /// random picks and reroutes); the root's world counts as a cube.
-fn parent_shape(graph: &Graph, links: &Links, node: usize) -> Option<greeble::Shape> {
+fn parent_shape(graph: &Graph, links: &GraphIndex<'_>, node: usize) -> Option<greeble::Shape> {
     let mut at = *links.parents[node].first()?;
     for _ in 0..graph.nodes.len() {
         match &graph.nodes[at].kind {
@@ -425,11 +443,13 @@ fn selections(n: f64) -> Vec<SelectionParam> {
 }
 
 fn change_selection(graph: &mut Graph, pins: &Pins, rng: &mut Rng) -> Option<String> {
-    let links = Links::of(graph);
-    let details: Vec<(usize, greeble::Shape)> = (0..graph.nodes.len())
-        .filter(|&i| matches!(graph.nodes[i].kind, NodeKind::Detail(_)) && !pins.node(&graph.nodes[i].id))
-        .filter_map(|i| Some((i, parent_shape(graph, &links, i)?)))
-        .collect();
+    let details: Vec<(usize, greeble::Shape)> = {
+        let links = GraphIndex::new(graph);
+        (0..graph.nodes.len())
+            .filter(|&i| matches!(graph.nodes[i].kind, NodeKind::Detail(_)) && !pins.node(&graph.nodes[i].id))
+            .filter_map(|i| Some((i, parent_shape(graph, &links, i)?)))
+            .collect()
+    };
     let &(i, shape) = rng.pick(&details)?;
     let node = &mut graph.nodes[i];
     let NodeKind::Detail(detail) = &mut node.kind else { return None };
@@ -462,26 +482,20 @@ fn selection_label(selection: &SelectionParam) -> String {
         .unwrap_or_else(|| "selection".into())
 }
 
-/// Fresh ids for copies of `ids`, unlike any in `taken` (which they join).
-fn fresh_ids(ids: &[String], taken: &mut HashSet<String>) -> Vec<String> {
-    ids.iter()
-        .map(|id| {
-            let stem = id.trim_end_matches(|c: char| c.is_ascii_digit()).trim_end_matches('-');
-            let stem = if stem.is_empty() { "node" } else { stem };
-            let fresh = (2u64..).map(|k| format!("{stem}-{k}")).find(|c| !taken.contains(c)).unwrap_or_default();
-            taken.insert(fresh.clone());
-            fresh
-        })
-        .collect()
-}
-
 /// Copies the branch `nodes` (of `from`, the first its top) into `into`
 /// with fresh ids and their wires among them, offset by `offset`; returns
 /// the copy's top.
 fn graft(into: &mut Graph, from: &Graph, nodes: &[usize], offset: [f32; 2]) -> String {
     let mut taken: HashSet<String> = into.nodes.iter().map(|n| n.id.clone()).collect();
     let ids: Vec<String> = nodes.iter().map(|&i| from.nodes[i].id.clone()).collect();
-    let fresh = fresh_ids(&ids, &mut taken);
+    let fresh: Vec<String> = ids
+        .iter()
+        .map(|id| {
+            let fresh = fresh_id(id, &taken);
+            taken.insert(fresh.clone());
+            fresh
+        })
+        .collect();
     let renamed: BTreeMap<&str, &str> = ids.iter().map(String::as_str).zip(fresh.iter().map(String::as_str)).collect();
     for (&i, id) in nodes.iter().zip(&fresh) {
         let mut copy = from.nodes[i].clone();
@@ -499,11 +513,11 @@ fn graft(into: &mut Graph, from: &Graph, nodes: &[usize], offset: [f32; 2]) -> S
 }
 
 fn duplicate_branch(graph: &mut Graph, rng: &mut Rng) -> Option<String> {
-    let links = Links::of(graph);
+    let links = GraphIndex::new(graph);
     let tops: Vec<usize> =
         (0..graph.nodes.len()).filter(|&i| movable(&graph.nodes[i]) && !links.parents[i].is_empty()).collect();
     let &top = rng.pick(&tops)?;
-    let branch = links.branch(top, MAX_BRANCH_NODES)?;
+    let branch = branch(&links, top, MAX_BRANCH_NODES)?;
     if branch.iter().any(|&i| !movable(&graph.nodes[i])) {
         return None;
     }
@@ -514,44 +528,42 @@ fn duplicate_branch(graph: &mut Graph, rng: &mut Rng) -> Option<String> {
     Some(format!("duplicated the branch at `{}`", source.nodes[top].id))
 }
 
-/// Removes nodes, their wires and their places in frames (a frame left
-/// empty goes), as deleting them in the editor does.
-fn remove(graph: &mut Graph, gone: &BTreeSet<String>) {
-    graph.nodes.retain(|n| !gone.contains(&n.id));
-    graph.wires.retain(|w| !gone.contains(&w.from) && !gone.contains(&w.to));
-    for frame in &mut graph.frames {
-        frame.nodes.retain(|n| !gone.contains(n));
-    }
-    graph.frames.retain(|f| !f.nodes.is_empty());
-}
-
 fn remove_branch(graph: &mut Graph, pins: &Pins, rng: &mut Rng) -> Option<String> {
-    let links = Links::of(graph);
     let tops: Vec<usize> = (0..graph.nodes.len()).filter(|&i| movable(&graph.nodes[i])).collect();
     let &top = rng.pick(&tops)?;
-    let branch = links.exclusive_branch(top, MAX_BRANCH_NODES)?;
+    let branch = exclusive_branch(&GraphIndex::new(graph), top, MAX_BRANCH_NODES)?;
     if branch.iter().any(|&i| !movable(&graph.nodes[i]) || pins.node(&graph.nodes[i].id)) {
         return None;
     }
-    let gone: BTreeSet<String> = branch.iter().map(|&i| graph.nodes[i].id.clone()).collect();
+    let gone: Vec<String> = branch.iter().map(|&i| graph.nodes[i].id.clone()).collect();
     let message = format!("removed the branch at `{}`", graph.nodes[top].id);
-    remove(graph, &gone);
+    graph.remove_nodes(&gone.iter().map(String::as_str).collect());
     Some(message)
 }
 
 /// Two branches under different parents trade places (each wire keeps its
 /// place in its parent's order).
 fn swap_branches(graph: &mut Graph, pins: &Pins, rng: &mut Rng) -> Option<String> {
-    let links = Links::of(graph);
-    let free =
-        |i: usize| links.branch(i, MAX_BRANCH_NODES).is_some_and(|b| b.iter().all(|&n| !pins.node(&graph.nodes[n].id)));
+    let links = GraphIndex::new(graph);
     let tops: Vec<usize> =
         (0..graph.nodes.len()).filter(|&i| movable(&graph.nodes[i]) && links.parents[i].len() == 1).collect();
     let &a = rng.pick(&tops)?;
     let &b = rng.pick(&tops)?;
     let (pa, pb) = (links.parents[a][0], links.parents[b][0]);
-    let below = |top: usize, n: usize| links.branch(top, usize::MAX).is_some_and(|branch| branch.contains(&n));
-    if pa == pb || below(a, b) || below(b, a) || below(a, pb) || below(b, pa) || !free(a) || !free(b) {
+    if pa == pb {
+        return None;
+    }
+    // Each branch walked once: neither holds the other or the other's
+    // parent, and neither holds a pinned node.
+    let (Some(under_a), Some(under_b)) = (branch(&links, a, MAX_BRANCH_NODES), branch(&links, b, MAX_BRANCH_NODES))
+    else {
+        return None;
+    };
+    let pinned = |nodes: &[usize]| nodes.iter().any(|&n| pins.node(&graph.nodes[n].id));
+    if under_a.contains(&b) || under_a.contains(&pb) || under_b.contains(&a) || under_b.contains(&pa) {
+        return None;
+    }
+    if pinned(&under_a) || pinned(&under_b) {
         return None;
     }
     let (ida, idb) = (graph.nodes[a].id.clone(), graph.nodes[b].id.clone());
@@ -571,8 +583,8 @@ fn insert_instance(graph: &mut Graph, subgraphs: &[String], rng: &mut Rng) -> Op
     let parents: Vec<usize> =
         (0..graph.nodes.len()).filter(|&i| matches!(graph.nodes[i].kind, NodeKind::Detail(_))).collect();
     let &parent = rng.pick(&parents)?;
-    let mut taken: HashSet<String> = graph.nodes.iter().map(|n| n.id.clone()).collect();
-    let id = fresh_ids(std::slice::from_ref(&subgraph), &mut taken).remove(0);
+    let taken: HashSet<String> = graph.nodes.iter().map(|n| n.id.clone()).collect();
+    let id = fresh_id(&subgraph, &taken);
     let at = graph.nodes[parent].position;
     let kind = NodeKind::Instance(InstanceNode { subgraph: subgraph.clone(), params: BTreeMap::new() });
     let parent_id = graph.nodes[parent].id.clone();
@@ -593,10 +605,9 @@ fn cross(
     changes: &mut Vec<String>,
 ) {
     let Some(donor) = other.graph_of(scope) else { return };
-    let donor_links = Links::of(donor);
     let donors: Vec<usize> = (0..donor.nodes.len()).filter(|&i| movable(&donor.nodes[i])).collect();
     let Some(&top) = rng.pick(&donors) else { return };
-    let Some(branch) = donor_links.branch(top, MAX_BRANCH_NODES) else { return };
+    let Some(branch) = branch(&GraphIndex::new(donor), top, MAX_BRANCH_NODES) else { return };
     if branch.iter().any(|&i| !movable(&donor.nodes[i])) {
         return;
     }
@@ -627,11 +638,11 @@ fn cross(
         }
     }
     let Some(graph) = document.graph_of_mut(scope) else { return };
-    let links = Links::of(graph);
+    let links = GraphIndex::new(graph);
     let replaced: Vec<usize> =
         (0..graph.nodes.len()).filter(|&i| movable(&graph.nodes[i]) && !links.parents[i].is_empty()).collect();
     let Some(&old) = rng.pick(&replaced) else { return };
-    let Some(gone) = links.exclusive_branch(old, MAX_BRANCH_NODES) else { return };
+    let Some(gone) = exclusive_branch(&links, old, MAX_BRANCH_NODES) else { return };
     if gone.iter().any(|&i| !movable(&graph.nodes[i]) || pins.node(&graph.nodes[i].id)) {
         return;
     }
@@ -639,8 +650,8 @@ fn cross(
     let old_id = graph.nodes[old].id.clone();
     let at = graph.nodes[old].position;
     let from = donor.nodes[top].position;
-    let gone: BTreeSet<String> = gone.iter().map(|&i| graph.nodes[i].id.clone()).collect();
-    remove(graph, &gone);
+    let gone: Vec<String> = gone.iter().map(|&i| graph.nodes[i].id.clone()).collect();
+    graph.remove_nodes(&gone.iter().map(String::as_str).collect());
     let copy = graft(graph, donor, &branch, [at[0] - from[0], at[1] - from[1]]);
     graph.wires.push(Wire::new(&parent, &copy));
     changes.push(format!("the branch at `{old_id}` replaced by `{}` from the other parent", donor.nodes[top].id));

@@ -195,6 +195,11 @@ impl eframe::App for App {
         }
         self.logic(ui.ctx(), now);
         let status = Status::gather(self);
+        // Once a frame: checking the thumbnails frees those of things gone.
+        let thumbnails = match &self.render_state {
+            Some(render_state) => self.thumbnails.textures(render_state, self.editor.document()),
+            None => Default::default(),
+        };
         egui::Panel::top("menu").show(ui, |ui| self.menu_bar(ui));
         self.banner(ui.ctx());
         egui::Panel::bottom("status").show(ui, |ui| status.show(ui));
@@ -202,14 +207,14 @@ impl eframe::App for App {
         status.mirror_to_page(self.editor.document(), &crate::layout::to_json(&layout));
         #[cfg(not(target_arch = "wasm32"))]
         drop(layout);
-        egui::Panel::right("properties").default_size(300.0).show(ui, |ui| self.side_panel(ui));
+        egui::Panel::right("properties").default_size(300.0).show(ui, |ui| self.side_panel(ui, &thumbnails));
         let graph_width = ui.available_width() * 0.45;
         egui::Panel::left("graph").default_size(graph_width).resizable(true).show(ui, |ui| self.graph_panel(ui));
         egui::CentralPanel::default().show(ui, |ui| self.viewport_panel(ui));
         self.dialogs(ui.ctx());
         self.shortcuts_key(ui.ctx());
         self.shortcuts_overlay(ui.ctx());
-        self.variations_window(ui.ctx());
+        self.variations_window(ui.ctx(), &thumbnails);
         // After the panels, so that the document's copy wins over any widget's.
         self.shortcuts(ui.ctx());
         self.end_of_frame(ui, revisions_before, now);

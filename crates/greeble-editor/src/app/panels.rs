@@ -27,17 +27,13 @@ impl App {
         );
     }
 
-    pub(super) fn side_panel(&mut self, ui: &mut Ui) {
-        let thumbnails = match &self.render_state {
-            Some(render_state) => self.thumbnails.textures(render_state, self.editor.document()),
-            None => Default::default(),
-        };
+    pub(super) fn side_panel(&mut self, ui: &mut Ui, thumbnails: &crate::thumbnails::TextureIds) {
         egui::ScrollArea::vertical().show(ui, |ui| {
             properties::show(ui, &mut self.editor);
             ui.separator();
             egui::CollapsingHeader::new(egui::RichText::new("Library").strong())
                 .default_open(true)
-                .show(ui, |ui| library::show(ui, &mut self.editor, &thumbnails));
+                .show(ui, |ui| library::show(ui, &mut self.editor, thumbnails));
             ui.separator();
             self.problems_list(ui);
         });

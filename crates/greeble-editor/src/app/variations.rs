@@ -49,17 +49,13 @@ impl App {
     }
 
     /// The window, while it is open.
-    pub(super) fn variations_window(&mut self, ctx: &egui::Context) {
+    pub(super) fn variations_window(&mut self, ctx: &egui::Context, textures: &crate::thumbnails::TextureIds) {
         // The viewport previews what this frame finds under the pointer, if anything.
         self.gallery.hovered = None;
         if !self.show_variations {
             return;
         }
         let mut open = true;
-        let textures = match &self.render_state {
-            Some(render_state) => self.thumbnails.textures(render_state, self.editor.document()),
-            None => Default::default(),
-        };
         egui::Window::new("Variations")
             .id(egui::Id::new("variations"))
             .open(&mut open)
@@ -68,7 +64,7 @@ impl App {
                 self.variation_settings(ui);
                 ui.separator();
                 self.generation_bar(ui);
-                self.variant_grid(ui, &textures);
+                self.variant_grid(ui, textures);
             });
         self.show_variations = open;
         if self.gallery.running() {
@@ -185,7 +181,7 @@ impl App {
         });
     }
 
-    fn variant_grid(&mut self, ui: &mut Ui, textures: &std::collections::HashMap<String, egui::TextureId>) {
+    fn variant_grid(&mut self, ui: &mut Ui, textures: &crate::thumbnails::TextureIds) {
         let g = self.gallery.shown;
         let Some(generation) = self.gallery.generations.get(g) else { return };
         let mut adopt = None;
