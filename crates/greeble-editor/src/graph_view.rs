@@ -257,7 +257,11 @@ impl GraphView {
         // selection by clicks and boxes, from what the last frame drew. From
         // where the button went down: the pointer may have moved since in
         // the same frame (a browser sends a press and moves together).
-        if pressed && let Some(at) = press_origin.or(pointer).filter(|p| canvas.contains(*p)) {
+        // Only a press the canvas gets: none on a window or menu above it.
+        let on_canvas = |p: &Pos2| {
+            canvas.contains(*p) && ui.ctx().layer_id_at(*p).is_none_or(|layer| layer.order == egui::Order::Background)
+        };
+        if pressed && let Some(at) = press_origin.or(pointer).filter(on_canvas) {
             if let Some(handle) = self.handles.iter().rev().find(|h| h.rect.contains(at)) {
                 let (graph, places) = (editor.graph(), &self.places);
                 let position = |id: &str| places.node(graph, id).map(|n| n.position);
@@ -560,7 +564,8 @@ impl GraphView {
         let to_map = |p: Pos2| map.min + (p - world.min) * scale;
         let (places, to_global) = (&self.places, self.to_global);
         let from_map = |p: Pos2| world.min + (p - map.min) / scale;
-        egui::Area::new(Id::new("graph-minimap")).order(egui::Order::Foreground).fixed_pos(map.min).show(
+        // In the canvas's own order (Background), so that windows stay above it.
+        let shown = egui::Area::new(Id::new("graph-minimap")).order(egui::Order::Background).fixed_pos(map.min).show(
             ui.ctx(),
             |ui| {
                 let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
@@ -592,6 +597,8 @@ impl GraphView {
                 response.on_hover_text("the whole graph: click or drag to look there");
             },
         );
+        // Above the frame titles and comments, which share its order.
+        ui.ctx().move_to_top(shown.response.layer_id);
     }
 
     /// The searchable add menu. Opened for a dropped wire, it lists only the

@@ -17,6 +17,10 @@ const COMMENT_WIDTH: f32 = 220.0;
 /// first in the document among the ones in view (each is an egui area: a
 /// hostile document piling thousands into view must not stall the frame).
 pub const MAX_DRAWN: usize = 200;
+/// Titles and comments are areas in the panels' order, above the canvas
+/// they belong to (snarl's layer, which is a sublayer of the panel's) and
+/// below every window and menu.
+const CANVAS_ORDER: egui::Order = egui::Order::Background;
 
 /// A frame as drawn this frame: its id and its box in graph space.
 pub struct FrameBox {
@@ -136,7 +140,7 @@ pub fn show(
     for frame in in_view.take(MAX_DRAWN) {
         let at = to_global * frame.rect.min;
         let area = egui::Area::new(Id::new(("frame-title", &frame.id)))
-            .order(egui::Order::Foreground)
+            .order(CANVAS_ORDER)
             .fixed_pos(at + egui::vec2(8.0, 4.0))
             .constrain_to(canvas);
         area.show(ctx, |ui| {
@@ -156,10 +160,8 @@ pub fn show(
     let in_view = graph.comments.iter().filter(|c| canvas.expand(COMMENT_WIDTH).contains(at(c)));
     for comment in in_view.take(MAX_DRAWN) {
         let at = at(comment);
-        let area = egui::Area::new(Id::new(("comment", &comment.id)))
-            .order(egui::Order::Foreground)
-            .fixed_pos(at)
-            .constrain_to(canvas);
+        let area =
+            egui::Area::new(Id::new(("comment", &comment.id))).order(CANVAS_ORDER).fixed_pos(at).constrain_to(canvas);
         area.show(ctx, |ui| {
             let note = egui::Frame::popup(ui.style()).fill(Color32::from_rgb(0xf2, 0xe2, 0x9b)).show(ui, |ui| {
                 ui.set_max_width(COMMENT_WIDTH);

@@ -33,12 +33,7 @@ fn click(harness: &mut Harness<'static, App>, at: egui::Pos2, modifiers: egui::M
 fn dragging_a_frames_title_moves_its_nodes_and_not_the_canvas() {
     let mut harness = Harness::builder().with_size(egui::vec2(1280.0, 720.0)).build_eframe(|cc| App::new(cc));
     harness.run_steps(8);
-    let [core] = drawn(&harness, ["node/core"]);
-    click(&mut harness, core.center(), egui::Modifiers::NONE);
-    let [root] = drawn(&harness, ["node/root"]);
-    click(&mut harness, root.center(), egui::Modifiers::SHIFT);
-    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::J);
-    harness.run_steps(4);
+    frame_core_and_root(&mut harness);
     let [title, core, root, deck] = drawn(&harness, ["frame/frame-1", "node/core", "node/root", "node/deck"]);
     let from = title.center();
     harness.hover_at(from);
@@ -55,6 +50,55 @@ fn dragging_a_frames_title_moves_its_nodes_and_not_the_canvas() {
     assert_eq!(moved_deck.min, deck.min, "the canvas did not pan");
     assert!((moved_core.min - core.min - egui::vec2(40.0, 80.0)).length() < 1.0, "{core:?} -> {moved_core:?}");
     assert!((moved_root.min - root.min - egui::vec2(40.0, 80.0)).length() < 1.0, "{root:?} -> {moved_root:?}");
+}
+
+/// Frames the nodes `core` and `root` (click, shift-click, Ctrl+J).
+fn frame_core_and_root(harness: &mut Harness<'static, App>) {
+    let [core] = drawn(harness, ["node/core"]);
+    click(harness, core.center(), egui::Modifiers::NONE);
+    let [root] = drawn(harness, ["node/root"]);
+    click(harness, root.center(), egui::Modifiers::SHIFT);
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::J);
+    harness.run_steps(4);
+}
+
+/// Presses at `from`, moves by `by` in eight steps, releases.
+fn drag(harness: &mut Harness<'static, App>, from: egui::Pos2, by: egui::Vec2) {
+    harness.hover_at(from);
+    harness.run_steps(1);
+    press(harness, from, true, egui::Modifiers::NONE);
+    harness.run_steps(1);
+    for k in 1..=8 {
+        harness.hover_at(from + by * k as f32 / 8.0);
+        harness.run_steps(1);
+    }
+    press(harness, from + by, false, egui::Modifiers::NONE);
+    harness.run_steps(4);
+}
+
+#[test]
+fn a_window_over_a_frames_title_is_above_it_and_takes_the_press() {
+    let mut harness = Harness::builder().with_size(egui::vec2(1280.0, 720.0)).build_eframe(|cc| App::new(cc));
+    harness.run_steps(8);
+    frame_core_and_root(&mut harness);
+    let [edit] = drawn(&harness, ["menu/Edit"]);
+    click(&mut harness, edit.center(), egui::Modifiers::NONE);
+    let [entry] = drawn(&harness, ["menu/Edit/Variations"]);
+    click(&mut harness, entry.center(), egui::Modifiers::NONE);
+    let [title, core] = drawn(&harness, ["frame/frame-1", "node/core"]);
+    // Drag the window by its title bar so that its body covers the frame's title.
+    let window = harness.ctx.memory(|m| m.area_rect(egui::Id::new("variations"))).expect("the window is open");
+    let grip = window.min + egui::vec2(60.0, 12.0);
+    drag(&mut harness, grip, title.center() - egui::vec2(0.0, 60.0) - grip);
+    let window = harness.ctx.memory(|m| m.area_rect(egui::Id::new("variations"))).unwrap();
+    assert!(window.contains(title.center()), "the window {window:?} covers the title {title:?}");
+    let top = harness.ctx.layer_id_at(title.center()).expect("something is drawn there");
+    assert_eq!(top.id, egui::Id::new("variations"), "the window is drawn above the frame's title");
+    // A drag where the title is, under the window, does not move the frame.
+    drag(&mut harness, title.center(), egui::vec2(30.0, 40.0));
+    let [title_after, core_after] = drawn(&harness, ["frame/frame-1", "node/core"]);
+    assert_eq!(core_after.min, core.min, "the framed nodes stayed");
+    assert_eq!(title_after.min, title.min);
 }
 
 #[test]
