@@ -83,7 +83,12 @@ pageTest('the gallery shows variants as they arrive, a click adopts one and undo
     return 0;
   };
   assert.ok(await thumbnail(first) >= 200, 'the first thumbnail is drawn');
-  console.log(`the first variant's thumbnail was on screen ${Date.now() - opened} ms after the menu was clicked`);
+  // Printed, not asserted: the app's own time from asking to the first
+  // variant's thumbnail, and what this test saw (its menu clicks and
+  // screenshot polling included).
+  const timings = JSON.parse(await page.textContent('#timings'));
+  console.log(`the first variant was made ${Math.round(timings.first_variant_ms)} ms after Variations was chosen; ` +
+    `its thumbnail was seen ${Date.now() - opened} ms after the test began opening the menu`);
   const drawn = await thumbnail(tile);
   await page.screenshot({ path: join(artifacts, 'variations-gallery.png') });
   assert.ok(drawn >= 200, `the third variant's thumbnail is drawn: ${drawn} coloured pixels`);

@@ -60,6 +60,10 @@ pub struct Generation {
     pub origin: String,
     /// Its number since the gallery opened (thumbnail keys use it).
     pub number: u64,
+    /// When it was started (ms, the app's clock) and how long its first
+    /// variant took to be made (for the page's timings).
+    started_ms: f64,
+    pub first_made_ms: Option<f64>,
 }
 
 impl Generation {
@@ -107,7 +111,12 @@ impl Gallery {
     /// Starts a generation from `parents`, each with the quality its
     /// variants must keep; it is shown, and the seed moves on for the next.
     /// Returns the keys of the thumbnails of a generation that went.
-    pub fn start(&mut self, parents: Vec<(Document, Quality)>, origin: String) -> Result<Vec<String>, VariationError> {
+    pub fn start(
+        &mut self,
+        parents: Vec<(Document, Quality)>,
+        origin: String,
+        now_ms: f64,
+    ) -> Result<Vec<String>, VariationError> {
         let (parents, baselines): (Vec<Document>, Vec<Quality>) = parents.into_iter().unzip();
         variations::check(&parents, &self.settings)?;
         self.made_generations += 1;
@@ -120,6 +129,8 @@ impl Gallery {
             slots,
             origin,
             number: self.made_generations,
+            started_ms: now_ms,
+            first_made_ms: None,
         });
         self.settings.seed = self.settings.seed.wrapping_add(1);
         let mut gone = Vec::new();
@@ -194,6 +205,7 @@ impl Gallery {
         index: usize,
         attempt: u64,
         outcome: Outcome,
+        now_ms: f64,
     ) -> Option<(String, Snapshot)> {
         let revision = self.revisions;
         let generation = self.generations.iter_mut().find(|g| g.number == generation)?;
@@ -216,6 +228,7 @@ impl Gallery {
             return None;
         };
         self.revisions += 1;
+        generation.first_made_ms.get_or_insert(now_ms - generation.started_ms);
         let meshes = Arc::new(candidate.document.assets.iter().map(|a| a.mesh().clone()).collect());
         let snapshot = Snapshot::new(evaluated, revision, meshes);
         let key = format!("{}{}/{index}", crate::thumbnails::VARIANT_KEY, generation.number);

@@ -70,8 +70,19 @@ impl App {
     /// Takes the evaluation client's answer and starts the next job.
     fn evaluate(&mut self, ctx: &egui::Context, now: f64) {
         if let Some(answer) = self.evaluation.poll(now) {
-            self.take_answer(answer);
+            self.take_answer(answer, now);
         }
+        self.start_next_job(ctx, now);
+        if self.thumbnails.pending {
+            ctx.request_repaint_after(std::time::Duration::from_millis(350));
+        }
+    }
+
+    /// Starts the next job when the client is idle: the document first,
+    /// then variants, then library thumbnails. Also called where work is
+    /// asked for mid-frame (a generation started), so that it need not wait
+    /// for the next frame.
+    pub(super) fn start_next_job(&mut self, ctx: &egui::Context, now: f64) {
         if self.evaluation.is_busy() {
             return;
         }
@@ -92,15 +103,12 @@ impl App {
             && let Some(answer) = self.evaluation.start(job, now)
         {
             // Answered at once (on the UI thread, when the browser gave no worker).
-            self.take_answer(answer);
+            self.take_answer(answer, now);
             ctx.request_repaint();
-        }
-        if self.thumbnails.pending {
-            ctx.request_repaint_after(std::time::Duration::from_millis(350));
         }
     }
 
-    fn take_answer(&mut self, answer: crate::evaluation::Answer) {
+    fn take_answer(&mut self, answer: crate::evaluation::Answer, now: f64) {
         match answer.purpose {
             Purpose::Document(revision) => self.editor.accept(revision, answer.outcome),
             Purpose::Thumbnail { subgraph, revision } => {
@@ -110,7 +118,7 @@ impl App {
                 }
             }
             Purpose::Variant { generation, index, attempt } => {
-                let made = self.gallery.take(generation, index, attempt, answer.outcome);
+                let made = self.gallery.take(generation, index, attempt, answer.outcome, now);
                 if let (Some((key, snapshot)), Some(render_state)) = (made, &self.render_state) {
                     self.thumbnails.draw_variant(render_state, &key, &snapshot);
                 }

@@ -66,8 +66,8 @@ pub struct App {
     pending_open: Option<documents::PendingOpen>,
     /// A mesh file of several meshes, until the artist says how to import it.
     pending_import: Option<documents::PendingImport>,
-    /// Wakes the app when something arrives from outside (a picked file).
-    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code, reason = "the browser's file picker uses it"))]
+    /// Wakes the app when something arrives from outside (a picked file),
+    /// and lets work be started outside the frame's own pass.
     repaint: egui::Context,
     /// Native only: the path typed into the Open dialog.
     open_path: Option<String>,

@@ -28,6 +28,9 @@ pub struct Status {
     pub eval_ms: Option<f64>,
     pub edit_to_frame_ms: Option<f64>,
     pub frame_ms: f64,
+    /// How long the newest generation of variants took to make its first
+    /// (from asking to the thumbnail's texture).
+    pub first_variant_ms: Option<f64>,
     pub undo_steps: usize,
     pub scope: Option<String>,
     pub banner: Option<String>,
@@ -79,6 +82,7 @@ impl Status {
             eval_ms,
             edit_to_frame_ms: app.timing.edit_to_frame_ms,
             frame_ms: app.timing.frame_ms,
+            first_variant_ms: app.gallery.generations.last().and_then(|g| g.first_made_ms),
             undo_steps: editor.history().len(),
             scope: editor.scope().map(str::to_owned),
             banner: app.banner.clone(),
@@ -215,6 +219,7 @@ impl Status {
                 "eval_ms": self.eval_ms,
                 "edit_to_frame_ms": self.edit_to_frame_ms,
                 "frame_ms": self.frame_ms,
+                "first_variant_ms": self.first_variant_ms,
                 "worker": self.worker,
             });
             timings.set_text_content(Some(&json.to_string()));

@@ -38,11 +38,15 @@ impl App {
         origin: String,
     ) {
         self.gallery.settings.scope = self.editor.scope().map(str::to_owned);
-        match self.gallery.start(parents, origin) {
+        let now = crate::files::now_ms();
+        match self.gallery.start(parents, origin, now) {
             Ok(gone) => {
                 if let Some(render_state) = &self.render_state {
                     self.thumbnails.forget(render_state, &gone);
                 }
+                // The first candidate goes to the worker now, not a frame later.
+                let ctx = self.repaint.clone();
+                self.start_next_job(&ctx, now);
             }
             Err(e) => self.editor.notify(Level::Error, format!("Cannot make variations: {e}")),
         }
@@ -133,6 +137,21 @@ impl App {
                 }
             }
         });
+        // Candidates are evaluated within what the editor holds: past it,
+        // some the command keeps are cut here, and the variants differ.
+        let (budget, allowance) = (self.editor.document().settings.budget, self.editor.allowance());
+        if budget > allowance {
+            ui.colored_label(
+                egui::Color32::from_rgb(230, 180, 70),
+                format!(
+                    "The budget ({budget} instances) is over what the editor evaluates ({allowance}): variants that \
+                     make more are passed over, so they may differ from `greeble variations`."
+                ),
+            );
+            if ui.button(format!("Evaluate up to {budget} instances")).clicked() {
+                crate::viewport::raise_budget(&mut self.editor, budget);
+            }
+        }
         ui.horizontal(|ui| {
             let generate = ui.button("Generate from the document");
             layout::record(ui.ctx(), "variations/generate", generate.rect);
