@@ -3,18 +3,23 @@
 // from a share link, then edits it (a link with another stud scale, opened in
 // the same tab: evaluation, upload and the frame that shows it) and reads the
 // status bar's timings: edit to frame, and frame time while the pointer moves.
-// `cargo xtask bench-web` builds and serves the app and runs this.
+// Beside each, in the same browser, three.js draws the same cubes (the
+// placements the served worker module makes of the same document) on a
+// canvas the size of Greeble's viewport (tests/js/three-frame.mjs), with 4x
+// MSAA as asked and without it (Greeble's viewport draws into egui's pass,
+// one sample). `cargo xtask bench-web` builds and serves the app and runs this.
 import { deflateRawSync } from 'node:zlib';
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { BACKENDS, launch } from './editor-flow.mjs';
+import { BACKENDS, launch, readWorkerMessage, rectOf, servedWorker } from './editor-flow.mjs';
+import { threeFrame } from './three-frame.mjs';
 
 const url = process.env.GREEBLE_URL;
 const artifacts = resolve(import.meta.dirname, '../artifacts');
 mkdirSync(artifacts, { recursive: true });
-/** The share-link fragment of a plate with an n x n grid of cubes on top (1 + n² instances). */
-function gridLink(n, scale) {
-  const doc = {
+/** A plate with an n x n grid of cubes on top (1 + n² instances). */
+function grid(n, scale) {
+  return {
     format: 'greeble', version: 2, name: `grid ${n}x${n}`,
     nodes: [
       { id: 'root', kind: 'root', position: [0, 0] },
@@ -23,11 +28,29 @@ function gridLink(n, scale) {
     ],
     wires: [{ from: 'root', to: 'plate' }, { from: 'plate', to: 'studs' }],
   };
-  return `#g1.${deflateRawSync(Buffer.from(JSON.stringify(doc))).toString('base64url')}`;
+}
+
+/** The share-link fragment of `grid(n, scale)`. */
+function gridLink(n, scale) {
+  return `#g1.${deflateRawSync(Buffer.from(JSON.stringify(grid(n, scale)))).toString('base64url')}`;
+}
+
+const worker = await servedWorker();
+/** The world matrices of `grid(n, scale)`'s cubes, as the browser's worker places them. */
+function gridMatrices(n, scale) {
+  const limits = JSON.stringify({ max_instances: 4_000_000, deadline_ms: 60_000 });
+  const { header, matrices } = readWorkerMessage(worker.evaluate_json(JSON.stringify(grid(n, scale)), limits));
+  if (matrices.slice(1).some((m) => m.length > 0)) throw new Error('the grid is cubes only');
+  if (matrices[0].length / 16 !== header.evaluated.report.instances) throw new Error('every instance is read');
+  return matrices[0];
 }
 
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
-const timings = async (page) => JSON.parse((await page.textContent('#timings')) || '{}');
+// A frame of 100k cubes on SwiftShader can take tens of seconds, and the page answers between frames.
+const timings = async (page) => JSON.parse((await page.textContent('#timings', { timeout: 300_000 })) || '{}');
+/** Grid sides to measure (BENCH_SIZES=1,100,316 by default): 1 is the
+ * editor's own frame (panels, node graph, ground grid) with two cubes. */
+const SIZES = (process.env.BENCH_SIZES ?? '1,100,316').split(',').map(Number);
 
 /** Waits for an evaluation after `generation`, then for the frame that shows it. */
 async function nextEvaluation(page, generation) {
@@ -46,7 +69,7 @@ const results = [];
 for (const backend of Object.keys(BACKENDS)) {
   const browser = await launch(backend);
   try {
-    for (const n of [100, 316]) {
+    for (const n of SIZES) {
       const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
       await page.goto(url + gridLink(n, 0.5));
       await page.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
@@ -63,7 +86,16 @@ for (const backend of Object.keys(BACKENDS)) {
         await page.waitForTimeout(400);
         frames.push((await timings(page)).frame_ms);
       }
-      results.push({ backend, instances: t.instances, eval_ms: t.eval_ms, edit_to_frame_ms: median(edits), frame_ms: median(frames) });
+      const viewport = await rectOf(page, 'viewport', 300_000);
+      const size = { width: Math.round(viewport.width), height: Math.round(viewport.height) };
+      const matrices = gridMatrices(n, 0.45);
+      const screenshot = join(artifacts, `bench-${backend}-${t.instances}-three.png`);
+      const three = await threeFrame(browser, { ...size, matrices, antialias: true, screenshot });
+      const threeNoMsaa = await threeFrame(browser, { ...size, matrices, antialias: false });
+      results.push({
+        backend, instances: t.instances, eval_ms: t.eval_ms, edit_to_frame_ms: median(edits), frame_ms: median(frames),
+        viewport: size, three_frame_ms: three.frame_ms, three_samples: three.samples, three_no_msaa_frame_ms: threeNoMsaa.frame_ms,
+      });
       console.log(JSON.stringify(results.at(-1)));
       writeFileSync(join(artifacts, 'bench-web.json'), JSON.stringify(results, null, 2));
       // A frame can take seconds on SwiftShader at 100k instances.

@@ -2,7 +2,12 @@
 // canvas (egui draws everything, so a person's clicks are coordinates) and
 // how to read what the app says (its status line is mirrored into the
 // page's aria-live region #status).
+import assert from 'node:assert/strict';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
 import { test } from 'node:test';
+import { pathToFileURL } from 'node:url';
 import { PNG } from 'pngjs';
 import { chromium } from 'playwright-core';
 
@@ -251,4 +256,35 @@ export async function menu(page, which, entry) {
   await clickOn(page, `menu/${which}`);
   await clickOn(page, `menu/${which}/${entry}`);
   await page.waitForTimeout(200);
+}
+
+/** The served app's evaluation worker module (WebAssembly), loaded into
+ * Node from its bytes: what the browser's worker runs. */
+export async function servedWorker() {
+  const dir = mkdtempSync(join(tmpdir(), 'greeble-worker-'));
+  for (const name of ['greeble_worker.js', 'greeble_worker_bg.wasm']) {
+    const response = await fetch(new URL(name, APP_URL));
+    assert.ok(response.ok, `the app serves ${name}`);
+    writeFileSync(join(dir, name), Buffer.from(await response.arrayBuffer()));
+  }
+  const module = await import(pathToFileURL(join(dir, 'greeble_worker.js')).href);
+  await module.default({ module_or_path: readFileSync(join(dir, 'greeble_worker_bg.wasm')) });
+  return module;
+}
+
+/** A worker message (crates/greeble-worker `encode`) read: its JSON header
+ * and, per shape slot, its world matrices (16 floats each, column-major). */
+export function readWorkerMessage(bytes) {
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  const length = view.getUint32(0, true);
+  const header = JSON.parse(new TextDecoder().decode(bytes.subarray(4, 4 + length)));
+  let at = 4 + length;
+  const matrices = [];
+  // Per shape: matrices (64 bytes), infos (12 bytes), sequence numbers (4 bytes).
+  for (const count of header.evaluated?.counts ?? []) {
+    matrices.push(new Float32Array(bytes.slice(at, at + count * 64).buffer));
+    at += count * (64 + 12 + 4);
+  }
+  assert.equal(at, bytes.length, 'the message is read to its end');
+  return { header, matrices };
 }

@@ -9,30 +9,16 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, readdirSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
-import { pathToFileURL } from 'node:url';
-import { APP_URL, menu, pageTest, rectOf, regionSum, status, waitForStatus } from './editor-flow.mjs';
+import { APP_URL, menu, pageTest, rectOf, regionSum, servedWorker, status, waitForStatus } from './editor-flow.mjs';
 
 const root = resolve(import.meta.dirname, '../..');
 const greeble = process.env.GREEBLE_BIN ?? join(root, 'target/debug/greeble');
 const examples = join(root, 'assets/examples');
 const SETTINGS = { count: 12, seed: 7, reseed: 0.5, jitter: 0.6, structure: 0.8 };
 const artifacts = resolve(import.meta.dirname, '../artifacts');
-
-/** The served worker module, loaded into Node from its bytes. */
-async function servedWorker() {
-  const dir = mkdtempSync(join(tmpdir(), 'greeble-worker-'));
-  for (const name of ['greeble_worker.js', 'greeble_worker_bg.wasm']) {
-    const response = await fetch(new URL(name, APP_URL));
-    assert.ok(response.ok, `the app serves ${name}`);
-    writeFileSync(join(dir, name), Buffer.from(await response.arrayBuffer()));
-  }
-  const module = await import(pathToFileURL(join(dir, 'greeble_worker.js')).href);
-  await module.default({ module_or_path: readFileSync(join(dir, 'greeble_worker_bg.wasm')) });
-  return module;
-}
 
 /** The native command's variants of `files` (the first varied, the others crossed in). */
 function nativeVariants(files, settings = SETTINGS) {

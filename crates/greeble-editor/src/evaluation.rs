@@ -162,8 +162,8 @@ impl EvalClient {
             let Some(worker) = &mut self.worker else {
                 return self.finish(stopped("the worker stopped"));
             };
-            if let Some(bytes) = worker.take() {
-                return match greeble_worker::decode(&bytes) {
+            if let Some(answer) = worker.take() {
+                return match answer {
                     Ok(outcome) => self.finish(outcome),
                     Err(e) => self.finish(stopped(&format!("the worker's answer cannot be read: {e}"))),
                 };

@@ -110,10 +110,22 @@ impl FragmentInbox {
 /// ([`crate::evaluation::EvalClient`] keeps the order and the watchdog).
 pub struct EvalWorker {
     worker: web_sys::Worker,
-    /// The answer's bytes, once it arrived.
-    answer: Rc<RefCell<Option<Vec<u8>>>>,
+    /// The answer's buffer (transferred from the worker), once it arrived.
+    answer: Rc<RefCell<Option<js_sys::Uint8Array>>>,
     /// Set when the worker failed (it could not load, or threw): evaluate elsewhere.
     failed: Rc<RefCell<Option<String>>>,
+}
+
+/// A message from the worker, in JavaScript memory.
+struct JsMessage(js_sys::Uint8Array);
+
+impl greeble_worker::MessageSource for JsMessage {
+    fn size(&self) -> usize {
+        self.0.length() as usize
+    }
+    fn read(&self, at: usize, into: &mut [u8]) {
+        self.0.subarray(at as u32, (at + into.len()) as u32).copy_to(into);
+    }
 }
 
 impl EvalWorker {
@@ -122,7 +134,7 @@ impl EvalWorker {
         let options = web_sys::WorkerOptions::new();
         options.set_type(web_sys::WorkerType::Module);
         let worker = web_sys::Worker::new_with_options("./worker.js", &options).ok()?;
-        let answer: Rc<RefCell<Option<Vec<u8>>>> = Rc::default();
+        let answer: Rc<RefCell<Option<js_sys::Uint8Array>>> = Rc::default();
         let failed: Rc<RefCell<Option<String>>> = Rc::default();
         let (inbox, failure, repaint) = (answer.clone(), failed.clone(), ctx.clone());
         let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |event: web_sys::MessageEvent| {
@@ -131,7 +143,7 @@ impl EvalWorker {
                 .ok()
                 .and_then(|b| b.dyn_into::<js_sys::Uint8Array>().ok())
             {
-                Some(bytes) => *inbox.borrow_mut() = Some(bytes.to_vec()),
+                Some(bytes) => *inbox.borrow_mut() = Some(bytes),
                 None => {
                     let error = js_sys::Reflect::get(&data, &"error".into()).ok().and_then(|e| e.as_string());
                     *failure.borrow_mut() = Some(error.unwrap_or_else(|| "it answered without a result".into()));
@@ -166,9 +178,11 @@ impl EvalWorker {
         self.worker.post_message(&message).map_err(|e| format!("{e:?}"))
     }
 
-    /// The answer, once it arrived.
-    pub fn take(&mut self) -> Option<Vec<u8>> {
-        self.answer.borrow_mut().take()
+    /// The answer, once it arrived, read straight from the worker's buffer
+    /// into the lists it holds (one copy).
+    pub fn take(&mut self) -> Option<Result<greeble_worker::Outcome, String>> {
+        let message = self.answer.borrow_mut().take()?;
+        Some(greeble_worker::decode_from(&JsMessage(message)))
     }
 
     /// Terminates the worker (a job ran past its deadline) and starts a fresh

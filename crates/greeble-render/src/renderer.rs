@@ -111,6 +111,9 @@ struct InstanceBuffers {
     /// Capacity in instances.
     capacity: usize,
     count: usize,
+    /// How many of them are mirrored (a negative determinant): their
+    /// triangles wind the other way on screen, so they are drawn apart.
+    mirrored: usize,
     /// A typical instance's world half-extent, for choosing the level of detail.
     typical_radius: f32,
 }
@@ -150,7 +153,12 @@ pub enum UploadError {
 /// The renderer. Create one per device and target format.
 pub struct Renderer {
     target: TargetFormat,
-    instance_pipeline: wgpu::RenderPipeline,
+    /// Instances of imported meshes, both sides.
+    two_sided_pipeline: wgpu::RenderPipeline,
+    /// Instances of primitives, back faces culled: upright ones, and
+    /// mirrored ones (which wind the other way on screen).
+    upright_pipeline: wgpu::RenderPipeline,
+    mirrored_pipeline: wgpu::RenderPipeline,
     grid_pipeline: wgpu::RenderPipeline,
     outline_pipeline: wgpu::RenderPipeline,
     frame_buffer: wgpu::Buffer,
@@ -382,31 +390,41 @@ impl Renderer {
                 attributes: &wgpu::vertex_attr_array![6 => Uint32x3],
             }),
         ];
-        let instance_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("greeble instances"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_instance"),
-                compilation_options: Default::default(),
-                buffers: &vertex_layouts,
-            },
-            primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
-            depth_stencil: Some(depth(true)),
-            multisample,
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_instance"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: target.color,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        // Imported meshes may be open or wound either way: both sides drawn.
+        // The primitives are closed and wound counter-clockwise seen from
+        // outside, so their back faces are culled (half the rasterising),
+        // upright and mirrored instances in separate draws.
+        let instance_pipeline = |label, entry_point, cull_mode, front_face| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some(entry_point),
+                    compilation_options: Default::default(),
+                    buffers: &vertex_layouts,
+                },
+                primitive: wgpu::PrimitiveState { cull_mode, front_face, ..Default::default() },
+                depth_stencil: Some(depth(true)),
+                multisample,
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some("fs_instance"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: target.color,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let (back, ccw, cw) = (Some(wgpu::Face::Back), wgpu::FrontFace::Ccw, wgpu::FrontFace::Cw);
+        let two_sided_pipeline = instance_pipeline("greeble instances, two-sided", "vs_instance", None, ccw);
+        let upright_pipeline = instance_pipeline("greeble instances, upright", "vs_instance_upright", back, ccw);
+        let mirrored_pipeline = instance_pipeline("greeble instances, mirrored", "vs_instance_mirrored", back, cw);
         let outline_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("greeble outline"),
             layout: Some(&layout),
@@ -471,7 +489,9 @@ impl Renderer {
             .collect();
         Renderer {
             target,
-            instance_pipeline,
+            two_sided_pipeline,
+            upright_pipeline,
+            mirrored_pipeline,
             grid_pipeline,
             outline_pipeline,
             frame_buffer,
@@ -607,6 +627,7 @@ impl Renderer {
                 stats.uploaded_bytes += (transforms.len() + info.len()) as u64;
             }
             slot.count = batch.len();
+            slot.mirrored = batch.transforms().iter().filter(|m| m.determinant() < 0.0).count();
             slot.typical_radius = typical_radius(batch.transforms());
         }
         self.uploaded = Some(revision);
@@ -795,21 +816,33 @@ impl Renderer {
 
     /// Records the draws into a pass of [`Renderer::target`]'s formats.
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
-        pass.set_pipeline(&self.instance_pipeline);
         pass.set_bind_group(0, &self.frame_bind_group, &[]);
-        for shape_slot in &self.slots {
+        for (index, shape_slot) in self.slots.iter().enumerate() {
             let slot = &shape_slot.instances;
             let (Some(transforms), Some(info)) = (&slot.transforms, &slot.info) else { continue };
             let Some(mesh) = shape_slot.levels.get(shape_slot.lod) else { continue };
             if slot.count == 0 {
                 continue;
             }
+            let pipelines = if Shape::from_slot(index).mesh().is_some() {
+                vec![&self.two_sided_pipeline]
+            } else if slot.mirrored == 0 {
+                vec![&self.upright_pipeline]
+            } else if slot.mirrored == slot.count {
+                vec![&self.mirrored_pipeline]
+            } else {
+                // Each draw drops the instances the other one draws.
+                vec![&self.upright_pipeline, &self.mirrored_pipeline]
+            };
             pass.set_bind_group(1, &shape_slot.draw_bind_group, &[]);
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_vertex_buffer(1, transforms.slice(..));
             pass.set_vertex_buffer(2, info.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..mesh.index_count, 0, 0..slot.count as u32);
+            for pipeline in pipelines {
+                pass.set_pipeline(pipeline);
+                pass.draw_indexed(0..mesh.index_count, 0, 0..slot.count as u32);
+            }
         }
         pass.set_pipeline(&self.grid_pipeline);
         pass.set_bind_group(1, &self.slots[0].draw_bind_group, &[]);

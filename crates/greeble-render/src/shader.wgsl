@@ -67,8 +67,13 @@ struct InstanceOut {
     @location(4) @interpolate(flat) finish: vec2<f32>,
 };
 
+// Instances drawn from both sides (imported meshes).
 @vertex
 fn vs_instance(v: InstanceIn) -> InstanceOut {
+    return instance_out(v);
+}
+
+fn instance_out(v: InstanceIn) -> InstanceOut {
     let world = v.m0 * v.position.x + v.m1 * v.position.y + v.m2 * v.position.z + v.m3;
     // The normal matrix is the cofactor matrix of the 3x3 part: correct under
     // non-uniform scale and shear, with no inverse.
@@ -99,6 +104,29 @@ fn vs_instance(v: InstanceIn) -> InstanceOut {
     out.colour = colour;
     out.emissive = emissive;
     out.finish = finish;
+    return out;
+}
+
+// Culled draws of the primitives: each keeps the instances of one
+// handedness (the sign of the matrix's determinant) and sends the others'
+// vertices outside the clip volume, so they make no triangles there.
+const DROPPED: vec4<f32> = vec4<f32>(0.0, 0.0, -2.0, 1.0);
+
+@vertex
+fn vs_instance_upright(v: InstanceIn) -> InstanceOut {
+    var out = instance_out(v);
+    if dot(v.m0.xyz, cross(v.m1.xyz, v.m2.xyz)) < 0.0 {
+        out.clip = DROPPED;
+    }
+    return out;
+}
+
+@vertex
+fn vs_instance_mirrored(v: InstanceIn) -> InstanceOut {
+    var out = instance_out(v);
+    if dot(v.m0.xyz, cross(v.m1.xyz, v.m2.xyz)) >= 0.0 {
+        out.clip = DROPPED;
+    }
     return out;
 }
 

@@ -314,3 +314,46 @@ fn a_node_s_material_colours_its_pixels_and_colour_by_shape_ignores_it() {
         render_with_materials(&mut offscreen, &plain, ColorScheme::Shape)
     );
 }
+
+/// Renders `transforms` as instances of the primitive `slot` (0 cube, 1
+/// cylinder, 2 sphere), framed as the examples are.
+fn render_primitives(offscreen: &mut Offscreen, slot: usize, transforms: Vec<glam::Mat4>) -> Vec<u8> {
+    let count = transforms.len();
+    let info = vec![greeble::InstanceInfo { origin: 0, depth: 0, material: 0 }; count];
+    let mut batches = vec![greeble::ShapeBatch::default(); greeble::Shape::PRIMITIVE_COUNT];
+    batches[slot] = greeble::ShapeBatch::from_parts(transforms, info, (0..count as u32).collect()).unwrap();
+    let instances = greeble::Instances::from_batches(batches);
+    offscreen.set_meshes(&[]);
+    offscreen.update(&instances).unwrap();
+    let mut camera = OrbitCamera::new(glam::Vec3::ZERO, 35f32.to_radians(), 25f32.to_radians(), 1.0);
+    camera.frame(&instances.bounds().unwrap(), WIDTH as f32 / HEIGHT as f32);
+    offscreen.render(&camera, WIDTH, HEIGHT, &ViewStyle { grid: false, ..ViewStyle::default() }).unwrap()
+}
+
+/// Primitives are drawn with their back faces culled; a mirrored placement
+/// (negative determinant) winds the other way on screen and is drawn by its
+/// own pipeline. Each primitive is symmetric under x -> -x, so mirrored it
+/// must look exactly as it does upright: its outside, never its inside.
+#[test]
+fn mirrored_primitives_show_their_outside_as_upright_ones_do() {
+    let mut offscreen = Offscreen::new().expect("an adapter");
+    let turn = |x: f32, angle: f32| {
+        glam::Mat4::from_translation(glam::vec3(x, 0.0, 0.0))
+            * glam::Mat4::from_rotation_y(angle)
+            * glam::Mat4::from_rotation_x(0.4)
+    };
+    let mirror = glam::Mat4::from_scale(glam::vec3(-1.0, 1.0, 1.0));
+    for slot in 0..greeble::Shape::PRIMITIVE_COUNT {
+        let upright = vec![turn(-1.6, 0.5), turn(1.6, -0.3)];
+        let drawn = render_primitives(&mut offscreen, slot, upright.clone());
+        // All mirrored (one culled draw), then one of each (both draws).
+        for mirrored in [vec![upright[0] * mirror, upright[1] * mirror], vec![upright[0], upright[1] * mirror]] {
+            assert!(mirrored.iter().any(|m| m.determinant() < 0.0));
+            let share = differing_share(&drawn, &render_primitives(&mut offscreen, slot, mirrored));
+            assert!(share <= TOLERANCE, "primitive {slot}: {:.4} of the pixels differ from upright", share);
+        }
+        // Something was drawn where the first one stands.
+        let lit = drawn.chunks(4).filter(|p| p[..3].iter().any(|&c| c > 60)).count();
+        assert!(lit > 1000, "primitive {slot}: {lit} lit pixels");
+    }
+}

@@ -67,6 +67,19 @@ pub fn evaluate(
     now_ms: impl Fn() -> f64,
     cancel: Option<&std::sync::atomic::AtomicBool>,
 ) -> Outcome {
+    evaluate_reusing(document, limits, now_ms, cancel, Instances::new())
+}
+
+/// [`evaluate`] into `spare`, the instances of an earlier evaluation: its
+/// memory is filled again, so that an evaluation no larger than the last
+/// allocates nothing (the web worker keeps its last one for the next).
+pub fn evaluate_reusing(
+    document: &Document,
+    limits: &Limits,
+    now_ms: impl Fn() -> f64,
+    cancel: Option<&std::sync::atomic::AtomicBool>,
+    spare: Instances,
+) -> Outcome {
     let start = now_ms();
     let compiled = match document.compile() {
         Ok(compiled) => compiled,
@@ -86,7 +99,7 @@ pub fn evaluate(
     }
     let deadline = start + limits.deadline_ms;
     let mut interrupt = || now_ms() > deadline || cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed));
-    let mut instances = greeble::Instances::new();
+    let mut instances = spare;
     let report = compiled.program.evaluate_into_interruptible(&options, &mut instances, &mut interrupt);
     if report.interrupted {
         // A cancel at the deadline (the editor's watchdog) is the deadline.
@@ -139,6 +152,17 @@ struct EvaluatedHeader {
 
 /// The outcome as one message: header length (u32 LE), header JSON, then per shape the raw lists.
 pub fn encode(outcome: &Outcome) -> Vec<u8> {
+    let parts = encoded_parts(outcome);
+    let mut bytes = Vec::with_capacity(parts.iter().map(|p| p.len()).sum());
+    parts.iter().for_each(|part| bytes.extend_from_slice(part));
+    bytes
+}
+
+/// The message of [`encode`] as the pieces it is made of, in order (the
+/// header, then slices of the instances' own memory), so that a caller can
+/// copy them straight to where the message goes (the web worker: into the
+/// buffer it transfers) without assembling them first.
+pub fn encoded_parts(outcome: &Outcome) -> Vec<std::borrow::Cow<'_, [u8]>> {
     let header = Header {
         problems: outcome.problems.clone(),
         evaluated: outcome.evaluated.as_ref().map(|e| EvaluatedHeader {
@@ -153,49 +177,80 @@ pub fn encode(outcome: &Outcome) -> Vec<u8> {
     };
     // The header is plain data with string keys: it always writes as JSON.
     let json = serde_json::to_vec(&header).unwrap_or_default();
-    let payload: usize =
-        outcome.evaluated.as_ref().map_or(0, |e| e.evaluation.instances.len() * (64 + size_of::<InstanceInfo>() + 4));
-    let mut bytes = Vec::with_capacity(4 + json.len() + payload);
-    bytes.extend_from_slice(&(json.len() as u32).to_le_bytes());
-    bytes.extend_from_slice(&json);
+    let mut head = Vec::with_capacity(4 + json.len());
+    head.extend_from_slice(&(json.len() as u32).to_le_bytes());
+    head.extend_from_slice(&json);
+    let mut parts = vec![std::borrow::Cow::Owned(head)];
     if let Some(e) = &outcome.evaluated {
         for (_, batch) in e.evaluation.instances.batches() {
-            bytes.extend_from_slice(batch.transform_bytes());
-            bytes.extend_from_slice(bytemuck::cast_slice(batch.info()));
-            bytes.extend_from_slice(bytemuck::cast_slice(batch.sequence()));
+            parts.push(batch.transform_bytes().into());
+            parts.push(bytemuck::cast_slice(batch.info()).into());
+            parts.push(bytemuck::cast_slice(batch.sequence()).into());
         }
     }
-    bytes
+    parts
+}
+
+/// Where a message is read from: bytes here, or (in the browser) the
+/// buffer the worker transferred, read straight into the lists it holds.
+pub trait MessageSource {
+    /// How many bytes the message has.
+    fn size(&self) -> usize;
+    /// Copies `into.len()` bytes from `at` (both within [`MessageSource::size`]).
+    fn read(&self, at: usize, into: &mut [u8]);
+}
+
+impl MessageSource for [u8] {
+    fn size(&self) -> usize {
+        self.len()
+    }
+    fn read(&self, at: usize, into: &mut [u8]) {
+        into.copy_from_slice(&self[at..at + into.len()]);
+    }
 }
 
 /// Reads a message made by [`encode`]; the error says what is wrong with it.
 pub fn decode(bytes: &[u8]) -> Result<Outcome, String> {
-    let take = |at: &mut usize, n: usize| -> Result<&[u8], String> {
-        let end = at.checked_add(n).filter(|&e| e <= bytes.len()).ok_or("the evaluation message is cut short")?;
-        let slice = &bytes[*at..end];
-        *at = end;
-        Ok(slice)
+    decode_from(bytes)
+}
+
+/// [`decode`] from any source, each list copied once, from the source into
+/// its own typed memory.
+pub fn decode_from<S: MessageSource + ?Sized>(source: &S) -> Result<Outcome, String> {
+    let total = source.size();
+    let mut at = 0usize;
+    // Where the next `n` bytes are; every count names bytes that must
+    // follow, so a lying count runs out of message before anything is made.
+    let mut take = |n: usize| -> Result<usize, String> {
+        let from = at;
+        at = at.checked_add(n).filter(|&end| end <= total).ok_or("the evaluation message is cut short")?;
+        Ok(from)
     };
-    let mut at = 0;
     let mut four = [0u8; 4];
-    four.copy_from_slice(take(&mut at, 4)?);
+    source.read(take(4)?, &mut four);
     let len = u32::from_le_bytes(four) as usize;
-    let header: Header = serde_json::from_slice(take(&mut at, len)?)
-        .map_err(|e| format!("the evaluation message's header is damaged: {e}"))?;
+    let mut json = vec![0u8; len.min(total)];
+    source.read(take(len)?, &mut json);
+    let header: Header =
+        serde_json::from_slice(&json).map_err(|e| format!("the evaluation message's header is damaged: {e}"))?;
     let evaluated = match header.evaluated {
         None => None,
         Some(h) => {
-            // Every count names bytes that must follow, so a lying count runs out of message.
-            if h.counts.len() < Shape::PRIMITIVE_COUNT || h.counts.len() > bytes.len() {
+            if h.counts.len() < Shape::PRIMITIVE_COUNT || h.counts.len() > total {
                 return Err("the evaluation message has the wrong number of shapes".into());
             }
             let mut batches = vec![ShapeBatch::default(); h.counts.len()];
             for (batch, &count) in batches.iter_mut().zip(&h.counts) {
-                let sizes = count.checked_mul(64).ok_or("the evaluation message's counts are too large")?;
-                let transforms: Vec<Mat4> = bytemuck::pod_collect_to_vec(take(&mut at, sizes)?);
-                let info: Vec<InstanceInfo> =
-                    bytemuck::pod_collect_to_vec(take(&mut at, count * size_of::<InstanceInfo>())?);
-                let sequence: Vec<u32> = bytemuck::pod_collect_to_vec(take(&mut at, count * 4)?);
+                let too_large = || "the evaluation message's counts are too large".to_owned();
+                let from = take(count.checked_mul(64 + size_of::<InstanceInfo>() + 4).ok_or_else(too_large)?)?;
+                let mut transforms = vec![Mat4::ZERO; count];
+                let mut info = vec![<InstanceInfo as bytemuck::Zeroable>::zeroed(); count];
+                let mut sequence = vec![0u32; count];
+                let transform_bytes: &mut [u8] = bytemuck::cast_slice_mut(&mut transforms);
+                source.read(from, transform_bytes);
+                let info_at = from + count * 64;
+                source.read(info_at, bytemuck::cast_slice_mut(&mut info));
+                source.read(info_at + count * size_of::<InstanceInfo>(), bytemuck::cast_slice_mut(&mut sequence));
                 *batch = ShapeBatch::from_parts(transforms, info, sequence)
                     .ok_or("the evaluation message's lists differ in length")?;
             }
@@ -210,31 +265,50 @@ pub fn decode(bytes: &[u8]) -> Result<Outcome, String> {
             })
         }
     };
-    if at != bytes.len() {
+    if at != total {
         return Err("the evaluation message has trailing bytes".into());
     }
     Ok(Outcome { problems: header.problems, evaluated })
 }
 
 /// The web worker's entry point: a document's JSON and the limits' JSON
-/// in, a message from [`encode`] out.
+/// in, a message from [`encode`] out, written straight into a new
+/// JavaScript buffer (which the worker transfers, not copies). The
+/// instances are kept for the next evaluation to fill again.
 #[cfg(target_arch = "wasm32")]
 #[wasm_bindgen::prelude::wasm_bindgen]
-pub fn evaluate_json(document: &str, limits: &str) -> Vec<u8> {
+pub fn evaluate_json(document: &str, limits: &str) -> js_sys::Uint8Array {
     #[wasm_bindgen::prelude::wasm_bindgen]
     extern "C" {
         #[wasm_bindgen(js_namespace = performance)]
         fn now() -> f64;
     }
+    thread_local! {
+        /// The last evaluation's instances (their memory, to fill again).
+        static SPARE: std::cell::RefCell<Instances> = std::cell::RefCell::new(Instances::new());
+    }
     let limits: Limits = serde_json::from_str(limits).unwrap_or_default();
     let outcome = match Document::from_json(document) {
-        Ok(doc) => evaluate(&doc, &limits, now, None),
+        Ok(doc) => evaluate_reusing(&doc, &limits, now, None, SPARE.take()),
         Err(e) => {
             let message = format!("the worker cannot read the document: {e}");
             Outcome { problems: vec![Problem::error(ProblemKind::Evaluation, None, message)], evaluated: None }
         }
     };
-    encode(&outcome)
+    let parts = encoded_parts(&outcome);
+    let total: usize = parts.iter().map(|p| p.len()).sum();
+    let message = js_sys::Uint8Array::new_with_length(total as u32);
+    let mut at = 0u32;
+    for part in &parts {
+        let end = at + part.len() as u32;
+        message.subarray(at, end).copy_from(part);
+        at = end;
+    }
+    drop(parts);
+    if let Some(evaluated) = outcome.evaluated {
+        SPARE.set(evaluated.evaluation.instances);
+    }
+    message
 }
 
 /// Variants of `parents` (a JSON list of documents) made with `settings`
@@ -288,6 +362,17 @@ mod tests {
             assert!(decode(&bytes[..bytes.len() - 3]).is_err());
             assert!(decode(&bytes[..2]).is_err());
         }
+    }
+
+    #[test]
+    fn evaluating_into_a_spare_gives_what_a_fresh_evaluation_gives() {
+        let tower = example("greebled-tower");
+        let fresh = evaluate(&tower, &Limits::default(), || 0.0, None);
+        // The spare held a larger evaluation of another document.
+        let spare = evaluate(&example("paper-fig2"), &Limits::default(), || 0.0, None).evaluated.unwrap();
+        assert!(spare.evaluation.instances.len() > fresh.evaluated.as_ref().unwrap().evaluation.instances.len());
+        let reused = evaluate_reusing(&tower, &Limits::default(), || 0.0, None, spare.evaluation.instances);
+        assert_eq!(reused, fresh);
     }
 
     #[test]
