@@ -8,6 +8,9 @@
 //!   `cargo xtask dist` only writes the static site to `dist/`.
 //! - `cargo xtask bench-wasm`: the evaluation benchmark compiled to
 //!   WebAssembly (wasm32-wasip1) and run under Node, beside the native run.
+//! - `cargo xtask bench-web`: the editor's frame and edit-to-frame times in
+//!   headless Chromium, beside three.js drawing the same cubes
+//!   (`BENCH_SIZES` picks the grids).
 //! - `cargo xtask fuzz [SECONDS]`: every fuzz target (`fuzz/`) under
 //!   cargo-fuzz on the nightly toolchain for SECONDS each (default 60),
 //!   starting from the seed corpus; findings are reported, never hidden.
@@ -229,7 +232,7 @@ fn browser_tests() -> Result {
     )
 }
 
-/// Browser timings at 10k and 100k instances (tests/js/bench-web.mjs), for docs/performance.md.
+/// Browser timings at 10k and 100k instances, beside three.js drawing the same cubes (tests/js/bench-web.mjs), for docs/performance.md.
 fn bench_web() -> Result {
     let url = serve_for_tests()?;
     node_with_app(&url, &["bench-web.mjs"])

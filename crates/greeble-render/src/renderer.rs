@@ -390,30 +390,36 @@ impl Renderer {
                 attributes: &wgpu::vertex_attr_array![6 => Uint32x3],
             }),
         ];
-        // Imported meshes may be open or wound either way: both sides drawn.
-        // The primitives are closed and wound counter-clockwise seen from
-        // outside, so their back faces are culled (half the rasterising),
-        // upright and mirrored instances in separate draws.
-        let instance_pipeline = |label, entry_point, cull_mode, front_face| {
+        /// What differs between the renderer's pipelines.
+        struct Stages<'a> {
+            label: &'a str,
+            vertex: &'a str,
+            fragment: &'a str,
+            buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
+            primitive: wgpu::PrimitiveState,
+            depth_write: bool,
+            blend: Option<wgpu::BlendState>,
+        }
+        let pipeline = |stages: Stages<'_>| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
+                label: Some(stages.label),
                 layout: Some(&layout),
                 vertex: wgpu::VertexState {
                     module: &shader,
-                    entry_point: Some(entry_point),
+                    entry_point: Some(stages.vertex),
                     compilation_options: Default::default(),
-                    buffers: &vertex_layouts,
+                    buffers: stages.buffers,
                 },
-                primitive: wgpu::PrimitiveState { cull_mode, front_face, ..Default::default() },
-                depth_stencil: Some(depth(true)),
+                primitive: stages.primitive,
+                depth_stencil: Some(depth(stages.depth_write)),
                 multisample,
                 fragment: Some(wgpu::FragmentState {
                     module: &shader,
-                    entry_point: Some("fs_instance"),
+                    entry_point: Some(stages.fragment),
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
                         format: target.color,
-                        blend: None,
+                        blend: stages.blend,
                         write_mask: wgpu::ColorWrites::ALL,
                     })],
                 }),
@@ -421,61 +427,44 @@ impl Renderer {
                 cache: None,
             })
         };
+        // Imported meshes may be open or wound either way: both sides drawn.
+        // The primitives are closed and wound counter-clockwise seen from
+        // outside, so their back faces are culled (half the rasterising),
+        // upright and mirrored instances in separate draws.
+        let instances = |label, vertex, cull_mode, front_face| {
+            pipeline(Stages {
+                label,
+                vertex,
+                fragment: "fs_instance",
+                buffers: &vertex_layouts,
+                primitive: wgpu::PrimitiveState { cull_mode, front_face, ..Default::default() },
+                depth_write: true,
+                blend: None,
+            })
+        };
         let (back, ccw, cw) = (Some(wgpu::Face::Back), wgpu::FrontFace::Ccw, wgpu::FrontFace::Cw);
-        let two_sided_pipeline = instance_pipeline("greeble instances, two-sided", "vs_instance", None, ccw);
-        let upright_pipeline = instance_pipeline("greeble instances, upright", "vs_instance_upright", back, ccw);
-        let mirrored_pipeline = instance_pipeline("greeble instances, mirrored", "vs_instance_mirrored", back, cw);
-        let outline_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("greeble outline"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_outline"),
-                compilation_options: Default::default(),
-                buffers: &vertex_layouts[..2],
-            },
+        let two_sided_pipeline = instances("greeble instances, two-sided", "vs_instance", None, ccw);
+        let upright_pipeline = instances("greeble instances, upright", "vs_instance_upright", back, ccw);
+        let mirrored_pipeline = instances("greeble instances, mirrored", "vs_instance_mirrored", back, cw);
+        let outline_pipeline = pipeline(Stages {
+            label: "greeble outline",
+            vertex: "vs_outline",
+            fragment: "fs_outline",
+            buffers: &vertex_layouts[..2],
             primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
             // Tested but not written: the ring hides behind nearer parts and
             // never hides what is drawn after it.
-            depth_stencil: Some(depth(false)),
-            multisample,
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_outline"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: target.color,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
+            depth_write: false,
+            blend: None,
         });
-        let grid_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("greeble grid"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_grid"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
+        let grid_pipeline = pipeline(Stages {
+            label: "greeble grid",
+            vertex: "vs_grid",
+            fragment: "fs_grid",
+            buffers: &[],
             primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: Some(depth(false)),
-            multisample,
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_grid"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: target.color,
-                    blend: Some(wgpu::BlendState::ALPHA_BLENDING),
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
+            depth_write: false,
+            blend: Some(wgpu::BlendState::ALPHA_BLENDING),
         });
         let slots = Shape::PRIMITIVES
             .into_iter()
