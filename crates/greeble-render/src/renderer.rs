@@ -813,22 +813,22 @@ impl Renderer {
             if slot.count == 0 {
                 continue;
             }
-            let pipelines = if Shape::from_slot(index).mesh().is_some() {
-                vec![&self.two_sided_pipeline]
+            // Each culled draw drops the instances the other one draws.
+            let (first, second) = if Shape::from_slot(index).mesh().is_some() {
+                (&self.two_sided_pipeline, None)
             } else if slot.mirrored == 0 {
-                vec![&self.upright_pipeline]
+                (&self.upright_pipeline, None)
             } else if slot.mirrored == slot.count {
-                vec![&self.mirrored_pipeline]
+                (&self.mirrored_pipeline, None)
             } else {
-                // Each draw drops the instances the other one draws.
-                vec![&self.upright_pipeline, &self.mirrored_pipeline]
+                (&self.upright_pipeline, Some(&self.mirrored_pipeline))
             };
             pass.set_bind_group(1, &shape_slot.draw_bind_group, &[]);
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_vertex_buffer(1, transforms.slice(..));
             pass.set_vertex_buffer(2, info.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            for pipeline in pipelines {
+            for pipeline in std::iter::once(first).chain(second) {
                 pass.set_pipeline(pipeline);
                 pass.draw_indexed(0..mesh.index_count, 0, 0..slot.count as u32);
             }

@@ -229,8 +229,9 @@ pub fn decode_from<S: MessageSource + ?Sized>(source: &S) -> Result<Outcome, Str
     let mut four = [0u8; 4];
     source.read(take(4)?, &mut four);
     let len = u32::from_le_bytes(four) as usize;
-    let mut json = vec![0u8; len.min(total)];
-    source.read(take(len)?, &mut json);
+    let json_at = take(len)?;
+    let mut json = vec![0u8; len];
+    source.read(json_at, &mut json);
     let header: Header =
         serde_json::from_slice(&json).map_err(|e| format!("the evaluation message's header is damaged: {e}"))?;
     let evaluated = match header.evaluated {
