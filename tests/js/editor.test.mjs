@@ -48,11 +48,15 @@ for (const backend of Object.keys(BACKENDS)) {
       }
       const firstFrameMs = Date.now() - started;
       await page.screenshot({ path: join(artifacts, `editor-${backend}-loaded.png`) });
-      writeFileSync(join(artifacts, `editor-${backend}-timing.json`), JSON.stringify({ firstFrameMs, pixels }));
       assert.ok(pixels >= 500, `geometry drawn in the viewport: ${pixels} colourful pixels`);
       assert.ok((await status(page)).includes(BACKEND_LABEL[backend]), `drawn with ${BACKEND_LABEL[backend]}: ${await status(page)}`);
       const timings = JSON.parse(await page.textContent('#timings'));
       assert.equal(timings.worker, true, 'evaluation runs in the web worker, off the UI thread');
+      // The app's own measure (from the navigation's start to the frame after
+      // the one that drew instances), without this test's screenshot polling.
+      assert.ok(timings.first_geometry_ms > 0, `the app measured its first frame with geometry: ${JSON.stringify(timings)}`);
+      console.log(`${backend}: first frame with geometry at ${timings.first_geometry_ms.toFixed(0)} ms (the app), seen by the test at ${firstFrameMs} ms`);
+      writeFileSync(join(artifacts, `editor-${backend}-timing.json`), JSON.stringify({ firstFrameMs, firstGeometryMs: timings.first_geometry_ms, pixels }));
       assert.deepEqual(errors.filter((e) => !e.includes('favicon')), [], 'no errors in the console');
     } finally {
       await browser.close();

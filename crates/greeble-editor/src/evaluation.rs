@@ -5,7 +5,11 @@
 //! its cancel flag; in the browser the worker is terminated and started
 //! again) and answered with the problem, so the editor never waits forever.
 //! The document's evaluations and the library's thumbnails both go through
-//! it.
+//! it. One exception to "off the UI thread": the document's first
+//! evaluation (the app's start) runs on the UI thread when it is done within
+//! [`FIRST_HERE_MS`], so that the first frame shows the document instead of
+//! waiting a frame or more for the worker's answer; a longer one is left
+//! unfinished and sent off as any other.
 
 use greeble_graph::{Document, Problem, ProblemKind};
 use greeble_worker::{Limits, Outcome};
@@ -39,6 +43,10 @@ pub struct Answer {
 /// abandoned (natively) or its worker terminated (in the browser).
 const GRACE_MS: f64 = 2_000.0;
 
+/// How long the document's first evaluation may take on the UI thread
+/// before it is handed to the worker instead (the first frame waits for it).
+pub const FIRST_HERE_MS: f64 = 50.0;
+
 /// The job being run.
 struct Running {
     purpose: Purpose,
@@ -58,6 +66,8 @@ pub struct EvalClient {
     worker: Option<crate::web::EvalWorker>,
     /// Why jobs run on the UI thread, when they do.
     fallback: Option<String>,
+    /// The document's first evaluation was tried on the UI thread.
+    tried_first_here: bool,
     repaint: eframe::egui::Context,
 }
 
@@ -67,10 +77,10 @@ impl EvalClient {
         {
             let worker = crate::web::EvalWorker::start(ctx);
             let fallback = worker.is_none().then(|| "this browser gave no web worker".to_owned());
-            EvalClient { running: None, worker, fallback, repaint: ctx.clone() }
+            EvalClient { running: None, worker, fallback, tried_first_here: false, repaint: ctx.clone() }
         }
         #[cfg(not(target_arch = "wasm32"))]
-        EvalClient { running: None, fallback: None, repaint: ctx.clone() }
+        EvalClient { running: None, fallback: None, tried_first_here: false, repaint: ctx.clone() }
     }
 
     /// Whether a job is running (a new one waits until it is answered).
@@ -88,8 +98,10 @@ impl EvalClient {
         self.fallback.as_deref()
     }
 
-    /// Starts a job; the answer comes from [`EvalClient::poll`]. A job
-    /// started while another runs is answered with an error at once.
+    /// Starts a job; the answer comes from [`EvalClient::poll`], or at once
+    /// for the document's first evaluation when it is quick (see the module
+    /// doc) and where jobs run on the UI thread. A job started while another
+    /// runs is answered with an error at once.
     pub fn start(&mut self, job: Job, now_ms: f64) -> Option<Answer> {
         if self.running.is_some() {
             let problem = Problem::error(ProblemKind::Evaluation, None, "another evaluation is running".into());
@@ -97,6 +109,14 @@ impl EvalClient {
                 purpose: job.purpose,
                 outcome: Outcome { problems: vec![problem], evaluated: None },
             });
+        }
+        if matches!(job.purpose, Purpose::Document(_)) && !self.tried_first_here {
+            self.tried_first_here = true;
+            let quick = Limits { deadline_ms: job.limits.deadline_ms.min(FIRST_HERE_MS), ..job.limits };
+            let outcome = greeble_worker::evaluate(&job.document, &quick, crate::files::now_ms, None);
+            if !outcome.stopped() {
+                return Some(Answer { purpose: job.purpose, outcome });
+            }
         }
         let deadline_ms = job.limits.deadline_ms;
         #[cfg(not(target_arch = "wasm32"))]

@@ -15,6 +15,7 @@ pub mod evaluation;
 pub mod examples;
 pub mod export;
 pub mod files;
+pub mod fonts;
 pub mod gallery;
 pub mod graph_view;
 pub mod history;

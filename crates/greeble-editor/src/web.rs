@@ -116,6 +116,18 @@ pub struct EvalWorker {
     failed: Rc<RefCell<Option<String>>>,
 }
 
+/// The evaluation worker `index.html` starts beside the editor's module
+/// (`window.greebleEvalWorker`), with the reason it failed to load if it did
+/// before the editor listened; taken once, so that a restart starts afresh.
+fn prestarted_worker() -> Option<(web_sys::Worker, Option<String>)> {
+    let window = web_sys::window()?;
+    let key = wasm_bindgen::JsValue::from_str("greebleEvalWorker");
+    let worker = js_sys::Reflect::get(&window, &key).ok()?.dyn_into::<web_sys::Worker>().ok()?;
+    let _ = js_sys::Reflect::delete_property(&window, &key);
+    let start_error = js_sys::Reflect::get(&worker, &"greebleStartError".into()).ok().and_then(|e| e.as_string());
+    Some((worker, start_error))
+}
+
 /// A message from the worker, in JavaScript memory.
 struct JsMessage(js_sys::Uint8Array);
 
@@ -129,13 +141,20 @@ impl greeble_worker::MessageSource for JsMessage {
 }
 
 impl EvalWorker {
-    /// Starts `worker.js` next to the page; `None` when the browser cannot.
+    /// Takes the worker the page started (its module loads while the
+    /// editor's does), or starts `worker.js` next to the page; `None` when
+    /// the browser cannot.
     pub fn start(ctx: &eframe::egui::Context) -> Option<EvalWorker> {
-        let options = web_sys::WorkerOptions::new();
-        options.set_type(web_sys::WorkerType::Module);
-        let worker = web_sys::Worker::new_with_options("./worker.js", &options).ok()?;
+        let (worker, start_error) = match prestarted_worker() {
+            Some(prestarted) => prestarted,
+            None => {
+                let options = web_sys::WorkerOptions::new();
+                options.set_type(web_sys::WorkerType::Module);
+                (web_sys::Worker::new_with_options("./worker.js", &options).ok()?, None)
+            }
+        };
         let answer: Rc<RefCell<Option<js_sys::Uint8Array>>> = Rc::default();
-        let failed: Rc<RefCell<Option<String>>> = Rc::default();
+        let failed: Rc<RefCell<Option<String>>> = Rc::new(RefCell::new(start_error));
         let (inbox, failure, repaint) = (answer.clone(), failed.clone(), ctx.clone());
         let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |event: web_sys::MessageEvent| {
             let data = event.data();

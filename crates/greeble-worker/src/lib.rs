@@ -24,6 +24,13 @@ pub struct Outcome {
     pub evaluated: Option<Evaluated>,
 }
 
+impl Outcome {
+    /// The evaluation was stopped (its deadline, or a cancel) before it ended.
+    pub fn stopped(&self) -> bool {
+        self.evaluated.is_none() && self.problems.iter().any(|p| p.kind == ProblemKind::Evaluation)
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Evaluated {
     pub evaluation: Evaluation,

@@ -34,6 +34,9 @@ struct Timing {
     /// When the first edit not yet on screen was made.
     edit_at: Option<f64>,
     edit_to_frame_ms: Option<f64>,
+    /// When the viewport first showed instances (in the browser, since the
+    /// navigation began): the start of the frame after the one that drew them.
+    first_geometry_ms: Option<f64>,
 }
 
 /// Autosave, share links arriving in the URL, in the browser.
@@ -99,6 +102,7 @@ impl App {
         log::info!("drawing with {backend}");
         // Light or dark as the system (the browser) prefers, and as it changes.
         cc.egui_ctx.set_theme(egui::ThemePreference::System);
+        cc.egui_ctx.set_fonts(crate::fonts::definitions());
         // Labels are not text to select: Ctrl+C copies nodes.
         cc.egui_ctx.all_styles_mut(|style| style.interaction.selectable_labels = false);
         #[cfg(not(target_arch = "wasm32"))]
@@ -194,6 +198,9 @@ impl eframe::App for App {
             shortcuts::keep_tab_for_the_graph(ui.ctx(), *graph);
         }
         self.logic(ui.ctx(), now);
+        if self.timing.first_geometry_ms.is_none() && self.viewport.shown().instances > 0 {
+            self.timing.first_geometry_ms = Some(now);
+        }
         let status = Status::gather(self);
         // Once a frame: checking the thumbnails frees those of things gone.
         let thumbnails = match &self.render_state {

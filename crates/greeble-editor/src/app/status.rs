@@ -31,6 +31,8 @@ pub struct Status {
     /// How long the newest generation of variants took to make its first
     /// (from asking to the thumbnail's texture).
     pub first_variant_ms: Option<f64>,
+    /// When the viewport first showed geometry (in the browser, since the navigation began).
+    pub first_geometry_ms: Option<f64>,
     pub undo_steps: usize,
     pub scope: Option<String>,
     pub banner: Option<String>,
@@ -83,6 +85,7 @@ impl Status {
             edit_to_frame_ms: app.timing.edit_to_frame_ms,
             frame_ms: app.timing.frame_ms,
             first_variant_ms: app.gallery.generations.last().and_then(|g| g.first_made_ms),
+            first_geometry_ms: app.timing.first_geometry_ms,
             undo_steps: editor.history().len(),
             scope: editor.scope().map(str::to_owned),
             banner: app.banner.clone(),
@@ -220,6 +223,7 @@ impl Status {
                 "edit_to_frame_ms": self.edit_to_frame_ms,
                 "frame_ms": self.frame_ms,
                 "first_variant_ms": self.first_variant_ms,
+                "first_geometry_ms": self.first_geometry_ms,
                 "worker": self.worker,
             });
             timings.set_text_content(Some(&json.to_string()));

@@ -1,0 +1,118 @@
+//! The editor's fonts: egui's own text faces, with its two emoji fonts cut
+//! down to the symbols the interface draws.
+//!
+//! egui's `default_fonts` embed Noto Emoji and emoji-icon-font whole: about
+//! 450 kB of the gzipped download for a few dozen symbols. The editor ships
+//! Ubuntu Light and Hack whole (any Latin, Greek or Cyrillic name an artist
+//! types still shows) and, behind them, subsets of the two emoji fonts made by
+//! `fonts/subset.py` (which lists the symbols). The order and tweaks are
+//! egui's defaults, so text looks as it did; Hack is also the last fallback
+//! of proportional text (the properties' `→`, egui's `⇧`).
+
+use eframe::egui::{FontData, FontDefinitions, FontFamily, FontTweak};
+
+const NOTO_EMOJI_SUBSET: &[u8] = include_bytes!("../fonts/NotoEmoji-GreebleSubset.ttf");
+const EMOJI_ICON_SUBSET: &[u8] = include_bytes!("../fonts/EmojiIcon-GreebleSubset.ttf");
+
+/// The fonts the editor installs in its egui context.
+pub fn definitions() -> FontDefinitions {
+    let mut fonts = FontDefinitions::empty();
+    let faces = [
+        ("Hack", FontData::from_static(epaint_default_fonts::HACK_REGULAR)),
+        ("Ubuntu-Light", FontData::from_static(epaint_default_fonts::UBUNTU_LIGHT)),
+        // egui's tweaks for the two emoji fonts (smaller, to sit in a line of text).
+        ("NotoEmoji", FontData::from_static(NOTO_EMOJI_SUBSET).tweak(FontTweak { scale: 0.81, ..Default::default() })),
+        ("EmojiIcon", FontData::from_static(EMOJI_ICON_SUBSET).tweak(FontTweak { scale: 0.90, ..Default::default() })),
+    ];
+    for (name, data) in faces {
+        fonts.font_data.insert(name.to_owned(), data.into());
+    }
+    let family = |names: &[&str]| names.iter().map(|n| (*n).to_owned()).collect::<Vec<_>>();
+    fonts.families.insert(FontFamily::Proportional, family(&["Ubuntu-Light", "NotoEmoji", "EmojiIcon", "Hack"]));
+    fonts.families.insert(FontFamily::Monospace, family(&["Hack", "Ubuntu-Light", "NotoEmoji", "EmojiIcon"]));
+    fonts
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use skrifa::MetadataProvider;
+
+    /// Whether a font of `family`'s chain has a glyph for `c` (egui's own
+    /// `has_glyph` reports no for the face that holds its replacement box).
+    fn covered(fonts: &FontDefinitions, family: &FontFamily, c: char) -> bool {
+        fonts.families[family].iter().any(|name| {
+            let face = skrifa::FontRef::new(&fonts.font_data[name].font).expect("a font the editor ships parses");
+            face.charmap().map(c).is_some()
+        })
+    }
+
+    /// Every character outside ASCII in a string or character literal of
+    /// the editor's sources (but this file's tests), with the file it is in.
+    fn symbols_in_sources() -> Vec<(char, String)> {
+        let mut found = Vec::new();
+        let mut dirs = vec![std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/src"))];
+        while let Some(dir) = dirs.pop() {
+            for entry in std::fs::read_dir(&dir).unwrap() {
+                let path = entry.unwrap().path();
+                if path.is_dir() {
+                    dirs.push(path);
+                    continue;
+                }
+                if path.ends_with("fonts.rs") {
+                    continue;
+                }
+                let text = std::fs::read_to_string(&path).unwrap();
+                for line in text.lines() {
+                    // Comments may say anything; strings are what is drawn.
+                    let code = line.trim_start();
+                    if code.starts_with("//") {
+                        continue;
+                    }
+                    let mut in_literal = false;
+                    for c in code.chars() {
+                        match c {
+                            '"' | '\'' => in_literal = !in_literal,
+                            c if in_literal && !c.is_ascii() => found.push((c, path.display().to_string())),
+                            _ => {}
+                        }
+                    }
+                }
+            }
+        }
+        found
+    }
+
+    #[test]
+    fn every_symbol_the_editor_draws_has_a_glyph() {
+        let fonts = definitions();
+        let symbols = symbols_in_sources();
+        assert!(symbols.iter().any(|(c, _)| *c == '🗑'), "the scan finds the bin of the library: {symbols:?}");
+        for family in [FontFamily::Proportional, FontFamily::Monospace] {
+            let missing: Vec<_> = symbols.iter().filter(|(c, _)| !covered(&fonts, &family, *c)).collect();
+            assert!(missing.is_empty(), "no glyph in {family:?} for {missing:?}: add them to fonts/subset.py");
+        }
+    }
+
+    #[test]
+    fn the_subsets_hold_egui_s_own_symbols_and_no_more() {
+        let fonts = definitions();
+        // A submenu's arrow, a warning, the theme switch, copy, reset, egui's
+        // box for a missing glyph, and Hack's arrow.
+        for c in ['⏵', '⚠', '☀', '🌙', '💻', '📋', '⟲', '◻', '→'] {
+            assert!(covered(&fonts, &FontFamily::Proportional, c), "no glyph for {c}");
+        }
+        // Not whole emoji fonts: a smile is not among them.
+        assert!(!covered(&fonts, &FontFamily::Proportional, '😀'));
+    }
+
+    #[test]
+    fn the_editor_s_context_draws_with_these_fonts() {
+        let ctx = eframe::egui::Context::default();
+        ctx.set_fonts(definitions());
+        // Fonts load at the start of a frame; no renderer takes the atlas here.
+        ctx.run_ui(Default::default(), |_| {}).textures_delta.clear();
+        let proportional = eframe::egui::FontId::proportional(14.0);
+        assert!(ctx.fonts_mut(|f| f.has_glyphs(&proportional, "Greeble 🗑 ⏷")));
+    }
+}
