@@ -545,9 +545,12 @@ impl MeshAsset {
 
     /// [`MeshAsset::sample`] for many draws at once, appended to `out` in
     /// the draws' order. The draws are visited in the order of the table
-    /// (a counting sort by runs of guide steps), so the table is read front to back
-    /// instead of once at random per draw: on a large mesh most of a
-    /// draw's time was the wait for that read. Same points as one by one.
+    /// (a counting sort by runs of guide steps), so the table is read front
+    /// to back instead of once at random per draw: on a large mesh most of a
+    /// draw's time was the wait for that read. The points come out in that
+    /// order too, and are then gathered into the draws' order: the random
+    /// reads of the gather overlap one another, where writing each point to
+    /// its place at once stalled on every store. Same points as one by one.
     pub fn sample_many(&self, table: &AreaTable, draws: &[[f32; 3]], out: &mut Vec<SurfacePoint>) {
         if table.is_empty() || draws.is_empty() {
             return;
@@ -559,7 +562,7 @@ impl MeshAsset {
         const DRAW_BUCKET: usize = 32;
         let buckets = table.guide.len().div_ceil(DRAW_BUCKET);
         let bucket_of = |u: f32| ((f64::from(u) * buckets as f64) as usize).min(buckets - 1);
-        // Counting sort of the draws by bucket: `order` lists draw indices bucket by bucket.
+        // Counting sort of the draws by bucket.
         let mut starts = vec![0u32; buckets + 1];
         for d in draws {
             starts[bucket_of(d[0]) + 1] += 1;
@@ -567,18 +570,17 @@ impl MeshAsset {
         for i in 0..buckets {
             starts[i + 1] += starts[i];
         }
-        // The draws themselves are moved into that order, so that they too are read front to back.
-        let mut order = vec![(0u32, [0.0f32; 3]); draws.len()];
-        for (i, d) in draws.iter().enumerate() {
+        // The draws in bucket order, and where each draw went.
+        let mut sorted = vec![[0.0f32; 3]; draws.len()];
+        let mut rank = vec![0u32; draws.len()];
+        for (d, r) in draws.iter().zip(&mut rank) {
             let slot = &mut starts[bucket_of(d[0])];
-            order[*slot as usize] = (i as u32, *d);
+            sorted[*slot as usize] = *d;
+            *r = *slot;
             *slot += 1;
         }
-        let base = out.len();
-        out.resize(base + draws.len(), SurfacePoint { location: Vec3::ZERO, normal: Vec3::Y });
-        for &(i, draw) in &order {
-            out[base + i as usize] = table.draw(draw);
-        }
+        let points: Vec<SurfacePoint> = sorted.iter().map(|d| table.draw(*d)).collect();
+        out.extend(rank.iter().map(|&r| points[r as usize]));
     }
 
     pub(crate) fn bvh(&self) -> &Bvh {
