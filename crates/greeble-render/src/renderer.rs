@@ -153,14 +153,7 @@ pub enum UploadError {
 /// The renderer. Create one per device and target format.
 pub struct Renderer {
     target: TargetFormat,
-    /// Instances of imported meshes, both sides.
-    two_sided_pipeline: wgpu::RenderPipeline,
-    /// Instances of primitives, back faces culled: upright ones, and
-    /// mirrored ones (which wind the other way on screen).
-    upright_pipeline: wgpu::RenderPipeline,
-    mirrored_pipeline: wgpu::RenderPipeline,
-    grid_pipeline: wgpu::RenderPipeline,
-    outline_pipeline: wgpu::RenderPipeline,
+    pipelines: Pipelines,
     frame_buffer: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
     /// The program's material table, as [`GpuMaterial`]s.
@@ -311,6 +304,199 @@ fn upload_mesh(device: &wgpu::Device, mesh: &Mesh) -> GpuMesh {
     }
 }
 
+/// The pipelines made when an upload first needs them.
+#[derive(Clone, Copy, Debug)]
+enum Lazy {
+    /// Instances of imported meshes, both sides.
+    TwoSided,
+    /// Instances of primitives, back faces culled: upright ones, and
+    /// mirrored ones (which wind the other way on screen).
+    Upright,
+    Mirrored,
+    /// The ring around the selected detail's instances.
+    Outline,
+}
+
+impl Lazy {
+    fn stages(self) -> Stages {
+        match self {
+            // Imported meshes may be open or wound either way: both sides drawn.
+            // The primitives are closed and wound counter-clockwise seen from
+            // outside, so their back faces are culled (half the rasterising),
+            // upright and mirrored instances in separate draws.
+            Lazy::TwoSided => instances("greeble instances, two-sided", "vs_instance", None, wgpu::FrontFace::Ccw),
+            Lazy::Upright => instances(
+                "greeble instances, upright",
+                "vs_instance_upright",
+                Some(wgpu::Face::Back),
+                wgpu::FrontFace::Ccw,
+            ),
+            Lazy::Mirrored => instances(
+                "greeble instances, mirrored",
+                "vs_instance_mirrored",
+                Some(wgpu::Face::Back),
+                wgpu::FrontFace::Cw,
+            ),
+            Lazy::Outline => Stages {
+                label: "greeble outline",
+                vertex: "vs_outline",
+                fragment: "fs_outline",
+                buffers: 2,
+                primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+                // Tested but not written: the ring hides behind nearer parts and
+                // never hides what is drawn after it.
+                depth_write: false,
+                blend: None,
+            },
+        }
+    }
+
+    fn label(self) -> &'static str {
+        self.stages().label
+    }
+}
+
+/// The renderer's pipelines. Making one compiles its shaders (tens of
+/// milliseconds in a browser, and the app's first frame waits for them), and
+/// most documents need only some of them (no imported meshes, no mirrored
+/// instances, nothing outlined): so the instances' and the outline's are made
+/// by the first upload that needs each. The grid, drawn every frame, is made
+/// at once.
+struct Pipelines {
+    layout: wgpu::PipelineLayout,
+    shader: wgpu::ShaderModule,
+    target: TargetFormat,
+    grid: wgpu::RenderPipeline,
+    /// In [`Lazy`] order.
+    made: [Option<wgpu::RenderPipeline>; 4],
+}
+
+/// What differs between the renderer's pipelines.
+struct Stages {
+    label: &'static str,
+    vertex: &'static str,
+    fragment: &'static str,
+    /// How many of the vertex buffers (mesh, transforms, info) it reads.
+    buffers: usize,
+    primitive: wgpu::PrimitiveState,
+    depth_write: bool,
+    blend: Option<wgpu::BlendState>,
+}
+
+impl Pipelines {
+    fn new(
+        device: &wgpu::Device,
+        target: TargetFormat,
+        layout: wgpu::PipelineLayout,
+        shader: wgpu::ShaderModule,
+    ) -> Self {
+        let grid = Self::create(device, &layout, &shader, target, &grid());
+        Pipelines { layout, shader, target, grid, made: Default::default() }
+    }
+
+    /// Makes `kind`'s pipeline, unless it was made before.
+    fn make(&mut self, device: &wgpu::Device, kind: Lazy) {
+        if self.get(kind).is_some() {
+            return;
+        }
+        let stages = kind.stages();
+        let pipeline = Self::create(device, &self.layout, &self.shader, self.target, &stages);
+        self.made[kind as usize] = Some(pipeline);
+    }
+
+    fn get(&self, kind: Lazy) -> Option<&wgpu::RenderPipeline> {
+        self.made[kind as usize].as_ref()
+    }
+
+    fn create(
+        device: &wgpu::Device,
+        layout: &wgpu::PipelineLayout,
+        shader: &wgpu::ShaderModule,
+        target: TargetFormat,
+        stages: &Stages,
+    ) -> wgpu::RenderPipeline {
+        let vertex_layouts = [
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<Vertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+            }),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: 64,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &wgpu::vertex_attr_array![2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4],
+            }),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<greeble::InstanceInfo>() as u64,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &wgpu::vertex_attr_array![6 => Uint32x3],
+            }),
+        ];
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(stages.label),
+            layout: Some(layout),
+            vertex: wgpu::VertexState {
+                module: shader,
+                entry_point: Some(stages.vertex),
+                compilation_options: Default::default(),
+                buffers: &vertex_layouts[..stages.buffers],
+            },
+            primitive: stages.primitive,
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: target.depth,
+                depth_write_enabled: Some(stages.depth_write),
+                depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                stencil: wgpu::StencilState::default(),
+                bias: wgpu::DepthBiasState::default(),
+            }),
+            multisample: wgpu::MultisampleState { count: target.samples, mask: !0, alpha_to_coverage_enabled: false },
+            fragment: Some(wgpu::FragmentState {
+                module: shader,
+                entry_point: Some(stages.fragment),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: target.color,
+                    blend: stages.blend,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+    }
+}
+
+/// The stages of an instances pipeline.
+fn instances(
+    label: &'static str,
+    vertex: &'static str,
+    cull_mode: Option<wgpu::Face>,
+    front_face: wgpu::FrontFace,
+) -> Stages {
+    Stages {
+        label,
+        vertex,
+        fragment: "fs_instance",
+        buffers: 3,
+        primitive: wgpu::PrimitiveState { cull_mode, front_face, ..Default::default() },
+        depth_write: true,
+        blend: None,
+    }
+}
+
+/// The ground grid's stages: blended over the instances, no depth written.
+fn grid() -> Stages {
+    Stages {
+        label: "greeble grid",
+        vertex: "vs_grid",
+        fragment: "fs_grid",
+        buffers: 0,
+        primitive: wgpu::PrimitiveState::default(),
+        depth_write: false,
+        blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+    }
+}
+
 /// The WGSL source of the renderer's shaders.
 pub const SHADER_SOURCE: &str = include_str!("shader.wgsl");
 
@@ -365,107 +551,7 @@ impl Renderer {
             bind_group_layouts: &[Some(&frame_layout), Some(&draw_layout)],
             ..Default::default()
         });
-        let depth = |write: bool| wgpu::DepthStencilState {
-            format: target.depth,
-            depth_write_enabled: Some(write),
-            depth_compare: Some(wgpu::CompareFunction::LessEqual),
-            stencil: wgpu::StencilState::default(),
-            bias: wgpu::DepthBiasState::default(),
-        };
-        let multisample = wgpu::MultisampleState { count: target.samples, mask: !0, alpha_to_coverage_enabled: false };
-        let vertex_layouts = [
-            Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<Vertex>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
-            }),
-            Some(wgpu::VertexBufferLayout {
-                array_stride: 64,
-                step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &wgpu::vertex_attr_array![2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4],
-            }),
-            Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<greeble::InstanceInfo>() as u64,
-                step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &wgpu::vertex_attr_array![6 => Uint32x3],
-            }),
-        ];
-        /// What differs between the renderer's pipelines.
-        struct Stages<'a> {
-            label: &'a str,
-            vertex: &'a str,
-            fragment: &'a str,
-            buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
-            primitive: wgpu::PrimitiveState,
-            depth_write: bool,
-            blend: Option<wgpu::BlendState>,
-        }
-        let pipeline = |stages: Stages<'_>| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(stages.label),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module: &shader,
-                    entry_point: Some(stages.vertex),
-                    compilation_options: Default::default(),
-                    buffers: stages.buffers,
-                },
-                primitive: stages.primitive,
-                depth_stencil: Some(depth(stages.depth_write)),
-                multisample,
-                fragment: Some(wgpu::FragmentState {
-                    module: &shader,
-                    entry_point: Some(stages.fragment),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: target.color,
-                        blend: stages.blend,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
-        // Imported meshes may be open or wound either way: both sides drawn.
-        // The primitives are closed and wound counter-clockwise seen from
-        // outside, so their back faces are culled (half the rasterising),
-        // upright and mirrored instances in separate draws.
-        let instances = |label, vertex, cull_mode, front_face| {
-            pipeline(Stages {
-                label,
-                vertex,
-                fragment: "fs_instance",
-                buffers: &vertex_layouts,
-                primitive: wgpu::PrimitiveState { cull_mode, front_face, ..Default::default() },
-                depth_write: true,
-                blend: None,
-            })
-        };
-        let (back, ccw, cw) = (Some(wgpu::Face::Back), wgpu::FrontFace::Ccw, wgpu::FrontFace::Cw);
-        let two_sided_pipeline = instances("greeble instances, two-sided", "vs_instance", None, ccw);
-        let upright_pipeline = instances("greeble instances, upright", "vs_instance_upright", back, ccw);
-        let mirrored_pipeline = instances("greeble instances, mirrored", "vs_instance_mirrored", back, cw);
-        let outline_pipeline = pipeline(Stages {
-            label: "greeble outline",
-            vertex: "vs_outline",
-            fragment: "fs_outline",
-            buffers: &vertex_layouts[..2],
-            primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
-            // Tested but not written: the ring hides behind nearer parts and
-            // never hides what is drawn after it.
-            depth_write: false,
-            blend: None,
-        });
-        let grid_pipeline = pipeline(Stages {
-            label: "greeble grid",
-            vertex: "vs_grid",
-            fragment: "fs_grid",
-            buffers: &[],
-            primitive: wgpu::PrimitiveState::default(),
-            depth_write: false,
-            blend: Some(wgpu::BlendState::ALPHA_BLENDING),
-        });
+        let pipelines = Pipelines::new(device, target, layout, shader);
         let slots = Shape::PRIMITIVES
             .into_iter()
             .map(|shape| {
@@ -478,11 +564,7 @@ impl Renderer {
             .collect();
         Renderer {
             target,
-            two_sided_pipeline,
-            upright_pipeline,
-            mirrored_pipeline,
-            grid_pipeline,
-            outline_pipeline,
+            pipelines,
             frame_buffer,
             frame_bind_group,
             materials_buffer,
@@ -619,6 +701,22 @@ impl Renderer {
             slot.mirrored = batch.transforms().iter().filter(|m| m.determinant() < 0.0).count();
             slot.typical_radius = typical_radius(batch.transforms());
         }
+        for (index, shape_slot) in self.slots.iter().enumerate() {
+            let slot = &shape_slot.instances;
+            if slot.count == 0 {
+                continue;
+            }
+            if Shape::from_slot(index).mesh().is_some() {
+                self.pipelines.make(device, Lazy::TwoSided);
+                continue;
+            }
+            if slot.mirrored < slot.count {
+                self.pipelines.make(device, Lazy::Upright);
+            }
+            if slot.mirrored > 0 {
+                self.pipelines.make(device, Lazy::Mirrored);
+            }
+        }
         self.uploaded = Some(revision);
         self.watch_allocation(scope.pop());
         match self.take_allocation_error() {
@@ -675,6 +773,17 @@ impl Renderer {
                 slot.count = chosen.len();
             }
         }
+        if self.slots.iter().any(|s| s.highlighted.count > 0) {
+            self.pipelines.make(device, Lazy::Outline);
+        }
+    }
+
+    /// The pipelines made so far, by label (for tests: they are made by the
+    /// first upload that needs each, besides the grid's).
+    pub fn pipelines_made(&self) -> Vec<&'static str> {
+        let lazy = [Lazy::TwoSided, Lazy::Upright, Lazy::Mirrored, Lazy::Outline];
+        let made = lazy.into_iter().filter(|kind| self.pipelines.get(*kind).is_some()).map(|kind| kind.label());
+        std::iter::once(grid().label).chain(made).collect()
     }
 
     /// How many instances of each shape are outlined, in [`Shape::slot`] order.
@@ -815,29 +924,31 @@ impl Renderer {
             }
             // Each culled draw drops the instances the other one draws.
             let (first, second) = if Shape::from_slot(index).mesh().is_some() {
-                (&self.two_sided_pipeline, None)
+                (Lazy::TwoSided, None)
             } else if slot.mirrored == 0 {
-                (&self.upright_pipeline, None)
+                (Lazy::Upright, None)
             } else if slot.mirrored == slot.count {
-                (&self.mirrored_pipeline, None)
+                (Lazy::Mirrored, None)
             } else {
-                (&self.upright_pipeline, Some(&self.mirrored_pipeline))
+                (Lazy::Upright, Some(Lazy::Mirrored))
             };
             pass.set_bind_group(1, &shape_slot.draw_bind_group, &[]);
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_vertex_buffer(1, transforms.slice(..));
             pass.set_vertex_buffer(2, info.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            for pipeline in std::iter::once(first).chain(second) {
+            // The upload that filled the slot made its pipelines.
+            for pipeline in std::iter::once(first).chain(second).filter_map(|kind| self.pipelines.get(kind)) {
                 pass.set_pipeline(pipeline);
                 pass.draw_indexed(0..mesh.index_count, 0, 0..slot.count as u32);
             }
         }
-        pass.set_pipeline(&self.grid_pipeline);
+        pass.set_pipeline(&self.pipelines.grid);
         pass.set_bind_group(1, &self.slots[0].draw_bind_group, &[]);
         pass.draw(0..6, 0..1);
         // After the grid, which does not write depth and would cross the ring.
-        pass.set_pipeline(&self.outline_pipeline);
+        let Some(outline) = self.pipelines.get(Lazy::Outline) else { return };
+        pass.set_pipeline(outline);
         for shape_slot in &self.slots {
             let slot = &shape_slot.highlighted;
             let Some(transforms) = &slot.transforms else { continue };

@@ -357,3 +357,31 @@ fn mirrored_primitives_show_their_outside_as_upright_ones_do() {
         assert!(lit > 1000, "primitive {slot}: {lit} lit pixels");
     }
 }
+
+#[test]
+fn pipelines_are_made_by_the_first_upload_that_needs_them() {
+    use greeble::prelude::*;
+    let mut offscreen = Offscreen::new().expect("an adapter");
+    assert_eq!(offscreen.renderer().pipelines_made(), ["greeble grid"], "only the grid before any upload");
+    // One upright cube: its pipeline, and not the mirrored, two-sided or outline ones.
+    let cube = detail(Detail::root(Shape::Cube)).to_program().unwrap().evaluate(&EvalOptions::default());
+    offscreen.upload(&cube.instances, 1).unwrap();
+    assert_eq!(offscreen.renderer().pipelines_made(), ["greeble grid", "greeble instances, upright"]);
+    // A mirrored cube (negative scale) adds the mirrored pipeline; an outline, the outline's.
+    let mirrored = detail(Detail::root(Shape::Cube).scale(glam::Vec3::new(-1.0, 1.0, 1.0)))
+        .to_program()
+        .unwrap()
+        .evaluate(&EvalOptions::default());
+    offscreen.upload(&mirrored.instances, 2).unwrap();
+    offscreen.highlight(&mirrored.instances, Some(mirrored.instances.batch(Shape::Cube).info()[0].origin));
+    assert_eq!(
+        offscreen.renderer().pipelines_made(),
+        ["greeble grid", "greeble instances, upright", "greeble instances, mirrored", "greeble outline"]
+    );
+    // And they draw: the mirrored cube shows in the middle of the frame.
+    let mut camera = OrbitCamera::new(glam::Vec3::ZERO, 35f32.to_radians(), 25f32.to_radians(), 1.0);
+    camera.frame(&mirrored.instances.bounds().unwrap(), 1.0);
+    let pixels = offscreen.render(&camera, 64, 64, &ViewStyle::default()).unwrap();
+    let centre = ((32 * 64 + 32) * 4) as usize;
+    assert!(pixels[centre..centre + 3].iter().any(|&c| c > 60), "{:?}", &pixels[centre..centre + 4]);
+}
