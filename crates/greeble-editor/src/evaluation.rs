@@ -47,6 +47,19 @@ const GRACE_MS: f64 = 2_000.0;
 /// before it is handed to the worker instead (the first frame waits for it).
 pub const FIRST_HERE_MS: f64 = 50.0;
 
+/// The largest document whose first evaluation is tried on the UI thread:
+/// compiling it and building its meshes' tables cannot be stopped at
+/// [`FIRST_HERE_MS`], so only documents for which both are quick are tried.
+const FIRST_HERE_MAX_NODES: usize = 500;
+const FIRST_HERE_MAX_TRIANGLES: usize = 50_000;
+
+/// Whether `document`'s first evaluation is tried on the UI thread.
+fn quick_to_try_here(document: &Document) -> bool {
+    let nodes = document.graph.nodes.len() + document.subgraphs.iter().map(|s| s.graph.nodes.len()).sum::<usize>();
+    nodes <= FIRST_HERE_MAX_NODES
+        && document.assets.iter().map(|a| a.triangle_count()).sum::<usize>() <= FIRST_HERE_MAX_TRIANGLES
+}
+
 /// The job being run.
 struct Running {
     purpose: Purpose,
@@ -110,8 +123,11 @@ impl EvalClient {
                 outcome: Outcome { problems: vec![problem], evaluated: None },
             });
         }
-        if matches!(job.purpose, Purpose::Document(_)) && !self.tried_first_here {
+        let first_document = matches!(job.purpose, Purpose::Document(_)) && !self.tried_first_here;
+        if first_document {
             self.tried_first_here = true;
+        }
+        if first_document && quick_to_try_here(&job.document) {
             let quick = Limits { deadline_ms: job.limits.deadline_ms.min(FIRST_HERE_MS), ..job.limits };
             let outcome = greeble_worker::evaluate(&job.document, &quick, crate::files::now_ms, None);
             if !outcome.stopped() {

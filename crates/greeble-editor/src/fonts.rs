@@ -57,30 +57,54 @@ mod tests {
                 let path = entry.unwrap().path();
                 if path.is_dir() {
                     dirs.push(path);
-                    continue;
-                }
-                if path.ends_with("fonts.rs") {
-                    continue;
-                }
-                let text = std::fs::read_to_string(&path).unwrap();
-                for line in text.lines() {
-                    // Comments may say anything; strings are what is drawn.
-                    let code = line.trim_start();
-                    if code.starts_with("//") {
-                        continue;
-                    }
-                    let mut in_literal = false;
-                    for c in code.chars() {
-                        match c {
-                            '"' | '\'' => in_literal = !in_literal,
-                            c if in_literal && !c.is_ascii() => found.push((c, path.display().to_string())),
-                            _ => {}
-                        }
-                    }
+                } else if !path.ends_with("fonts.rs") {
+                    let text = std::fs::read_to_string(&path).unwrap();
+                    found.extend(literal_symbols(&text).into_iter().map(|c| (c, path.display().to_string())));
                 }
             }
         }
         found
+    }
+
+    /// The characters outside ASCII in `source`'s string literals and
+    /// character literals (`'x'`), not in its line comments or lifetimes.
+    fn literal_symbols(source: &str) -> Vec<char> {
+        let chars: Vec<char> = source.chars().collect();
+        let mut found = Vec::new();
+        let mut i = 0;
+        while i < chars.len() {
+            match chars[i] {
+                '/' if chars.get(i + 1) == Some(&'/') => {
+                    while i < chars.len() && chars[i] != '\n' {
+                        i += 1;
+                    }
+                }
+                '"' => {
+                    i += 1;
+                    while i < chars.len() && chars[i] != '"' {
+                        match chars[i] {
+                            '\\' => i += 1,
+                            c if !c.is_ascii() => found.push(c),
+                            _ => {}
+                        }
+                        i += 1;
+                    }
+                }
+                '\'' if chars.get(i + 2) == Some(&'\'') => {
+                    found.extend(chars.get(i + 1).filter(|c| !c.is_ascii()));
+                    i += 2;
+                }
+                _ => {}
+            }
+            i += 1;
+        }
+        found
+    }
+
+    #[test]
+    fn the_scan_reads_literals_and_skips_comments() {
+        let source = "// ⚠ a comment\nlet a: &'static str = \"the node's ▶ \\\" 🗑\"; let c = '⏷'; // ✖\n";
+        assert_eq!(literal_symbols(source), ['▶', '🗑', '⏷']);
     }
 
     #[test]

@@ -1,7 +1,8 @@
 //! The browser around the app: local storage for autosave, this tab's id,
-//! and the URL fragment that carries share links (read on load and on every
+//! the URL fragment that carries share links (read on load and on every
 //! `hashchange`, then cleared so a reload restores the autosave instead of
-//! opening the link again).
+//! opening the link again), and the evaluation worker (the one the page
+//! started beside the editor's module, or a fresh one after a restart).
 
 use std::cell::RefCell;
 use std::rc::Rc;

@@ -108,3 +108,15 @@ fn a_first_evaluation_too_long_for_the_first_frame_goes_off_the_ui_thread() {
     assert!(client.start(job, now_ms()).is_none());
     assert_eq!(answer(&mut client).outcome.evaluated.unwrap().evaluation.instances.len(), 13);
 }
+
+#[test]
+fn a_large_first_document_is_not_tried_on_the_ui_thread() {
+    let ctx = egui::Context::default();
+    let mut client = EvalClient::new(&ctx);
+    // Compiling 2,000 nodes cannot be stopped at the first frame's allowance: off the UI thread at once.
+    let mut editor = Editor::new(Document::from_json(&greeble_fuzz::hostile::detail_chain(2_000)).unwrap());
+    let request = editor.take_request().unwrap();
+    let job = Job { purpose: Purpose::Document(request.revision), document: request.document, limits: request.limits };
+    assert!(client.start(job, now_ms()).is_none(), "sent off the UI thread");
+    assert!(answer(&mut client).outcome.evaluated.is_some());
+}

@@ -304,9 +304,9 @@ fn upload_mesh(device: &wgpu::Device, mesh: &Mesh) -> GpuMesh {
     }
 }
 
-/// The pipelines made when an upload first needs them.
+/// The pipelines made on demand: by the first upload that needs each.
 #[derive(Clone, Copy, Debug)]
-enum Lazy {
+enum OnDemand {
     /// Instances of imported meshes, both sides.
     TwoSided,
     /// Instances of primitives, back faces culled: upright ones, and
@@ -317,27 +317,27 @@ enum Lazy {
     Outline,
 }
 
-impl Lazy {
+impl OnDemand {
     fn stages(self) -> Stages {
         match self {
             // Imported meshes may be open or wound either way: both sides drawn.
             // The primitives are closed and wound counter-clockwise seen from
             // outside, so their back faces are culled (half the rasterising),
             // upright and mirrored instances in separate draws.
-            Lazy::TwoSided => instances("greeble instances, two-sided", "vs_instance", None, wgpu::FrontFace::Ccw),
-            Lazy::Upright => instances(
+            OnDemand::TwoSided => instances("greeble instances, two-sided", "vs_instance", None, wgpu::FrontFace::Ccw),
+            OnDemand::Upright => instances(
                 "greeble instances, upright",
                 "vs_instance_upright",
                 Some(wgpu::Face::Back),
                 wgpu::FrontFace::Ccw,
             ),
-            Lazy::Mirrored => instances(
+            OnDemand::Mirrored => instances(
                 "greeble instances, mirrored",
                 "vs_instance_mirrored",
                 Some(wgpu::Face::Back),
                 wgpu::FrontFace::Cw,
             ),
-            Lazy::Outline => Stages {
+            OnDemand::Outline => Stages {
                 label: "greeble outline",
                 vertex: "vs_outline",
                 fragment: "fs_outline",
@@ -367,7 +367,7 @@ struct Pipelines {
     shader: wgpu::ShaderModule,
     target: TargetFormat,
     grid: wgpu::RenderPipeline,
-    /// In [`Lazy`] order.
+    /// In [`OnDemand`] order.
     made: [Option<wgpu::RenderPipeline>; 4],
 }
 
@@ -395,7 +395,7 @@ impl Pipelines {
     }
 
     /// Makes `kind`'s pipeline, unless it was made before.
-    fn make(&mut self, device: &wgpu::Device, kind: Lazy) {
+    fn make(&mut self, device: &wgpu::Device, kind: OnDemand) {
         if self.get(kind).is_some() {
             return;
         }
@@ -404,7 +404,7 @@ impl Pipelines {
         self.made[kind as usize] = Some(pipeline);
     }
 
-    fn get(&self, kind: Lazy) -> Option<&wgpu::RenderPipeline> {
+    fn get(&self, kind: OnDemand) -> Option<&wgpu::RenderPipeline> {
         self.made[kind as usize].as_ref()
     }
 
@@ -707,14 +707,14 @@ impl Renderer {
                 continue;
             }
             if Shape::from_slot(index).mesh().is_some() {
-                self.pipelines.make(device, Lazy::TwoSided);
+                self.pipelines.make(device, OnDemand::TwoSided);
                 continue;
             }
             if slot.mirrored < slot.count {
-                self.pipelines.make(device, Lazy::Upright);
+                self.pipelines.make(device, OnDemand::Upright);
             }
             if slot.mirrored > 0 {
-                self.pipelines.make(device, Lazy::Mirrored);
+                self.pipelines.make(device, OnDemand::Mirrored);
             }
         }
         self.uploaded = Some(revision);
@@ -774,14 +774,14 @@ impl Renderer {
             }
         }
         if self.slots.iter().any(|s| s.highlighted.count > 0) {
-            self.pipelines.make(device, Lazy::Outline);
+            self.pipelines.make(device, OnDemand::Outline);
         }
     }
 
     /// The pipelines made so far, by label (for tests: they are made by the
     /// first upload that needs each, besides the grid's).
     pub fn pipelines_made(&self) -> Vec<&'static str> {
-        let lazy = [Lazy::TwoSided, Lazy::Upright, Lazy::Mirrored, Lazy::Outline];
+        let lazy = [OnDemand::TwoSided, OnDemand::Upright, OnDemand::Mirrored, OnDemand::Outline];
         let made = lazy.into_iter().filter(|kind| self.pipelines.get(*kind).is_some()).map(|kind| kind.label());
         std::iter::once(grid().label).chain(made).collect()
     }
@@ -924,13 +924,13 @@ impl Renderer {
             }
             // Each culled draw drops the instances the other one draws.
             let (first, second) = if Shape::from_slot(index).mesh().is_some() {
-                (Lazy::TwoSided, None)
+                (OnDemand::TwoSided, None)
             } else if slot.mirrored == 0 {
-                (Lazy::Upright, None)
+                (OnDemand::Upright, None)
             } else if slot.mirrored == slot.count {
-                (Lazy::Mirrored, None)
+                (OnDemand::Mirrored, None)
             } else {
-                (Lazy::Upright, Some(Lazy::Mirrored))
+                (OnDemand::Upright, Some(OnDemand::Mirrored))
             };
             pass.set_bind_group(1, &shape_slot.draw_bind_group, &[]);
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
@@ -947,7 +947,7 @@ impl Renderer {
         pass.set_bind_group(1, &self.slots[0].draw_bind_group, &[]);
         pass.draw(0..6, 0..1);
         // After the grid, which does not write depth and would cross the ring.
-        let Some(outline) = self.pipelines.get(Lazy::Outline) else { return };
+        let Some(outline) = self.pipelines.get(OnDemand::Outline) else { return };
         pass.set_pipeline(outline);
         for shape_slot in &self.slots {
             let slot = &shape_slot.highlighted;
