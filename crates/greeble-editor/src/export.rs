@@ -99,7 +99,7 @@ pub fn export(editor: &Editor, options: &ExportOptions) -> Result<Vec<ExportFile
     match options.format {
         Format::Glb => {
             let mut bytes = Vec::new();
-            greeble_gltf::gltf::write_glb(&scene, &gltf_options, &mut bytes)?;
+            greeble_gltf::gltf::write_glb(&scene, &gltf_options, std::io::Cursor::new(&mut bytes))?;
             files.push(ExportFile { name: format!("{stem}.glb"), mime: "model/gltf-binary", bytes });
         }
         Format::Gltf => {

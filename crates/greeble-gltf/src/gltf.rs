@@ -15,7 +15,7 @@
 //! the mesh). In the `nodes` layout every sheared placement is such a pair.
 
 use std::collections::HashMap;
-use std::io::{self, Write};
+use std::io::{self, Seek, SeekFrom, Write};
 
 use glam::{Mat4, Quat, Vec3};
 use gltf_json as json;
@@ -81,33 +81,45 @@ pub struct Summary {
 /// The extension that carries instancing data.
 pub const INSTANCING: &str = "EXT_mesh_gpu_instancing";
 
-/// Writes a binary glTF (GLB).
-pub fn write_glb(scene: &Scene<'_>, options: &Options, mut out: impl Write) -> io::Result<Summary> {
+/// Writes a binary glTF (GLB) at `out`'s position. The JSON is written
+/// once, straight through a buffer, and the two lengths the header needs
+/// are written over their placeholders afterwards (hence `Seek`): counting
+/// the JSON in a first pass doubled the time of a nodes export, and holding
+/// it in memory would cost hundreds of megabytes for a million placements.
+pub fn write_glb<W: Write + Seek>(scene: &Scene<'_>, options: &Options, mut out: W) -> io::Result<Summary> {
     let plan = Plan::new(scene, options);
     let root = plan.root(None);
-    let json_len = {
-        let mut counter = Counter(0);
-        plan.write_json(&root, &mut counter)?;
-        counter.0
-    };
+    let start = out.stream_position()?;
+    // The file's and the JSON chunk's lengths are zeros until the JSON is written.
+    let mut buffered = io::BufWriter::with_capacity(1 << 20, &mut out);
+    buffered.write_all(b"glTF")?;
+    buffered.write_all(&2u32.to_le_bytes())?;
+    buffered.write_all(&[0; 4])?;
+    buffered.write_all(&[0; 4])?;
+    buffered.write_all(b"JSON")?;
+    let mut counter = Counter(0);
+    plan.write_json(&root, &mut Tee(&mut buffered, &mut counter))?;
+    let json_len = counter.0;
     let json_padded = json_len.div_ceil(4) * 4;
     let bin_padded = plan.bin_len.div_ceil(4) * 4;
     let total = 12 + 8 + json_padded + if plan.bin_len > 0 { 8 + bin_padded } else { 0 };
-    let total = u32::try_from(total)
-        .map_err(|_| io::Error::other("the export exceeds the 4 GiB limit of a GLB file; use the .gltf format"))?;
-    out.write_all(b"glTF")?;
-    out.write_all(&2u32.to_le_bytes())?;
-    out.write_all(&total.to_le_bytes())?;
-    out.write_all(&(json_padded as u32).to_le_bytes())?;
-    out.write_all(b"JSON")?;
-    plan.write_json(&root, &mut out)?;
-    out.write_all(&b"    "[..(json_padded - json_len) as usize])?;
+    let too_large = || io::Error::other("the export exceeds the 4 GiB limit of a GLB file; use the .gltf format");
+    let total = u32::try_from(total).map_err(|_| too_large())?;
+    let json_chunk = u32::try_from(json_padded).map_err(|_| too_large())?;
+    buffered.write_all(&b"    "[..(json_padded - json_len) as usize])?;
     if plan.bin_len > 0 {
-        out.write_all(&(bin_padded as u32).to_le_bytes())?;
-        out.write_all(b"BIN\0")?;
-        plan.write_bin(&mut out)?;
-        out.write_all(&[0u8; 3][..(bin_padded - plan.bin_len) as usize])?;
+        buffered.write_all(&(bin_padded as u32).to_le_bytes())?;
+        buffered.write_all(b"BIN\0")?;
+        plan.write_bin(&mut buffered)?;
+        buffered.write_all(&[0u8; 3][..(bin_padded - plan.bin_len) as usize])?;
     }
+    buffered.flush()?;
+    drop(buffered);
+    let end = out.stream_position()?;
+    out.seek(SeekFrom::Start(start + 8))?;
+    out.write_all(&total.to_le_bytes())?;
+    out.write_all(&json_chunk.to_le_bytes())?;
+    out.seek(SeekFrom::Start(end))?;
     out.flush()?;
     Ok(plan.summary(json_len, plan.bin_len))
 }

@@ -155,7 +155,7 @@ impl Glb {
 
 fn export(example: &Example, options: &Options) -> Glb {
     let mut bytes = Vec::new();
-    let summary = gltf::write_glb(&example.scene(), options, &mut bytes).unwrap();
+    let summary = gltf::write_glb(&example.scene(), options, std::io::Cursor::new(&mut bytes)).unwrap();
     assert_eq!(summary.placements, example.out.instances.len());
     assert_eq!(summary.instanced + summary.instanced_sheared + summary.as_nodes, summary.placements);
     parse_glb(&bytes)
@@ -225,7 +225,7 @@ fn node_exports_place_every_vertex_where_the_core_does() {
 fn fig2_shear_is_instanced_on_turned_meshes() {
     let ex = example("paper-fig2.json");
     let mut bytes = Vec::new();
-    let summary = gltf::write_glb(&ex.scene(), &Options::default(), &mut bytes).unwrap();
+    let summary = gltf::write_glb(&ex.scene(), &Options::default(), std::io::Cursor::new(&mut bytes)).unwrap();
     // Non-uniform cube scale under the sphere loop's rotations shears most of Fig. 2.
     assert!(summary.instanced_sheared > 100, "{summary:?}");
     assert_eq!(summary.as_nodes, 0, "every sheared placement found a turned mesh");
@@ -332,11 +332,29 @@ fn the_nodes_materials_are_written_and_their_instances_use_them() {
 }
 
 #[test]
+fn a_glb_written_after_other_bytes_has_its_lengths_in_its_own_header() {
+    // The header's lengths are written over their placeholders once the JSON
+    // is out: at the GLB's own start, not at the stream's.
+    let ex = example("paper-fig3.json");
+    let options = Options { layout: gltf::Layout::Nodes, ..Options::default() };
+    let mut alone = Vec::new();
+    gltf::write_glb(&ex.scene(), &options, std::io::Cursor::new(&mut alone)).unwrap();
+    let mut cursor = std::io::Cursor::new(b"PREFIX".to_vec());
+    cursor.set_position(6);
+    gltf::write_glb(&ex.scene(), &options, &mut cursor).unwrap();
+    assert_eq!(cursor.position() as usize, cursor.get_ref().len(), "left at the end of what it wrote");
+    let after = cursor.into_inner();
+    assert_eq!(&after[..6], b"PREFIX");
+    assert_eq!(&after[6..], &alone[..]);
+    assert_eq!(parse_glb(&alone).placements().len(), ex.out.instances.len());
+}
+
+#[test]
 fn an_empty_scene_is_still_a_valid_file() {
     let instances = greeble::Instances::new();
     let scene = Scene::new("empty", &instances, &[]);
     let mut bytes = Vec::new();
-    gltf::write_glb(&scene, &Options::default(), &mut bytes).unwrap();
+    gltf::write_glb(&scene, &Options::default(), std::io::Cursor::new(&mut bytes)).unwrap();
     let glb = parse_glb(&bytes);
     assert_eq!(glb.json["nodes"].as_array().unwrap().len(), 1);
     assert!(glb.json.get("buffers").is_none_or(|b| b.as_array().unwrap().is_empty()));

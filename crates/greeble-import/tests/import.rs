@@ -133,7 +133,7 @@ fn an_exported_scene_imports_back_onto_its_placements() {
     let scene = greeble_gltf::Scene::new("fig3", &out.instances, &names);
     let options = greeble_gltf::gltf::Options { layout: greeble_gltf::gltf::Layout::Nodes, ..Default::default() };
     let mut bytes = Vec::new();
-    greeble_gltf::gltf::write_glb(&scene, &options, &mut bytes).unwrap();
+    greeble_gltf::gltf::write_glb(&scene, &options, std::io::Cursor::new(&mut bytes)).unwrap();
     let whole = read("fig3.glb", &bytes, Grouping::WholeFile).unwrap();
     let per_mesh = read("fig3.glb", &bytes, Grouping::PerMesh).unwrap();
     assert_eq!(per_mesh.len(), out.instances.len(), "one mesh per placement node");
@@ -241,7 +241,7 @@ fn an_export_in_the_hulls_units_lines_up_with_the_hulls_file() {
     };
     let options = greeble_gltf::gltf::Options { layout: greeble_gltf::gltf::Layout::Nodes, ..Default::default() };
     let mut bytes = Vec::new();
-    greeble_gltf::gltf::write_glb(&scene, &options, &mut bytes).unwrap();
+    greeble_gltf::gltf::write_glb(&scene, &options, std::io::Cursor::new(&mut bytes)).unwrap();
     // Read back one mesh per placement node, with the root's frame applied.
     let placed = read("hull-export.glb", &bytes, Grouping::PerMesh).unwrap();
     let exported = &placed.iter().find(|m| m.data.indices.len() == hull.data().indices.len()).unwrap().data;
