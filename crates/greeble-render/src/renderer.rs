@@ -356,6 +356,22 @@ impl OnDemand {
     }
 }
 
+/// The pipelines that draw a shape's `count` instances, `mirrored` of them
+/// mirrored: one, or two when a primitive has both kinds (each culled draw
+/// drops the instances the other one draws). The upload makes them and the
+/// paint draws with them, so both ask here.
+fn draws_of(shape: Shape, count: usize, mirrored: usize) -> (OnDemand, Option<OnDemand>) {
+    if shape.mesh().is_some() {
+        (OnDemand::TwoSided, None)
+    } else if mirrored == 0 {
+        (OnDemand::Upright, None)
+    } else if mirrored == count {
+        (OnDemand::Mirrored, None)
+    } else {
+        (OnDemand::Upright, Some(OnDemand::Mirrored))
+    }
+}
+
 /// The renderer's pipelines. Making one compiles its shaders (tens of
 /// milliseconds in a browser, and the app's first frame waits for them), and
 /// most documents need only some of them (no imported meshes, no mirrored
@@ -706,15 +722,9 @@ impl Renderer {
             if slot.count == 0 {
                 continue;
             }
-            if Shape::from_slot(index).mesh().is_some() {
-                self.pipelines.make(device, OnDemand::TwoSided);
-                continue;
-            }
-            if slot.mirrored < slot.count {
-                self.pipelines.make(device, OnDemand::Upright);
-            }
-            if slot.mirrored > 0 {
-                self.pipelines.make(device, OnDemand::Mirrored);
+            let (first, second) = draws_of(Shape::from_slot(index), slot.count, slot.mirrored);
+            for kind in std::iter::once(first).chain(second) {
+                self.pipelines.make(device, kind);
             }
         }
         self.uploaded = Some(revision);
@@ -922,16 +932,7 @@ impl Renderer {
             if slot.count == 0 {
                 continue;
             }
-            // Each culled draw drops the instances the other one draws.
-            let (first, second) = if Shape::from_slot(index).mesh().is_some() {
-                (OnDemand::TwoSided, None)
-            } else if slot.mirrored == 0 {
-                (OnDemand::Upright, None)
-            } else if slot.mirrored == slot.count {
-                (OnDemand::Mirrored, None)
-            } else {
-                (OnDemand::Upright, Some(OnDemand::Mirrored))
-            };
+            let (first, second) = draws_of(Shape::from_slot(index), slot.count, slot.mirrored);
             pass.set_bind_group(1, &shape_slot.draw_bind_group, &[]);
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_vertex_buffer(1, transforms.slice(..));
