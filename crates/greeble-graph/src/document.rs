@@ -142,10 +142,67 @@ impl Graph {
     pub fn remove_nodes(&mut self, gone: &std::collections::HashSet<&str>) {
         self.nodes.retain(|n| !gone.contains(n.id.as_str()));
         self.wires.retain(|w| !gone.contains(w.from.as_str()) && !gone.contains(w.to.as_str()));
+        self.remove_frame_members(|id| gone.contains(id));
+    }
+
+    /// Takes the nodes that are `gone` out of their frames; a frame left empty goes.
+    pub(crate) fn remove_frame_members(&mut self, gone: impl Fn(&str) -> bool) {
         for frame in &mut self.frames {
-            frame.nodes.retain(|n| !gone.contains(n.as_str()));
+            frame.nodes.retain(|n| !gone(n));
         }
         self.frames.retain(|f| !f.nodes.is_empty());
+    }
+
+    /// A fresh id for a frame or comment: the first of `stem-1`, `stem-2`, …
+    /// that no frame or comment of the graph has.
+    pub(crate) fn organisation_id(&self, stem: &str) -> String {
+        let taken: std::collections::HashSet<&str> =
+            self.frames.iter().map(|f| f.id.as_str()).chain(self.comments.iter().map(|c| c.id.as_str())).collect();
+        (1..).map(|k| format!("{stem}-{k}")).find(|id| !taken.contains(id.as_str())).unwrap_or_else(|| stem.to_owned())
+    }
+
+    /// The frames that copies of some of the graph's nodes take with them:
+    /// for each frame all of whose nodes were copied (`copies` maps each
+    /// copied node's id to its copy's; a member that is not a node of the
+    /// graph does not count), a frame of the copies with its title and
+    /// colour, under the original's id until [`Graph::add_frames`] gives it
+    /// its own.
+    pub(crate) fn frames_of_copies(&self, copies: &std::collections::HashMap<String, String>) -> Vec<Frame> {
+        let nodes: std::collections::HashSet<&str> = self.nodes.iter().map(|n| n.id.as_str()).collect();
+        self.frames
+            .iter()
+            .filter_map(|frame| {
+                let members = frame.nodes.iter().filter(|m| nodes.contains(m.as_str()));
+                let copied: Option<Vec<String>> = members.map(|m| copies.get(m).cloned()).collect();
+                let copied = copied.filter(|c| !c.is_empty())?;
+                Some(Frame { nodes: copied, ..frame.clone() })
+            })
+            .collect()
+    }
+
+    /// Adds `frames`, each under an id fresh in this graph; a node one of
+    /// them holds leaves the frame it was in (a node is in one frame at
+    /// most), and a frame left empty goes.
+    pub(crate) fn add_frames(&mut self, frames: Vec<Frame>) {
+        let framed: std::collections::HashSet<&str> =
+            frames.iter().flat_map(|f| &f.nodes).map(String::as_str).collect();
+        for frame in &mut self.frames {
+            frame.nodes.retain(|n| !framed.contains(n.as_str()));
+        }
+        self.frames.retain(|f| !f.nodes.is_empty());
+        for frame in frames {
+            let id = self.organisation_id("frame");
+            self.frames.push(Frame { id, ..frame });
+        }
+    }
+
+    /// For each framed node, the index of the frame holding it.
+    pub(crate) fn frame_index(&self) -> std::collections::HashMap<&str, usize> {
+        let mut index = std::collections::HashMap::new();
+        for (k, frame) in self.frames.iter().enumerate() {
+            index.extend(frame.nodes.iter().map(|n| (n.as_str(), k)));
+        }
+        index
     }
 }
 

@@ -438,14 +438,9 @@ impl Document {
                 if nodes.is_empty() {
                     return Err(EditError::NothingToFrame);
                 }
-                // A node is in one frame at most: the new frame takes it from
-                // its old one, and a frame left empty goes.
-                for frame in &mut graph.frames {
-                    frame.nodes.retain(|n| !seen.contains(n));
-                }
-                graph.frames.retain(|f| !f.nodes.is_empty());
-                let id = organisation_id(graph, "frame");
-                graph.frames.push(crate::document::Frame { id, title, color: crate::document::frame_color(), nodes });
+                // The new frame takes its nodes from their old frames.
+                let color = crate::document::frame_color();
+                graph.add_frames(vec![crate::document::Frame { id: String::new(), title, color, nodes }]);
                 changes.layout = true;
             }
             Edit::SetFrame { id, title, color } => {
@@ -463,7 +458,7 @@ impl Document {
             Edit::AddComment { text, position } => {
                 finite_position(&position, || "the comment's position".into())?;
                 let graph = scoped(&mut next, scope)?;
-                let id = organisation_id(graph, "comment");
+                let id = graph.organisation_id("comment");
                 graph.comments.push(crate::document::Comment { id, text, position });
                 changes.layout = true;
             }
@@ -496,7 +491,7 @@ impl Document {
                 let mut taken: HashSet<String> = graph.nodes.iter().map(|n| n.id.clone()).collect();
                 let wanted: HashSet<&str> = ids.iter().map(String::as_str).collect();
                 let mut renamed = std::collections::HashMap::new();
-                let mut copies = Vec::new();
+                let (mut originals, mut copies) = (Vec::new(), Vec::new());
                 for original in graph.nodes.iter().filter(|n| wanted.contains(n.id.as_str())) {
                     if matches!(original.kind, NodeKind::Root | NodeKind::Input) {
                         continue;
@@ -506,6 +501,7 @@ impl Document {
                     taken.insert(copy.id.clone());
                     copy.position = [copy.position[0] + offset[0], copy.position[1] + offset[1]];
                     renamed.insert(original.id.clone(), copy.id.clone());
+                    originals.push(original.id.clone());
                     copies.push(copy);
                 }
                 let wires: Vec<Wire> = graph
@@ -514,8 +510,23 @@ impl Document {
                     .filter_map(|w| Some(Wire::new(renamed.get(&w.from)?, renamed.get(&w.to)?)))
                     .collect();
                 select = Some(copies.iter().map(|c| c.id.clone()).collect());
+                // A frame duplicated whole is copied around the copies; a
+                // copy from a frame duplicated in part joins that frame.
+                let whole = graph.frames_of_copies(&renamed);
+                let in_whole: HashSet<&str> = whole.iter().flat_map(|f| &f.nodes).map(String::as_str).collect();
+                let frame_of = graph.frame_index();
+                let joined: Vec<(usize, String)> = originals
+                    .iter()
+                    .zip(&copies)
+                    .filter(|(_, copy)| !in_whole.contains(copy.id.as_str()))
+                    .filter_map(|(original, copy)| Some((*frame_of.get(original.as_str())?, copy.id.clone())))
+                    .collect();
+                for (frame, copy) in joined {
+                    graph.frames[frame].nodes.push(copy);
+                }
                 graph.nodes.extend(copies);
                 graph.wires.extend(wires);
+                graph.add_frames(whole);
                 changes.structure = true;
             }
             Edit::SetSettings(settings) => {
@@ -743,10 +754,4 @@ fn remove_by_id<T>(items: &mut Vec<T>, id: &str, id_of: impl Fn(&T) -> &String) 
     let before = items.len();
     items.retain(|item| id_of(item) != id);
     items.len() != before
-}
-
-fn organisation_id(graph: &crate::document::Graph, stem: &str) -> String {
-    let taken: HashSet<&str> =
-        graph.frames.iter().map(|f| f.id.as_str()).chain(graph.comments.iter().map(|c| c.id.as_str())).collect();
-    (1..).map(|k| format!("{stem}-{k}")).find(|id| !taken.contains(id.as_str())).unwrap_or_else(|| stem.to_owned())
 }

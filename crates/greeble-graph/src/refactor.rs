@@ -254,12 +254,24 @@ pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) ->
     }
     wires.extend(targets.iter().map(|to| Wire::new(&instance_id, to)));
     next.graph.wires = wires;
-    next.subgraphs.push(Subgraph {
-        id: subgraph_id.clone(),
-        name: name.to_owned(),
-        params,
-        graph: Graph { nodes: inner, wires: inner_wires, ..Graph::default() },
-    });
+    // Frames follow their nodes: one grouped whole moves into the subgraph;
+    // the instance takes the grouped nodes' place in the frame that held
+    // the rest of them, when one frame did.
+    let grouped: HashMap<String, String> = inside.iter().map(|&id| (id.to_owned(), id.to_owned())).collect();
+    let mut inner_graph = Graph { nodes: inner, wires: inner_wires, ..Graph::default() };
+    let moved = graph.frames_of_copies(&grouped);
+    let moved_nodes: BTreeSet<&str> = moved.iter().flat_map(|f| &f.nodes).map(String::as_str).collect();
+    let frame_of = graph.frame_index();
+    let holders: BTreeSet<usize> =
+        inside.iter().filter(|id| !moved_nodes.contains(*id)).filter_map(|id| frame_of.get(id).copied()).collect();
+    let unframed = inside.iter().any(|id| !moved_nodes.contains(*id) && !frame_of.contains_key(id));
+    let holder = holders.first().filter(|_| holders.len() == 1 && !unframed).map(|&k| graph.frames[k].id.clone());
+    inner_graph.add_frames(moved);
+    next.graph.remove_frame_members(|id| inside.contains(id));
+    if let Some(frame) = holder.and_then(|id| next.graph.frames.iter_mut().find(|f| f.id == id)) {
+        frame.nodes.push(instance_id.clone());
+    }
+    next.subgraphs.push(Subgraph { id: subgraph_id.clone(), name: name.to_owned(), params, graph: inner_graph });
     if let Some(new_error) = crate::edit::new_errors(&doc.validate(), &next.validate()).next() {
         return Err(RefactorError::WouldBreak(Box::new(new_error.clone())));
     }
@@ -376,6 +388,18 @@ pub fn ungroup(doc: &Document, id: &str) -> Result<Document, RefactorError> {
     }
     wires.extend(inner_wires);
     next.graph.wires = wires;
+    // Frames follow their nodes: the subgraph's come out with them, and the
+    // nodes outside those take the instance's place in its frame.
+    let copies: HashMap<String, String> = renamed.iter().map(|(from, to)| ((*from).to_owned(), to.clone())).collect();
+    let frames = sub.graph.frames_of_copies(&copies);
+    if let Some(k) = next.graph.frame_index().get(id).copied() {
+        let in_frames: BTreeSet<&str> = frames.iter().flat_map(|f| &f.nodes).map(String::as_str).collect();
+        let rest = sub.graph.nodes.iter().filter_map(|n| renamed.get(n.id.as_str()));
+        let rest: Vec<String> = rest.filter(|n| !in_frames.contains(n.as_str())).cloned().collect();
+        next.graph.frames[k].nodes.extend(rest);
+    }
+    next.graph.remove_frame_members(|member| member == id);
+    next.graph.add_frames(frames);
     let sub_id = sub.id.clone();
     if !instanced_anywhere(&next, &sub_id) {
         next.subgraphs.retain(|s| s.id != sub_id);
@@ -590,10 +614,12 @@ pub fn copy_fragment(doc: &Document, graph: &Graph, ids: &[String]) -> Option<St
         })
         .collect();
     let assets = doc.assets.iter().filter(|a| placed.contains(&a.id.as_str())).cloned().collect();
+    // The frames copied whole travel with their nodes.
+    let frames = graph.frames_of_copies(&copied.iter().map(|&id| (id.to_owned(), id.to_owned())).collect());
     let fragment = Document {
         name: doc.name.clone(),
         settings: doc.settings.clone(),
-        graph: Graph { nodes, wires, ..Graph::default() },
+        graph: Graph { nodes, wires, frames, ..Graph::default() },
         subgraphs,
         assets,
     };
@@ -671,6 +697,8 @@ pub fn paste_fragment(
             graph.wires.push(Wire::new(from, to));
         }
     }
+    let frames = fragment.graph.frames_of_copies(&renamed);
+    graph.add_frames(frames);
     Ok((next, pasted))
 }
 

@@ -227,3 +227,101 @@ fn ungrouping_substitutes_every_parameter_at_once() {
     assert_eq!(e.text(), "h + 0.5");
     assert_eq!(placements(&back), placements(&doc));
 }
+
+/// root → a → b → c, with a and b in the frame "Hull" and c in "Vents".
+fn framed_chain() -> Document {
+    let detail = |id: &str, shape: &str| serde_json::json!({ "id": id, "kind": "detail", "shape": shape, "selection": { "kind": "face_up" }, "size": [0.5, 0.5, 0.5] });
+    let text = serde_json::json!({ "format": "greeble", "version": 5,
+        "nodes": [{ "id": "root", "kind": "root" }, detail("a", "cube"), detail("b", "sphere"), detail("c", "cylinder")],
+        "wires": [{ "from": "root", "to": "a" }, { "from": "a", "to": "b" }, { "from": "b", "to": "c" }],
+        "frames": [
+            { "id": "hull", "title": "Hull", "color": "#336699", "nodes": ["a", "b"] },
+            { "id": "vents", "title": "Vents", "nodes": ["c"] }
+        ] });
+    Document::from_json(&text.to_string()).unwrap()
+}
+
+/// Each frame of `graph` as (title, colour, nodes), in order.
+fn frames(graph: &greeble_graph::Graph) -> Vec<(String, String, Vec<String>)> {
+    graph.frames.iter().map(|f| (f.title.clone(), f.color.to_string(), f.nodes.clone())).collect()
+}
+
+/// A frame's (title, colour, nodes) as [`frames`] lists it.
+fn frame(title: &str, color: &str, nodes: &[&str]) -> (String, String, Vec<String>) {
+    (title.to_owned(), color.to_owned(), ids(nodes))
+}
+
+/// No frame of any graph holds an id that is not one of its nodes, and the document loads again as it is.
+fn assert_frames_hold_their_nodes(doc: &Document) {
+    let warnings: Vec<String> = doc.validate().into_iter().map(|p| p.message).filter(|m| m.contains("frame")).collect();
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert_eq!(&Document::from_json(&doc.to_json()).unwrap(), doc);
+}
+
+#[test]
+fn frames_follow_their_nodes_through_duplicate_paste_group_and_ungroup() {
+    let doc = framed_chain();
+    let (hull, vents) = (frame("Hull", "#336699", &["a", "b"]), frame("Vents", "#4a6a8c", &["c"]));
+    assert_eq!(frames(&doc.graph), [hull.clone(), vents.clone()]);
+    let duplicate = |ids: &[&str]| {
+        let edit =
+            greeble_graph::Edit::Duplicate { ids: ids.iter().map(|s| s.to_string()).collect(), offset: [40.0, 0.0] };
+        doc.apply(edit, None, &[]).unwrap().document
+    };
+
+    // A frame duplicated whole gets a copy around the copies; the one left alone stays.
+    let both = duplicate(&["a", "b"]);
+    assert_eq!(frames(&both.graph), [hull.clone(), vents.clone(), frame("Hull", "#336699", &["a-2", "b-2"])]);
+    assert_eq!(both.graph.frames[2].id, "frame-1");
+    assert_frames_hold_their_nodes(&both);
+    // A copy from a frame duplicated in part joins it (here beside a frame duplicated whole).
+    let one = duplicate(&["a", "c"]);
+    let part = frame("Hull", "#336699", &["a", "b", "a-2"]);
+    assert_eq!(frames(&one.graph), [part, vents.clone(), frame("Vents", "#4a6a8c", &["c-2"])]);
+    assert_frames_hold_their_nodes(&one);
+
+    // Copy and paste carry the frames copied whole, and only those.
+    let text = refactor::copy_fragment(&doc, &doc.graph, &ids(&["a", "b", "c"])).unwrap();
+    let (pasted, new_ids) =
+        refactor::paste_fragment(&doc, None, &refactor::read_fragment(&text).unwrap(), [0.0, 90.0]).unwrap();
+    assert_eq!(new_ids, ids(&["a-2", "b-2", "c-2"]));
+    let copied_hull = frame("Hull", "#336699", &["a-2", "b-2"]);
+    assert_eq!(frames(&pasted.graph), [hull.clone(), vents.clone(), copied_hull, frame("Vents", "#4a6a8c", &["c-2"])]);
+    assert_frames_hold_their_nodes(&pasted);
+    let text = refactor::copy_fragment(&doc, &doc.graph, &ids(&["b", "c"])).unwrap();
+    let (pasted, _) =
+        refactor::paste_fragment(&doc, None, &refactor::read_fragment(&text).unwrap(), [0.0, 90.0]).unwrap();
+    assert_eq!(frames(&pasted.graph), [hull.clone(), vents.clone(), frame("Vents", "#4a6a8c", &["c-2"])]);
+
+    // A frame grouped whole moves into the subgraph, and ungrouping brings it back out.
+    let grouped = refactor::group(&doc, &ids(&["a", "b"]), "Hull kit", &[]).unwrap();
+    assert_eq!(frames(&grouped.document.graph), std::slice::from_ref(&vents));
+    let sub = grouped.document.subgraph(&grouped.subgraph).unwrap();
+    assert_eq!(frames(&sub.graph), std::slice::from_ref(&hull));
+    assert_frames_hold_their_nodes(&grouped.document);
+    assert_eq!(placements(&grouped.document), placements(&doc));
+    let ungrouped = refactor::ungroup(&grouped.document, &grouped.instance).unwrap();
+    assert_eq!(frames(&ungrouped.graph), [vents.clone(), hull.clone()]);
+    assert_frames_hold_their_nodes(&ungrouped);
+    assert_eq!(placements(&ungrouped), placements(&doc));
+
+    // Grouping part of a frame puts the instance in the grouped nodes' place there; ungrouping puts them back.
+    let grouped = refactor::group(&doc, &ids(&["b"]), "Dome", &[]).unwrap();
+    let instance = grouped.instance.as_str();
+    assert_eq!(frames(&grouped.document.graph), [frame("Hull", "#336699", &["a", instance]), vents.clone()]);
+    assert!(frames(&grouped.document.subgraph(&grouped.subgraph).unwrap().graph).is_empty());
+    assert_frames_hold_their_nodes(&grouped.document);
+    let ungrouped = refactor::ungroup(&grouped.document, instance).unwrap();
+    assert_eq!(frames(&ungrouped.graph), [hull.clone(), vents.clone()]);
+    assert_frames_hold_their_nodes(&ungrouped);
+    // Part of one frame and the whole of another: that one moves, the instance takes the part's place.
+    let grouped = refactor::group(&doc, &ids(&["b", "c"]), "Top", &[]).unwrap();
+    assert_eq!(frames(&grouped.document.graph), [frame("Hull", "#336699", &["a", "top"])]);
+    assert_eq!(frames(&grouped.document.subgraph(&grouped.subgraph).unwrap().graph), [vents]);
+    assert_frames_hold_their_nodes(&grouped.document);
+    // Part of a frame with an unframed node: the instance is in no frame.
+    let unframed = doc.apply(greeble_graph::Edit::RemoveFrame("vents".into()), None, &[]).unwrap().document;
+    let grouped = refactor::group(&unframed, &ids(&["b", "c"]), "Top", &[]).unwrap();
+    assert_eq!(frames(&grouped.document.graph), [frame("Hull", "#336699", &["a"])]);
+    assert_frames_hold_their_nodes(&grouped.document);
+}
