@@ -105,16 +105,32 @@ pub fn paint(painter: &egui::Painter, rect: egui::Rect, camera: &OrbitCamera, sc
         let on_screen = (to - from).normalized();
         (on_screen.length() > 0.5).then(|| from + on_screen * length)
     };
-    let outline = Stroke::new(1.0, Color32::from_black_alpha(200));
-    for m in markers {
+    let eye = camera.eye();
+    // Markers are drawn over the scene without its depth; those on surfaces
+    // facing away (the far side of a part) are drawn faint, after the
+    // others, so that the near ones read on top.
+    let far_then_near = [true, false].into_iter().flat_map(|faint| markers.iter().map(move |m| (m, faint)));
+    for (m, faint) in far_then_near.filter(|(m, faint)| m.faces(eye) != *faint) {
         let Some(at) = to_screen(m.at).filter(|p| rect.expand(24.0).contains(*p)) else { continue };
+        let tone = |colour: Color32| if faint { colour.gamma_multiply(FAR_SIDE_OPACITY) } else { colour };
         if let Some(end) = towards(at, m.at, m.tangent, 12.0) {
-            painter.line_segment([at, end], Stroke::new(2.0, TANGENT));
+            painter.line_segment([at, end], Stroke::new(2.0, tone(TANGENT)));
         }
         if let Some(end) = towards(at, m.at, m.normal, 24.0) {
-            painter.line_segment([at, end], Stroke::new(2.5, NORMAL));
-            painter.circle_filled(end, 2.5, NORMAL);
+            painter.line_segment([at, end], Stroke::new(2.5, tone(NORMAL)));
+            painter.circle_filled(end, 2.5, tone(NORMAL));
         }
-        painter.circle(at, 3.5, Color32::WHITE, outline);
+        painter.circle(at, 3.5, tone(Color32::WHITE), Stroke::new(1.0, tone(Color32::from_black_alpha(200))));
+    }
+}
+
+/// How opaque a marker on a surface facing away from the camera is drawn.
+pub const FAR_SIDE_OPACITY: f32 = 0.3;
+
+impl Marker {
+    /// Whether the surface the marker stands on faces a camera at `eye`
+    /// (a marker without a normal counts as facing it).
+    pub fn faces(&self, eye: Vec3) -> bool {
+        self.normal.dot(eye - self.at) >= 0.0
     }
 }
