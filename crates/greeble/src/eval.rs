@@ -181,8 +181,11 @@ enum Points {
     Computed { stream: rand_pcg::Pcg32 },
     /// Computed all at once for this placement: the selections whose points
     /// depend on one another (a spaced or filtered scatter) or on the whole
-    /// mesh, when they are random or the cache is full.
-    Listed { points: Vec<SurfacePoint> },
+    /// mesh, when they are random or the cache is full. Their locals are
+    /// computed in one pass before any is placed: in a loop of their own the
+    /// square roots and divisions of one point's rotation overlap the next
+    /// point's (about a tenth off a 100k scatter on a mesh).
+    Listed { locals: Vec<Local> },
 }
 
 /// Why the walk stopped early.
@@ -299,6 +302,7 @@ impl Evaluator<'_> {
             selection.points_into(surface, stream, &mut points);
             points
         };
+        let local_at = LocalTransform::new(parent.size, selection, detail.up, detail.scale);
         let cached = if selection.is_random() { None } else { self.cached_locals(id, parent.size, parent.shape) };
         let (mut points, len) = match cached {
             Some(entry) => (Points::Cached { start: entry.start as usize }, entry.len as usize),
@@ -311,8 +315,9 @@ impl Evaluator<'_> {
                     (Points::Computed { stream }, selection.point_count().unwrap_or(0) as usize)
                 } else {
                     let points = list(&mut stream);
-                    let len = points.len();
-                    (Points::Listed { points }, len)
+                    let locals: Vec<Local> = points.iter().map(|p| (local_at.at(p), p.normal)).collect();
+                    let len = locals.len();
+                    (Points::Listed { locals }, len)
                 }
             }
         };
@@ -322,7 +327,6 @@ impl Evaluator<'_> {
         let varies = !variation.is_none();
         // A varied colour is one of the step's colour variants, from its first slot.
         let varies_colour = variation.varies_colour() && *material > 0 && step.material.color.is_some();
-        let local_at = LocalTransform::new(parent.size, selection, detail.up, detail.scale);
         for k in 0..len {
             self.tick()?;
             let (mut local, normal) = match &mut points {
@@ -331,10 +335,7 @@ impl Evaluator<'_> {
                     let Some(p) = selection.point(k as u32, surface, stream) else { continue };
                     (local_at.at(&p), p.normal)
                 }
-                Points::Listed { points } => {
-                    let p = &points[k];
-                    (local_at.at(p), p.normal)
-                }
+                Points::Listed { locals } => locals[k],
             };
             let mut info = base_info;
             // The key is only needed for variation rolls and for the children's streams.
