@@ -356,6 +356,14 @@ impl OnDemand {
     }
 }
 
+/// Whether a placement is mirrored (its triangles wind the other way on
+/// screen): the vertex shader's own test, the sign of `x . (y x z)` over the
+/// matrix's axes (its determinant, the matrices being affine), so that the
+/// count agrees with the draws that drop instances by it.
+fn is_mirrored(m: &Mat4) -> bool {
+    m.x_axis.truncate().dot(m.y_axis.truncate().cross(m.z_axis.truncate())) < 0.0
+}
+
 /// The pipelines that draw a shape's `count` instances, `mirrored` of them
 /// mirrored: one, or two when a primitive has both kinds (each culled draw
 /// drops the instances the other one draws). The upload makes them and the
@@ -714,7 +722,9 @@ impl Renderer {
                 stats.uploaded_bytes += (transforms.len() + info.len()) as u64;
             }
             slot.count = batch.len();
-            slot.mirrored = batch.transforms().iter().filter(|m| m.determinant() < 0.0).count();
+            // Only the culled primitives' draws depend on it (meshes are drawn two-sided).
+            let culled = Shape::from_slot(index).is_primitive();
+            slot.mirrored = if culled { batch.transforms().iter().filter(|m| is_mirrored(m)).count() } else { 0 };
             slot.typical_radius = typical_radius(batch.transforms());
         }
         for (index, shape_slot) in self.slots.iter().enumerate() {
