@@ -6,6 +6,7 @@
 use greeble_gltf::gltf::{Layout, Materials, Options};
 
 use crate::editor::Editor;
+use crate::files::FileBytes;
 
 /// The file formats an export can write.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -34,7 +35,7 @@ pub struct ExportOptions {
 pub struct ExportFile {
     pub name: String,
     pub mime: &'static str,
-    pub bytes: Vec<u8>,
+    pub bytes: FileBytes,
 }
 
 /// Why nothing was exported.
@@ -98,19 +99,19 @@ pub fn export(editor: &Editor, options: &ExportOptions) -> Result<Vec<ExportFile
     let mut files = Vec::new();
     match options.format {
         Format::Glb => {
-            let mut bytes = Vec::new();
-            greeble_gltf::gltf::write_glb(&scene, &gltf_options, std::io::Cursor::new(&mut bytes))?;
+            let mut bytes = FileBytes::default();
+            greeble_gltf::gltf::write_glb(&scene, &gltf_options, &mut bytes)?;
             files.push(ExportFile { name: format!("{stem}.glb"), mime: "model/gltf-binary", bytes });
         }
         Format::Gltf => {
-            let (mut json, mut bin) = (Vec::new(), Vec::new());
+            let (mut json, mut bin) = (FileBytes::default(), FileBytes::default());
             let bin_name = format!("{stem}.bin");
             greeble_gltf::gltf::write_gltf(&scene, &gltf_options, &mut json, &mut bin, &bin_name)?;
             files.push(ExportFile { name: format!("{stem}.gltf"), mime: "model/gltf+json", bytes: json });
             files.push(ExportFile { name: bin_name, mime: "application/octet-stream", bytes: bin });
         }
         Format::Maya => {
-            let mut bytes = Vec::new();
+            let mut bytes = FileBytes::default();
             greeble_gltf::maya::write_script(&scene, &mut bytes)?;
             files.push(ExportFile { name: format!("{stem}.py"), mime: "text/x-python", bytes });
         }

@@ -158,7 +158,7 @@ fn the_selected_node_maps_to_its_instances_origin() {
     let instances = &e.snapshot().unwrap().evaluation.instances;
     assert_eq!(instances.batch(greeble::Shape::Cube).info().iter().filter(|i| i.origin == origin).count(), 12);
     let files = greeble_editor::export::export(&e, &Default::default()).unwrap();
-    assert_eq!(files[0].bytes[0..4], *b"glTF");
+    assert_eq!(files[0].bytes.to_vec()[0..4], *b"glTF");
     assert_eq!(files[0].name, "paper-fig-3.glb", "named after the document");
 }
 
@@ -203,4 +203,14 @@ fn a_selected_details_markers_stand_on_its_points_with_up_turned_onto_the_normal
     let angle = |m: &greeble_editor::markers::Marker| m.at.z.atan2(m.at.x);
     let step = (angle(&drawn[1]) - angle(&drawn[0])).rem_euclid(std::f32::consts::TAU);
     assert!((step.to_degrees() - 10.0).abs() < 1e-3, "{}", step.to_degrees());
+    // Seen from far out along +X, the posts on the +X half of the rim face the camera, the others are drawn faint.
+    let eye = glam::Vec3::X * 100.0;
+    let radius = drawn[0].at.x.hypot(drawn[0].at.z);
+    for m in drawn.iter().filter(|m| m.at.x.abs() > 0.1 * radius) {
+        assert_eq!(m.faces(eye), m.at.x > 0.0, "{m:?}");
+    }
+    assert!(
+        drawn.iter().filter(|m| m.at.x.abs() > 0.1 * radius).count() >= 30,
+        "most posts are clear of the silhouette"
+    );
 }

@@ -5,15 +5,23 @@
 //! cargo run --release -p greeble-gltf --example export_bench -- 1000000 glb /tmp/out.glb
 //! ```
 //! Formats: `glb` (instanced), `glb-nodes`, `maya`, or `none` (evaluate only,
-//! the memory baseline).
+//! the memory baseline). The path `-` writes into memory, as the web editor
+//! does (build it for wasm32-wasip1 and run it with `xtask/wasi-run.mjs` to
+//! time the browser's export in Node's V8):
+//!
+//! ```text
+//! cargo build --release --target wasm32-wasip1 -p greeble-gltf --example export_bench
+//! node xtask/wasi-run.mjs target/wasm32-wasip1/release/examples/export_bench.wasm 1000000 glb-nodes -
+//! ```
 
 #![allow(clippy::unwrap_used, clippy::expect_used, reason = "an example: a failure is a bug to see, with its message")]
 
+use std::io::{Seek, Write};
 use std::time::Instant;
 
 use greeble::{EvalOptions, paper};
 use greeble_gltf::Scene;
-use greeble_gltf::gltf::{Layout, Options, write_glb};
+use greeble_gltf::gltf::{Layout, Options, Summary, write_glb};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -24,20 +32,29 @@ fn main() {
     let out = program.evaluate(&EvalOptions::default());
     let names: Vec<String> = (0..program.nodes().len()).map(|i| format!("node{i}")).collect();
     let scene = Scene::new("fig2", &out.instances, &names);
-    let file = std::io::BufWriter::new(std::fs::File::create(path).expect("writable"));
     let start = Instant::now();
-    let summary = match format {
-        "glb" => Some(write_glb(&scene, &Options::default(), file).expect("written")),
+    let (summary, size) = if path == "-" {
+        let mut bytes = Vec::new();
+        let summary = export(&scene, format, std::io::Cursor::new(&mut bytes));
+        (summary, bytes.len() as u64)
+    } else {
+        let summary = export(&scene, format, std::io::BufWriter::new(std::fs::File::create(path).expect("writable")));
+        (summary, std::fs::metadata(path).map(|m| m.len()).unwrap_or(0))
+    };
+    let ms = start.elapsed().as_secs_f64() * 1e3;
+    println!("{format}: {} placements, {ms:.0} ms, {:.1} MB file; {summary:?}", out.instances.len(), size as f64 / 1e6);
+}
+
+fn export(scene: &Scene<'_>, format: &str, out: impl Write + Seek) -> Option<Summary> {
+    match format {
+        "glb" => Some(write_glb(scene, &Options::default(), out).expect("written")),
         "glb-nodes" => {
-            Some(write_glb(&scene, &Options { layout: Layout::Nodes, ..Options::default() }, file).expect("written"))
+            Some(write_glb(scene, &Options { layout: Layout::Nodes, ..Options::default() }, out).expect("written"))
         }
         "maya" => {
-            greeble_gltf::maya::write_script(&scene, file).expect("written");
+            greeble_gltf::maya::write_script(scene, out).expect("written");
             None
         }
         _ => None,
-    };
-    let ms = start.elapsed().as_secs_f64() * 1e3;
-    let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
-    println!("{format}: {} placements, {ms:.0} ms, {:.1} MB file; {summary:?}", out.instances.len(), size as f64 / 1e6);
+    }
 }

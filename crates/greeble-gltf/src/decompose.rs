@@ -39,15 +39,8 @@ impl Decomposed {
 /// Decomposes an affine matrix (last row 0, 0, 0, 1).
 pub fn decompose(m: &Mat4) -> Decomposed {
     let translation = m.w_axis.truncate();
-    let a = DMat3::from_cols(
-        m.x_axis.truncate().as_dvec3(),
-        m.y_axis.truncate().as_dvec3(),
-        m.z_axis.truncate().as_dvec3(),
-    );
-    let cols = [a.x_axis, a.y_axis, a.z_axis];
-    let orthogonal = (0..3)
-        .all(|i| ((i + 1)..3).all(|j| cols[i].dot(cols[j]).abs() <= ORTHOGONAL * cols[i].length() * cols[j].length()));
-    if orthogonal {
+    let a = linear_part(m);
+    if has_orthogonal_columns(a) {
         let (scale, rotation, _) = m.to_scale_rotation_translation();
         return Decomposed::Trs { translation, rotation: rotation.normalize(), scale };
     }
@@ -58,6 +51,23 @@ pub fn decompose(m: &Mat4) -> Decomposed {
         scale: sigma.as_vec3(),
         pre_rotation: Quat::from_mat3(&v.transpose().as_mat3()).normalize(),
     }
+}
+
+/// Whether [`decompose`] gives [`Decomposed::Trs`] for `m`: its 3x3 part
+/// has orthogonal columns. Far cheaper than the decomposition, for callers
+/// that only need to know which form a matrix takes.
+pub fn is_trs(m: &Mat4) -> bool {
+    has_orthogonal_columns(linear_part(m))
+}
+
+/// The matrix's 3x3 part, in double precision.
+fn linear_part(m: &Mat4) -> DMat3 {
+    DMat3::from_cols(m.x_axis.truncate().as_dvec3(), m.y_axis.truncate().as_dvec3(), m.z_axis.truncate().as_dvec3())
+}
+
+fn has_orthogonal_columns(a: DMat3) -> bool {
+    let cols = [a.x_axis, a.y_axis, a.z_axis];
+    (0..3).all(|i| ((i + 1)..3).all(|j| cols[i].dot(cols[j]).abs() <= ORTHOGONAL * cols[i].length() * cols[j].length()))
 }
 
 /// `a = u * diag(sigma) * v^T` with `u`, `v` rotations (det +1); a negative
@@ -191,6 +201,7 @@ mod tests {
         assert!(matches!(assert_round_trip(m), Decomposed::Trs { .. }));
         let mirrored = Mat4::from_scale(vec3(-1.0, 2.0, 1.0));
         assert!(matches!(assert_round_trip(mirrored), Decomposed::Trs { .. }));
+        assert!(is_trs(&m) && is_trs(&mirrored));
     }
 
     #[test]
@@ -198,8 +209,10 @@ mod tests {
         // Non-uniform scale, then a rotation inside it: the paper's Fig. 2 case.
         let m =
             Mat4::from_scale(vec3(0.2, 0.4, 0.2)) * Mat4::from_rotation_z(0.785) * Mat4::from_scale(Vec3::splat(0.3));
-        let d = assert_round_trip(Mat4::from_translation(vec3(1.0, -2.0, 0.5)) * Mat4::from_rotation_x(1.1) * m);
+        let sheared = Mat4::from_translation(vec3(1.0, -2.0, 0.5)) * Mat4::from_rotation_x(1.1) * m;
+        let d = assert_round_trip(sheared);
         assert!(matches!(d, Decomposed::Sheared { .. }));
+        assert!(!is_trs(&sheared));
         // A strong stretch, a mirror, and a rank-deficient matrix.
         assert_round_trip(
             Mat4::from_scale(vec3(30.0, 1.0, 0.1)) * Mat4::from_rotation_x(0.3) * Mat4::from_rotation_y(1.2),

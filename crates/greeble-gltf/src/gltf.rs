@@ -3,9 +3,9 @@
 //! The document model is `gltf-json`'s. Export is planned first (which
 //! meshes, materials and instance groups there are, and the exact size of
 //! every binary section), then written in one pass: the GLB header and JSON
-//! chunk need the lengths up front, so JSON that can be large (the `nodes`
-//! layout has a node per placement) is serialised twice, once to count its
-//! bytes and once for real, instead of being held in memory.
+//! chunk need the JSON's length up front, so placeholders are written and
+//! overwritten once the JSON (which can be large: the `nodes` layout has a
+//! node per placement) has streamed out, instead of holding it in memory.
 //!
 //! Placements whose matrix is not TRS (shear from non-uniform scale under
 //! rotation) are never approximated: see [`crate::decompose`]. In the
@@ -24,7 +24,7 @@ use json::validation::{Checked::Valid, USize64};
 use serde_json::{Value, json};
 
 use crate::Scene;
-use crate::decompose::{Decomposed, decompose};
+use crate::decompose::{Decomposed, decompose, is_trs};
 
 /// How placements are laid out in the file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -409,7 +409,7 @@ impl<'a> Plan<'a> {
 
     fn add_node_placement(&mut self, shape: Shape, i: u32) {
         let batch = self.scene.instances.batch(shape);
-        let sheared = matches!(decompose(&batch.transforms()[i as usize]), Decomposed::Sheared { .. });
+        let sheared = !is_trs(&batch.transforms()[i as usize]);
         let material = self.material_key(shape, &batch.info()[i as usize]);
         let geometry = self.geometry(shape, None);
         let mesh = self.mesh(geometry, material);
@@ -822,85 +822,127 @@ impl<W: Write> NodeWriter<'_, '_, W> {
         }
         // The placements, written by hand: there may be a million, and a
         // `json::Node` each (with its name, `json!` extras and raw value)
-        // cost several allocations apiece, on both passes.
+        // cost several allocations apiece. Each is assembled in `line` and
+        // written at once: `write!` through the writer made a dozen small
+        // writes per node, a quarter of the export's time.
         let mut names = PlacementNames::new(scene);
+        let mut line = JsonLine::default();
         for (k, (&(shape, i), &index)) in plan.node_placements.iter().zip(&placement_index).enumerate() {
             let batch = scene.instances.batch(shape);
             let info = batch.info()[i as usize];
             let sequence = batch.sequence()[i as usize];
             let mesh = plan.node_meshes[k];
             let (origin, shape_name) = names.of(info.origin, shape);
-            let w = &mut *self.w;
+            line.0.clear();
             if !self.first {
-                w.write_all(b",")?;
+                line.raw(",");
             }
             self.first = false;
-            write!(
-                w,
-                r##"{{"name":"{origin} #{sequence}","extras":{{"greeble_node":"{origin}","shape":"{shape_name}","depth":{},"index":{sequence}}}"##,
-                info.depth
-            )?;
+            line.raw(r#"{"name":""#).raw(origin).raw(" #").uint(sequence);
+            line.raw(r#"","extras":{"greeble_node":""#).raw(origin).raw(r#"","shape":""#).raw(shape_name);
+            line.raw(r#"","depth":"#).uint(info.depth).raw(r#","index":"#).uint(sequence).raw("}");
             match decompose(&batch.transforms()[i as usize]) {
                 Decomposed::Trs { translation, rotation, scale } => {
-                    write_trs(w, translation, rotation, scale)?;
-                    write!(w, r##","mesh":{mesh}}}"##)?;
+                    line.trs(translation, rotation, scale);
                 }
                 Decomposed::Sheared { translation, rotation, scale, pre_rotation } => {
                     debug_assert!(plan.node_sheared[k]);
-                    write_trs(w, translation, rotation, scale)?;
-                    write!(w, r##","children":[{}]}},{{"name":"{origin} #{sequence} mesh""##, index + 1)?;
-                    write_trs(w, Vec3::ZERO, pre_rotation, Vec3::ONE)?;
-                    write!(w, r##","mesh":{mesh}}}"##)?;
+                    line.trs(translation, rotation, scale);
+                    line.raw(r#","children":["#).uint(index + 1).raw(r#"]},{"name":""#).raw(origin).raw(" #");
+                    line.uint(sequence).raw(r#" mesh""#);
+                    line.trs(Vec3::ZERO, pre_rotation, Vec3::ONE);
                 }
             }
+            line.raw(r#","mesh":"#).uint(mesh).raw("}");
+            self.w.write_all(&line.0)?;
         }
         Ok(())
     }
 }
 
+/// One placement's JSON, built by appending: the text serde_json would
+/// write for the same values, without its per-value machinery.
+#[derive(Default)]
+struct JsonLine(Vec<u8>);
+
+impl JsonLine {
+    /// Text already valid in place (punctuation, or an escaped string's inside).
+    fn raw(&mut self, text: &str) -> &mut Self {
+        self.0.extend_from_slice(text.as_bytes());
+        self
+    }
+
+    fn uint(&mut self, value: u32) -> &mut Self {
+        self.raw(itoa::Buffer::new().format(value))
+    }
+
+    /// A number as serde_json writes an `f32` (shortest round-trip digits;
+    /// `null` for what JSON cannot hold).
+    fn float(&mut self, value: f32) -> &mut Self {
+        if value.is_finite() { self.raw(zmij::Buffer::new().format_finite(value)) } else { self.raw("null") }
+    }
+
+    /// A node's TRS fields, each left out when it is the identity's (as [`set_trs`]).
+    fn trs(&mut self, translation: Vec3, rotation: Quat, scale: Vec3) {
+        let mut field = |name: &str, values: &[f32]| {
+            self.raw(",\"").raw(name).raw("\":[");
+            for (n, &v) in values.iter().enumerate() {
+                if n > 0 {
+                    self.raw(",");
+                }
+                self.float(v);
+            }
+            self.raw("]");
+        };
+        if translation != Vec3::ZERO {
+            field("translation", &translation.to_array());
+        }
+        if rotation != Quat::IDENTITY {
+            field("rotation", &rotation.to_array());
+        }
+        if scale != Vec3::ONE {
+            field("scale", &scale.to_array());
+        }
+    }
+}
+
 /// Each origin's and shape's name as the inside of a JSON string, escaped
-/// once and kept for the placements that share it.
+/// once and kept (by origin and shape slot) for the placements that share it.
 struct PlacementNames<'s> {
     scene: &'s Scene<'s>,
-    origins: HashMap<u32, String>,
-    shapes: HashMap<Shape, String>,
+    origins: Vec<Option<String>>,
+    shapes: Vec<Option<String>>,
 }
 
 impl<'s> PlacementNames<'s> {
     fn new(scene: &'s Scene<'s>) -> Self {
-        PlacementNames { scene, origins: HashMap::new(), shapes: HashMap::new() }
+        PlacementNames { scene, origins: Vec::new(), shapes: Vec::new() }
     }
 
     fn of(&mut self, origin: u32, shape: Shape) -> (&str, &str) {
         let scene = self.scene;
-        let origin = self.origins.entry(origin).or_insert_with(|| json_string_inside(&scene.origin_name(origin)));
-        let shape = self.shapes.entry(shape).or_insert_with(|| json_string_inside(&scene.shape_name(shape)));
+        let origin = cached(&mut self.origins, origin as usize, || scene.origin_name(origin));
+        let shape = cached(&mut self.shapes, shape.slot(), || scene.shape_name(shape));
         (origin, shape)
     }
+}
+
+/// The escaped `name()` kept at `slot` of `names`, made on first use.
+fn cached<'n, 'a>(
+    names: &'n mut Vec<Option<String>>,
+    slot: usize,
+    name: impl FnOnce() -> std::borrow::Cow<'a, str>,
+) -> &'n str {
+    if names.len() <= slot {
+        names.resize(slot + 1, None);
+    }
+    names[slot].get_or_insert_with(|| json_string_inside(&name()))
 }
 
 /// `text` escaped as JSON, without the quotes around it.
 fn json_string_inside(text: &str) -> String {
     let quoted = serde_json::to_string(text).unwrap_or_else(|_| "\"\"".to_owned());
     quoted[1..quoted.len() - 1].to_owned()
-}
-
-/// A node's TRS fields, each left out when it is the identity's (as [`set_trs`]).
-fn write_trs(w: &mut impl Write, translation: Vec3, rotation: Quat, scale: Vec3) -> io::Result<()> {
-    let mut field = |name: &str, values: &[f32]| -> io::Result<()> {
-        write!(w, r#","{name}":"#)?;
-        serde_json::to_writer(&mut *w, values).map_err(io::Error::other)
-    };
-    if translation != Vec3::ZERO {
-        field("translation", &translation.to_array())?;
-    }
-    if rotation != Quat::IDENTITY {
-        field("rotation", &rotation.to_array())?;
-    }
-    if scale != Vec3::ONE {
-        field("scale", &scale.to_array())?;
-    }
-    Ok(())
 }
 
 fn named_node(name: String) -> json::Node {

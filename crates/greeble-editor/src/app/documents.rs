@@ -328,7 +328,7 @@ impl App {
             Ok(files_out) => {
                 let mut said = Vec::new();
                 for file in files_out {
-                    match files::save(&file.name, file.mime, &file.bytes) {
+                    match files::save_chunks(&file.name, file.mime, file.bytes.chunks()) {
                         Ok(message) => said.push(message),
                         Err(e) => {
                             self.editor.notify(Level::Error, e);
