@@ -51,12 +51,24 @@ const timings = async (page) => JSON.parse((await page.textContent('#timings', {
 /** Grid sides to measure (BENCH_SIZES=1,100,316 by default): 1 is the
  * editor's own frame (panels, node graph, ground grid) with two cubes. */
 const SIZES = (process.env.BENCH_SIZES ?? '1,100,316').split(',').map(Number);
+/** How many edits (at most 5) and frames each size measures, and which
+ * backends (BENCH_EDITS=5, BENCH_FRAMES=12, BENCH_BACKENDS=webgl2,webgpu by
+ * default): at 100k cubes a SwiftShader frame takes tens of seconds, so a
+ * run that finishes measures fewer of each there. */
+const EDITS = Number(process.env.BENCH_EDITS ?? 5);
+const FRAMES = Number(process.env.BENCH_FRAMES ?? 12);
+const BACKENDS_RUN = (process.env.BENCH_BACKENDS ?? Object.keys(BACKENDS).join(',')).split(',');
+for (const backend of BACKENDS_RUN) if (!(backend in BACKENDS)) throw new Error(`unknown backend ${backend}`);
+if (!(EDITS >= 1 && EDITS <= 5 && FRAMES >= 1)) throw new Error('BENCH_EDITS must be 1 to 5 and BENCH_FRAMES at least 1');
 
 /** Waits for an evaluation after `generation`, then for the frame that shows it. */
 async function nextEvaluation(page, generation) {
-  for (let i = 0; i < 600; i++) {
+  // Up to ten minutes: at 100k cubes on SwiftShader an edit's frames take minutes.
+  for (const end = Date.now() + 600_000; Date.now() < end; ) {
     const t = await timings(page);
-    if (t.generation > generation && t.edit_to_frame_ms != null) {
+    // The document the page opens with has no edit to time when its first
+    // evaluation ran on the UI thread (small documents): its frame is enough.
+    if (t.generation > generation && (t.edit_to_frame_ms != null || (generation === 0 && t.first_geometry_ms != null))) {
       await page.waitForTimeout(1000);
       return timings(page);
     }
@@ -66,7 +78,7 @@ async function nextEvaluation(page, generation) {
 }
 
 const results = [];
-for (const backend of Object.keys(BACKENDS)) {
+for (const backend of BACKENDS_RUN) {
   const browser = await launch(backend);
   try {
     for (const n of SIZES) {
@@ -75,25 +87,31 @@ for (const backend of Object.keys(BACKENDS)) {
       await page.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
       let t = await nextEvaluation(page, 0);
       const edits = [];
-      for (const scale of [0.4, 0.6, 0.3, 0.5, 0.45]) {
+      for (const scale of [0.4, 0.6, 0.3, 0.5, 0.45].slice(5 - EDITS)) {
         await page.evaluate((hash) => { location.hash = hash; }, gridLink(n, scale));
         t = await nextEvaluation(page, t.generation);
         edits.push(t.edit_to_frame_ms);
       }
+      // The interval between updates, and between the GPU's finishing frames (which WebGPU's updates do not wait for).
       const frames = [];
-      for (let i = 0; i < 12; i++) {
+      const gpu = [];
+      for (let i = 0; i < FRAMES; i++) {
         await page.mouse.move(600 + (i % 2) * 40, 300);
         await page.waitForTimeout(400);
-        frames.push((await timings(page)).frame_ms);
+        const now = await timings(page);
+        frames.push(now.frame_ms);
+        if (now.gpu_frame_ms != null) gpu.push(now.gpu_frame_ms);
       }
       const viewport = await rectOf(page, 'viewport', 300_000);
       const size = { width: Math.round(viewport.width), height: Math.round(viewport.height) };
       const matrices = gridMatrices(n, 0.45);
       const screenshot = join(artifacts, `bench-${backend}-${t.instances}-three.png`);
-      const three = await threeFrame(browser, { ...size, matrices, antialias: true, screenshot });
-      const threeNoMsaa = await threeFrame(browser, { ...size, matrices, antialias: false });
+      // three.js's first two frames compile and upload (10 in all by default; BENCH_FRAMES steady ones after them when set).
+      const threeFrames = process.env.BENCH_FRAMES ? FRAMES + 2 : 10;
+      const three = await threeFrame(browser, { ...size, matrices, antialias: true, frames: threeFrames, screenshot });
+      const threeNoMsaa = await threeFrame(browser, { ...size, matrices, antialias: false, frames: threeFrames });
       results.push({
-        backend, instances: t.instances, eval_ms: t.eval_ms, edit_to_frame_ms: median(edits), frame_ms: median(frames),
+        backend, instances: t.instances, eval_ms: t.eval_ms, edit_to_frame_ms: median(edits), frame_ms: median(frames), gpu_frame_ms: gpu.length ? median(gpu) : null,
         viewport: size, three_frame_ms: three.frame_ms, three_samples: three.samples, three_no_msaa_frame_ms: threeNoMsaa.frame_ms,
       });
       console.log(JSON.stringify(results.at(-1)));

@@ -39,16 +39,18 @@ export async function drag(page, from, to, steps = 12) {
   await page.mouse.up();
 }
 
-/** Where the app drew its named parts last frame (`#layout`): name -> [x, y, w, h]. */
-export async function layout(page) {
-  return JSON.parse((await page.textContent('#layout')) || '{}');
+/** Where the app drew its named parts last frame (`#layout`): name -> [x, y, w, h].
+ * `timeout` bounds the wait for the page to answer (a frame of 100k cubes
+ * on SwiftShader can take longer than Playwright's default 30 s). */
+export async function layout(page, timeout = 30_000) {
+  return JSON.parse((await page.textContent('#layout', { timeout })) || '{}');
 }
 
 /** The rect of a named part of the UI ({x, y, width, height}), once it is drawn. */
 export async function rectOf(page, name, timeout = 15_000) {
   const end = Date.now() + timeout;
   while (Date.now() < end) {
-    const r = (await layout(page))[name];
+    const r = (await layout(page, Math.max(end - Date.now(), 30_000)))[name];
     if (r) return { x: r[0], y: r[1], width: r[2], height: r[3] };
     await page.waitForTimeout(100);
   }

@@ -37,6 +37,41 @@ struct Timing {
     /// When the viewport first showed instances (in the browser, since the
     /// navigation began): the start of the frame after the one that drew them.
     first_geometry_ms: Option<f64>,
+    /// When the GPU finished each frame, written by the queue's callbacks.
+    gpu: std::sync::Arc<std::sync::Mutex<GpuFinishes>>,
+    /// The interval between the GPU's finishing two frames, averaged over
+    /// those finished since the last update: what a frame costs the GPU.
+    /// `frame_ms`, the interval between updates, does not wait for the GPU
+    /// where submitting does not block (WebGPU).
+    gpu_frame_ms: Option<f64>,
+    /// The finishes seen by the last update.
+    gpu_seen: GpuFinishes,
+}
+
+/// How many frames the GPU has finished, and when it finished the last.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct GpuFinishes {
+    count: u64,
+    last_at: f64,
+}
+
+impl Timing {
+    /// Called as a frame starts: asks to hear when the GPU finishes the last
+    /// submission before this frame's (the previous frame), and takes the
+    /// GPU's frame time from the finishes heard since the last call.
+    fn time_gpu_frames(&mut self, queue: &eframe::wgpu::Queue) {
+        let gpu = self.gpu.clone();
+        queue.on_submitted_work_done(move || {
+            if let Ok(mut finishes) = gpu.lock() {
+                *finishes = GpuFinishes { count: finishes.count + 1, last_at: now_ms() };
+            }
+        });
+        let Ok(now) = self.gpu.lock().map(|f| *f) else { return };
+        let seen = std::mem::replace(&mut self.gpu_seen, now);
+        if seen.count > 0 && now.count > seen.count {
+            self.gpu_frame_ms = Some((now.last_at - seen.last_at) / (now.count - seen.count) as f64);
+        }
+    }
 }
 
 /// Autosave, share links arriving in the URL, in the browser.
@@ -189,6 +224,9 @@ fn age(seconds: f64) -> String {
 impl eframe::App for App {
     fn ui(&mut self, ui: &mut Ui, _frame: &mut eframe::Frame) {
         let now = now_ms();
+        if let Some(render_state) = &self.render_state {
+            self.timing.time_gpu_frames(&render_state.queue);
+        }
         self.timing.frame_ms = now - self.timing.last_frame_at;
         self.timing.last_frame_at = now;
         let revisions_before = self.editor.revisions();

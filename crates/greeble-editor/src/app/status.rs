@@ -28,6 +28,8 @@ pub struct Status {
     pub eval_ms: Option<f64>,
     pub edit_to_frame_ms: Option<f64>,
     pub frame_ms: f64,
+    /// The interval between the GPU's finishing frames.
+    pub gpu_frame_ms: Option<f64>,
     /// How long the newest generation of variants took to make its first
     /// (from asking to the thumbnail's texture).
     pub first_variant_ms: Option<f64>,
@@ -84,6 +86,7 @@ impl Status {
             eval_ms,
             edit_to_frame_ms: app.timing.edit_to_frame_ms,
             frame_ms: app.timing.frame_ms,
+            gpu_frame_ms: app.timing.gpu_frame_ms,
             first_variant_ms: app.gallery.generations.last().and_then(|g| g.first_made_ms),
             first_geometry_ms: app.timing.first_geometry_ms,
             undo_steps: editor.history().len(),
@@ -177,7 +180,9 @@ impl Status {
                 ui.label(format!("edit to frame {ms:.1} ms"));
                 ui.separator();
             }
-            ui.label(format!("frame {:.1} ms", self.frame_ms));
+            // The longer of the interval between updates and the GPU's
+            // between frames (which the first does not wait for on WebGPU).
+            ui.label(format!("frame {:.1} ms", self.frame_ms.max(self.gpu_frame_ms.unwrap_or(0.0))));
             ui.separator();
             let counts = format!("{} errors, {} warnings", self.errors, self.warnings);
             if self.errors > 0 {
@@ -222,6 +227,7 @@ impl Status {
                 "eval_ms": self.eval_ms,
                 "edit_to_frame_ms": self.edit_to_frame_ms,
                 "frame_ms": self.frame_ms,
+                "gpu_frame_ms": self.gpu_frame_ms,
                 "first_variant_ms": self.first_variant_ms,
                 "first_geometry_ms": self.first_geometry_ms,
                 "worker": self.worker,
