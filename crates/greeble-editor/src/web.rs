@@ -199,10 +199,19 @@ impl EvalWorker {
     }
 
     /// The answer, once it arrived, read straight from the worker's buffer
-    /// into the lists it holds (one copy).
+    /// into the lists it holds (one copy). The buffer then goes back to the
+    /// worker, which writes its next answer into it rather than into new
+    /// memory (`worker.js`).
     pub fn take(&mut self) -> Option<Result<greeble_worker::Outcome, String>> {
         let message = self.answer.borrow_mut().take()?;
-        Some(greeble_worker::decode_from(&JsMessage(message)))
+        let outcome = greeble_worker::decode_from(&JsMessage(message.clone()));
+        let buffer = message.buffer();
+        let handed_back = js_sys::Object::new();
+        let _ = js_sys::Reflect::set(&handed_back, &"spare".into(), &buffer);
+        // A buffer that does not go back is garbage, and the next answer is
+        // written into new memory: nothing is lost.
+        let _ = self.worker.post_message_with_transfer(&handed_back, &js_sys::Array::of1(&buffer));
+        Some(outcome)
     }
 
     /// Terminates the worker (a job ran past its deadline) and starts a fresh

@@ -280,12 +280,14 @@ pub fn decode_from<S: MessageSource + ?Sized>(source: &S) -> Result<Outcome, Str
 }
 
 /// The web worker's entry point: a document's JSON and the limits' JSON
-/// in, a message from [`encode`] out, written straight into a new
-/// JavaScript buffer (which the worker transfers, not copies). The
+/// in, a message from [`encode`] out, written straight into a JavaScript
+/// buffer (which the worker transfers, not copies): into `spare`, the
+/// buffer of an earlier message that the editor handed back once it had
+/// read it, when that fits (see [`reuses_spare`]), else into a new one. The
 /// instances are kept for the next evaluation to fill again.
 #[cfg(target_arch = "wasm32")]
 #[wasm_bindgen::prelude::wasm_bindgen]
-pub fn evaluate_json(document: &str, limits: &str) -> js_sys::Uint8Array {
+pub fn evaluate_json(document: &str, limits: &str, spare: Option<js_sys::ArrayBuffer>) -> js_sys::Uint8Array {
     #[wasm_bindgen::prelude::wasm_bindgen]
     extern "C" {
         #[wasm_bindgen(js_namespace = performance)]
@@ -305,7 +307,15 @@ pub fn evaluate_json(document: &str, limits: &str) -> js_sys::Uint8Array {
     };
     let parts = encoded_parts(&outcome);
     let total: usize = parts.iter().map(|p| p.len()).sum();
-    let message = js_sys::Uint8Array::new_with_length(total as u32);
+    // A new buffer's memory is zeroed, and each of its pages faults in as
+    // it is first written: for a million instances (80 MB) that cost as much
+    // as the evaluation.
+    let message = match spare {
+        Some(buffer) if reuses_spare(buffer.byte_length() as usize, total) => {
+            js_sys::Uint8Array::new_with_byte_offset_and_length(&buffer, 0, total as u32)
+        }
+        _ => js_sys::Uint8Array::new_with_length(total as u32),
+    };
     let mut at = 0u32;
     for part in &parts {
         let end = at + part.len() as u32;
@@ -317,6 +327,14 @@ pub fn evaluate_json(document: &str, limits: &str) -> js_sys::Uint8Array {
         SPARE.set(evaluated.evaluation.instances);
     }
     message
+}
+
+/// Whether a handed-back buffer of `spare` bytes carries a message of
+/// `needed`: it must hold it, and not be much bigger, so that a worker which
+/// once sent a million instances does not keep their 80 MB for small
+/// documents (a buffer dropped here is freed).
+pub fn reuses_spare(spare: usize, needed: usize) -> bool {
+    spare >= needed && spare <= needed.saturating_mul(4).max(1 << 20)
 }
 
 /// Variants of `parents` (a JSON list of documents) made with `settings`
@@ -381,6 +399,17 @@ mod tests {
         assert!(spare.evaluation.instances.len() > fresh.evaluated.as_ref().unwrap().evaluation.instances.len());
         let reused = evaluate_reusing(&tower, &Limits::default(), || 0.0, None, spare.evaluation.instances);
         assert_eq!(reused, fresh);
+    }
+
+    #[test]
+    fn a_spare_buffer_is_reused_when_it_holds_the_message_and_is_not_much_bigger() {
+        let million = 80_000_000;
+        assert!(reuses_spare(million, million));
+        assert!(reuses_spare(million, million / 2), "a smaller evaluation fits the same buffer");
+        assert!(!reuses_spare(million - 1, million), "too small");
+        assert!(!reuses_spare(million, 1_000), "a small message does not keep 80 MB");
+        assert!(reuses_spare(1 << 20, 10), "small buffers are kept whatever the message");
+        assert!(!reuses_spare(0, 1));
     }
 
     #[test]
