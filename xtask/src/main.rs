@@ -453,9 +453,8 @@ fn serve(dir: &Path) -> Result {
     Ok(())
 }
 
-/// Answers GET requests for the files of `dir`, one connection at a time,
-/// sending a file's precompressed copy (`precompress`) when the request
-/// accepts its encoding.
+/// Answers GET requests for the files of `dir`, one connection at a time
+/// (see [`response`]).
 fn serve_on(listener: std::net::TcpListener, dir: &Path) {
     use std::io::{BufRead, BufReader, Write};
     for stream in listener.incoming() {
@@ -465,47 +464,69 @@ fn serve_on(listener: std::net::TcpListener, dir: &Path) {
         if reader.read_line(&mut request).is_err() {
             continue;
         }
-        let mut accepted = String::new();
+        let (mut accepted, mut if_none_match) = (String::new(), None);
         loop {
             let mut header = String::new();
             if reader.read_line(&mut header).is_err() || header.trim().is_empty() {
                 break;
             }
-            if let Some((key, value)) = header.split_once(':')
-                && key.trim().eq_ignore_ascii_case("accept-encoding")
-            {
-                accepted = value.trim().to_owned();
+            if let Some((key, value)) = header.split_once(':') {
+                if key.trim().eq_ignore_ascii_case("accept-encoding") {
+                    accepted = value.trim().to_owned();
+                } else if key.trim().eq_ignore_ascii_case("if-none-match") {
+                    if_none_match = Some(value.trim().to_owned());
+                }
             }
         }
         let path = request.split_whitespace().nth(1).unwrap_or("/").split('?').next().unwrap_or("/");
-        let name = if path == "/" { "index.html" } else { path.trim_start_matches('/') };
-        // Only plain file names from dist/: no directories, no "..".
-        let file = (!name.contains("..") && !name.contains('/')).then(|| dir.join(name)).and_then(|plain| {
-            let compressed = ["br", "gzip"].into_iter().filter(|e| accepts(&accepted, e)).find_map(|encoding| {
-                let suffix = if encoding == "gzip" { "gz" } else { encoding };
-                std::fs::read(format!("{}.{suffix}", plain.display())).ok().map(|body| (body, Some(encoding)))
-            });
-            compressed.or_else(|| std::fs::read(&plain).ok().map(|body| (body, None)))
-        });
-        let response = match file {
-            Some((body, encoding)) => {
-                let mime = match name.rsplit('.').next() {
-                    Some("html") => "text/html; charset=utf-8",
-                    Some("js") => "text/javascript",
-                    Some("wasm") => "application/wasm",
-                    Some("svg") => "image/svg+xml",
-                    Some("json") => "application/json",
-                    _ => "application/octet-stream",
-                };
-                let encoding = encoding.map(|e| format!("Content-Encoding: {e}\r\n")).unwrap_or_default();
-                let mut r = format!("HTTP/1.1 200 OK\r\nContent-Type: {mime}\r\n{encoding}Vary: Accept-Encoding\r\nContent-Length: {}\r\nCache-Control: no-cache\r\nConnection: close\r\n\r\n", body.len()).into_bytes();
-                r.extend(body);
-                r
-            }
-            None => b"HTTP/1.1 404 Not Found\r\nContent-Length: 9\r\nConnection: close\r\n\r\nnot found".to_vec(),
-        };
-        let _ = stream.write_all(&response);
+        let _ = stream.write_all(&response(dir, path, &accepted, if_none_match.as_deref()));
     }
+}
+
+/// The whole HTTP response to a GET of `path` from `dir`: the file's
+/// precompressed copy (`precompress`) when `accepted` (the request's
+/// `Accept-Encoding`) takes its encoding, with an `ETag` of the bytes sent;
+/// `304 Not Modified` when `if_none_match` names that tag. `no-cache` with
+/// a tag makes the browser ask each time (a rebuilt `dist/` shows at once)
+/// while an unchanged module comes from its cache, and with it the code
+/// the browser compiled from it last time: a reload starts sooner.
+fn response(dir: &Path, path: &str, accepted: &str, if_none_match: Option<&str>) -> Vec<u8> {
+    use std::hash::{Hash, Hasher};
+    let name = if path == "/" { "index.html" } else { path.trim_start_matches('/') };
+    // Only plain file names from dist/: no directories, no "..".
+    let file = (!name.contains("..") && !name.contains('/')).then(|| dir.join(name)).and_then(|plain| {
+        let compressed = ["br", "gzip"].into_iter().filter(|e| accepts(accepted, e)).find_map(|encoding| {
+            let suffix = if encoding == "gzip" { "gz" } else { encoding };
+            std::fs::read(format!("{}.{suffix}", plain.display())).ok().map(|body| (body, Some(encoding)))
+        });
+        compressed.or_else(|| std::fs::read(&plain).ok().map(|body| (body, None)))
+    });
+    let Some((body, encoding)) = file else {
+        return b"HTTP/1.1 404 Not Found\r\nContent-Length: 9\r\nConnection: close\r\n\r\nnot found".to_vec();
+    };
+    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+    body.hash(&mut hasher);
+    let tag = format!("\"{:016x}-{}\"", hasher.finish(), encoding.unwrap_or("identity"));
+    let cache = format!("ETag: {tag}\r\nCache-Control: no-cache\r\nVary: Accept-Encoding\r\n");
+    if if_none_match.is_some_and(|tags| tags.split(',').any(|t| t.trim() == tag || t.trim() == "*")) {
+        return format!("HTTP/1.1 304 Not Modified\r\n{cache}Connection: close\r\n\r\n").into_bytes();
+    }
+    let mime = match name.rsplit('.').next() {
+        Some("html") => "text/html; charset=utf-8",
+        Some("js") => "text/javascript",
+        Some("wasm") => "application/wasm",
+        Some("svg") => "image/svg+xml",
+        Some("json") => "application/json",
+        _ => "application/octet-stream",
+    };
+    let encoding = encoding.map(|e| format!("Content-Encoding: {e}\r\n")).unwrap_or_default();
+    let mut r = format!(
+        "HTTP/1.1 200 OK\r\nContent-Type: {mime}\r\n{encoding}{cache}Content-Length: {}\r\nConnection: close\r\n\r\n",
+        body.len()
+    )
+    .into_bytes();
+    r.extend(body);
+    r
 }
 
 /// Whether an `Accept-Encoding` value accepts `encoding` (named, or `*`,
@@ -567,6 +588,32 @@ mod tests {
         let (head, body) = get("identity");
         assert!(!head.contains("Content-Encoding"), "{head}");
         assert_eq!(body, text.as_bytes());
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// The tag of what a request is sent, and a second request naming it.
+    #[test]
+    fn an_unchanged_file_is_not_sent_again_to_a_browser_that_has_it() {
+        let dir = std::env::temp_dir().join(format!("greeble-etag-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("app.js"), "first").unwrap();
+        precompress(&dir).unwrap();
+        let head = |response: Vec<u8>| String::from_utf8_lossy(&response).into_owned();
+        let tag_of = |head: &str| head.lines().find_map(|l| l.strip_prefix("ETag: ")).unwrap().to_owned();
+        let first = head(response(&dir, "/app.js", "br", None));
+        assert!(first.starts_with("HTTP/1.1 200 OK") && first.contains("Cache-Control: no-cache"), "{first}");
+        let tag = tag_of(&first);
+        let again = head(response(&dir, "/app.js", "br", Some(&tag)));
+        assert!(again.starts_with("HTTP/1.1 304 Not Modified") && again.ends_with("\r\n\r\n"), "no body: {again}");
+        // Each encoding is its own representation, with its own tag.
+        let gzip = head(response(&dir, "/app.js", "gzip", Some(&tag)));
+        assert!(gzip.starts_with("HTTP/1.1 200 OK") && tag_of(&gzip) != tag, "{gzip}");
+        // A rebuilt file is sent again.
+        std::fs::write(dir.join("app.js"), "second").unwrap();
+        precompress(&dir).unwrap();
+        let rebuilt = head(response(&dir, "/app.js", "br", Some(&tag)));
+        assert!(rebuilt.starts_with("HTTP/1.1 200 OK") && tag_of(&rebuilt) != tag, "{rebuilt}");
+        assert!(head(response(&dir, "/missing.js", "br", Some(&tag))).starts_with("HTTP/1.1 404"));
         std::fs::remove_dir_all(&dir).ok();
     }
 }
