@@ -112,6 +112,8 @@ for (const backend of BACKENDS_RUN) {
       const threeNoMsaa = await threeFrame(browser, { ...size, matrices, antialias: false, frames: threeFrames });
       results.push({
         backend, instances: t.instances, eval_ms: t.eval_ms, edit_to_frame_ms: median(edits), frame_ms: median(frames), gpu_frame_ms: gpu.length ? median(gpu) : null,
+        // Frames (since the page opened) whose UI egui ran twice.
+        repeated_passes: (await timings(page)).repeated_passes, frame_readings: frames, gpu_readings: gpu,
         viewport: size, three_frame_ms: three.frame_ms, three_samples: three.samples, three_no_msaa_frame_ms: threeNoMsaa.frame_ms,
       });
       console.log(JSON.stringify(results.at(-1)));

@@ -37,6 +37,9 @@ struct Timing {
     /// When the viewport first showed instances (in the browser, since the
     /// navigation began): the start of the frame after the one that drew them.
     first_geometry_ms: Option<f64>,
+    /// How many of the frames so far ran their UI twice (egui discarded the
+    /// first pass): the UI's cost counted twice, the GPU's once.
+    repeated_passes: u64,
     /// When the GPU finished each frame, written by the queue's callbacks.
     gpu: std::sync::Arc<std::sync::Mutex<GpuFinishes>>,
     /// The interval between the GPU's finishing two frames, averaged over
@@ -224,11 +227,19 @@ fn age(seconds: f64) -> String {
 impl eframe::App for App {
     fn ui(&mut self, ui: &mut Ui, _frame: &mut eframe::Frame) {
         let now = now_ms();
-        if let Some(render_state) = &self.render_state {
-            self.timing.time_gpu_frames(&render_state.queue);
+        // Frames, not passes: egui runs a frame's UI again at once when a
+        // pass asks to be discarded, and a second pass has nothing of its own
+        // to time (two work-done callbacks for one submission came in pairs
+        // and halved the GPU's frame time).
+        if ui.ctx().current_pass_index() == 0 {
+            if let Some(render_state) = &self.render_state {
+                self.timing.time_gpu_frames(&render_state.queue);
+            }
+            self.timing.frame_ms = now - self.timing.last_frame_at;
+            self.timing.last_frame_at = now;
+        } else {
+            self.timing.repeated_passes += 1;
         }
-        self.timing.frame_ms = now - self.timing.last_frame_at;
-        self.timing.last_frame_at = now;
         let revisions_before = self.editor.revisions();
         // Where things were drawn last frame (for automation), before this frame records anew.
         let layout = crate::layout::take(ui.ctx());
