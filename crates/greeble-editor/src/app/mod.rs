@@ -229,8 +229,8 @@ impl eframe::App for App {
         let now = now_ms();
         // Frames, not passes: egui runs a frame's UI again at once when a
         // pass asks to be discarded, and a second pass has nothing of its own
-        // to time (two work-done callbacks for one submission came in pairs
-        // and halved the GPU's frame time).
+        // to time (its work-done callback would wait for the same submission
+        // as the first's, and count one GPU frame twice).
         if ui.ctx().current_pass_index() == 0 {
             if let Some(render_state) = &self.render_state {
                 self.timing.time_gpu_frames(&render_state.queue);
