@@ -314,7 +314,10 @@ pub fn evaluate_json(document: &str, limits: &str, spare: Option<js_sys::ArrayBu
         Some(buffer) if reuses_spare(buffer.byte_length() as usize, total) => {
             js_sys::Uint8Array::new_with_byte_offset_and_length(&buffer, 0, total as u32)
         }
-        _ => js_sys::Uint8Array::new_with_length(total as u32),
+        _ => {
+            let buffer = js_sys::ArrayBuffer::new(message_capacity(total) as u32);
+            js_sys::Uint8Array::new_with_byte_offset_and_length(&buffer, 0, total as u32)
+        }
     };
     let mut at = 0u32;
     for part in &parts {
@@ -335,6 +338,14 @@ pub fn evaluate_json(document: &str, limits: &str, spare: Option<js_sys::ArrayBu
 /// documents (a buffer dropped here is freed).
 pub fn reuses_spare(spare: usize, needed: usize) -> bool {
     spare >= needed && spare <= needed.saturating_mul(4).max(1 << 20)
+}
+
+/// The size of a new buffer for a message of `needed` bytes: a little
+/// more, so that it carries the next message too when that is a few bytes
+/// longer (the header's numbers, such as `eval_ms`, change length from one
+/// evaluation of the same document to the next) or holds a few more instances.
+pub fn message_capacity(needed: usize) -> usize {
+    (needed + needed / 64 + 4096).next_multiple_of(1 << 16)
 }
 
 /// Variants of `parents` (a JSON list of documents) made with `settings`
@@ -410,6 +421,12 @@ mod tests {
         assert!(!reuses_spare(million, 1_000), "a small message does not keep 80 MB");
         assert!(reuses_spare(1 << 20, 10), "small buffers are kept whatever the message");
         assert!(!reuses_spare(0, 1));
+        // A new buffer carries the next, slightly longer message of the same document.
+        for needed in [10, 5_000, million] {
+            let capacity = message_capacity(needed);
+            assert!(capacity >= needed + 4096, "{needed}: {capacity}");
+            assert!(reuses_spare(capacity, needed) && reuses_spare(capacity, needed + 100), "{needed}: {capacity}");
+        }
     }
 
     #[test]
