@@ -10,7 +10,7 @@
 //   GREEBLE_URL=http://127.0.0.1:8123/ node bench-worker.mjs [CALLS]
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
-import { servedWorker } from './editor-flow.mjs';
+import { readWorkerHeader, servedWorker } from './editor-flow.mjs';
 
 const calls = Number(process.argv[2] ?? 8);
 const fig2 = JSON.parse(readFileSync(resolve(import.meta.dirname, '../../assets/examples/paper-fig2.json'), 'utf8'));
@@ -25,8 +25,8 @@ function call(spare) {
   const start = performance.now();
   const bytes = worker.evaluate_json(document, limits, spare);
   const whole = performance.now() - start;
-  const length = new DataView(bytes.buffer, bytes.byteOffset).getUint32(0, true);
-  const header = JSON.parse(new TextDecoder().decode(bytes.subarray(4, 4 + length)));
+  // The header only: reading the lists would copy 80 MB per call.
+  const { header } = readWorkerHeader(bytes);
   if (header.evaluated?.report.instances !== 1_000_021) throw new Error(`evaluated ${header.evaluated?.report.instances}`);
   return { eval: header.evaluated.eval_ms, whole, bytes };
 }

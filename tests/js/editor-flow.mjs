@@ -274,13 +274,18 @@ export async function servedWorker() {
   return module;
 }
 
+/** A worker message's JSON header, and where the lists after it begin. */
+export function readWorkerHeader(bytes) {
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  const length = view.getUint32(0, true);
+  return { header: JSON.parse(new TextDecoder().decode(bytes.subarray(4, 4 + length))), listsAt: 4 + length };
+}
+
 /** A worker message (crates/greeble-worker `encode`) read: its JSON header
  * and, per shape slot, its world matrices (16 floats each, column-major). */
 export function readWorkerMessage(bytes) {
-  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
-  const length = view.getUint32(0, true);
-  const header = JSON.parse(new TextDecoder().decode(bytes.subarray(4, 4 + length)));
-  let at = 4 + length;
+  const { header, listsAt } = readWorkerHeader(bytes);
+  let at = listsAt;
   const matrices = [];
   // Per shape: matrices (64 bytes), infos (12 bytes), sequence numbers (4 bytes).
   for (const count of header.evaluated?.counts ?? []) {
