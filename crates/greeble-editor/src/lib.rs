@@ -50,7 +50,8 @@ pub fn start() {
             log::error!("the page has no canvas #greeble-canvas to draw on");
             return;
         };
-        let options = eframe::WebOptions { depth_buffer: 24, ..Default::default() };
+        // No depth buffer for egui's pass: the viewport draws into a view texture with its own.
+        let options = eframe::WebOptions::default();
         let result =
             eframe::WebRunner::new().start(canvas, options, Box::new(|cc| Ok(Box::new(app::App::new(cc))))).await;
         let loading = document.get_element_by_id("loading");

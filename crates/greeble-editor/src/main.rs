@@ -4,7 +4,7 @@
 fn main() -> eframe::Result {
     env_logger::init();
     let options = eframe::NativeOptions {
-        depth_buffer: 24,
+        // No depth buffer for egui's pass: the viewport draws into a view texture with its own.
         renderer: eframe::Renderer::Wgpu,
         viewport: eframe::egui::ViewportBuilder::default().with_inner_size([1400.0, 860.0]).with_title("Greeble"),
         ..Default::default()

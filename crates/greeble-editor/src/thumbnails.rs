@@ -16,7 +16,7 @@ use std::collections::HashMap;
 use eframe::egui;
 use eframe::egui_wgpu;
 use greeble_graph::{Document, InstanceNode, Node, NodeKind, Settings, Subgraph, Wire};
-use greeble_render::{OrbitCamera, Renderer, TargetFormat, ViewStyle};
+use greeble_render::{DEPTH_FORMAT, OrbitCamera, Renderer, TargetFormat, ViewStyle};
 use greeble_worker::{Limits, Outcome};
 
 use crate::editor::Materials;
@@ -36,7 +36,6 @@ const BUDGET: u64 = 50_000;
 /// A thumbnail's evaluation stops after this long.
 const DEADLINE_MS: f64 = 2_000.0;
 const COLOR: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
-const DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
 
 struct Thumbnail {
     texture: wgpu::Texture,
@@ -170,10 +169,10 @@ impl Thumbnails {
         fresh: bool,
     ) {
         let (device, queue) = (&render_state.device, &render_state.queue);
-        let renderer = self
-            .renderer
-            .get_or_insert_with(|| Renderer::new(device, TargetFormat { color: COLOR, depth: DEPTH, samples: 1 }));
-        let depth = self.depth.get_or_insert_with(|| texture(device, DEPTH).create_view(&Default::default()));
+        let renderer = self.renderer.get_or_insert_with(|| {
+            Renderer::new(device, TargetFormat { color: COLOR, depth: DEPTH_FORMAT, samples: 1 })
+        });
+        let depth = self.depth.get_or_insert_with(|| texture(device, DEPTH_FORMAT).create_view(&Default::default()));
         let thumbnail = self.thumbnails.entry(key.to_owned()).or_insert_with(|| {
             let texture = texture(device, COLOR);
             let id = render_state.renderer.write().register_native_texture(

@@ -1,5 +1,5 @@
-//! The 3D viewport: greeble-render's renderer drawn inside egui through a
-//! paint callback, an orbit camera driven by mouse and touchpad, the view
+//! The 3D viewport: greeble-render's renderer drawing into a view texture of
+//! its own, copied into egui's pass by a paint callback, an orbit camera driven by mouse and touchpad, the view
 //! options (colours, grid, frame all), and picking: what the pointer is
 //! over or clicked (see `greeble::pick`).
 //!
@@ -13,22 +13,21 @@ use eframe::egui::{self, Ui};
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor};
 use greeble::Evaluation;
 use greeble_graph::{Edit, Settings};
-use greeble_render::{ColorScheme, OrbitCamera, Renderer, TargetFormat, ViewStyle};
+use greeble_render::{ColorScheme, OrbitCamera, Renderer, ViewStyle, ViewTexture};
 
 use crate::editor::{Editor, Snapshot};
 
-/// The depth format of eframe's pass (`depth_buffer = 24`).
-pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
-
-/// Creates the renderer in egui's callback resources (once, at start-up).
+/// Creates the renderer and its view texture in egui's callback resources
+/// (once, at start-up).
 pub fn install(render_state: &egui_wgpu::RenderState) {
-    let target = TargetFormat { color: render_state.target_format, depth: DEPTH_FORMAT, samples: 1 };
-    let renderer = Renderer::new(&render_state.device, target);
-    render_state.renderer.write().callback_resources.insert(Resources { renderer });
+    let renderer = Renderer::new(&render_state.device, ViewTexture::TARGET);
+    let view = ViewTexture::new(&render_state.device, render_state.target_format);
+    render_state.renderer.write().callback_resources.insert(Resources { renderer, view });
 }
 
 struct Resources {
     renderer: Renderer,
+    view: ViewTexture,
 }
 
 /// What the viewport draws, as its last upload left it (written by the
@@ -80,7 +79,8 @@ impl Default for Viewport {
 }
 
 /// One frame's draw: uploads the instances if they changed, sets the frame's
-/// uniforms, then records the renderer's draws into egui's pass.
+/// uniforms and draws it into the view texture (before egui's pass), then
+/// copies it into egui's pass.
 struct Paint {
     evaluation: Arc<Evaluation>,
     meshes: Arc<Vec<Arc<greeble::MeshAsset>>>,
@@ -99,7 +99,7 @@ impl CallbackTrait for Paint {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         _screen: &ScreenDescriptor,
-        _encoder: &mut wgpu::CommandEncoder,
+        encoder: &mut wgpu::CommandEncoder,
         resources: &mut CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         let Some(res) = resources.get_mut::<Resources>() else { return Vec::new() };
@@ -125,6 +125,7 @@ impl CallbackTrait for Paint {
         }
         res.renderer.update_highlight(device, queue, &self.evaluation.instances, self.highlight);
         res.renderer.prepare(queue, &self.camera, self.size, &self.style);
+        res.view.render(device, encoder, &res.renderer, self.size);
         Vec::new()
     }
 
@@ -135,7 +136,7 @@ impl CallbackTrait for Paint {
         resources: &CallbackResources,
     ) {
         if let Some(res) = resources.get::<Resources>() {
-            res.renderer.paint(pass);
+            res.view.present(pass);
         }
     }
 }
@@ -312,13 +313,17 @@ impl Viewport {
                 self.frame_all();
             }
         }
-        // The renderer draws into egui's pass without clearing it: paint its background.
+        // The background until the first frame is drawn (and with no document).
         let b = greeble_render::BACKGROUND;
         let srgb = egui::Rgba::from_rgb(b.r as f32, b.g as f32, b.b as f32);
         ui.painter_at(rect).rect_filled(rect, 0.0, egui::Color32::from(srgb));
         let Some(snapshot) = snapshot else { return picks };
+        // The view texture's size: the pixels egui gives the callback (its
+        // edges rounded, as `egui::PaintCallbackInfo::viewport_in_pixels`
+        // rounds them), so that the copy maps texel to pixel.
         let ppp = ui.ctx().pixels_per_point();
-        let size = [(rect.width() * ppp).round().max(1.0) as u32, (rect.height() * ppp).round().max(1.0) as u32];
+        let pixels = |from: f32, to: f32| ((to * ppp).round() - (from * ppp).round()).max(1.0) as u32;
+        let size = [pixels(rect.min.x, rect.max.x), pixels(rect.min.y, rect.max.y)];
         let paint = Paint {
             evaluation: snapshot.evaluation.clone(),
             meshes: snapshot.meshes.clone(),

@@ -5,7 +5,7 @@
 use greeble::Instances;
 
 use crate::camera::OrbitCamera;
-use crate::renderer::{Renderer, TargetFormat, UploadError, UploadStats, ViewStyle};
+use crate::renderer::{DEPTH_FORMAT, Renderer, TargetFormat, UploadError, UploadStats, ViewStyle};
 
 /// Why offscreen rendering could not start or finish.
 #[derive(Debug, thiserror::Error)]
@@ -25,8 +25,6 @@ pub enum RenderError {
 
 /// The colour format of offscreen images (sRGB-encoded RGBA8).
 pub const OFFSCREEN_COLOR: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
-/// The depth format of every Greeble pass (eframe's `depth_buffer = 24` is the same).
-pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
 
 fn request_adapter(backends: wgpu::Backends) -> Result<wgpu::Adapter, RenderError> {
     let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
@@ -159,6 +157,26 @@ impl Offscreen {
             Some(msaa) => self.renderer.paint_cleared(&mut encoder, msaa, Some(&resolved_view), &depth_view),
             None => self.renderer.paint_cleared(&mut encoder, &resolved_view, None, &depth_view),
         }
+        self.queue.submit([encoder.finish()]);
+        self.read_back(&resolved)
+    }
+
+    /// The device, to make more GPU objects beside the renderer's (tests).
+    pub fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+
+    /// The queue, to submit work of those objects.
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
+    }
+
+    /// Reads a 4-byte-per-texel colour texture (with `COPY_SRC`) back as
+    /// tightly packed rows, after the work submitted so far.
+    pub fn read_back(&self, texture: &wgpu::Texture) -> Result<Vec<u8>, RenderError> {
+        let size = texture.size();
+        let (width, height) = (size.width, size.height);
+        let mut encoder = self.device.create_command_encoder(&Default::default());
         // Rows are copied at 256-byte strides, then packed.
         let row = width * 4;
         let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
@@ -169,7 +187,7 @@ impl Offscreen {
             mapped_at_creation: false,
         });
         encoder.copy_texture_to_buffer(
-            resolved.as_image_copy(),
+            texture.as_image_copy(),
             wgpu::TexelCopyBufferInfo {
                 buffer: &readback,
                 layout: wgpu::TexelCopyBufferLayout {

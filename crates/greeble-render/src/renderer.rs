@@ -23,6 +23,10 @@ use wgpu::util::DeviceExt;
 
 use crate::camera::OrbitCamera;
 
+/// The depth format of every Greeble pass (offscreen images, thumbnails,
+/// the editor's view texture).
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
+
 /// The formats of the pass the renderer draws into.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct TargetFormat {
@@ -84,6 +88,7 @@ struct FrameUniform {
     /// Cube, cylinder, sphere, then the mesh tones.
     shape_colours: [[f32; 4]; 8],
     depth_colours: [[f32; 4]; 8],
+    /// As the target stores them (encoded when it is not an sRGB format).
     highlight_colour: [f32; 4],
     grid_colour: [f32; 4],
     /// Metallic and roughness of everything when colouring by shape or depth.
@@ -476,7 +481,11 @@ impl Pipelines {
             multisample: wgpu::MultisampleState { count: target.samples, mask: !0, alpha_to_coverage_enabled: false },
             fragment: Some(wgpu::FragmentState {
                 module: shader,
-                entry_point: Some(stages.fragment),
+                // Lit instances are encoded in the shader only for targets whose store does not.
+                entry_point: Some(match stages.fragment {
+                    "fs_instance" if !target.color.is_srgb() => "fs_instance_encoded",
+                    fragment => fragment,
+                }),
                 compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState {
                     format: target.color,
@@ -522,7 +531,7 @@ fn grid() -> Stages {
 }
 
 /// The WGSL source of the renderer's shaders.
-pub const SHADER_SOURCE: &str = include_str!("shader.wgsl");
+pub const SHADER_SOURCE: &str = concat!(include_str!("srgb.wgsl"), include_str!("shader.wgsl"));
 
 impl Renderer {
     pub fn new(device: &wgpu::Device, target: TargetFormat) -> Renderer {
@@ -862,7 +871,12 @@ impl Renderer {
         let view_proj: Mat4 = camera.view_projection(aspect, scene_radius);
         let eye = camera.eye();
         let grid_spacing = 10f32.powf((radius * 0.5).log10().floor());
-        let srgb_in_shader = !self.target.color.is_srgb();
+        // Flat colours as the target stores them: encoded unless the store encodes.
+        let srgb_target = self.target.color.is_srgb();
+        let stored = |[r, g, b, a]: [f32; 4]| {
+            let encode = |c| if srgb_target { c } else { greeble::material::linear_to_srgb(c) };
+            [encode(r), encode(g), encode(b), a]
+        };
         let uniform = FrameUniform {
             view_proj: view_proj.to_cols_array_2d(),
             eye: eye.extend(1.0).to_array(),
@@ -874,7 +888,7 @@ impl Renderer {
                     ColorScheme::Depth => 1.0,
                     ColorScheme::Material => 2.0,
                 },
-                srgb_in_shader as u32 as f32,
+                0.0,
                 bounds.min.y,
                 grid_spacing,
             ],
@@ -886,8 +900,8 @@ impl Renderer {
             ],
             shape_colours: std::array::from_fn(|slot| greeble::palette::shape_colour(Shape::from_slot(slot))),
             depth_colours: greeble::palette::DEPTH,
-            highlight_colour: [1.0, 0.85, 0.1, 1.0],
-            grid_colour: [0.55, 0.6, 0.65, 1.0],
+            highlight_colour: stored([1.0, 0.85, 0.1, 1.0]),
+            grid_colour: stored([0.55, 0.6, 0.65, 1.0]),
             plain_finish: {
                 let plain = greeble::ResolvedMaterial::plain([0.0; 3]);
                 [plain.metallic, plain.roughness, 0.0, 0.0]

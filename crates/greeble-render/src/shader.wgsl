@@ -1,6 +1,8 @@
 // Greeble's instanced primitives and ground grid. One WGSL source for every
 // backend (Vulkan, GL/WebGL2, WebGPU): instance data arrives as vertex
 // attributes (step mode instance), never storage buffers, which WebGL2 lacks.
+// Compiled after srgb.wgsl (`SHADER_SOURCE`). Fragment colours are linear
+// for sRGB targets; `fs_instance_encoded` serves the others.
 
 struct Frame {
     view_proj: mat4x4<f32>,
@@ -8,14 +10,15 @@ struct Frame {
     // Unit directions towards the key and fill lights.
     key_dir: vec4<f32>,
     fill_dir: vec4<f32>,
-    // x: colour by shape (0), depth (1) or material (2); y: encode to sRGB in the shader (1)
-    // because the target is not an sRGB format; z: grid height; w: grid spacing.
+    // x: colour by shape (0), depth (1) or material (2); y: unused; z: grid
+    // height; w: grid spacing.
     params: vec4<f32>,
     // x: grid half-extent; y: outline width in pixels; zw: the target's size in pixels.
     params2: vec4<f32>,
     // Cube, cylinder, sphere, then the five mesh tones.
     shape_colours: array<vec4<f32>, 8>,
     depth_colours: array<vec4<f32>, 8>,
+    // Flat colours as the target stores them (encoded when it is not sRGB).
     highlight_colour: vec4<f32>,
     grid_colour: vec4<f32>,
     // xy: metallic and roughness of everything when colouring by shape or depth.
@@ -130,15 +133,6 @@ fn vs_instance_mirrored(v: InstanceIn) -> InstanceOut {
     return out;
 }
 
-fn encode(linear: vec3<f32>) -> vec3<f32> {
-    if frame.params.y < 0.5 {
-        return linear;
-    }
-    let low = linear * 12.92;
-    let high = 1.055 * pow(linear, vec3<f32>(1.0 / 2.4)) - 0.055;
-    return select(high, low, linear <= vec3<f32>(0.0031308));
-}
-
 const PI: f32 = 3.14159265;
 
 // The light arriving from direction `d`: a hemisphere, sky from above and a
@@ -152,11 +146,16 @@ fn sky(d: vec3<f32>) -> vec3<f32> {
 // BSDF follow) for one directional light of `intensity`: Lambert diffuse plus
 // GGX specular with the height-correlated Smith visibility and Schlick's
 // Fresnel. Intensities are the old Lambert-only ones, so pi is folded in.
+//
+// Written for software rasterisers too (SwiftShader shades every covered
+// fragment, hidden or not, so this runs many times per pixel under overdraw):
+// no branch (a lit side is selected at the end, which costs less there than
+// masked control flow) and Schlick's fifth power as multiplications, not
+// `pow` (an exp2 and a log2).
 fn direct(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, intensity: f32, diffuse: vec3<f32>, f0: vec3<f32>, alpha: f32) -> vec3<f32> {
-    let n_dot_l = dot(n, l);
-    if n_dot_l <= 0.0 {
-        return vec3<f32>(0.0);
-    }
+    let lit_side = dot(n, l) > 0.0;
+    // Kept positive so that the unselected result stays finite.
+    let n_dot_l = max(dot(n, l), 1e-4);
     let h = normalize(l + v);
     let n_dot_h = max(dot(n, h), 0.0);
     let v_dot_h = max(dot(v, h), 0.0);
@@ -165,8 +164,10 @@ fn direct(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, intensity: f32, diffuse: vec
     let t = n_dot_h * n_dot_h * (a2 - 1.0) + 1.0;
     let distribution = a2 / (PI * t * t);
     let visibility = 0.5 / (n_dot_l * sqrt(n_dot_v * n_dot_v * (1.0 - a2) + a2) + n_dot_v * sqrt(n_dot_l * n_dot_l * (1.0 - a2) + a2));
-    let fresnel = f0 + (vec3<f32>(1.0) - f0) * pow(1.0 - v_dot_h, 5.0);
-    return (diffuse + PI * distribution * visibility * fresnel) * n_dot_l * intensity;
+    let schlick = 1.0 - v_dot_h;
+    let schlick2 = schlick * schlick;
+    let fresnel = f0 + (vec3<f32>(1.0) - f0) * (schlick2 * schlick2 * schlick);
+    return select(vec3<f32>(0.0), (diffuse + PI * distribution * visibility * fresnel) * n_dot_l * intensity, lit_side);
 }
 
 // The share of the environment a surface reflects, averaged over the
@@ -179,8 +180,8 @@ fn environment_brdf(f0: vec3<f32>, roughness: f32, n_dot_v: f32) -> vec3<f32> {
     return f0 * ab.x + ab.y;
 }
 
-@fragment
-fn fs_instance(in: InstanceOut) -> @location(0) vec4<f32> {
+// The lit colour of an instance's fragment, linear.
+fn shade(in: InstanceOut) -> vec3<f32> {
     let n = normalize(in.normal);
     let v = normalize(frame.eye.xyz - in.world);
     let metallic = clamp(in.finish.x, 0.0, 1.0);
@@ -196,7 +197,22 @@ fn fs_instance(in: InstanceOut) -> @location(0) vec4<f32> {
     // The environment in the mirror direction, blurred towards the normal's as the surface roughens.
     let mirrored = sky(mix(reflect(-v, n), n, roughness));
     lit += mirrored * environment_brdf(f0, roughness, max(dot(n, v), 1e-4));
-    return vec4<f32>(encode(lit), 1.0);
+    return lit;
+}
+
+// For sRGB targets: the store encodes.
+@fragment
+fn fs_instance(in: InstanceOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(shade(in), 1.0);
+}
+
+// For other targets, encoded here. Two entry points rather than a branch on
+// a uniform: SwiftShader runs both sides of such a branch. The editor's
+// viewport draws into an sRGB texture (`ViewTexture`), so that the encoding
+// runs once per pixel (in its copy), not once per covered fragment.
+@fragment
+fn fs_instance_encoded(in: InstanceOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(srgb_from_linear(shade(in)), 1.0);
 }
 
 struct OutlineIn {
@@ -237,7 +253,7 @@ fn vs_outline(v: OutlineIn) -> @builtin(position) vec4<f32> {
 
 @fragment
 fn fs_outline() -> @location(0) vec4<f32> {
-    return vec4<f32>(encode(frame.highlight_colour.rgb), 1.0);
+    return vec4<f32>(frame.highlight_colour.rgb, 1.0);
 }
 
 struct GridOut {
@@ -274,5 +290,5 @@ fn fs_grid(in: GridOut) -> @location(0) vec4<f32> {
     if alpha <= 0.002 {
         discard;
     }
-    return vec4<f32>(encode(frame.grid_colour.rgb), alpha);
+    return vec4<f32>(frame.grid_colour.rgb, alpha);
 }

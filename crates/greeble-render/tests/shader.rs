@@ -8,7 +8,18 @@ fn the_shader_validates() {
     naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
         .validate(&module)
         .expect("WGSL validates with no optional capabilities (so it runs on WebGL2)");
-    for entry in ["vs_instance", "fs_instance", "vs_grid", "fs_grid"] {
+    for entry in ["vs_instance", "fs_instance", "fs_instance_encoded", "vs_grid", "fs_grid"] {
+        assert!(module.entry_points.iter().any(|e| e.name == entry), "{entry}");
+    }
+}
+
+#[test]
+fn the_view_texture_copy_validates() {
+    let module = naga::front::wgsl::parse_str(greeble_render::view_texture::PRESENT_SOURCE).expect("WGSL parses");
+    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
+        .validate(&module)
+        .expect("WGSL validates with no optional capabilities (so it runs on WebGL2)");
+    for entry in ["vs_present", "fs_present_encoded", "fs_present_linear"] {
         assert!(module.entry_points.iter().any(|e| e.name == entry), "{entry}");
     }
 }

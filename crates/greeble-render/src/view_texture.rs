@@ -1,0 +1,151 @@
+//! A view's own textures: a [`Renderer`] draws a frame into them (an sRGB
+//! colour texture and a depth texture, remade when the view's size
+//! changes), and the frame is then copied into another pass, such as egui's,
+//! one texel per pixel.
+//!
+//! Why not draw straight into that pass: egui's target is not an sRGB
+//! format, so the instances' shader would have to encode every fragment it
+//! shades, and under overdraw a pixel is shaded many times (software
+//! rasterisers such as SwiftShader shade every covered fragment, hidden or
+//! not: 10k overlapping cubes cost a quarter more that way). Drawn into an
+//! sRGB texture the store encodes, and the copy encodes each pixel once. The
+//! grid's blending also happens in linear light, as in offscreen images.
+
+use crate::renderer::{DEPTH_FORMAT, Renderer, TargetFormat};
+
+/// The WGSL source of the copy.
+pub const PRESENT_SOURCE: &str = concat!(include_str!("srgb.wgsl"), include_str!("present.wgsl"));
+
+/// The textures of one view and the pipeline that copies them into a pass
+/// of the output format given to [`ViewTexture::new`].
+pub struct ViewTexture {
+    layout: wgpu::BindGroupLayout,
+    present: wgpu::RenderPipeline,
+    frame: Option<FrameTextures>,
+}
+
+/// The textures at one size.
+struct FrameTextures {
+    size: [u32; 2],
+    colour: wgpu::TextureView,
+    depth: wgpu::TextureView,
+    bind_group: wgpu::BindGroup,
+}
+
+impl ViewTexture {
+    /// The formats of the renderer that draws into a view texture.
+    pub const TARGET: TargetFormat =
+        TargetFormat { color: wgpu::TextureFormat::Rgba8UnormSrgb, depth: DEPTH_FORMAT, samples: 1 };
+
+    /// A view whose frames are copied into passes with a colour target of
+    /// `output` and no depth attachment, single-sampled.
+    pub fn new(device: &wgpu::Device, output: wgpu::TextureFormat) -> ViewTexture {
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("greeble present"),
+            source: wgpu::ShaderSource::Wgsl(PRESENT_SOURCE.into()),
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("greeble present"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            }],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("greeble present"),
+            bind_group_layouts: &[Some(&layout)],
+            ..Default::default()
+        });
+        let present = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("greeble present"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_present"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                // An sRGB output encodes on store; any other is given encoded values.
+                entry_point: Some(if output.is_srgb() { "fs_present_linear" } else { "fs_present_encoded" }),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: output,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        ViewTexture { layout, present, frame: None }
+    }
+
+    /// Draws `renderer`'s frame (its instances and [`Renderer::prepare`]'s
+    /// uniforms, for a viewport of `size`) into the view's textures, making
+    /// them anew when the size changed. `renderer` must have been made for
+    /// [`ViewTexture::TARGET`].
+    pub fn render(
+        &mut self,
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        renderer: &Renderer,
+        size: [u32; 2],
+    ) {
+        let max = device.limits().max_texture_dimension_2d;
+        let size = size.map(|side| side.clamp(1, max));
+        if self.frame.as_ref().is_none_or(|frame| frame.size != size) {
+            self.frame = Some(self.textures(device, size));
+        }
+        let Some(frame) = &self.frame else { return };
+        renderer.paint_cleared(encoder, &frame.colour, None, &frame.depth);
+    }
+
+    /// Records the copy of the last frame [`ViewTexture::render`] drew into
+    /// `pass`, over the pass's viewport (nothing before the first frame).
+    pub fn present(&self, pass: &mut wgpu::RenderPass<'_>) {
+        let Some(frame) = &self.frame else { return };
+        pass.set_pipeline(&self.present);
+        pass.set_bind_group(0, &frame.bind_group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+
+    fn textures(&self, device: &wgpu::Device, size: [u32; 2]) -> FrameTextures {
+        let texture = |label, format, usage| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage,
+                    view_formats: &[],
+                })
+                .create_view(&wgpu::TextureViewDescriptor::default())
+        };
+        let colour = texture(
+            "greeble view colour",
+            Self::TARGET.color,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        let depth = texture("greeble view depth", Self::TARGET.depth, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("greeble present"),
+            layout: &self.layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&colour) }],
+        });
+        FrameTextures { size, colour, depth, bind_group }
+    }
+}

@@ -1,0 +1,115 @@
+//! The view texture (the editor's way to draw: a frame into an sRGB texture
+//! of its own, then copied into egui's pass, which is not sRGB) gives the
+//! pixels the renderer gives drawing straight into such a pass, encoding in
+//! its shader: the same image to within rounding, texel for pixel.
+
+#![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
+
+use std::path::Path;
+
+use greeble_graph::Document;
+use greeble_render::{DEPTH_FORMAT, Offscreen, OrbitCamera, Renderer, TargetFormat, ViewStyle, ViewTexture};
+
+/// egui's target format in the browser and natively.
+const PASS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+fn texture(offscreen: &Offscreen, size: [u32; 2], format: wgpu::TextureFormat) -> wgpu::Texture {
+    offscreen.device().create_texture(&wgpu::TextureDescriptor {
+        label: Some("test target"),
+        size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    })
+}
+
+/// A pass over the whole of `target` that clears it to black, as egui's pass
+/// holds the panels' pixels before the viewport's callback.
+fn pass<'a>(encoder: &'a mut wgpu::CommandEncoder, target: &'a wgpu::TextureView) -> wgpu::RenderPass<'a> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("test pass"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: target,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+        })],
+        ..Default::default()
+    })
+}
+
+#[test]
+fn the_view_texture_copies_the_frame_the_renderer_draws_into_a_plain_pass() {
+    let offscreen = Offscreen::new().unwrap();
+    let json = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/examples/greebled-tower.json"),
+    );
+    let compiled = Document::from_json(&json.unwrap()).unwrap().compile().unwrap();
+    let instances = compiled.evaluate().instances;
+    // The grid blends in linear light in the sRGB texture and in encoded
+    // values in a plain pass, a difference by design: leave it out here.
+    let style = ViewStyle { grid: false, ..ViewStyle::default() };
+    let size = [160, 120];
+    let mut camera = OrbitCamera::new(glam::Vec3::ZERO, 35f32.to_radians(), 25f32.to_radians(), 1.0);
+    camera.frame(&instances.bounds().unwrap(), size[0] as f32 / size[1] as f32);
+
+    // Straight into a plain pass, as the editor drew before: egui had
+    // painted the background (encoded), and the shader encodes.
+    let device = offscreen.device().clone();
+    let queue = offscreen.queue().clone();
+    let mut direct = Renderer::new(&device, TargetFormat { color: PASS_FORMAT, depth: DEPTH_FORMAT, samples: 1 });
+    direct.update_instances(&device, &queue, &instances, 1).unwrap();
+    direct.prepare(&queue, &camera, size, &style);
+    let direct_target = texture(&offscreen, size, PASS_FORMAT);
+    let depth = texture(&offscreen, size, DEPTH_FORMAT);
+    let encoded =
+        |linear: f64| if linear <= 0.0031308 { linear * 12.92 } else { 1.055 * linear.powf(1.0 / 2.4) - 0.055 };
+    let b = greeble_render::BACKGROUND;
+    let background = wgpu::Color { r: encoded(b.r), g: encoded(b.g), b: encoded(b.b), a: 1.0 };
+    let mut encoder = device.create_command_encoder(&Default::default());
+    {
+        let (colour, depth) = (direct_target.create_view(&Default::default()), depth.create_view(&Default::default()));
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("plain pass"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &colour,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(background), store: wgpu::StoreOp::Store },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &depth,
+                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                stencil_ops: None,
+            }),
+            ..Default::default()
+        });
+        direct.paint(&mut pass);
+    }
+    queue.submit([encoder.finish()]);
+    let expected = offscreen.read_back(&direct_target).unwrap();
+
+    // Through the view texture, drawn first at another size (the textures are remade).
+    let mut viewed = Renderer::new(&device, ViewTexture::TARGET);
+    viewed.update_instances(&device, &queue, &instances, 1).unwrap();
+    let mut view = ViewTexture::new(&device, PASS_FORMAT);
+    let copied_target = texture(&offscreen, size, PASS_FORMAT);
+    for at in [[97, 61], size] {
+        viewed.prepare(&queue, &camera, at, &style);
+        let mut encoder = device.create_command_encoder(&Default::default());
+        view.render(&device, &mut encoder, &viewed, at);
+        let copied_view = copied_target.create_view(&Default::default());
+        view.present(&mut pass(&mut encoder, &copied_view));
+        queue.submit([encoder.finish()]);
+    }
+    let copied = offscreen.read_back(&copied_target).unwrap();
+
+    let largest = expected.iter().zip(&copied).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+    assert!(largest <= 2, "the copied frame differs from the directly drawn one by up to {largest} levels");
+    // Not a blank frame on both sides: the tower covers about a tenth of the view.
+    let lit = copied.chunks(4).filter(|p| p[..3].iter().any(|&c| c > 80)).count();
+    assert!(lit > size[0] as usize * size[1] as usize / 20, "only {lit} lit pixels");
+}
