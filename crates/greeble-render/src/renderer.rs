@@ -88,9 +88,12 @@ struct FrameUniform {
     /// Cube, cylinder, sphere, then the mesh tones.
     shape_colours: [[f32; 4]; 8],
     depth_colours: [[f32; 4]; 8],
-    /// As the target stores them (encoded when it is not an sRGB format).
+    /// As the target stores it (encoded when it is not an sRGB format).
     highlight_colour: [f32; 4],
+    /// Encoded, with the grid's opacity.
     grid_colour: [f32; 4],
+    /// [`BACKGROUND`], encoded.
+    background: [f32; 4],
     /// Metallic and roughness of everything when colouring by shape or depth.
     plain_finish: [f32; 4],
 }
@@ -481,9 +484,10 @@ impl Pipelines {
             multisample: wgpu::MultisampleState { count: target.samples, mask: !0, alpha_to_coverage_enabled: false },
             fragment: Some(wgpu::FragmentState {
                 module: shader,
-                // Lit instances are encoded in the shader only for targets whose store does not.
+                // Encoded in the shader only for targets whose store does not encode.
                 entry_point: Some(match stages.fragment {
                     "fs_instance" if !target.color.is_srgb() => "fs_instance_encoded",
+                    "fs_grid" if !target.color.is_srgb() => "fs_grid_encoded",
                     fragment => fragment,
                 }),
                 compilation_options: Default::default(),
@@ -526,7 +530,8 @@ fn grid() -> Stages {
         buffers: 0,
         primitive: wgpu::PrimitiveState::default(),
         depth_write: false,
-        blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+        // Its fragments are premultiplied (see fs_grid).
+        blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
     }
 }
 
@@ -871,12 +876,13 @@ impl Renderer {
         let view_proj: Mat4 = camera.view_projection(aspect, scene_radius);
         let eye = camera.eye();
         let grid_spacing = 10f32.powf((radius * 0.5).log10().floor());
-        // Flat colours as the target stores them: encoded unless the store encodes.
-        let srgb_target = self.target.color.is_srgb();
-        let stored = |[r, g, b, a]: [f32; 4]| {
-            let encode = |c| if srgb_target { c } else { greeble::material::linear_to_srgb(c) };
-            [encode(r), encode(g), encode(b), a]
+        let encoded = |[r, g, b, a]: [f32; 4]| {
+            let [r, g, b] = [r, g, b].map(greeble::material::linear_to_srgb);
+            [r, g, b, a]
         };
+        let srgb_target = self.target.color.is_srgb();
+        // Flat colours as the target stores them: encoded unless the store encodes.
+        let stored = |colour: [f32; 4]| if srgb_target { colour } else { encoded(colour) };
         let uniform = FrameUniform {
             view_proj: view_proj.to_cols_array_2d(),
             eye: eye.extend(1.0).to_array(),
@@ -901,7 +907,8 @@ impl Renderer {
             shape_colours: std::array::from_fn(|slot| greeble::palette::shape_colour(Shape::from_slot(slot))),
             depth_colours: greeble::palette::DEPTH,
             highlight_colour: stored([1.0, 0.85, 0.1, 1.0]),
-            grid_colour: stored([0.55, 0.6, 0.65, 1.0]),
+            grid_colour: encoded([0.55, 0.6, 0.65, 1.0]),
+            background: encoded([BACKGROUND.r as f32, BACKGROUND.g as f32, BACKGROUND.b as f32, 1.0]),
             plain_finish: {
                 let plain = greeble::ResolvedMaterial::plain([0.0; 3]);
                 [plain.metallic, plain.roughness, 0.0, 0.0]

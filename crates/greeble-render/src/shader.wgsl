@@ -2,7 +2,8 @@
 // backend (Vulkan, GL/WebGL2, WebGPU): instance data arrives as vertex
 // attributes (step mode instance), never storage buffers, which WebGL2 lacks.
 // Compiled after srgb.wgsl (`SHADER_SOURCE`). Fragment colours are linear
-// for sRGB targets; `fs_instance_encoded` serves the others.
+// for sRGB targets; `fs_instance_encoded` and `fs_grid_encoded` serve the
+// others.
 
 struct Frame {
     view_proj: mat4x4<f32>,
@@ -18,9 +19,12 @@ struct Frame {
     // Cube, cylinder, sphere, then the five mesh tones.
     shape_colours: array<vec4<f32>, 8>,
     depth_colours: array<vec4<f32>, 8>,
-    // Flat colours as the target stores them (encoded when it is not sRGB).
+    // As the target stores it (encoded when it is not an sRGB format).
     highlight_colour: vec4<f32>,
+    // Encoded (sRGB), with the grid's opacity in w.
     grid_colour: vec4<f32>,
+    // The colour the target is cleared to, encoded (sRGB).
+    background: vec4<f32>,
     // xy: metallic and roughness of everything when colouring by shape or depth.
     plain_finish: vec4<f32>,
 };
@@ -275,8 +279,8 @@ fn vs_grid(@builtin(vertex_index) index: u32) -> GridOut {
     return out;
 }
 
-@fragment
-fn fs_grid(in: GridOut) -> @location(0) vec4<f32> {
+// How much of the grid covers a fragment (0 to 1, before the fade).
+fn grid_alpha(in: GridOut) -> f32 {
     let coord = in.world.xz / frame.params.w;
     let width = fwidth(coord);
     let lines = abs(fract(coord - 0.5) - 0.5) / max(width, vec2<f32>(1e-6));
@@ -286,9 +290,31 @@ fn fs_grid(in: GridOut) -> @location(0) vec4<f32> {
     let major_lines = abs(fract(major_coord - 0.5) - 0.5) / max(fwidth(major_coord), vec2<f32>(1e-6));
     let major = 1.0 - min(min(major_lines.x, major_lines.y), 1.0);
     let fade = 1.0 - smoothstep(0.6, 1.0, length(in.world.xz) / frame.params2.x);
-    let alpha = max(line * 0.35, major * 0.7) * fade * frame.grid_colour.a;
+    return max(line * 0.35, major * 0.7) * fade * frame.grid_colour.a;
+}
+
+// The grid is blended as encoded values blend (the look it was designed
+// with, in egui's pass) whatever the target: over the background it shows
+// mix(background, grid colour, alpha) in sRGB values. Both entry points
+// give that as a premultiplied colour.
+
+// For sRGB targets, which blend in linear light.
+@fragment
+fn fs_grid(in: GridOut) -> @location(0) vec4<f32> {
+    let alpha = grid_alpha(in);
     if alpha <= 0.002 {
         discard;
     }
-    return vec4<f32>(frame.grid_colour.rgb, alpha);
+    let shown = linear_from_srgb(mix(frame.background.rgb, frame.grid_colour.rgb, alpha));
+    return vec4<f32>(shown - linear_from_srgb(frame.background.rgb) * (1.0 - alpha), alpha);
+}
+
+// For other targets, which blend the encoded values.
+@fragment
+fn fs_grid_encoded(in: GridOut) -> @location(0) vec4<f32> {
+    let alpha = grid_alpha(in);
+    if alpha <= 0.002 {
+        discard;
+    }
+    return vec4<f32>(frame.grid_colour.rgb * alpha, alpha);
 }

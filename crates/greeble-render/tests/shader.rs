@@ -8,7 +8,7 @@ fn the_shader_validates() {
     naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
         .validate(&module)
         .expect("WGSL validates with no optional capabilities (so it runs on WebGL2)");
-    for entry in ["vs_instance", "fs_instance", "fs_instance_encoded", "vs_grid", "fs_grid"] {
+    for entry in ["vs_instance", "fs_instance", "fs_instance_encoded", "vs_grid", "fs_grid", "fs_grid_encoded"] {
         assert!(module.entry_points.iter().any(|e| e.name == entry), "{entry}");
     }
 }

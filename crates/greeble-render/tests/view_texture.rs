@@ -1,7 +1,8 @@
 //! The view texture (the editor's way to draw: a frame into an sRGB texture
 //! of its own, then copied into egui's pass, which is not sRGB) gives the
 //! pixels the renderer gives drawing straight into such a pass, encoding in
-//! its shader: the same image to within rounding, texel for pixel.
+//! its shader: the same image to within rounding, texel for pixel, ground
+//! grid included.
 
 #![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
 
@@ -49,9 +50,10 @@ fn the_view_texture_copies_the_frame_the_renderer_draws_into_a_plain_pass() {
     );
     let compiled = Document::from_json(&json.unwrap()).unwrap().compile().unwrap();
     let instances = compiled.evaluate().instances;
-    // The grid blends in linear light in the sRGB texture and in encoded
-    // values in a plain pass, a difference by design: leave it out here.
-    let style = ViewStyle { grid: false, ..ViewStyle::default() };
+    // With the grid, which blends in linear light in the sRGB texture and
+    // in encoded values in a plain pass, and looks the same in both.
+    let style = ViewStyle::default();
+    assert!(style.grid);
     let size = [160, 120];
     let mut camera = OrbitCamera::new(glam::Vec3::ZERO, 35f32.to_radians(), 25f32.to_radians(), 1.0);
     camera.frame(&instances.bounds().unwrap(), size[0] as f32 / size[1] as f32);
