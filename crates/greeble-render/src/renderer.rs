@@ -894,6 +894,7 @@ impl Renderer {
                     ColorScheme::Depth => 1.0,
                     ColorScheme::Material => 2.0,
                 },
+                // Unused.
                 0.0,
                 bounds.min.y,
                 grid_spacing,

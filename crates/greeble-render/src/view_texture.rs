@@ -7,9 +7,9 @@
 //! format, so the instances' shader would have to encode every fragment it
 //! shades, and under overdraw a pixel is shaded many times (software
 //! rasterisers such as SwiftShader shade every covered fragment, hidden or
-//! not: 10k overlapping cubes cost a quarter more that way). Drawn into an
-//! sRGB texture the store encodes, and the copy encodes each pixel once. The
-//! grid's blending also happens in linear light, as in offscreen images.
+//! not: for the frame benchmark's 10k overlapping cubes that encoding was a
+//! sixth of the frame; docs/performance.md). Drawn into an sRGB texture the
+//! store encodes, and the copy encodes each pixel once.
 
 use crate::renderer::{DEPTH_FORMAT, Renderer, TargetFormat};
 
