@@ -6,8 +6,8 @@
 // Beside each, in the same browser, three.js draws the same cubes (the
 // placements the served worker module makes of the same document) on a
 // canvas the size of Greeble's viewport (tests/js/three-frame.mjs), with 4x
-// MSAA as asked and without it (Greeble's viewport draws into egui's pass,
-// one sample). `cargo xtask bench-web` builds and serves the app and runs this.
+// MSAA as asked and without it (Greeble's viewport draws with one sample,
+// into its view texture). `cargo xtask bench-web` builds and serves the app and runs this.
 import { deflateRawSync } from 'node:zlib';
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
@@ -17,7 +17,10 @@ import { threeFrame } from './three-frame.mjs';
 const url = process.env.GREEBLE_URL;
 const artifacts = resolve(import.meta.dirname, '../artifacts');
 mkdirSync(artifacts, { recursive: true });
-/** A plate with an n x n grid of cubes on top (1 + n² instances). */
+/** A plate with an n x n grid of cubes on top (1 + n² instances). A
+ * stud's scale is absolute (0.5: unit cubes every 8/n units), so they
+ * overlap deeply: on a software rasteriser, which shades every covered
+ * fragment, the frame measures overdraw (docs/performance.md). */
 function grid(n, scale) {
   return {
     format: 'greeble', version: 2, name: `grid ${n}x${n}`,
