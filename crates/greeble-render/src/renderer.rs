@@ -92,8 +92,9 @@ struct FrameUniform {
     highlight_colour: [f32; 4],
     /// Encoded, with the grid's opacity.
     grid_colour: [f32; 4],
-    /// [`BACKGROUND`], encoded.
+    /// [`BACKGROUND`], encoded and linear (a per-frame constant, not a per-fragment conversion).
     background: [f32; 4],
+    background_linear: [f32; 4],
     /// Metallic and roughness of everything when colouring by shape or depth.
     plain_finish: [f32; 4],
 }
@@ -880,6 +881,7 @@ impl Renderer {
             let [r, g, b] = [r, g, b].map(greeble::material::linear_to_srgb);
             [r, g, b, a]
         };
+        let background = [BACKGROUND.r as f32, BACKGROUND.g as f32, BACKGROUND.b as f32, 1.0];
         let srgb_target = self.target.color.is_srgb();
         // Flat colours as the target stores them: encoded unless the store encodes.
         let stored = |colour: [f32; 4]| if srgb_target { colour } else { encoded(colour) };
@@ -909,7 +911,8 @@ impl Renderer {
             depth_colours: greeble::palette::DEPTH,
             highlight_colour: stored([1.0, 0.85, 0.1, 1.0]),
             grid_colour: encoded([0.55, 0.6, 0.65, 1.0]),
-            background: encoded([BACKGROUND.r as f32, BACKGROUND.g as f32, BACKGROUND.b as f32, 1.0]),
+            background: encoded(background),
+            background_linear: background,
             plain_finish: {
                 let plain = greeble::ResolvedMaterial::plain([0.0; 3]);
                 [plain.metallic, plain.roughness, 0.0, 0.0]

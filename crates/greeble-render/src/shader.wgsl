@@ -23,8 +23,9 @@ struct Frame {
     highlight_colour: vec4<f32>,
     // Encoded (sRGB), with the grid's opacity in w.
     grid_colour: vec4<f32>,
-    // The colour the target is cleared to, encoded (sRGB).
+    // The colour the target is cleared to, encoded (sRGB) and linear.
     background: vec4<f32>,
+    background_linear: vec4<f32>,
     // xy: metallic and roughness of everything when colouring by shape or depth.
     plain_finish: vec4<f32>,
 };
@@ -306,7 +307,7 @@ fn fs_grid(in: GridOut) -> @location(0) vec4<f32> {
         discard;
     }
     let shown = linear_from_srgb(mix(frame.background.rgb, frame.grid_colour.rgb, alpha));
-    return vec4<f32>(shown - linear_from_srgb(frame.background.rgb) * (1.0 - alpha), alpha);
+    return vec4<f32>(shown - frame.background_linear.rgb * (1.0 - alpha), alpha);
 }
 
 // For other targets, which blend the encoded values.
