@@ -16,7 +16,7 @@ use std::collections::HashMap;
 use eframe::egui;
 use eframe::egui_wgpu;
 use greeble_graph::{Document, InstanceNode, Node, NodeKind, Settings, Subgraph, Wire};
-use greeble_render::{DEPTH_FORMAT, OrbitCamera, Renderer, TargetFormat, ViewStyle};
+use greeble_render::{OrbitCamera, Renderer, TargetFormat, ViewStyle, ViewTexture};
 use greeble_worker::{Limits, Outcome};
 
 use crate::editor::Materials;
@@ -35,7 +35,9 @@ pub const VARIANT_KEY: &str = "variant/";
 const BUDGET: u64 = 50_000;
 /// A thumbnail's evaluation stops after this long.
 const DEADLINE_MS: f64 = 2_000.0;
-const COLOR: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// Thumbnails are drawn as the viewport's frames are, so a part looks the
+/// same in the library as in the view.
+const TARGET: TargetFormat = ViewTexture::TARGET;
 
 struct Thumbnail {
     texture: wgpu::Texture,
@@ -169,12 +171,10 @@ impl Thumbnails {
         fresh: bool,
     ) {
         let (device, queue) = (&render_state.device, &render_state.queue);
-        let renderer = self.renderer.get_or_insert_with(|| {
-            Renderer::new(device, TargetFormat { color: COLOR, depth: DEPTH_FORMAT, samples: 1 })
-        });
-        let depth = self.depth.get_or_insert_with(|| texture(device, DEPTH_FORMAT).create_view(&Default::default()));
+        let renderer = self.renderer.get_or_insert_with(|| Renderer::new(device, TARGET));
+        let depth = self.depth.get_or_insert_with(|| texture(device, TARGET.depth).create_view(&Default::default()));
         let thumbnail = self.thumbnails.entry(key.to_owned()).or_insert_with(|| {
-            let texture = texture(device, COLOR);
+            let texture = texture(device, TARGET.color);
             let id = render_state.renderer.write().register_native_texture(
                 device,
                 &texture.create_view(&Default::default()),

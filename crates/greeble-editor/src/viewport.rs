@@ -1,7 +1,8 @@
 //! The 3D viewport: greeble-render's renderer drawing into a view texture of
-//! its own, copied into egui's pass by a paint callback, an orbit camera driven by mouse and touchpad, the view
-//! options (colours, grid, frame all), and picking: what the pointer is
-//! over or clicked (see `greeble::pick`).
+//! its own, copied into egui's pass by a paint callback, an orbit camera
+//! driven by mouse and touchpad, the view options (colours, grid, frame
+//! all), and picking: what the pointer is over or clicked (see
+//! `greeble::pick`).
 //!
 //! The callback uploads an evaluation by its revision (so nothing is
 //! uploaded twice) and records what it drew in [`Shown`], which is what the

@@ -161,7 +161,8 @@ impl Offscreen {
         self.read_back(&resolved)
     }
 
-    /// The device, to make more GPU objects beside the renderer's (tests).
+    /// The device, for callers that draw more than one renderer does (a view
+    /// texture copied into a pass of their own, as the editor does).
     pub fn device(&self) -> &wgpu::Device {
         &self.device
     }

@@ -67,8 +67,7 @@ fn the_view_texture_copies_the_frame_the_renderer_draws_into_a_plain_pass() {
     direct.prepare(&queue, &camera, size, &style);
     let direct_target = texture(&offscreen, size, PASS_FORMAT);
     let depth = texture(&offscreen, size, DEPTH_FORMAT);
-    let encoded =
-        |linear: f64| if linear <= 0.0031308 { linear * 12.92 } else { 1.055 * linear.powf(1.0 / 2.4) - 0.055 };
+    let encoded = |linear: f64| f64::from(greeble::material::linear_to_srgb(linear as f32));
     let b = greeble_render::BACKGROUND;
     let background = wgpu::Color { r: encoded(b.r), g: encoded(b.g), b: encoded(b.b), a: 1.0 };
     let mut encoder = device.create_command_encoder(&Default::default());
