@@ -9,12 +9,16 @@
 //! `F_P`) is the *local* transform; the evaluator computes it once per
 //! (node, parent size) and multiplies it into each parent placement.
 
-use glam::{Affine3A, Quat, Vec3, Vec3A};
+use glam::{Affine3A, Mat3A, Quat, Vec3, Vec3A};
 
 use crate::{SurfacePoint, selection::Selection};
 
 /// |a x b| <= PARALLEL_EPSILON |a| |b| counts as parallel (the spec's 1e-6).
 pub const PARALLEL_EPSILON: f32 = 1e-6;
+
+/// Unit directions whose dot product exceeds this are the same direction to
+/// `Quat::from_rotation_arc` (and so to Greeble): no rotation.
+const ONE_MINUS_EPS: f32 = 1.0 - 2.0 * f32::EPSILON;
 
 /// The shortest-arc rotation taking direction `from` onto direction `to`.
 ///
@@ -65,7 +69,6 @@ impl RotationFrom {
         }
         // `Quat::from_rotation_arc(a, b)` with the cross product above reused
         // (its steps, in its order, so the result is the same).
-        const ONE_MINUS_EPS: f32 = 1.0 - 2.0 * f32::EPSILON;
         let dot = a.dot(b);
         if dot > ONE_MINUS_EPS {
             Quat::IDENTITY
@@ -74,6 +77,54 @@ impl RotationFrom {
         } else {
             Quat::from_xyzw(cross.x, cross.y, cross.z, 1.0 + dot).normalize()
         }
+    }
+
+    /// The matrix of [`RotationFrom::onto`]: the same rotation to within
+    /// float rounding (at most 2e-6 from the exact one, where the
+    /// quaternion's path is up to 1e-5 off near opposite directions), for
+    /// less work (one square root and two divisions, where the quaternion
+    /// takes three square roots, four divisions and `Mat3A::from_quat`).
+    /// This is the hot path of placing points on a mesh, whose normals all
+    /// differ (a tenth off a 100k scatter, a fifth off one per face;
+    /// `docs/performance.md`).
+    ///
+    /// With `a` the unit direction and `t` the unnormalised target,
+    /// `(a x t, |t| + a . t)` is `|t|` times the half-way quaternion that
+    /// `onto` normalises, so it turns the same way; its matrix is
+    /// `Mat3A::from_quat`'s with the doubled products divided by its squared
+    /// norm. The cases `onto` treats apart (no length, parallel, opposite)
+    /// go to `onto` itself, so they stay exactly as they are.
+    #[inline]
+    pub fn matrix_onto(&self, to: Vec3) -> Mat3A {
+        let len_to = to.length();
+        let a = self.unit;
+        let cross = a.cross(to);
+        let dot = a.dot(to);
+        let cross_squared = cross.length_squared();
+        // `|t| + a . t` cancels as the two turn opposite; there it is taken
+        // from `|t|^2 = (a . t)^2 + |a x t|^2` instead, without cancelling.
+        // (Both computed and one selected: the sign is random over a mesh, so
+        // a branch would mispredict half the time.)
+        let w = std::hint::select_unpredictable(dot < 0.0, cross_squared / (len_to - dot), len_to + dot);
+        let norm_squared = cross_squared + w * w;
+        let ordinary = self.length != 0.0
+            && (self.length * len_to).is_finite()
+            && cross_squared > (PARALLEL_EPSILON * len_to) * (PARALLEL_EPSILON * len_to)
+            && dot.abs() <= ONE_MINUS_EPS * len_to
+            && norm_squared.is_normal();
+        if !ordinary {
+            return Mat3A::from_quat(self.onto(to));
+        }
+        let s = 2.0 / norm_squared;
+        let (x2, y2, z2) = (cross.x * s, cross.y * s, cross.z * s);
+        let (xx, xy, xz) = (cross.x * x2, cross.x * y2, cross.x * z2);
+        let (yy, yz, zz) = (cross.y * y2, cross.y * z2, cross.z * z2);
+        let (wx, wy, wz) = (w * x2, w * y2, w * z2);
+        Mat3A::from_cols(
+            Vec3A::new(1.0 - (yy + zz), xy + wz, xz - wy),
+            Vec3A::new(xy - wz, 1.0 - (xx + zz), yz + wx),
+            Vec3A::new(xz + wy, yz - wx, 1.0 - (xx + yy)),
+        )
     }
 }
 
@@ -95,8 +146,12 @@ impl LocalTransform {
     /// The local transform at `point`.
     #[inline]
     pub fn at(&self, point: &SurfacePoint) -> Affine3A {
-        let rotation = self.rotation.onto(point.normal);
-        Affine3A::from_scale_rotation_translation(self.scale, rotation, self.parent_size * point.location)
+        let rotation = self.rotation.matrix_onto(point.normal);
+        let scale = self.scale;
+        Affine3A {
+            matrix3: Mat3A::from_cols(rotation.x_axis * scale.x, rotation.y_axis * scale.y, rotation.z_axis * scale.z),
+            translation: (self.parent_size * point.location).into(),
+        }
     }
 }
 

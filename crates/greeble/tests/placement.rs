@@ -176,3 +176,65 @@ fn the_shortest_arc_is_glams_bit_for_bit() {
         assert_eq!(got.to_array().map(f32::to_bits), Quat::from_rotation_arc(a, b).to_array().map(f32::to_bits));
     }
 }
+
+/// `RotationFrom::matrix_onto` (the placing loop's) is the exact shortest
+/// arc to within float rounding on ordinary pairs of unnormalised vectors,
+/// and `onto`'s own rotation in the cases `onto` treats apart: parallel,
+/// opposite, within the tolerance of either, zero, huge and non-finite.
+#[test]
+fn the_rotation_matrix_is_the_shortest_arcs() {
+    use greeble::placement::RotationFrom;
+    let mut state = 0x2545_f491_u32;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 17;
+        state ^= state << 5;
+        state as f32 / u32::MAX as f32 * 4.0 - 2.0
+    };
+    let mut pairs: Vec<(Vec3, Vec3)> =
+        (0..20_000).map(|_| (vec3(next(), next(), next()), vec3(next(), next(), next()))).collect();
+    for up in [Vec3::X, Vec3::Y, vec3(0.0, 0.0, 3.0), vec3(1.0, 2.0, -0.5)] {
+        let unit = up.normalize();
+        let side = unit.any_orthonormal_vector();
+        for to in [
+            up,
+            -up * 2.0,
+            unit + side * 4e-7,
+            -unit + side * 4e-7,
+            unit + side * 3e-4,
+            -unit + side * 3e-4,
+            unit + side * 2e-3,
+            Vec3::ZERO,
+            side * 1e30,
+            Vec3::splat(f32::NAN),
+            Vec3::new(f32::INFINITY, 0.0, 0.0),
+        ] {
+            pairs.push((up, to));
+        }
+        pairs.push((Vec3::ZERO, up));
+    }
+    for (from, to) in pairs {
+        for axis in [Vec3::Y, Vec3::Z] {
+            let rotation = RotationFrom::new(from, axis);
+            let got = rotation.matrix_onto(to);
+            let quat = glam::Mat3A::from_quat(rotation.onto(to));
+            assert!(got.is_finite(), "{from} -> {to}: {got}");
+            // The exact shortest arc, from f64 (where `onto` is not a special case).
+            let (a, b) = (from.as_dvec3().normalize(), to.as_dvec3().normalize());
+            let exact = glam::DMat3::from_quat(glam::DQuat::from_rotation_arc(a, b));
+            let error = |m: glam::Mat3A| {
+                (glam::DMat3::from_cols(m.x_axis.as_dvec3(), m.y_axis.as_dvec3(), m.z_axis.as_dvec3()) - exact)
+                    .to_cols_array()
+                    .iter()
+                    .fold(0f64, |e, x| e.max(x.abs()))
+            };
+            if (from.length() * to.length()).is_finite() && a.cross(b).length() > 1e-6 && a.dot(b).abs() < 1.0 - 1e-6 {
+                // Measured: at most 1.8e-6 off (the quaternion's path: 1e-5,
+                // near opposite directions, where it cancels).
+                assert!(error(got) < 3e-6, "{from} -> {to}: {got} is {:e} off", error(got));
+            } else {
+                assert!(got.abs_diff_eq(quat, 2e-6), "{from} -> {to}:\n got {got}\nwant {quat}");
+            }
+        }
+    }
+}
