@@ -8,7 +8,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { changedShare, clickOn, clickToClose, launch, layout, menu, rectOf, viewportRect, waitForStatus } from './editor-flow.mjs';
+import { changedShare, clickOn, clickToClose, launch, layout, menu, rectOf, regionSum, viewportRect, waitForStatus } from './editor-flow.mjs';
 
 const url = process.env.GREEBLE_URL;
 const root = resolve(import.meta.dirname, '../..');
@@ -66,7 +66,14 @@ test('a dropped hull is greebled with a dropped kit part on its up-facing faces,
     await clickOn(page, 'library/asset/hull/add');
     await waitForStatus(page, /^1 instances/);
     const hullShot = await shot(page, '02-hull-placed');
-    assert.ok(changedShare(empty, hullShot, await viewportRect(page)) > 0.05, 'the hull is drawn');
+    const view = await viewportRect(page);
+    assert.ok(changedShare(empty, hullShot, view) > 0.05, 'the hull is drawn');
+    // The library's thumbnail shows the hull on the viewport's background:
+    // its corner is the colour of the viewport's top corner (above the grid).
+    const thumbnail = await rectOf(page, 'library/asset/hull');
+    const mean = (x, y) => [0, 1, 2].map((c) => regionSum(hullShot, { x, y, width: 4, height: 4 }, (...rgb) => rgb[c]) / 16);
+    const [inThumbnail, inView] = [mean(Math.ceil(thumbnail.x) + 2, Math.ceil(thumbnail.y) + 2), mean(view.x + 8, view.y + 8)];
+    assert.ok(inThumbnail.every((c, k) => Math.abs(c - inView[k]) <= 4), `thumbnail background ${inThumbnail}, viewport's ${inView}`);
 
     // The kit part: dropped, then put on the hull's up-facing faces from the add menu.
     await dropFile(page, 'assets/kit/bolt.obj');

@@ -16,7 +16,7 @@ use std::collections::HashMap;
 use eframe::egui;
 use eframe::egui_wgpu;
 use greeble_graph::{Document, InstanceNode, Node, NodeKind, Settings, Subgraph, Wire};
-use greeble_render::{OrbitCamera, Renderer, TargetFormat, ViewStyle, ViewTexture};
+use greeble_render::{DEPTH_FORMAT, OrbitCamera, Renderer, TargetFormat, ViewStyle};
 use greeble_worker::{Limits, Outcome};
 
 use crate::editor::Materials;
@@ -35,9 +35,12 @@ pub const VARIANT_KEY: &str = "variant/";
 const BUDGET: u64 = 50_000;
 /// A thumbnail's evaluation stops after this long.
 const DEADLINE_MS: f64 = 2_000.0;
-/// Thumbnails are drawn as the viewport's frames are, so a part looks the
-/// same in the library as in the view.
-const TARGET: TargetFormat = ViewTexture::TARGET;
+/// egui samples a native texture as encoded (gamma) values, as it does its
+/// own, so thumbnails are drawn into a plain 8-bit target, the renderer
+/// encoding what it stores: drawn into an sRGB one, the sampler decoded
+/// them and egui showed the linear values as if encoded (the background,
+/// (60, 63, 69) in the viewport, showed as (12, 13, 16)).
+const TARGET: TargetFormat = TargetFormat { color: wgpu::TextureFormat::Rgba8Unorm, depth: DEPTH_FORMAT, samples: 1 };
 
 struct Thumbnail {
     texture: wgpu::Texture,

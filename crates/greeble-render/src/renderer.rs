@@ -931,7 +931,9 @@ impl Renderer {
 
     /// Records a pass of its own: clears `color` to [`BACKGROUND`] (resolving
     /// into `resolve` when `color` is multisampled) and `depth` to far, then
-    /// paints. For drawing into textures (offscreen images, thumbnails).
+    /// paints. For drawing into textures (offscreen images, thumbnails). A
+    /// target that is not sRGB stores the clear colour as given, so it is
+    /// given encoded: the background looks the same in either.
     pub fn paint_cleared(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -945,7 +947,10 @@ impl Renderer {
                 view: color,
                 depth_slice: None,
                 resolve_target: resolve,
-                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(BACKGROUND), store: wgpu::StoreOp::Store },
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(self.stored_background()),
+                    store: wgpu::StoreOp::Store,
+                },
             })],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: depth,
@@ -955,6 +960,15 @@ impl Renderer {
             ..Default::default()
         });
         self.paint(&mut pass);
+    }
+
+    /// [`BACKGROUND`] as this renderer's colour target stores it.
+    pub fn stored_background(&self) -> wgpu::Color {
+        if self.target.color.is_srgb() {
+            return BACKGROUND;
+        }
+        let encoded = |linear: f64| f64::from(greeble::material::linear_to_srgb(linear as f32));
+        wgpu::Color { r: encoded(BACKGROUND.r), g: encoded(BACKGROUND.g), b: encoded(BACKGROUND.b), a: BACKGROUND.a }
     }
 
     /// Records the draws into a pass of [`Renderer::target`]'s formats.

@@ -2,7 +2,9 @@
 //! of its own, then copied into egui's pass, which is not sRGB) gives the
 //! pixels the renderer gives drawing straight into such a pass, encoding in
 //! its shader: the same image to within rounding, texel for pixel, ground
-//! grid included.
+//! grid included. And a frame drawn into a plain 8-bit texture (as the
+//! editor's thumbnails are, which egui samples as encoded values) stores
+//! what an sRGB texture stores, background included.
 
 #![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
 
@@ -58,8 +60,8 @@ fn the_view_texture_copies_the_frame_the_renderer_draws_into_a_plain_pass() {
     let mut camera = OrbitCamera::new(glam::Vec3::ZERO, 35f32.to_radians(), 25f32.to_radians(), 1.0);
     camera.frame(&instances.bounds().unwrap(), size[0] as f32 / size[1] as f32);
 
-    // Straight into a plain pass, as the editor drew before: egui had
-    // painted the background (encoded), and the shader encodes.
+    // Straight into a plain target, as the editor drew before: cleared to
+    // the encoded background, the shader encoding.
     let device = offscreen.device().clone();
     let queue = offscreen.queue().clone();
     let mut direct = Renderer::new(&device, TargetFormat { color: PASS_FORMAT, depth: DEPTH_FORMAT, samples: 1 });
@@ -67,29 +69,9 @@ fn the_view_texture_copies_the_frame_the_renderer_draws_into_a_plain_pass() {
     direct.prepare(&queue, &camera, size, &style);
     let direct_target = texture(&offscreen, size, PASS_FORMAT);
     let depth = texture(&offscreen, size, DEPTH_FORMAT);
-    let encoded = |linear: f64| f64::from(greeble::material::linear_to_srgb(linear as f32));
-    let b = greeble_render::BACKGROUND;
-    let background = wgpu::Color { r: encoded(b.r), g: encoded(b.g), b: encoded(b.b), a: 1.0 };
     let mut encoder = device.create_command_encoder(&Default::default());
-    {
-        let (colour, depth) = (direct_target.create_view(&Default::default()), depth.create_view(&Default::default()));
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("plain pass"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &colour,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(background), store: wgpu::StoreOp::Store },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &depth,
-                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
-                stencil_ops: None,
-            }),
-            ..Default::default()
-        });
-        direct.paint(&mut pass);
-    }
+    let (colour, depth) = (direct_target.create_view(&Default::default()), depth.create_view(&Default::default()));
+    direct.paint_cleared(&mut encoder, &colour, None, &depth);
     queue.submit([encoder.finish()]);
     let expected = offscreen.read_back(&direct_target).unwrap();
 
@@ -113,4 +95,43 @@ fn the_view_texture_copies_the_frame_the_renderer_draws_into_a_plain_pass() {
     // Not a blank frame on both sides: the tower covers about a tenth of the view.
     let lit = copied.chunks(4).filter(|p| p[..3].iter().any(|&c| c > 80)).count();
     assert!(lit > size[0] as usize * size[1] as usize / 20, "only {lit} lit pixels");
+}
+
+/// Thumbnails: egui reads a native texture's bytes as encoded colours, so
+/// the frame in a plain 8-bit texture must hold the bytes an sRGB one holds.
+/// (Drawn into an sRGB texture, a thumbnail's background showed as
+/// (12, 13, 16) beside the viewport's (60, 63, 69).)
+#[test]
+fn a_frame_in_a_plain_texture_stores_the_bytes_an_srgb_one_does() {
+    let offscreen = Offscreen::new().unwrap();
+    let (device, queue) = (offscreen.device().clone(), offscreen.queue().clone());
+    let json = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/examples/greebled-tower.json"),
+    );
+    let instances = Document::from_json(&json.unwrap()).unwrap().compile().unwrap().evaluate().instances;
+    let size = [96, 96];
+    let mut camera = OrbitCamera::default();
+    camera.frame(&instances.bounds().unwrap(), 1.0);
+    let style = ViewStyle { grid: false, ..ViewStyle::default() };
+    let draw = |format: wgpu::TextureFormat| {
+        let mut renderer = Renderer::new(&device, TargetFormat { color: format, depth: DEPTH_FORMAT, samples: 1 });
+        renderer.update_instances(&device, &queue, &instances, 1).unwrap();
+        renderer.prepare(&queue, &camera, size, &style);
+        let (target, depth) = (texture(&offscreen, size, format), texture(&offscreen, size, DEPTH_FORMAT));
+        let mut encoder = device.create_command_encoder(&Default::default());
+        let (colour, depth) = (target.create_view(&Default::default()), depth.create_view(&Default::default()));
+        renderer.paint_cleared(&mut encoder, &colour, None, &depth);
+        queue.submit([encoder.finish()]);
+        offscreen.read_back(&target).unwrap()
+    };
+    let (plain, srgb) = (draw(PASS_FORMAT), draw(wgpu::TextureFormat::Rgba8UnormSrgb));
+    let largest = plain.iter().zip(&srgb).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+    assert!(largest <= 2, "the plain texture's frame differs from the sRGB one's by up to {largest} levels");
+    for image in [&plain, &srgb] {
+        let corner = &image[..4];
+        let expected = [60, 63, 69, 255];
+        assert!(corner.iter().zip(expected).all(|(got, want)| got.abs_diff(want) <= 1), "background {corner:?}");
+    }
+    let lit = plain.chunks(4).filter(|p| p[..3].iter().any(|&c| c > 80)).count();
+    assert!(lit > (size[0] * size[1] / 20) as usize, "only {lit} lit pixels");
 }
