@@ -136,6 +136,7 @@ impl Program {
             report: EvalReport::default(),
             interrupt,
             until_interrupt: INTERRUPT_EVERY,
+            placed: 0,
         };
         let root = Parent { frame: Affine3A::IDENTITY, size: Vec3::ONE, shape: Shape::Cube, depth: 0, key: 0 };
         let _ = evaluator.place_all(self.roots(), &root);
@@ -178,7 +179,7 @@ enum Points {
     /// Computed one by one as they are placed: random ones drawn in order
     /// from their stream, deterministic ones when the cache is full. Memory
     /// stays the same whatever the count.
-    Computed { stream: rand_pcg::Pcg32 },
+    Computed { stream: rand_pcg::Pcg32, local_at: LocalTransform },
     /// Computed all at once for this placement: the selections whose points
     /// depend on one another (a spaced or filtered scatter) or on the whole
     /// mesh, when they are random or the cache is full. Their locals are
@@ -186,6 +187,17 @@ enum Points {
     /// square roots and divisions of one point's rotation overlap the next
     /// point's (about a tenth off a 100k scatter on a mesh).
     Listed { locals: Vec<Local> },
+}
+
+/// The points of [`Points`] whose locals are all known before placing:
+/// what [`Evaluator::place_leaves`] places.
+#[derive(Clone, Copy)]
+enum KnownLocals<'a> {
+    /// From the evaluator's cache, from `start`.
+    Cached {
+        start: usize,
+    },
+    Listed(&'a [Local]),
 }
 
 /// Why the walk stopped early.
@@ -213,6 +225,8 @@ struct Evaluator<'a> {
     interrupt: &'a mut dyn FnMut() -> bool,
     /// Points still to look at before the interrupt is asked again.
     until_interrupt: u32,
+    /// The placements made so far (`out.len()`, which sums every batch).
+    placed: usize,
 }
 
 impl Evaluator<'_> {
@@ -302,17 +316,19 @@ impl Evaluator<'_> {
             selection.points_into(surface, stream, &mut points);
             points
         };
-        let local_at = LocalTransform::new(parent.size, selection, detail.up, detail.scale);
         let cached = if selection.is_random() { None } else { self.cached_locals(id, parent.size, parent.shape) };
         let (mut points, len) = match cached {
             Some(entry) => (Points::Cached { start: entry.start as usize }, entry.len as usize),
             None => {
+                // Made only here: cached points have theirs (a square root and a
+                // division per parent placement, which most often hits the cache).
+                let local_at = LocalTransform::new(parent.size, selection, detail.up, detail.scale);
                 let key = if selection.is_random() { mix(node_key, u64::MAX) } else { 0 };
                 let mut stream = random::stream(if selection.is_random() { self.seed } else { 0 }, key);
                 // Random points on a mesh are drawn all at once (see `points_into`).
                 let on_mesh = selection.is_random() && !parent.shape.is_primitive();
                 if selection.is_pointwise() && !on_mesh {
-                    (Points::Computed { stream }, selection.point_count().unwrap_or(0) as usize)
+                    (Points::Computed { stream, local_at }, selection.point_count().unwrap_or(0) as usize)
                 } else {
                     let points = list(&mut stream);
                     let locals: Vec<Local> = points.iter().map(|p| (local_at.at(p), p.normal)).collect();
@@ -325,13 +341,23 @@ impl Evaluator<'_> {
         let shape = detail.shape;
         let base_info = InstanceInfo { origin: *origin, depth: parent.depth, material: *material };
         let varies = !variation.is_none();
+        if children.is_empty() && !varies && self.min_size_squared == 0.0 {
+            let known = match &points {
+                Points::Cached { start } => Some(KnownLocals::Cached { start: *start }),
+                Points::Listed { locals } => Some(KnownLocals::Listed(locals)),
+                Points::Computed { .. } => None,
+            };
+            if let Some(known) = known {
+                return self.place_leaves(parent, known, len, shape, size, base_info);
+            }
+        }
         // A varied colour is one of the step's colour variants, from its first slot.
         let varies_colour = variation.varies_colour() && *material > 0 && step.material.color.is_some();
         for k in 0..len {
             self.tick()?;
             let (mut local, normal) = match &mut points {
                 Points::Cached { start } => self.cached[*start + k],
-                Points::Computed { stream } => {
+                Points::Computed { stream, local_at } => {
                     let Some(p) = selection.point(k as u32, surface, stream) else { continue };
                     (local_at.at(&p), p.normal)
                 }
@@ -366,16 +392,67 @@ impl Evaluator<'_> {
                 self.report.culled_by_size += 1;
                 continue;
             }
-            let sequence = self.out.len();
+            let sequence = self.placed;
             if sequence >= self.budget {
                 self.report.truncated = true;
                 return ControlFlow::Break(Stop::Budget);
             }
             self.out.batch_mut(shape).push(Mat4::from(mesh), info, sequence as u32);
+            self.placed += 1;
             if !children.is_empty() {
                 let here = Parent { frame, size: detail.size, shape, depth: parent.depth + 1, key: point_key };
                 self.place_all(children, &here)?;
             }
+        }
+        ControlFlow::Continue(())
+    }
+
+    /// [`Evaluator::place_detail`]'s loop for its most common case, the
+    /// leaves of a tree (most of its placements): points whose locals are
+    /// known (cached or listed), no children, no variation, no size cut-off.
+    /// The same placements in the same order, ticks and budget as the
+    /// general loop, with what that loop decides per point (the kind of
+    /// points, variation, children, the batch) decided once.
+    fn place_leaves(
+        &mut self,
+        parent: &Parent,
+        known: KnownLocals<'_>,
+        len: usize,
+        shape: Shape,
+        size: Vec3A,
+        info: InstanceInfo,
+    ) -> ControlFlow<Stop> {
+        let placing = len.min(self.budget.saturating_sub(self.placed));
+        let first = self.placed;
+        let mut k = 0;
+        while k < placing {
+            // The points placed before the interrupt is next asked (as
+            // `tick` would ask it, at the same point).
+            let mut run = (placing - k).min(self.until_interrupt as usize - 1);
+            if run == 0 {
+                self.placed = first + k;
+                self.tick()?;
+                run = 1 + (placing - k - 1).min(self.until_interrupt as usize - 1);
+                self.until_interrupt -= (run - 1) as u32;
+            } else {
+                self.until_interrupt -= run as u32;
+            }
+            let locals = match known {
+                KnownLocals::Cached { start } => &self.cached[start + k..start + k + run],
+                KnownLocals::Listed(locals) => &locals[k..k + run],
+            };
+            let batch = self.out.batch_mut(shape);
+            for (j, (local, _)) in locals.iter().enumerate() {
+                let mesh = mesh_transform(&(parent.frame * *local), size);
+                batch.push(Mat4::from(mesh), info, (first + k + j) as u32);
+            }
+            k += run;
+        }
+        self.placed = first + placing;
+        if placing < len {
+            self.tick()?;
+            self.report.truncated = true;
+            return ControlFlow::Break(Stop::Budget);
         }
         ControlFlow::Continue(())
     }

@@ -163,4 +163,24 @@ proptest! {
         let prefix: Vec<_> = full.instances.iter_canonical().take(budget).collect();
         prop_assert_eq!(cut.instances.iter_canonical().collect::<Vec<_>>(), prefix);
     }
+
+    /// The evaluator places the leaves of a tree in a loop of its own (cached
+    /// points, no children, no variation, no size cut-off); a size cut-off
+    /// too small to cull anything sends every point through the general
+    /// loop, which must place the same, in the same order, under any budget.
+    #[test]
+    fn the_leaf_loop_places_what_the_general_loop_does(levels in levels(), budget in 0usize..60) {
+        let (program, _) = program_of(&levels);
+        let program = program.to_program().unwrap();
+        let leaf_loop = program.evaluate(&EvalOptions { budget, ..EvalOptions::default() });
+        let general = program.evaluate(&EvalOptions { budget, min_size: 1e-18, ..EvalOptions::default() });
+        prop_assert_eq!(leaf_loop.report.truncated, general.report.truncated);
+        prop_assert_eq!(general.report.culled_by_size, 0);
+        for shape in Shape::PRIMITIVES {
+            let (a, b) = (leaf_loop.instances.batch(shape), general.instances.batch(shape));
+            prop_assert_eq!(a.transform_bytes(), b.transform_bytes());
+            prop_assert_eq!(a.sequence(), b.sequence());
+            prop_assert_eq!(a.info(), b.info());
+        }
+    }
 }

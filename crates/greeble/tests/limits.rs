@@ -103,3 +103,30 @@ fn a_cycle_without_a_detail_is_refused() {
     builder.set_children(a, vec![greeble::NodeId(9)]);
     assert!(builder.finish(vec![a]).is_err(), "dangling ids are refused");
 }
+
+/// An interrupt asked now and then stops the leaf loop (cached points with
+/// no children) at the same point as the general one: the same placements
+/// made before it, whichever ask said stop.
+#[test]
+fn an_interrupt_stops_the_leaf_loop_where_it_stops_the_general_one() {
+    let program = greeble::paper::fig2(200).to_program().unwrap();
+    let total = program.evaluate(&EvalOptions::default()).instances.len();
+    assert_eq!(total, 1 + 105 * 200);
+    for stop_at_ask in 1..=5 {
+        let placed = |min_size: f32| {
+            let mut asks = 0;
+            let mut out = greeble::Instances::new();
+            let options = EvalOptions { min_size, ..EvalOptions::default() };
+            let report = program.evaluate_into_interruptible(&options, &mut out, &mut || {
+                asks += 1;
+                asks == stop_at_ask
+            });
+            assert!(report.interrupted);
+            let placements: Vec<_> = out.iter_canonical().map(|p| (p.shape, p.transform)).collect();
+            (report.instances, placements)
+        };
+        let (leaf_loop, general) = (placed(0.0), placed(1e-18));
+        assert!(leaf_loop.0 > 0 && leaf_loop.0 < total, "{} of {total}", leaf_loop.0);
+        assert_eq!(leaf_loop, general, "stopped at ask {stop_at_ask}");
+    }
+}
