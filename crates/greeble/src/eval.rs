@@ -441,11 +441,9 @@ impl Evaluator<'_> {
                 KnownLocals::Cached { start } => &self.cached[start + k..start + k + run],
                 KnownLocals::Listed(locals) => &locals[k..k + run],
             };
-            let batch = self.out.batch_mut(shape);
-            for (j, (local, _)) in locals.iter().enumerate() {
-                let mesh = mesh_transform(&(parent.frame * *local), size);
-                batch.push(Mat4::from(mesh), info, (first + k + j) as u32);
-            }
+            let frame = parent.frame;
+            let meshes = locals.iter().map(|(local, _)| Mat4::from(mesh_transform(&(frame * *local), size)));
+            self.out.batch_mut(shape).extend(meshes, info, (first + k) as u32);
             k += run;
         }
         self.placed = first + placing;

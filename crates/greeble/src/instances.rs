@@ -76,6 +76,17 @@ impl ShapeBatch {
         self.sequence.push(sequence);
     }
 
+    /// Appends placements that share `info`, numbered from `first` on, one
+    /// per matrix of `transforms`: each list written in a loop of its own
+    /// (the evaluator's leaves, a run of them at a time).
+    #[inline]
+    pub(crate) fn extend(&mut self, transforms: impl ExactSizeIterator<Item = Mat4>, info: InstanceInfo, first: u32) {
+        let count = transforms.len();
+        self.transforms.extend(transforms);
+        self.info.extend(std::iter::repeat_n(info, count));
+        self.sequence.extend(first..first + count as u32);
+    }
+
     pub(crate) fn reserve(&mut self, additional: usize) {
         self.transforms.reserve(additional);
         self.info.reserve(additional);
