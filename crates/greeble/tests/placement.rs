@@ -154,18 +154,22 @@ fn canonical_order_is_depth_first_and_grouping_is_per_shape() {
     assert_eq!(bounds.max, vec3(1.5, 1.0, 1.0));
 }
 
+/// Reproducible coordinates in [-2, 2] from a xorshift seeded with `state`.
+fn coordinates(mut state: u32) -> impl FnMut() -> f32 {
+    move || {
+        state ^= state << 13;
+        state ^= state >> 17;
+        state ^= state << 5;
+        state as f32 / u32::MAX as f32 * 4.0 - 2.0
+    }
+}
+
 /// `RotationFrom` reuses its cross product and its up vector's length; the
 /// rotations must still be glam's shortest arc, bit for bit, on ordinary
 /// (non-parallel) pairs of unnormalised vectors.
 #[test]
 fn the_shortest_arc_is_glams_bit_for_bit() {
-    let mut state = 0x9e37_79b9_u32;
-    let mut next = || {
-        state ^= state << 13;
-        state ^= state >> 17;
-        state ^= state << 5;
-        state as f32 / u32::MAX as f32 * 4.0 - 2.0
-    };
+    let mut next = coordinates(0x9e37_79b9_u32);
     for _ in 0..10_000 {
         let (from, to) = (vec3(next(), next(), next()), vec3(next(), next(), next()));
         let (a, b) = (from / from.length(), to / to.length());
@@ -184,13 +188,7 @@ fn the_shortest_arc_is_glams_bit_for_bit() {
 #[test]
 fn the_rotation_matrix_is_the_shortest_arcs() {
     use greeble::placement::RotationFrom;
-    let mut state = 0x2545_f491_u32;
-    let mut next = || {
-        state ^= state << 13;
-        state ^= state >> 17;
-        state ^= state << 5;
-        state as f32 / u32::MAX as f32 * 4.0 - 2.0
-    };
+    let mut next = coordinates(0x2545_f491_u32);
     let mut pairs: Vec<(Vec3, Vec3)> =
         (0..20_000).map(|_| (vec3(next(), next(), next()), vec3(next(), next(), next()))).collect();
     for up in [Vec3::X, Vec3::Y, vec3(0.0, 0.0, 3.0), vec3(1.0, 2.0, -0.5)] {
