@@ -84,8 +84,39 @@ function readBackWithThree(path) {
   });
 }
 
-function sorted(points) {
-  return points.map((p) => p.map((v) => Math.round(v * 1e4) / 1e4 + 0)).map((p) => p.join(',')).sort();
+/** Asserts that `got` and `expected` hold the same points, each within
+ * `tolerance` (per coordinate) of its partner, in any order. Matched through
+ * a grid of cells larger than the tolerance, not by rounding both sides:
+ * two values a rounding boundary apart (the file's float32 decomposed and
+ * composed again) would round apart however close they are. */
+function assertSamePoints(got, expected, message, tolerance = 1e-4) {
+  assert.equal(got.length, expected.length, `${message}: count`);
+  const cell = 1e-3;
+  const key = (p) => p.map((v) => Math.floor(v / cell));
+  const unmatched = new Map();
+  for (const p of expected) {
+    const k = key(p).join(',');
+    unmatched.set(k, [...(unmatched.get(k) ?? []), p]);
+  }
+  const near = (a, b) => a.every((v, i) => Math.abs(v - b[i]) <= tolerance);
+  for (const p of got) {
+    const [x, y, z] = key(p);
+    let found = false;
+    for (let dx = -1; dx <= 1 && !found; dx++) {
+      for (let dy = -1; dy <= 1 && !found; dy++) {
+        for (let dz = -1; dz <= 1 && !found; dz++) {
+          const k = [x + dx, y + dy, z + dz].join(',');
+          const candidates = unmatched.get(k) ?? [];
+          const i = candidates.findIndex((q) => near(p, q));
+          if (i >= 0) {
+            candidates.splice(i, 1);
+            found = true;
+          }
+        }
+      }
+    }
+    assert.ok(found, `${message}: ${p} has no partner within ${tolerance} among the core's placements`);
+  }
 }
 
 for (const name of readdirSync(examples).filter((f) => f.endsWith('.json'))) {
@@ -104,10 +135,10 @@ for (const name of readdirSync(examples).filter((f) => f.endsWith('.json'))) {
       const got = await readBack(glb);
       assert.equal(got.length, stats.instances, 'instance count');
       assert.equal(got.length, expected.length);
-      assert.deepEqual(sorted(got), sorted(expected), 'world positions');
+      assertSamePoints(got, expected, 'world positions');
       const three = await readBackWithThree(glb);
       assert.equal(three.length, stats.instances, 'three.js: instance count');
-      assert.deepEqual(sorted(three), sorted(expected), 'three.js: world positions');
+      assertSamePoints(three, expected, 'three.js: world positions');
     });
   }
 }
