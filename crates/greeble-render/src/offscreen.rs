@@ -161,8 +161,8 @@ impl Offscreen {
         self.read_back(&resolved)
     }
 
-    /// The device, for callers that draw more than one renderer does (a view
-    /// texture copied into a pass of their own, as the editor does).
+    /// The device, for callers that make GPU objects beside the renderer's
+    /// (their own targets, a view texture copied into a pass of theirs).
     pub fn device(&self) -> &wgpu::Device {
         &self.device
     }

@@ -63,6 +63,13 @@ impl Default for ViewStyle {
 /// The background colour the renderer is designed against (linear RGB).
 pub const BACKGROUND: wgpu::Color = wgpu::Color { r: 0.045, g: 0.05, b: 0.06, a: 1.0 };
 
+/// A linear colour sRGB-encoded, alpha kept: what a target that is not sRGB
+/// must be given to show it.
+fn encoded([r, g, b, a]: [f32; 4]) -> [f32; 4] {
+    let [r, g, b] = [r, g, b].map(greeble::material::linear_to_srgb);
+    [r, g, b, a]
+}
+
 /// Segment counts of the levels of detail of cylinders and spheres, coarse to fine.
 pub const LOD_TESSELLATIONS: [Tessellation; 3] = [
     Tessellation { segments: 8, rings: 5 },
@@ -877,10 +884,6 @@ impl Renderer {
         let view_proj: Mat4 = camera.view_projection(aspect, scene_radius);
         let eye = camera.eye();
         let grid_spacing = 10f32.powf((radius * 0.5).log10().floor());
-        let encoded = |[r, g, b, a]: [f32; 4]| {
-            let [r, g, b] = [r, g, b].map(greeble::material::linear_to_srgb);
-            [r, g, b, a]
-        };
         let background = [BACKGROUND.r as f32, BACKGROUND.g as f32, BACKGROUND.b as f32, 1.0];
         let srgb_target = self.target.color.is_srgb();
         // Flat colours as the target stores them: encoded unless the store encodes.
@@ -967,8 +970,8 @@ impl Renderer {
         if self.target.color.is_srgb() {
             return BACKGROUND;
         }
-        let encoded = |linear: f64| f64::from(greeble::material::linear_to_srgb(linear as f32));
-        wgpu::Color { r: encoded(BACKGROUND.r), g: encoded(BACKGROUND.g), b: encoded(BACKGROUND.b), a: BACKGROUND.a }
+        let [r, g, b, a] = encoded([BACKGROUND.r, BACKGROUND.g, BACKGROUND.b, BACKGROUND.a].map(|c| c as f32));
+        wgpu::Color { r: r.into(), g: g.into(), b: b.into(), a: a.into() }
     }
 
     /// Records the draws into a pass of [`Renderer::target`]'s formats.

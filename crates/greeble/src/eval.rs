@@ -430,7 +430,6 @@ impl Evaluator<'_> {
             // `tick` would ask it, at the same point).
             let mut run = (placing - k).min(self.until_interrupt as usize - 1);
             if run == 0 {
-                self.placed = first + k;
                 self.tick()?;
                 run = 1 + (placing - k - 1).min(self.until_interrupt as usize - 1);
                 self.until_interrupt -= (run - 1) as u32;
