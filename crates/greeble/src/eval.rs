@@ -5,7 +5,12 @@
 //! canonical order. The hot loop does one affine multiply, one column scale
 //! and three pushes per instance: every part of the placement formula that
 //! does not depend on the parent's frame is computed once per
-//! (node, parent size) and cached for the whole evaluation.
+//! (node, parent size) and cached for the whole evaluation. Two shortcuts
+//! take most placements of a tree: its leaves go through a loop of their
+//! own (`Evaluator::place_leaves`), and a deterministic subtree is
+//! recorded once and replayed at every placement of its parent
+//! (`Plan`), with the same multiplications in the same order as the
+//! walk, so the same bits.
 
 use std::ops::ControlFlow;
 
@@ -83,6 +88,10 @@ const MAX_CACHED_LOCALS: usize = 1 << 20;
 /// not), so that even an evaluation that places nothing stays interruptible.
 const INTERRUPT_EVERY: u32 = 1 << 12;
 
+/// At most this many placements are kept in recorded subtrees per
+/// evaluation (48 bytes each); past it, subtrees are walked.
+const MAX_PLANNED_PLACEMENTS: usize = 1 << 16;
+
 impl Program {
     /// Evaluates into fresh instances.
     pub fn evaluate(&self, options: &EvalOptions) -> Evaluation {
@@ -137,6 +146,10 @@ impl Program {
             interrupt,
             until_interrupt: INTERRUPT_EVERY,
             placed: 0,
+            plans: vec![Vec::new(); self.nodes().len()],
+            recorded: Vec::new(),
+            planned: 0,
+            frames: Vec::new(),
         };
         let root = Parent { frame: Affine3A::IDENTITY, size: Vec3::ONE, shape: Shape::Cube, depth: 0, key: 0 };
         let _ = evaluator.place_all(self.roots(), &root);
@@ -200,6 +213,79 @@ enum KnownLocals<'a> {
     Listed(&'a [Local]),
 }
 
+/// What the walk does below one placement of a detail whose subtree is
+/// deterministic (no choice, random selection, variation or size cut-off,
+/// so nothing in it depends on the placement's key or world size):
+/// recorded once per (detail, depth) and replayed at each placement with
+/// the same multiplications in the same order, so the same bits.
+#[derive(Default)]
+struct Plan {
+    /// The frames of the subtree's placements that have children, in walk
+    /// order: the index of the frame each stands on (0 is the placement
+    /// being replayed under, frame `i + 1` is entry `i`) and its local in
+    /// the evaluator's cache.
+    frames: Vec<(u32, u32)>,
+    /// The placements per shape, in walk order.
+    shapes: Vec<(Shape, Vec<PlannedPlacement>)>,
+    placements: u32,
+    /// The points and groups the walk looks at (see [`Evaluator::tick`]).
+    ticks: u32,
+}
+
+impl Plan {
+    /// Counts one point or group looked at; `None` once the subtree is too
+    /// big to replay between two interrupt asks.
+    fn tick(&mut self) -> Option<()> {
+        self.ticks += 1;
+        (self.ticks < INTERRUPT_EVERY).then_some(())
+    }
+
+    fn add(&mut self, shape: Shape, placement: PlannedPlacement) {
+        match self.shapes.iter_mut().find(|(s, _)| *s == shape) {
+            Some((_, placements)) => placements.push(placement),
+            None => self.shapes.push((shape, vec![placement])),
+        }
+    }
+}
+
+/// What the evaluator knows of the subtree below a detail at one depth.
+#[derive(Clone, Copy)]
+enum PlanState {
+    /// Placed once, not recorded: a subtree placed only once (the root's,
+    /// say, which may be most of the tree) would gain nothing from a plan.
+    Seen,
+    /// Recorded in [`Evaluator::recorded`] at this index.
+    Recorded(u32),
+    /// It cannot be replayed (or is too big to keep).
+    Walked,
+}
+
+/// [`PlannedPlacement::local`] of a placement whose frame is its own
+/// [`Plan::frames`] entry (it has children).
+const OWN_FRAME: u32 = u32::MAX;
+
+/// One placement of a [`Plan`].
+#[derive(Clone, Copy)]
+struct PlannedPlacement {
+    /// The frame it stands on, or its own frame (see [`OWN_FRAME`]).
+    on: u32,
+    /// Its local in the evaluator's cache, or [`OWN_FRAME`].
+    local: u32,
+    /// Its place in the subtree's walk order.
+    offset: u32,
+    size: Vec3A,
+    info: InstanceInfo,
+}
+
+/// Where a recorded placement stands: the plan's frame index and what
+/// [`Parent`] holds besides the frame and key.
+struct Site {
+    frame: u32,
+    size: Vec3,
+    shape: Shape,
+    depth: u32,
+}
+
 /// Why the walk stopped early.
 enum Stop {
     /// The budget was reached.
@@ -227,6 +313,14 @@ struct Evaluator<'a> {
     until_interrupt: u32,
     /// The placements made so far (`out.len()`, which sums every batch).
     placed: usize,
+    /// Per detail, the depths its children have been placed at and what is
+    /// known of their plan there.
+    plans: Vec<Vec<(u32, PlanState)>>,
+    recorded: Vec<Plan>,
+    /// The placements held in `recorded`.
+    planned: usize,
+    /// The frames of the plan being replayed.
+    frames: Vec<Affine3A>,
 }
 
 impl Evaluator<'_> {
@@ -401,7 +495,7 @@ impl Evaluator<'_> {
             self.placed += 1;
             if !children.is_empty() {
                 let here = Parent { frame, size: detail.size, shape, depth: parent.depth + 1, key: point_key };
-                self.place_all(children, &here)?;
+                self.place_children(id, children, &here)?;
             }
         }
         ControlFlow::Continue(())
@@ -442,7 +536,8 @@ impl Evaluator<'_> {
             };
             let frame = parent.frame;
             let meshes = locals.iter().map(|(local, _)| Mat4::from(mesh_transform(&(frame * *local), size)));
-            self.out.batch_mut(shape).extend(meshes, info, (first + k) as u32);
+            let sequence = (first + k) as u32..(first + k + run) as u32;
+            self.out.batch_mut(shape).extend(meshes, std::iter::repeat_n(info, run), sequence);
             k += run;
         }
         self.placed = first + placing;
@@ -452,6 +547,134 @@ impl Evaluator<'_> {
             return ControlFlow::Break(Stop::Budget);
         }
         ControlFlow::Continue(())
+    }
+
+    /// Places `children` at one placement (`here`) of the detail `id`: its
+    /// recorded subtree is replayed when there is one that fits in the
+    /// budget and ends before the interrupt is next asked; otherwise the
+    /// subtree is walked (which then stops where it must).
+    fn place_children(&mut self, id: NodeId, children: &[NodeId], here: &Parent) -> ControlFlow<Stop> {
+        if let Some(index) = self.plan(id, children, here) {
+            let plan = &self.recorded[index];
+            if self.placed + plan.placements as usize <= self.budget && plan.ticks < self.until_interrupt {
+                self.replay(index, &here.frame);
+                return ControlFlow::Continue(());
+            }
+        }
+        self.place_all(children, here)
+    }
+
+    /// The recorded subtree below the detail `id` at `here`'s depth,
+    /// recorded the second time it is placed.
+    fn plan(&mut self, id: NodeId, children: &[NodeId], here: &Parent) -> Option<usize> {
+        // The size cut-off depends on the world size, which differs per placement.
+        if self.min_size_squared > 0.0 {
+            return None;
+        }
+        let states = &mut self.plans[id.index()];
+        let Some(at) = states.iter().position(|(depth, _)| *depth == here.depth) else {
+            states.push((here.depth, PlanState::Seen));
+            return None;
+        };
+        match states[at].1 {
+            PlanState::Recorded(index) => return Some(index as usize),
+            PlanState::Walked => return None,
+            PlanState::Seen => {}
+        }
+        let mut plan = Plan::default();
+        let site = Site { frame: 0, size: here.size, shape: here.shape, depth: here.depth };
+        let (state, index) = match self.record_all(children, &site, &mut plan) {
+            Some(()) if self.planned + plan.placements as usize <= MAX_PLANNED_PLACEMENTS => {
+                self.planned += plan.placements as usize;
+                self.recorded.push(plan);
+                let index = self.recorded.len() - 1;
+                (PlanState::Recorded(index as u32), Some(index))
+            }
+            _ => (PlanState::Walked, None),
+        };
+        self.plans[id.index()][at].1 = state;
+        index
+    }
+
+    /// Records what [`Evaluator::place_all`] does with `nodes` at `site`;
+    /// `None` when it cannot be replayed. Bounded: a plan ends before
+    /// [`INTERRUPT_EVERY`] ticks, and every placement ticks. What the
+    /// subtree reports (a depth limit, a cut) is not recorded: the walk of
+    /// its first placement has reported it.
+    fn record_all(&mut self, nodes: &[NodeId], site: &Site, plan: &mut Plan) -> Option<()> {
+        let program = self.program;
+        for &id in nodes {
+            let mut pending = vec![id];
+            // As [`Evaluator::expand`] walks groups.
+            while let Some(id) = pending.pop() {
+                match program.node(id) {
+                    Node::Group { children } => {
+                        pending.extend(children.iter().rev());
+                        plan.tick()?;
+                    }
+                    Node::Choice { .. } => return None,
+                    Node::Cut { .. } => {}
+                    Node::Detail { .. } => self.record_detail(id, site, plan)?,
+                }
+            }
+        }
+        Some(())
+    }
+
+    /// Records what [`Evaluator::place_detail`] does with the detail `id` at `site`.
+    fn record_detail(&mut self, id: NodeId, site: &Site, plan: &mut Plan) -> Option<()> {
+        let program = self.program;
+        let Node::Detail { step, children, origin, material, .. } = program.node(id) else { return Some(()) };
+        if site.depth >= self.max_depth {
+            return Some(());
+        }
+        let detail = &step.detail;
+        if detail.selection.is_random() || !step.variation.is_none() {
+            return None;
+        }
+        let entry = self.cached_locals(id, site.size, site.shape)?;
+        let info = InstanceInfo { origin: *origin, depth: site.depth, material: *material };
+        let (shape, size) = (detail.shape, Vec3A::from(detail.size));
+        for local in entry.start..entry.start + entry.len {
+            plan.tick()?;
+            let offset = plan.placements;
+            plan.placements += 1;
+            if children.is_empty() {
+                plan.add(shape, PlannedPlacement { on: site.frame, local, offset, size, info });
+            } else {
+                plan.frames.push((site.frame, local));
+                let own = plan.frames.len() as u32;
+                plan.add(shape, PlannedPlacement { on: own, local: OWN_FRAME, offset, size, info });
+                let below = Site { frame: own, size: detail.size, shape, depth: site.depth + 1 };
+                self.record_all(children, &below, plan)?;
+            }
+        }
+        Some(())
+    }
+
+    /// Replays the plan `index` at a placement whose frame is `frame`.
+    fn replay(&mut self, index: usize, frame: &Affine3A) {
+        let first = self.placed as u32;
+        let Evaluator { recorded, frames, cached, out, .. } = self;
+        let plan = &recorded[index];
+        frames.clear();
+        frames.push(*frame);
+        for &(on, local) in &plan.frames {
+            let frame = frames[on as usize] * cached[local as usize].0;
+            frames.push(frame);
+        }
+        for (shape, placements) in &plan.shapes {
+            let meshes = placements.iter().map(|p| {
+                let on = frames[p.on as usize];
+                let frame = if p.local == OWN_FRAME { on } else { on * cached[p.local as usize].0 };
+                Mat4::from(mesh_transform(&frame, p.size))
+            });
+            let info = placements.iter().map(|p| p.info);
+            let sequence = placements.iter().map(|p| first + p.offset);
+            out.batch_mut(*shape).extend(meshes, info, sequence);
+        }
+        self.placed += plan.placements as usize;
+        self.until_interrupt -= plan.ticks;
     }
 
     /// Where the locals of a deterministic selection under a parent of this

@@ -76,15 +76,20 @@ impl ShapeBatch {
         self.sequence.push(sequence);
     }
 
-    /// Appends placements that share `info`, numbered from `first` on, one
-    /// per matrix of `transforms`: each list written in a loop of its own
-    /// (the evaluator's leaves, a run of them at a time).
+    /// Appends placements given as three parallel lists of one length, each
+    /// list written in a loop of its own (the evaluator's leaves and
+    /// replayed subtrees, a run of them at a time).
     #[inline]
-    pub(crate) fn extend(&mut self, transforms: impl ExactSizeIterator<Item = Mat4>, info: InstanceInfo, first: u32) {
-        let count = transforms.len();
+    pub(crate) fn extend(
+        &mut self,
+        transforms: impl ExactSizeIterator<Item = Mat4>,
+        info: impl ExactSizeIterator<Item = InstanceInfo>,
+        sequence: impl ExactSizeIterator<Item = u32>,
+    ) {
+        debug_assert!(transforms.len() == info.len() && info.len() == sequence.len());
         self.transforms.extend(transforms);
-        self.info.extend(std::iter::repeat_n(info, count));
-        self.sequence.extend(first..first + count as u32);
+        self.info.extend(info);
+        self.sequence.extend(sequence);
     }
 
     pub(crate) fn reserve(&mut self, additional: usize) {

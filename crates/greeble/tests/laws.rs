@@ -164,23 +164,59 @@ proptest! {
         prop_assert_eq!(cut.instances.iter_canonical().collect::<Vec<_>>(), prefix);
     }
 
-    /// The evaluator places the leaves of a tree in a loop of its own (cached
-    /// points, no children, no variation, no size cut-off); a size cut-off
-    /// too small to cull anything sends every point through the general
-    /// loop, which must place the same, in the same order, under any budget.
+    /// The evaluator takes two shortcuts: the leaves of a tree go through a
+    /// loop of their own (cached points, no children, no variation, no size
+    /// cut-off), and a deterministic subtree is recorded once and replayed
+    /// at every placement of its parent. A size cut-off too small to cull
+    /// anything turns both off, so the general walk must place the same
+    /// bits in the same order and report the same, under any budget and
+    /// depth limit, in programs that mix in what cannot be replayed
+    /// (random points, variation, choices).
     #[test]
-    fn the_leaf_loop_places_what_the_general_loop_does(levels in levels(), budget in 0usize..60) {
-        let (program, _) = program_of(&levels);
-        let program = program.to_program().unwrap();
-        let leaf_loop = program.evaluate(&EvalOptions { budget, ..EvalOptions::default() });
-        let general = program.evaluate(&EvalOptions { budget, min_size: 1e-18, ..EvalOptions::default() });
-        prop_assert_eq!(leaf_loop.report.truncated, general.report.truncated);
+    fn the_shortcuts_place_what_the_general_loop_does(
+        levels in mixed_levels(),
+        budget_share in 0.0f64..1.1,
+        max_depth in 1u32..6,
+    ) {
+        let program = mixed_program_of(&levels).to_program().unwrap();
+        let options = EvalOptions { max_depth, ..EvalOptions::default() };
+        // A budget anywhere in the evaluation (or past its end), so that it
+        // stops inside replayed subtrees as often as between them.
+        let budget = (program.evaluate(&options).instances.len() as f64 * budget_share) as usize;
+        let options = EvalOptions { budget, ..options };
+        let shortcut = program.evaluate(&options);
+        let general = program.evaluate(&EvalOptions { min_size: 1e-18, ..options });
         prop_assert_eq!(general.report.culled_by_size, 0);
+        prop_assert_eq!(shortcut.report, general.report);
         for shape in Shape::PRIMITIVES {
-            let (a, b) = (leaf_loop.instances.batch(shape), general.instances.batch(shape));
+            let (a, b) = (shortcut.instances.batch(shape), general.instances.batch(shape));
             prop_assert_eq!(a.transform_bytes(), b.transform_bytes());
             prop_assert_eq!(a.sequence(), b.sequence());
             prop_assert_eq!(a.info(), b.info());
         }
     }
+}
+
+/// Levels of details as [`levels`], each detail with a twist: plain, varied
+/// (random keep and scale), on random points, or one of a random choice.
+fn mixed_levels() -> impl Strategy<Value = Vec<Vec<(u8, u8, u32, u8)>>> {
+    let level = prop::collection::vec((0u8..3, 0u8..6, 0u32..5, 0u8..10), 1..4);
+    prop::collection::vec(level, 0..4)
+}
+
+fn mixed_program_of(levels: &[Vec<(u8, u8, u32, u8)>]) -> DetailGen<()> {
+    let mut program = detail(Detail::root(Shape::Cube));
+    for level in levels {
+        let gens = level.iter().map(|&(shape, sel, n, twist)| {
+            let plain = Detail::new(shape_of(shape), selection_of(sel, n)).scale(0.5);
+            match twist {
+                1 => detail(plain.vary(Variation { keep: 0.7, scale_jitter: 0.2, ..Variation::default() })),
+                2 => detail(Detail::new(shape_of(shape), Selection::scatter(n)).scale(0.5)),
+                3 => choose([(1.0, detail(plain)), (1.0, pure(()))]),
+                _ => detail(plain),
+            }
+        });
+        program = program.then(branch(gens.collect::<Vec<_>>()));
+    }
+    program
 }

@@ -104,11 +104,11 @@ fn a_cycle_without_a_detail_is_refused() {
     assert!(builder.finish(vec![a]).is_err(), "dangling ids are refused");
 }
 
-/// An interrupt asked now and then stops the leaf loop (cached points with
-/// no children) at the same point as the general one: the same placements
-/// made before it, whichever ask said stop.
+/// An interrupt asked now and then stops the evaluator's shortcuts (the
+/// leaf loop, replayed subtrees) at the same point as the general walk: the
+/// same placements made before it, whichever ask said stop.
 #[test]
-fn an_interrupt_stops_the_leaf_loop_where_it_stops_the_general_one() {
+fn an_interrupt_stops_the_shortcuts_where_it_stops_the_general_walk() {
     let program = greeble::paper::fig2(200).to_program().unwrap();
     let total = program.evaluate(&EvalOptions::default()).instances.len();
     assert_eq!(total, 1 + 105 * 200);
@@ -125,8 +125,8 @@ fn an_interrupt_stops_the_leaf_loop_where_it_stops_the_general_one() {
             let placements: Vec<_> = out.iter_canonical().map(|p| (p.shape, p.transform)).collect();
             (report.instances, placements)
         };
-        let (leaf_loop, general) = (placed(0.0), placed(1e-18));
-        assert!(leaf_loop.0 > 0 && leaf_loop.0 < total, "{} of {total}", leaf_loop.0);
-        assert_eq!(leaf_loop, general, "stopped at ask {stop_at_ask}");
+        let (shortcut, general) = (placed(0.0), placed(1e-18));
+        assert!(shortcut.0 > 0 && shortcut.0 < total, "{} of {total}", shortcut.0);
+        assert_eq!(shortcut, general, "stopped at ask {stop_at_ask}");
     }
 }
