@@ -192,6 +192,11 @@ pub struct Renderer {
     /// (GPU errors arrive asynchronously in the browser).
     allocation_error: std::sync::Arc<std::sync::Mutex<Option<String>>>,
     bounds: Option<Aabb>,
+    /// Counts the changes to what a frame shows (see [`Renderer::changes`]).
+    changes: u64,
+    /// What [`Renderer::prepare`] wrote last: the frame's uniforms and each
+    /// shape's level of detail.
+    prepared: Option<(FrameUniform, Vec<usize>)>,
 }
 
 /// A material as the shader reads it: the base colour and the emitted
@@ -623,6 +628,8 @@ impl Renderer {
             buffer_limit: u64::MAX,
             allocation_error: Default::default(),
             bounds: None,
+            changes: 0,
+            prepared: None,
         }
     }
 
@@ -635,6 +642,7 @@ impl Renderer {
         if same {
             return;
         }
+        self.changes += 1;
         // Keep the slots of meshes that stay in place; their instances are uploaded anew anyway.
         let kept = meshes.iter().zip(&self.meshes).take_while(|(a, b)| Arc::ptr_eq(a, b)).count();
         self.slots.truncate(Shape::PRIMITIVE_COUNT + kept);
@@ -657,6 +665,7 @@ impl Renderer {
         if self.materials.table == table && self.materials.of_meshes == of_meshes {
             return;
         }
+        self.changes += 1;
         let gpu: Vec<GpuMaterial> = table.iter().take(MAX_MATERIALS).map(GpuMaterial::new).collect();
         if !gpu.is_empty() {
             queue.write_buffer(&self.materials_buffer, 0, bytemuck::cast_slice(&gpu));
@@ -705,6 +714,7 @@ impl Renderer {
             stats.skipped = true;
             return Ok(stats);
         }
+        self.changes += 1;
         let limit = device.limits().max_buffer_size.min(self.buffer_limit);
         for (shape, batch) in instances.batches() {
             let count = batch.len();
@@ -782,6 +792,7 @@ impl Renderer {
         if key == self.highlight {
             return;
         }
+        self.changes += 1;
         self.highlight = key;
         for (index, shape_slot) in self.slots.iter_mut().enumerate() {
             let slot = &mut shape_slot.highlighted;
@@ -849,6 +860,7 @@ impl Renderer {
     /// buffers are dropped then, so nothing half-allocated is drawn.
     pub fn take_allocation_error(&mut self) -> Option<UploadError> {
         let message = self.allocation_error.lock().ok()?.take()?;
+        self.changes += 1;
         for slot in &mut self.slots {
             slot.instances = InstanceBuffers::default();
             slot.highlighted = HighlightBuffer::default();
@@ -921,7 +933,6 @@ impl Renderer {
                 [plain.metallic, plain.roughness, 0.0, 0.0]
             },
         };
-        queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniform));
         // Choose each shape's level of detail from a typical instance's projected size.
         let pixels_per_unit = viewport[1] as f32 * 0.5 / (camera.fov_y * 0.5).tan();
         let distance = eye.distance(bounds.centre()).max(1e-3);
@@ -930,6 +941,24 @@ impl Renderer {
             let lod = LOD_PIXEL_THRESHOLDS.iter().filter(|&&t| projected > t).count();
             slot.lod = lod.min(slot.levels.len().saturating_sub(1));
         }
+        let lods = self.lods();
+        let unchanged = self.prepared.as_ref().is_some_and(|(last, last_lods)| {
+            bytemuck::bytes_of(last) == bytemuck::bytes_of(&uniform) && *last_lods == lods
+        });
+        if !unchanged {
+            queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniform));
+            self.prepared = Some((uniform, lods));
+            self.changes += 1;
+        }
+    }
+
+    /// How many times what a frame shows has changed: the meshes, the
+    /// materials, the instances, the highlight, or [`Renderer::prepare`]'s
+    /// camera, size and style. A frame drawn at one count looks the same as
+    /// one drawn later at the same count, so a view that keeps its last
+    /// frame ([`crate::ViewTexture`]) draws again only when it has changed.
+    pub fn changes(&self) -> u64 {
+        self.changes
     }
 
     /// Records a pass of its own: clears `color` to [`BACKGROUND`] (resolving

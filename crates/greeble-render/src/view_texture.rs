@@ -3,6 +3,11 @@
 //! changes), and the frame is then copied into another pass, such as egui's,
 //! one texel per pixel.
 //!
+//! The textures keep their frame: a view draws again only when what it
+//! shows has changed ([`Renderer::changes`]) or its size has, so the frames
+//! in which only the rest of the UI changes (a menu, a panel, the node
+//! editor) cost a copy, however many instances the view holds.
+//!
 //! Why not draw straight into that pass: egui's target is not an sRGB
 //! format, so the instances' shader would have to encode every fragment it
 //! shades, and under overdraw a pixel is shaded many times (software
@@ -27,6 +32,8 @@ pub struct ViewTexture {
 /// The textures at one size.
 struct FrameTextures {
     size: [u32; 2],
+    /// The [`Renderer::changes`] the textures hold a frame of.
+    drawn: Option<u64>,
     colour: wgpu::TextureView,
     depth: wgpu::TextureView,
     bind_group: wgpu::BindGroup,
@@ -93,22 +100,29 @@ impl ViewTexture {
 
     /// Draws `renderer`'s frame (its instances and [`Renderer::prepare`]'s
     /// uniforms, for a viewport of `size`) into the view's textures, making
-    /// them anew when the size changed. `renderer` must have been made for
-    /// [`ViewTexture::TARGET`].
+    /// them anew when the size changed; returns whether it drew, which it
+    /// does not when the textures already hold this frame (neither the
+    /// size nor [`Renderer::changes`] changed). `renderer` must have been
+    /// made for [`ViewTexture::TARGET`], and be the one that drew before.
     pub fn render(
         &mut self,
         device: &wgpu::Device,
         encoder: &mut wgpu::CommandEncoder,
         renderer: &Renderer,
         size: [u32; 2],
-    ) {
+    ) -> bool {
         let max = device.limits().max_texture_dimension_2d;
         let size = size.map(|side| side.clamp(1, max));
         if self.frame.as_ref().is_none_or(|frame| frame.size != size) {
             self.frame = Some(self.textures(device, size));
         }
-        let Some(frame) = &self.frame else { return };
+        let Some(frame) = &mut self.frame else { return false };
+        if frame.drawn == Some(renderer.changes()) {
+            return false;
+        }
         renderer.paint_cleared(encoder, &frame.colour, None, &frame.depth);
+        frame.drawn = Some(renderer.changes());
+        true
     }
 
     /// Records the copy of the last frame [`ViewTexture::render`] drew into
@@ -146,6 +160,6 @@ impl ViewTexture {
             layout: &self.layout,
             entries: &[wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&colour) }],
         });
-        FrameTextures { size, colour, depth, bind_group }
+        FrameTextures { size, drawn: None, colour, depth, bind_group }
     }
 }

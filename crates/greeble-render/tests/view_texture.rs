@@ -135,3 +135,62 @@ fn a_frame_in_a_plain_texture_stores_the_bytes_an_srgb_one_does() {
     let lit = plain.chunks(4).filter(|p| p[..3].iter().any(|&c| c > 80)).count();
     assert!(lit > (size[0] * size[1] / 20) as usize, "only {lit} lit pixels");
 }
+
+/// The view texture keeps its frame: it draws again only when what the
+/// frame shows (camera, style, instances, highlight) or its size changed,
+/// and what it presents meanwhile is the frame it kept.
+#[test]
+fn the_view_texture_draws_again_only_when_its_frame_changes() {
+    let offscreen = Offscreen::new().unwrap();
+    let (device, queue) = (offscreen.device().clone(), offscreen.queue().clone());
+    let json = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/examples/greebled-tower.json"),
+    );
+    let instances = Document::from_json(&json.unwrap()).unwrap().compile().unwrap().evaluate().instances;
+    let size = [120, 90];
+    let mut camera = OrbitCamera::default();
+    camera.frame(&instances.bounds().unwrap(), size[0] as f32 / size[1] as f32);
+    let mut renderer = Renderer::new(&device, ViewTexture::TARGET);
+    let mut view = ViewTexture::new(&device, PASS_FORMAT);
+    let target = texture(&offscreen, size, PASS_FORMAT);
+    // One editor frame: the uniforms, the view's frame if it must be drawn, the copy.
+    let mut frame = |renderer: &mut Renderer, camera: &OrbitCamera, style: &ViewStyle, at: [u32; 2]| {
+        renderer.prepare(&queue, camera, at, style);
+        let mut encoder = device.create_command_encoder(&Default::default());
+        let drew = view.render(&device, &mut encoder, renderer, at);
+        view.present(&mut pass(&mut encoder, &target.create_view(&Default::default())));
+        queue.submit([encoder.finish()]);
+        (drew, offscreen.read_back(&target).unwrap())
+    };
+    let style = ViewStyle::default();
+    renderer.update_instances(&device, &queue, &instances, 1).unwrap();
+    let (drew, first) = frame(&mut renderer, &camera, &style, size);
+    assert!(drew, "the first frame is drawn");
+    let (drew, kept) = frame(&mut renderer, &camera, &style, size);
+    assert!(!drew, "nothing changed");
+    assert_eq!(kept, first, "the kept frame is presented");
+
+    renderer.update_instances(&device, &queue, &instances, 1).unwrap();
+    assert!(!frame(&mut renderer, &camera, &style, size).0, "the same revision uploads nothing");
+    renderer.update_instances(&device, &queue, &instances, 2).unwrap();
+    assert!(frame(&mut renderer, &camera, &style, size).0, "new instances");
+
+    let origin = instances.batch(greeble::Shape::Cube).info()[0].origin;
+    renderer.update_highlight(&device, &queue, &instances, Some(origin));
+    let (drew, outlined) = frame(&mut renderer, &camera, &style, size);
+    assert!(drew && outlined != first, "the highlight is drawn");
+    renderer.update_highlight(&device, &queue, &instances, Some(origin));
+    assert!(!frame(&mut renderer, &camera, &style, size).0, "the same highlight");
+    renderer.update_highlight(&device, &queue, &instances, None);
+    let (drew, plain) = frame(&mut renderer, &camera, &style, size);
+    assert!(drew && plain == first, "the highlight is taken away");
+
+    let mut turned = camera;
+    turned.orbit(glam::vec2(40.0, 0.0), 90.0);
+    let (drew, orbited) = frame(&mut renderer, &turned, &style, size);
+    assert!(drew && orbited != first, "the camera moved");
+    let no_grid = ViewStyle { grid: false, ..style };
+    assert!(frame(&mut renderer, &turned, &no_grid, size).0, "the style changed");
+    assert!(!frame(&mut renderer, &turned, &no_grid, size).0);
+    assert!(frame(&mut renderer, &turned, &no_grid, [100, 90]).0, "the view was resized");
+}
