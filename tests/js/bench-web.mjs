@@ -2,7 +2,8 @@
 // asserts nothing). For 10k and 100k cube instances it opens a grid document
 // from a share link, then edits it (a link with another stud scale, opened in
 // the same tab: evaluation, upload and the frame that shows it) and reads the
-// status bar's timings: edit to frame, and frame time while the pointer moves.
+// status bar's timings: edit to frame, and frame time while the pointer
+// orbits the camera (each frame draws the view again).
 // Beside each, in the same browser, three.js draws the same cubes (the
 // placements the served worker module makes of the same document) on a
 // canvas the size of Greeble's viewport (tests/js/three-frame.mjs), with 4x
@@ -96,15 +97,20 @@ for (const backend of BACKENDS_RUN) {
         edits.push(t.edit_to_frame_ms);
       }
       // The interval between updates, and between the GPU's finishing frames (which WebGPU's updates do not wait for).
+      // The pointer orbits the camera to and fro, so that every frame draws
+      // the view again (a frame in which it does not change only copies its last one).
       const frames = [];
       const gpu = [];
+      await page.mouse.move(600, 300);
+      await page.mouse.down();
       for (let i = 0; i < FRAMES; i++) {
-        await page.mouse.move(600 + (i % 2) * 40, 300);
+        await page.mouse.move(600 + ((i + 1) % 2) * 40, 300);
         await page.waitForTimeout(400);
         const now = await timings(page);
         frames.push(now.frame_ms);
         if (now.gpu_frame_ms != null) gpu.push(now.gpu_frame_ms);
       }
+      await page.mouse.up();
       const viewport = await rectOf(page, 'viewport', 300_000);
       const size = { width: Math.round(viewport.width), height: Math.round(viewport.height) };
       const matrices = gridMatrices(n, 0.45);
