@@ -323,6 +323,7 @@ impl App {
             return;
         }
         self.pending_export = None;
+        let started = files::now_ms();
         let result = export::export(&self.editor, options);
         match result {
             Ok(files_out) => {
@@ -336,6 +337,7 @@ impl App {
                         }
                     }
                 }
+                self.timing.export_ms = Some(files::now_ms() - started);
                 self.editor.notify(Level::Info, said.join("; "));
             }
             Err(e) => self.editor.notify(Level::Error, e.to_string()),

@@ -37,6 +37,9 @@ struct Timing {
     /// When the viewport first showed instances (in the browser, since the
     /// navigation began): the start of the frame after the one that drew them.
     first_geometry_ms: Option<f64>,
+    /// How long the last export took, from writing its files to offering
+    /// them (in the browser, the `Blob`s and their downloads included).
+    export_ms: Option<f64>,
     /// How many of the frames so far ran their UI twice (egui discarded the
     /// first pass): the UI's cost counted twice, the GPU's once.
     repeated_passes: u64,

@@ -35,6 +35,8 @@ pub struct Status {
     pub first_variant_ms: Option<f64>,
     /// When the viewport first showed geometry (in the browser, since the navigation began).
     pub first_geometry_ms: Option<f64>,
+    /// How long the last export took, its files written and offered.
+    pub export_ms: Option<f64>,
     /// How many frames ran their UI a second time (egui discarded a pass).
     pub repeated_passes: u64,
     pub undo_steps: usize,
@@ -91,6 +93,7 @@ impl Status {
             gpu_frame_ms: app.timing.gpu_frame_ms,
             first_variant_ms: app.gallery.generations.last().and_then(|g| g.first_made_ms),
             first_geometry_ms: app.timing.first_geometry_ms,
+            export_ms: app.timing.export_ms,
             repeated_passes: app.timing.repeated_passes,
             undo_steps: editor.history().len(),
             scope: editor.scope().map(str::to_owned),
@@ -233,6 +236,7 @@ impl Status {
                 "gpu_frame_ms": self.gpu_frame_ms,
                 "first_variant_ms": self.first_variant_ms,
                 "first_geometry_ms": self.first_geometry_ms,
+                "export_ms": self.export_ms,
                 "repeated_passes": self.repeated_passes,
                 "worker": self.worker,
             });
