@@ -313,8 +313,8 @@ struct Evaluator<'a> {
     until_interrupt: u32,
     /// The placements made so far (`out.len()`, which sums every batch).
     placed: usize,
-    /// Per detail, the depths its children have been placed at and what is
-    /// known of their plan there.
+    /// Per detail, the depths its children have been placed at (in order)
+    /// and what is known of their plan there.
     plans: Vec<Vec<(u32, PlanState)>>,
     recorded: Vec<Plan>,
     /// The placements held in `recorded`.
@@ -571,10 +571,15 @@ impl Evaluator<'_> {
         if self.min_size_squared > 0.0 {
             return None;
         }
+        // Kept sorted by depth: a recursive detail is placed at up to
+        // `max_depth` depths, and this runs at each of its placements.
         let states = &mut self.plans[id.index()];
-        let Some(at) = states.iter().position(|(depth, _)| *depth == here.depth) else {
-            states.push((here.depth, PlanState::Seen));
-            return None;
+        let at = match states.binary_search_by_key(&here.depth, |(depth, _)| *depth) {
+            Ok(at) => at,
+            Err(at) => {
+                states.insert(at, (here.depth, PlanState::Seen));
+                return None;
+            }
         };
         match states[at].1 {
             PlanState::Recorded(index) => return Some(index as usize),

@@ -198,7 +198,8 @@ proptest! {
 }
 
 /// Levels of details as [`levels`], each detail with a twist: plain, varied
-/// (random keep and scale), on random points, or one of a random choice.
+/// (random keep and scale), on random points, one of a random choice, or a
+/// recursive chain.
 fn mixed_levels() -> impl Strategy<Value = Vec<Vec<(u8, u8, u32, u8)>>> {
     let level = prop::collection::vec((0u8..3, 0u8..6, 0u32..5, 0u8..10), 1..4);
     prop::collection::vec(level, 0..4)
@@ -213,6 +214,12 @@ fn mixed_program_of(levels: &[Vec<(u8, u8, u32, u8)>]) -> DetailGen<()> {
                 1 => detail(plain.vary(Variation { keep: 0.7, scale_jitter: 0.2, ..Variation::default() })),
                 2 => detail(Detail::new(shape_of(shape), Selection::scatter(n)).scale(0.5)),
                 3 => choose([(1.0, detail(plain)), (1.0, pure(()))]),
+                // A chain up to the depth limit with `plain` at every link:
+                // the same details placed at several depths.
+                4 => recursive(|me| {
+                    detail(Detail::new(shape_of(shape + 1), Selection::Centre).scale(0.8))
+                        .then(branch([me, detail(plain)]))
+                }),
                 _ => detail(plain),
             }
         });
