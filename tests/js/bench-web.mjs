@@ -2,8 +2,9 @@
 // asserts nothing). For 10k and 100k cube instances it opens a grid document
 // from a share link, then edits it (a link with another stud scale, opened in
 // the same tab: evaluation, upload and the frame that shows it) and reads the
-// status bar's timings: edit to frame, and frame time while the pointer
-// orbits the camera (each frame draws the view again).
+// status bar's timings: edit to frame, and while the pointer orbits the
+// camera the view's frame (the time between frames that draw the view
+// again) and the status bar's frame times.
 // Beside each, in the same browser, three.js draws the same cubes (the
 // placements the served worker module makes of the same document) on a
 // canvas the size of Greeble's viewport (tests/js/three-frame.mjs), with 4x
@@ -96,22 +97,52 @@ for (const backend of BACKENDS_RUN) {
         t = await nextEvaluation(page, t.generation);
         edits.push(t.edit_to_frame_ms);
       }
-      // The interval between updates, and between the GPU's finishing frames (which WebGPU's updates do not wait for).
-      // The pointer orbits the camera to and fro, so that every frame draws
-      // the view again (a frame in which it does not change only copies its last one).
+      // While the pointer orbits the camera (held down, moving a little
+      // every 30 ms in one direction), the view's frame: the time between
+      // the frames that draw the view again (`views_drawn`; a frame in which
+      // nothing the view shows changed only copies the last one, and when a
+      // draw is slow, the frames after it that saw no new pointer event are
+      // such copies). Beside it the readings of the interval between updates
+      // and between the GPU's finishing frames (which WebGPU's updates do
+      // not wait for), which count those copies too.
       const frames = [];
       const gpu = [];
-      await page.mouse.move(600, 300);
+      const viewport = await rectOf(page, 'viewport', 300_000);
+      const [x, y] = [viewport.x + viewport.width / 4, viewport.y + viewport.height / 2];
+      await page.mouse.move(x, y);
       await page.mouse.down();
-      for (let i = 0; i < FRAMES; i++) {
-        await page.mouse.move(600 + ((i + 1) % 2) * 40, 300);
+      let orbiting = true;
+      const orbit = (async () => {
+        for (let step = 0; orbiting; step++) {
+          await page.mouse.move(x + (step % 100) * 2, y);
+          await page.waitForTimeout(30);
+        }
+      })();
+      // The page answers between frames, so each clock reading is a frame's end.
+      const viewClock = () => page.evaluate(() => ({
+        at: performance.now(),
+        views: JSON.parse(document.getElementById('timings').textContent).views_drawn,
+      }));
+      await page.waitForTimeout(1000);
+      const start = await viewClock();
+      let end = start;
+      // At least FRAMES readings and five drawn views (up to ten minutes).
+      for (let i = 0; i < FRAMES || (end.views - start.views < 5 && end.at - start.at < 600_000); i++) {
         await page.waitForTimeout(400);
         const now = await timings(page);
-        frames.push(now.frame_ms);
-        if (now.gpu_frame_ms != null) gpu.push(now.gpu_frame_ms);
+        if (i < FRAMES) {
+          frames.push(now.frame_ms);
+          if (now.gpu_frame_ms != null) gpu.push(now.gpu_frame_ms);
+        }
+        end = await viewClock();
       }
+      const views = end.views - start.views;
+      const viewMs = views > 0 ? (end.at - start.at) / views : null;
+      // What the measured frames drew, still orbiting.
+      await page.screenshot({ path: join(artifacts, `bench-${backend}-${t.instances}-orbit.png`), timeout: 120_000 });
+      orbiting = false;
+      await orbit;
       await page.mouse.up();
-      const viewport = await rectOf(page, 'viewport', 300_000);
       const size = { width: Math.round(viewport.width), height: Math.round(viewport.height) };
       const matrices = gridMatrices(n, 0.45);
       const screenshot = join(artifacts, `bench-${backend}-${t.instances}-three.png`);
@@ -120,7 +151,9 @@ for (const backend of BACKENDS_RUN) {
       const three = await threeFrame(browser, { ...size, matrices, antialias: true, frames: threeFrames, screenshot });
       const threeNoMsaa = await threeFrame(browser, { ...size, matrices, antialias: false, frames: threeFrames });
       results.push({
-        backend, instances: t.instances, eval_ms: t.eval_ms, edit_to_frame_ms: median(edits), frame_ms: median(frames), gpu_frame_ms: gpu.length ? median(gpu) : null,
+        backend, instances: t.instances, eval_ms: t.eval_ms, edit_to_frame_ms: median(edits),
+        view_ms: viewMs, views_drawn: views, view_window_ms: end.at - start.at,
+        frame_ms: median(frames), gpu_frame_ms: gpu.length ? median(gpu) : null,
         // Frames (since the page opened) whose UI egui ran twice.
         repeated_passes: (await timings(page)).repeated_passes, frame_readings: frames, gpu_readings: gpu,
         viewport: size, three_frame_ms: three.frame_ms, three_samples: three.samples, three_no_msaa_frame_ms: threeNoMsaa.frame_ms,

@@ -8,9 +8,11 @@
 //!   `cargo xtask dist` only writes the static site to `dist/`.
 //! - `cargo xtask bench-wasm`: the evaluation benchmark compiled to
 //!   WebAssembly (wasm32-wasip1) and run under Node, beside the native run.
-//! - `cargo xtask bench-web`: the editor's frame and edit-to-frame times in
-//!   headless Chromium, beside three.js drawing the same cubes
-//!   (`BENCH_SIZES` picks the grids).
+//! - `cargo xtask bench-web [frames | worker | export]`: the web editor's
+//!   benchmarks in headless Chromium, all three by default: its frame and
+//!   edit-to-frame times beside three.js drawing the same cubes
+//!   (`BENCH_SIZES` picks the grids), the evaluation worker's calls of 1M
+//!   placements, and the nodes-layout export of 1M placements.
 //! - `cargo xtask fuzz [SECONDS]`: every fuzz target (`fuzz/`) under
 //!   cargo-fuzz on the nightly toolchain for SECONDS each (default 60),
 //!   starting from the seed corpus; findings are reported, never hidden.
@@ -29,12 +31,14 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("test") => test(),
         Some("bench-wasm") => bench_wasm(),
-        Some("bench-web") => bench_web(),
+        Some("bench-web") => bench_web(args.get(1).map(String::as_str)),
         Some("fuzz") => fuzz(args.get(1).and_then(|s| s.parse().ok()).unwrap_or(60)),
         Some("dist") => dist(&root().join("dist")).map(|_| ()),
         Some("serve") => dist(&root().join("dist")).and_then(|dir| serve(&dir)),
         _ => {
-            eprintln!("usage: cargo xtask <test | bench-wasm | bench-web | fuzz [SECONDS] | serve | dist>");
+            eprintln!(
+                "usage: cargo xtask <test | bench-wasm | bench-web [frames | worker | export] | fuzz [SECONDS] | serve | dist>"
+            );
             return ExitCode::from(2);
         }
     };
@@ -232,10 +236,28 @@ fn browser_tests() -> Result {
     )
 }
 
-/// Browser timings at 10k and 100k instances, beside three.js drawing the same cubes (tests/js/bench-web.mjs), for docs/performance.md.
-fn bench_web() -> Result {
+/// The browser benchmarks for docs/performance.md, one (`which`) or all:
+/// timings at 10k and 100k instances beside three.js drawing the same cubes
+/// (tests/js/bench-web.mjs), the worker's 1M calls in Node and Chromium
+/// (bench-worker.mjs) and the nodes-layout export of 1M (bench-export.mjs).
+fn bench_web(which: Option<&str>) -> Result {
+    let benchmarks: [(&str, &[&str]); 3] = [
+        ("frames", &["bench-web.mjs"]),
+        ("worker", &["bench-worker.mjs", "8", "both"]),
+        ("export", &["bench-export.mjs", "3"]),
+    ];
+    if let Some(name) = which
+        && !benchmarks.iter().any(|(known, _)| *known == name)
+    {
+        return Err(format!("unknown benchmark {name}: frames, worker or export"));
+    }
     let url = serve_for_tests()?;
-    node_with_app(&url, &["bench-web.mjs"])
+    for (name, args) in benchmarks {
+        if which.is_none_or(|w| w == name) {
+            node_with_app(&url, args)?;
+        }
+    }
+    Ok(())
 }
 
 /// The fuzz targets of `fuzz/` (see `crates/greeble-fuzz`).

@@ -1,5 +1,5 @@
-//! Thumbnails of the library's subgraphs, drawn by the viewport's renderer
-//! (greeble-render) into small textures that egui shows as images.
+//! Thumbnails of the library's subgraphs, drawn by a renderer of their own
+//! (greeble-render's, beside the viewport's) into small textures that egui shows as images.
 //!
 //! A subgraph's thumbnail is one instance of it, with its parameters at
 //! their defaults, on the world, framed from the viewport's default angle.

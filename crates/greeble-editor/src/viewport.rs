@@ -6,8 +6,10 @@
 //!
 //! The callback uploads an evaluation by its revision (so nothing is
 //! uploaded twice) and records what it drew in [`Shown`], which is what the
-//! status line reports.
+//! status line reports, and counts the frames in which the view was drawn
+//! again rather than copied (benchmarks time the view by them).
 
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 
 use eframe::egui::{self, Ui};
@@ -58,6 +60,8 @@ pub struct Viewport {
     /// The last hover pick, reused while nothing it depends on moved.
     hovered: Option<(HoverKey, Option<u32>)>,
     shown: Arc<Mutex<Shown>>,
+    /// Frames whose callback drew the view again (the others copied the last one).
+    views_drawn: Arc<AtomicU64>,
 }
 
 /// What a hover pick depends on: the pointer, the camera and the instances' revision.
@@ -75,6 +79,7 @@ impl Default for Viewport {
             framed_revision: None,
             hovered: None,
             shown: Default::default(),
+            views_drawn: Default::default(),
         }
     }
 }
@@ -92,6 +97,7 @@ struct Paint {
     highlight: Option<u32>,
     size: [u32; 2],
     shown: Arc<Mutex<Shown>>,
+    views_drawn: Arc<AtomicU64>,
 }
 
 impl CallbackTrait for Paint {
@@ -100,7 +106,7 @@ impl CallbackTrait for Paint {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         _screen: &ScreenDescriptor,
-        encoder: &mut wgpu::CommandEncoder,
+        _encoder: &mut wgpu::CommandEncoder,
         resources: &mut CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         let Some(res) = resources.get_mut::<Resources>() else { return Vec::new() };
@@ -126,7 +132,9 @@ impl CallbackTrait for Paint {
         }
         res.renderer.update_highlight(device, queue, &self.evaluation.instances, self.highlight);
         res.renderer.prepare(queue, &self.camera, self.size, &self.style);
-        res.view.render(device, encoder, &res.renderer, self.size);
+        if res.view.render(device, queue, &res.renderer, self.size) {
+            self.views_drawn.fetch_add(1, Ordering::Relaxed);
+        }
         Vec::new()
     }
 
@@ -238,6 +246,12 @@ impl Viewport {
         self.shown.lock().map(|s| s.clone()).unwrap_or_default()
     }
 
+    /// How many frames drew the view again since start-up (a frame in which
+    /// nothing it shows changed copies the last one instead).
+    pub fn views_drawn(&self) -> u64 {
+        self.views_drawn.load(Ordering::Relaxed)
+    }
+
     /// The instance under a point of the viewport's rect.
     fn pick(&self, snapshot: &Snapshot, rect: egui::Rect, at: egui::Pos2) -> Option<u32> {
         let evaluation = &snapshot.evaluation;
@@ -335,6 +349,7 @@ impl Viewport {
             highlight: self.highlight,
             size,
             shown: self.shown.clone(),
+            views_drawn: self.views_drawn.clone(),
         };
         ui.painter_at(rect).add(egui_wgpu::Callback::new_paint_callback(rect, paint));
         if let Some(marked) = self.marked

@@ -16,6 +16,7 @@
 //! ring around their silhouettes shows and their own colour stays.
 
 use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::{Mat4, Vec3};
 use greeble::{Aabb, Instances, MAX_MATERIALS, Material, Mesh, MeshAsset, Shape, Tessellation};
@@ -192,7 +193,7 @@ pub struct Renderer {
     /// (GPU errors arrive asynchronously in the browser).
     allocation_error: std::sync::Arc<std::sync::Mutex<Option<String>>>,
     bounds: Option<Aabb>,
-    /// Counts the changes to what a frame shows (see [`Renderer::changes`]).
+    /// Names the state of what a frame shows (see [`Renderer::changes`]).
     changes: u64,
     /// What [`Renderer::prepare`] wrote last: the frame's uniforms and each
     /// shape's level of detail.
@@ -628,7 +629,7 @@ impl Renderer {
             buffer_limit: u64::MAX,
             allocation_error: Default::default(),
             bounds: None,
-            changes: 0,
+            changes: next_change(),
             prepared: None,
         }
     }
@@ -642,7 +643,7 @@ impl Renderer {
         if same {
             return;
         }
-        self.changes += 1;
+        self.changes = next_change();
         // Keep the slots of meshes that stay in place; their instances are uploaded anew anyway.
         let kept = meshes.iter().zip(&self.meshes).take_while(|(a, b)| Arc::ptr_eq(a, b)).count();
         self.slots.truncate(Shape::PRIMITIVE_COUNT + kept);
@@ -665,7 +666,7 @@ impl Renderer {
         if self.materials.table == table && self.materials.of_meshes == of_meshes {
             return;
         }
-        self.changes += 1;
+        self.changes = next_change();
         let gpu: Vec<GpuMaterial> = table.iter().take(MAX_MATERIALS).map(GpuMaterial::new).collect();
         if !gpu.is_empty() {
             queue.write_buffer(&self.materials_buffer, 0, bytemuck::cast_slice(&gpu));
@@ -714,15 +715,16 @@ impl Renderer {
             stats.skipped = true;
             return Ok(stats);
         }
-        self.changes += 1;
         let limit = device.limits().max_buffer_size.min(self.buffer_limit);
         for (shape, batch) in instances.batches() {
             let count = batch.len();
             let bytes = count as u64 * 64;
             if bytes > limit {
+                // Refused before anything changed: the frame stays as it was.
                 return Err(UploadError::TooLarge { shape, count, bytes, limit });
             }
         }
+        self.changes = next_change();
         let scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         self.bounds = instances.bounds();
         for (index, shape_slot) in self.slots.iter_mut().enumerate() {
@@ -792,7 +794,7 @@ impl Renderer {
         if key == self.highlight {
             return;
         }
-        self.changes += 1;
+        self.changes = next_change();
         self.highlight = key;
         for (index, shape_slot) in self.slots.iter_mut().enumerate() {
             let slot = &mut shape_slot.highlighted;
@@ -860,7 +862,7 @@ impl Renderer {
     /// buffers are dropped then, so nothing half-allocated is drawn.
     pub fn take_allocation_error(&mut self) -> Option<UploadError> {
         let message = self.allocation_error.lock().ok()?.take()?;
-        self.changes += 1;
+        self.changes = next_change();
         for slot in &mut self.slots {
             slot.instances = InstanceBuffers::default();
             slot.highlighted = HighlightBuffer::default();
@@ -948,15 +950,17 @@ impl Renderer {
         if !unchanged {
             queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniform));
             self.prepared = Some((uniform, lods));
-            self.changes += 1;
+            self.changes = next_change();
         }
     }
 
-    /// How many times what a frame shows has changed: the meshes, the
-    /// materials, the instances, the highlight, or [`Renderer::prepare`]'s
-    /// camera, size and style. A frame drawn at one count looks the same as
-    /// one drawn later at the same count, so a view that keeps its last
+    /// A number that changes whenever what a frame shows does: the meshes,
+    /// the materials, the instances, the highlight, or [`Renderer::prepare`]'s
+    /// camera, size and style. A frame drawn at one number looks the same as
+    /// one drawn later at the same number, so a view that keeps its last
     /// frame ([`crate::ViewTexture`]) draws again only when it has changed.
+    /// No two renderers in a process share a number, so a frame kept from
+    /// one is never taken for another's.
     pub fn changes(&self) -> u64 {
         self.changes
     }
@@ -1054,6 +1058,12 @@ fn human_bytes(bytes: u64) -> String {
         b if b < 1 << 30 => format!("{:.0} MB", b as f64 / (1 << 20) as f64),
         b => format!("{:.1} GB", b as f64 / (1 << 30) as f64),
     }
+}
+
+/// A number no renderer in this process has had for [`Renderer::changes`].
+fn next_change() -> u64 {
+    static NEXT: AtomicU64 = AtomicU64::new(0);
+    NEXT.fetch_add(1, Ordering::Relaxed)
 }
 
 /// The half-extent that decides a shape's level of detail: the largest over

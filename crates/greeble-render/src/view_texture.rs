@@ -100,17 +100,17 @@ impl ViewTexture {
 
     /// Draws `renderer`'s frame (its instances and [`Renderer::prepare`]'s
     /// uniforms, for a viewport of `size`) into the view's textures, making
-    /// them anew when the size changed; returns whether it drew, which it
-    /// does not when the textures already hold this frame (neither the
-    /// size nor [`Renderer::changes`] changed). `renderer` must have been
-    /// made for [`ViewTexture::TARGET`], and be the one that drew before.
-    pub fn render(
-        &mut self,
-        device: &wgpu::Device,
-        encoder: &mut wgpu::CommandEncoder,
-        renderer: &Renderer,
-        size: [u32; 2],
-    ) -> bool {
+    /// them anew when the size changed, and submits it; returns whether it
+    /// drew, which it does not when the textures already hold this frame
+    /// (neither the size nor [`Renderer::changes`] changed). `renderer` must
+    /// have been made for [`ViewTexture::TARGET`].
+    ///
+    /// It submits its own commands rather than recording into the caller's
+    /// encoder because the frame is then kept: egui drops its frame's
+    /// encoder when the surface is lost or outdated, and a draw recorded
+    /// there would be counted as kept but never made (a black or stale view
+    /// until something in it changed).
+    pub fn render(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, renderer: &Renderer, size: [u32; 2]) -> bool {
         let max = device.limits().max_texture_dimension_2d;
         let size = size.map(|side| side.clamp(1, max));
         if self.frame.as_ref().is_none_or(|frame| frame.size != size) {
@@ -120,7 +120,10 @@ impl ViewTexture {
         if frame.drawn == Some(renderer.changes()) {
             return false;
         }
-        renderer.paint_cleared(encoder, &frame.colour, None, &frame.depth);
+        let mut encoder =
+            device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("greeble view") });
+        renderer.paint_cleared(&mut encoder, &frame.colour, None, &frame.depth);
+        queue.submit([encoder.finish()]);
         frame.drawn = Some(renderer.changes());
         true
     }

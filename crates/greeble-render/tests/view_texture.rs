@@ -29,6 +29,13 @@ fn texture(offscreen: &Offscreen, size: [u32; 2], format: wgpu::TextureFormat) -
     })
 }
 
+/// The greebled tower's instances (618), the scene each test draws.
+fn tower() -> greeble::Instances {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/examples/greebled-tower.json");
+    let json = std::fs::read_to_string(path).unwrap();
+    Document::from_json(&json).unwrap().compile().unwrap().evaluate().instances
+}
+
 /// A pass over the whole of `target` that clears it to black, as egui's pass
 /// holds the panels' pixels before the viewport's callback.
 fn pass<'a>(encoder: &'a mut wgpu::CommandEncoder, target: &'a wgpu::TextureView) -> wgpu::RenderPass<'a> {
@@ -47,11 +54,7 @@ fn pass<'a>(encoder: &'a mut wgpu::CommandEncoder, target: &'a wgpu::TextureView
 #[test]
 fn the_view_texture_copies_the_frame_the_renderer_draws_into_a_plain_pass() {
     let offscreen = Offscreen::new().unwrap();
-    let json = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/examples/greebled-tower.json"),
-    );
-    let compiled = Document::from_json(&json.unwrap()).unwrap().compile().unwrap();
-    let instances = compiled.evaluate().instances;
+    let instances = tower();
     // With the grid, which blends in linear light in the sRGB texture and
     // in encoded values in a plain pass, and looks the same in both.
     let style = ViewStyle::default();
@@ -82,8 +85,8 @@ fn the_view_texture_copies_the_frame_the_renderer_draws_into_a_plain_pass() {
     let copied_target = texture(&offscreen, size, PASS_FORMAT);
     for at in [[97, 61], size] {
         viewed.prepare(&queue, &camera, at, &style);
+        view.render(&device, &queue, &viewed, at);
         let mut encoder = device.create_command_encoder(&Default::default());
-        view.render(&device, &mut encoder, &viewed, at);
         let copied_view = copied_target.create_view(&Default::default());
         view.present(&mut pass(&mut encoder, &copied_view));
         queue.submit([encoder.finish()]);
@@ -105,10 +108,7 @@ fn the_view_texture_copies_the_frame_the_renderer_draws_into_a_plain_pass() {
 fn a_frame_in_a_plain_texture_stores_the_bytes_an_srgb_one_does() {
     let offscreen = Offscreen::new().unwrap();
     let (device, queue) = (offscreen.device().clone(), offscreen.queue().clone());
-    let json = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/examples/greebled-tower.json"),
-    );
-    let instances = Document::from_json(&json.unwrap()).unwrap().compile().unwrap().evaluate().instances;
+    let instances = tower();
     let size = [96, 96];
     let mut camera = OrbitCamera::default();
     camera.frame(&instances.bounds().unwrap(), 1.0);
@@ -143,10 +143,7 @@ fn a_frame_in_a_plain_texture_stores_the_bytes_an_srgb_one_does() {
 fn the_view_texture_draws_again_only_when_its_frame_changes() {
     let offscreen = Offscreen::new().unwrap();
     let (device, queue) = (offscreen.device().clone(), offscreen.queue().clone());
-    let json = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/examples/greebled-tower.json"),
-    );
-    let instances = Document::from_json(&json.unwrap()).unwrap().compile().unwrap().evaluate().instances;
+    let instances = tower();
     let size = [120, 90];
     let mut camera = OrbitCamera::default();
     camera.frame(&instances.bounds().unwrap(), size[0] as f32 / size[1] as f32);
@@ -156,8 +153,8 @@ fn the_view_texture_draws_again_only_when_its_frame_changes() {
     // One editor frame: the uniforms, the view's frame if it must be drawn, the copy.
     let mut frame = |renderer: &mut Renderer, camera: &OrbitCamera, style: &ViewStyle, at: [u32; 2]| {
         renderer.prepare(&queue, camera, at, style);
+        let drew = view.render(&device, &queue, renderer, at);
         let mut encoder = device.create_command_encoder(&Default::default());
-        let drew = view.render(&device, &mut encoder, renderer, at);
         view.present(&mut pass(&mut encoder, &target.create_view(&Default::default())));
         queue.submit([encoder.finish()]);
         (drew, offscreen.read_back(&target).unwrap())
@@ -193,4 +190,44 @@ fn the_view_texture_draws_again_only_when_its_frame_changes() {
     assert!(frame(&mut renderer, &turned, &no_grid, size).0, "the style changed");
     assert!(!frame(&mut renderer, &turned, &no_grid, size).0);
     assert!(frame(&mut renderer, &turned, &no_grid, [100, 90]).0, "the view was resized");
+    assert!(!frame(&mut renderer, &turned, &no_grid, [100, 90]).0);
+
+    let red = greeble::Material { color: Some([1.0, 0.0, 0.0]), ..Default::default() };
+    renderer.set_materials(&queue, &[red], &[]);
+    assert!(frame(&mut renderer, &turned, &no_grid, [100, 90]).0, "the materials changed");
+    renderer.set_materials(&queue, &[red], &[]);
+    assert!(!frame(&mut renderer, &turned, &no_grid, [100, 90]).0, "the same materials");
+    let plate = greeble::MeshAsset::new(greeble::MeshSource {
+        positions: &[[-1.0, 0.0, -1.0], [1.0, 0.0, -1.0], [1.0, 0.0, 1.0], [-1.0, 0.0, 1.0]],
+        indices: &[0, 1, 2, 0, 2, 3],
+        normals: None,
+        polygons: None,
+    })
+    .unwrap();
+    renderer.set_meshes(&device, &[std::sync::Arc::new(plate)]);
+    assert!(frame(&mut renderer, &turned, &no_grid, [100, 90]).0, "the meshes changed");
+
+    // Another renderer at the same camera draws, though it has changed as
+    // often as this one: no two renderers share a change number.
+    let mut other = Renderer::new(&device, ViewTexture::TARGET);
+    other.update_instances(&device, &queue, &instances, 1).unwrap();
+    assert_ne!(other.changes(), renderer.changes());
+    assert!(frame(&mut other, &turned, &no_grid, [100, 90]).0, "another renderer");
+}
+
+/// Instances the device cannot hold are refused without changing the
+/// frame, so the view keeps it instead of drawing it again every frame
+/// while the refused evaluation stays current.
+#[test]
+fn refused_instances_leave_the_kept_frame_alone() {
+    let offscreen = Offscreen::new().unwrap();
+    let (device, queue) = (offscreen.device().clone(), offscreen.queue().clone());
+    let instances = tower();
+    let mut renderer = Renderer::new(&device, ViewTexture::TARGET);
+    renderer.update_instances(&device, &queue, &instances, 1).unwrap();
+    renderer.set_buffer_limit(64);
+    let before = renderer.changes();
+    assert!(renderer.update_instances(&device, &queue, &instances, 2).is_err());
+    assert!(renderer.update_instances(&device, &queue, &instances, 2).is_err());
+    assert_eq!(renderer.changes(), before);
 }

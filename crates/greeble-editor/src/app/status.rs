@@ -39,6 +39,8 @@ pub struct Status {
     pub export_ms: Option<f64>,
     /// How many frames ran their UI a second time (egui discarded a pass).
     pub repeated_passes: u64,
+    /// How many frames drew the view again (see `Viewport::views_drawn`).
+    pub views_drawn: u64,
     pub undo_steps: usize,
     pub scope: Option<String>,
     pub banner: Option<String>,
@@ -95,6 +97,7 @@ impl Status {
             first_geometry_ms: app.timing.first_geometry_ms,
             export_ms: app.timing.export_ms,
             repeated_passes: app.timing.repeated_passes,
+            views_drawn: app.viewport.views_drawn(),
             undo_steps: editor.history().len(),
             scope: editor.scope().map(str::to_owned),
             banner: app.banner.clone(),
@@ -238,6 +241,7 @@ impl Status {
                 "first_geometry_ms": self.first_geometry_ms,
                 "export_ms": self.export_ms,
                 "repeated_passes": self.repeated_passes,
+                "views_drawn": self.views_drawn,
                 "worker": self.worker,
             });
             timings.set_text_content(Some(&json.to_string()));
