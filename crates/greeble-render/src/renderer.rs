@@ -187,6 +187,10 @@ pub struct Renderer {
     highlight: Option<(u64, u32)>,
     /// The caller's revision of the instances uploaded last.
     uploaded: Option<u64>,
+    /// The revision whose upload ran out of GPU memory: not tried again
+    /// (the editor asks every frame), so the GPU is not made to allocate
+    /// and fail each frame while that evaluation is current.
+    out_of_memory: Option<u64>,
     /// The largest instance buffer allowed, below the device's own limit.
     buffer_limit: u64,
     /// An out-of-memory error the GPU reported for the last allocation
@@ -626,6 +630,7 @@ impl Renderer {
             meshes: Vec::new(),
             highlight: None,
             uploaded: None,
+            out_of_memory: None,
             buffer_limit: u64::MAX,
             allocation_error: Default::default(),
             bounds: None,
@@ -699,7 +704,9 @@ impl Renderer {
     }
 
     /// Uploads the instances, which the caller names by a revision that
-    /// changes whenever they do: the revision already uploaded is skipped.
+    /// changes whenever they do: the revision already uploaded is skipped,
+    /// and so is one whose upload ran out of memory
+    /// ([`Renderer::take_allocation_error`] said so).
     /// Buffers grow geometrically and are reused when they are big enough.
     /// Instances that do not fit the device's buffer limit are refused
     /// before anything is touched, so what was drawn before stays drawn.
@@ -711,7 +718,7 @@ impl Renderer {
         revision: u64,
     ) -> Result<UploadStats, UploadError> {
         let mut stats = UploadStats::default();
-        if self.uploaded == Some(revision) {
+        if self.uploaded == Some(revision) || self.out_of_memory == Some(revision) {
             stats.skipped = true;
             return Ok(stats);
         }
@@ -868,7 +875,9 @@ impl Renderer {
             slot.highlighted = HighlightBuffer::default();
         }
         self.highlight = None;
-        self.uploaded = None;
+        // The last upload is the one that failed (in the browser the error
+        // arrives after it, before the next).
+        self.out_of_memory = self.uploaded.take();
         Some(UploadError::OutOfMemory(message))
     }
 
@@ -1078,4 +1087,35 @@ fn typical_radius(transforms: &[Mat4]) -> f32 {
     head.chain(sample)
         .map(|m| m.x_axis.truncate().length().max(m.y_axis.truncate().length()).max(m.z_axis.truncate().length()))
         .fold(0.0, f32::max)
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used, reason = "a test: a failure is a bug to see, with its message")]
+
+    use super::*;
+
+    /// What the GPU's report of an out-of-memory upload leaves: nothing
+    /// drawn, the failed revision not uploaded again (and the frame not
+    /// changed by asking), the next revision uploaded.
+    #[test]
+    fn a_revision_that_ran_out_of_memory_is_not_uploaded_again() {
+        let offscreen = crate::Offscreen::new().unwrap();
+        let (device, queue) = (offscreen.device(), offscreen.queue());
+        let mut renderer = Renderer::new(device, crate::ViewTexture::TARGET);
+        // One cube (the cube's batch comes first).
+        let cube = greeble::ShapeBatch::from_parts(vec![Mat4::IDENTITY], vec![bytemuck::Zeroable::zeroed()], vec![0]);
+        let instances = Instances::from_batches(vec![cube.unwrap()]);
+        renderer.update_instances(device, queue, &instances, 1).unwrap();
+        // As the error scope's callback records it when the GPU reports one.
+        *renderer.allocation_error.lock().unwrap() = Some("out of memory".into());
+        assert!(matches!(renderer.take_allocation_error(), Some(UploadError::OutOfMemory(_))));
+        assert_eq!(renderer.uploaded_revision(), None);
+        let changes = renderer.changes();
+        assert!(renderer.update_instances(device, queue, &instances, 1).unwrap().skipped);
+        assert_eq!(renderer.changes(), changes);
+        assert_eq!(renderer.uploaded_revision(), None);
+        assert!(!renderer.update_instances(device, queue, &instances, 2).unwrap().skipped);
+        assert_eq!(renderer.uploaded_revision(), Some(2));
+    }
 }
