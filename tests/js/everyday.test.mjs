@@ -82,7 +82,13 @@ browserTest('errors are counted and the viewport says it shows an older result, 
   assert.ok(changedShare(before, stale, region) > 0.05, 'the notice is drawn over the picture');
 
   // A syntax error: counted too, and the notice says the edit is not applied.
-  await typeInto(page, 'field/h', '0.2 *');
+  // First a valid value (applied, so the unknown name's error goes), then
+  // the rest typed after it: typed at once, whether the valid prefix was
+  // applied on the way depended on how many frames ran while typing.
+  await typeInto(page, 'field/h', '0.2');
+  await waitForStatus(page, /^13 instances.*\b0 errors/);
+  await page.keyboard.press('End');
+  await page.keyboard.type(' *');
   const syntax = await waitForStatus(page, /Showing the value before the edit/);
   assert.match(syntax, /cubeSegment: h \(-1 to 1\): cannot read the expression `0.2 \*`/);
   assert.equal(errorCount(syntax), 1, 'the syntax error counts, the earlier message is gone');
