@@ -952,13 +952,14 @@ impl Renderer {
             let lod = LOD_PIXEL_THRESHOLDS.iter().filter(|&&t| projected > t).count();
             slot.lod = lod.min(slot.levels.len().saturating_sub(1));
         }
-        let lods = self.lods();
+        // Compared without a list of its own each frame: most frames change nothing.
         let unchanged = self.prepared.as_ref().is_some_and(|(last, last_lods)| {
-            bytemuck::bytes_of(last) == bytemuck::bytes_of(&uniform) && *last_lods == lods
+            bytemuck::bytes_of(last) == bytemuck::bytes_of(&uniform)
+                && last_lods.iter().copied().eq(self.slots.iter().map(|slot| slot.lod))
         });
         if !unchanged {
             queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniform));
-            self.prepared = Some((uniform, lods));
+            self.prepared = Some((uniform, self.lods()));
             self.changes = next_change();
         }
     }

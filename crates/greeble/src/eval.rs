@@ -608,19 +608,17 @@ impl Evaluator<'_> {
     /// its first placement has reported it.
     fn record_all(&mut self, nodes: &[NodeId], site: &Site, plan: &mut Plan) -> Option<()> {
         let program = self.program;
-        for &id in nodes {
-            let mut pending = vec![id];
-            // As [`Evaluator::expand`] walks groups.
-            while let Some(id) = pending.pop() {
-                match program.node(id) {
-                    Node::Group { children } => {
-                        pending.extend(children.iter().rev());
-                        plan.tick()?;
-                    }
-                    Node::Choice { .. } => return None,
-                    Node::Cut { .. } => {}
-                    Node::Detail { .. } => self.record_detail(id, site, plan)?,
+        // In the walk's order: as [`Evaluator::expand`] walks groups, one stack for all of `nodes`.
+        let mut pending: Vec<NodeId> = nodes.iter().rev().copied().collect();
+        while let Some(id) = pending.pop() {
+            match program.node(id) {
+                Node::Group { children } => {
+                    pending.extend(children.iter().rev());
+                    plan.tick()?;
                 }
+                Node::Choice { .. } => return None,
+                Node::Cut { .. } => {}
+                Node::Detail { .. } => self.record_detail(id, site, plan)?,
             }
         }
         Some(())
