@@ -8,11 +8,12 @@
 //!   `cargo xtask dist` only writes the static site to `dist/`.
 //! - `cargo xtask bench-wasm`: the evaluation benchmark compiled to
 //!   WebAssembly (wasm32-wasip1) and run under Node, beside the native run.
-//! - `cargo xtask bench-web [frames | worker | export]`: the web editor's
-//!   benchmarks in headless Chromium, all three by default: its frame and
-//!   edit-to-frame times beside three.js drawing the same cubes
+//! - `cargo xtask bench-web [frames | worker | export | start]`: the web
+//!   editor's benchmarks in headless Chromium, all four by default: its
+//!   frame and edit-to-frame times beside three.js drawing the same cubes
 //!   (`BENCH_SIZES` picks the grids), the evaluation worker's calls of 1M
-//!   placements, and the nodes-layout export of 1M placements.
+//!   placements, the nodes-layout export of 1M placements, and loads in a
+//!   fresh browser timed to the first frame with geometry.
 //! - `cargo xtask fuzz [SECONDS]`: every fuzz target (`fuzz/`) under
 //!   cargo-fuzz on the nightly toolchain for SECONDS each (default 60),
 //!   starting from the seed corpus; findings are reported, never hidden.
@@ -37,7 +38,7 @@ fn main() -> ExitCode {
         Some("serve") => dist(&root().join("dist")).and_then(|dir| serve(&dir)),
         _ => {
             eprintln!(
-                "usage: cargo xtask <test | bench-wasm | bench-web [frames | worker | export] | fuzz [SECONDS] | serve | dist>"
+                "usage: cargo xtask <test | bench-wasm | bench-web [frames | worker | export | start] | fuzz [SECONDS] | serve | dist>"
             );
             return ExitCode::from(2);
         }
@@ -239,17 +240,20 @@ fn browser_tests() -> Result {
 /// The browser benchmarks for docs/performance.md, one (`which`) or all:
 /// timings at 10k and 100k instances beside three.js drawing the same cubes
 /// (tests/js/bench-web.mjs), the worker's 1M calls in Node and Chromium
-/// (bench-worker.mjs) and the nodes-layout export of 1M (bench-export.mjs).
+/// (bench-worker.mjs), the nodes-layout export of 1M (bench-export.mjs) and
+/// eight fresh loads per backend to the first frame with geometry
+/// (bench-start.mjs).
 fn bench_web(which: Option<&str>) -> Result {
-    let benchmarks: [(&str, &[&str]); 3] = [
+    let benchmarks: [(&str, &[&str]); 4] = [
         ("frames", &["bench-web.mjs"]),
         ("worker", &["bench-worker.mjs", "8", "both"]),
         ("export", &["bench-export.mjs", "3"]),
+        ("start", &["bench-start.mjs", "8"]),
     ];
     if let Some(name) = which
         && !benchmarks.iter().any(|(known, _)| *known == name)
     {
-        return Err(format!("unknown benchmark {name}: frames, worker or export"));
+        return Err(format!("unknown benchmark {name}: frames, worker, export or start"));
     }
     let url = serve_for_tests()?;
     for (name, args) in benchmarks {
