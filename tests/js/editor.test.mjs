@@ -7,6 +7,7 @@ import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import validator from 'gltf-validator';
+import { PNG } from 'pngjs';
 import { addFromMenu, BACKENDS, centreOf, changedShare, clickOn, clickToClose, drag, launch, menu, regionSum, status, viewportRect, waitForStatus } from './editor-flow.mjs';
 
 const url = process.env.GREEBLE_URL;
@@ -20,6 +21,53 @@ async function colourfulPixels(page, rect) {
     const max = Math.max(r, g, b), min = Math.min(r, g, b);
     return max - min > 60 && max > 90 ? 1 : 0;
   });
+}
+
+/** Clicks "smooth edges" and waits until the view has drawn with `samples` samples. */
+async function toggleSmoothing(page, samples) {
+  const before = JSON.parse(await page.textContent('#timings')).views_drawn;
+  await clickOn(page, 'view/smooth-edges');
+  for (let i = 0; i < 120; i++) {
+    const t = JSON.parse(await page.textContent('#timings'));
+    if (t.view_samples === samples && t.views_drawn > before) return;
+    await page.waitForTimeout(250);
+  }
+  throw new Error(`the view never drew with ${samples} sample(s)`);
+}
+
+/** A screenshot of the viewport once two in a row agree (the page shows a
+ * frame the app drew a frame or two later), the pointer away from it. */
+async function settledView(page, viewport) {
+  await page.mouse.move(viewport.x + viewport.width / 2, 5);
+  let last = await page.screenshot({ clip: viewport });
+  for (let i = 0; i < 20; i++) {
+    await page.waitForTimeout(300);
+    const now = await page.screenshot({ clip: viewport });
+    if (now.equals(last)) return now;
+    last = now;
+  }
+  throw new Error('the viewport never settled');
+}
+
+/** How many pixels of the viewport differ between two screenshots of it,
+ * and those that differ inside a surface: where neither picture has a
+ * pixel of another colour beside it (smoothing changes edges only). */
+function edgeDifferences(a, b, viewport) {
+  const [pa, pb] = [PNG.sync.read(a), PNG.sync.read(b)];
+  const at = (image, x, y) => (y * image.width + x) * 4;
+  const close = (image, k, other, l) => [0, 1, 2].every((c) => Math.abs(image.data[k + c] - other.data[l + c]) <= 3);
+  const onEdge = (image, x, y) => [[x - 1, y], [x + 1, y], [x, y - 1], [x, y + 1]]
+    .some(([i, j]) => !close(image, at(image, i, j), image, at(image, x, y)));
+  let differing = 0;
+  const inside = [];
+  for (let y = 1; y < viewport.height - 1; y++) {
+    for (let x = 1; x < viewport.width - 1; x++) {
+      if (close(pa, at(pa, x, y), pb, at(pb, x, y))) continue;
+      differing++;
+      if (!onEdge(pa, x, y) && !onEdge(pb, x, y) && inside.length < 5) inside.push([x, y]);
+    }
+  }
+  return { differing, inside };
 }
 
 // What the status bar names each backend; the app must really draw with it
@@ -57,6 +105,28 @@ for (const backend of Object.keys(BACKENDS)) {
       assert.ok(timings.first_geometry_ms > 0, `the app measured its first frame with geometry: ${JSON.stringify(timings)}`);
       console.log(`${backend}: first frame with geometry at ${timings.first_geometry_ms.toFixed(0)} ms (the app), seen by the test at ${firstFrameMs} ms`);
       writeFileSync(join(artifacts, `editor-${backend}-timing.json`), JSON.stringify({ firstFrameMs, firstGeometryMs: timings.first_geometry_ms, pixels }));
+
+      // Smooth edges (on by default): four samples per pixel. Off, the view
+      // draws one, and the picture changes along the edges only; on again,
+      // it is the first picture.
+      // The first frame with instances is drawn with one sample, the next smoothed.
+      for (let i = 0; i < 40 && JSON.parse(await page.textContent('#timings')).view_samples !== 4; i++) await page.waitForTimeout(250);
+      assert.equal(JSON.parse(await page.textContent('#timings')).view_samples, 4, 'the view smooths its edges with four samples');
+      const smoothed = await settledView(page, viewport);
+      await toggleSmoothing(page, 1);
+      const jagged = await settledView(page, viewport);
+      await toggleSmoothing(page, 4);
+      const smoothedAgain = await settledView(page, viewport);
+      await toggleSmoothing(page, 1);
+      const jaggedAgain = await settledView(page, viewport);
+      await toggleSmoothing(page, 4);
+      writeFileSync(join(artifacts, `editor-${backend}-view-smoothed.png`), smoothed);
+      writeFileSync(join(artifacts, `editor-${backend}-view-jagged.png`), jagged);
+      const { differing, inside } = edgeDifferences(jagged, smoothed, viewport);
+      assert.ok(differing > 200, `smoothing changes the edges: ${differing} pixels differ`);
+      assert.deepEqual(inside, [], 'and nothing inside a surface');
+      assert.equal(edgeDifferences(smoothedAgain, smoothed, viewport).differing, 0, 'smoothed again, the view is the first picture');
+      assert.equal(edgeDifferences(jaggedAgain, jagged, viewport).differing, 0, 'and without smoothing, the same picture each time');
       assert.deepEqual(errors.filter((e) => !e.includes('favicon')), [], 'no errors in the console');
     } finally {
       await browser.close();

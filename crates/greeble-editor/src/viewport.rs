@@ -1,7 +1,7 @@
 //! The 3D viewport: greeble-render's renderer drawing into a view texture of
 //! its own, copied into egui's pass by a paint callback, an orbit camera
-//! driven by mouse and touchpad, the view options (colours, grid, frame
-//! all), and picking: what the pointer is over or clicked (see
+//! driven by mouse and touchpad, the view options (colours, grid, smooth
+//! edges, frame all), and picking: what the pointer is over or clicked (see
 //! `greeble::pick`).
 //!
 //! The callback uploads an evaluation by its revision (so nothing is
@@ -9,7 +9,7 @@
 //! status line reports, and counts the frames in which the view was drawn
 //! again rather than copied (benchmarks time the view by them).
 
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 
 use eframe::egui::{self, Ui};
@@ -21,16 +21,38 @@ use greeble_render::{ColorScheme, OrbitCamera, Renderer, ViewStyle, ViewTexture}
 use crate::editor::{Editor, Snapshot};
 
 /// Creates the renderer and its view texture in egui's callback resources
-/// (once, at start-up).
+/// (once, at start-up), single-sampled: the first frame with instances is
+/// drawn with one sample, and the next ones smoothed (see [`Paint`]'s
+/// `smooth`), so that the start does not wait for the multisampled
+/// textures and pipelines (about 0.12 s of the first frame on SwiftShader).
 pub fn install(render_state: &egui_wgpu::RenderState) {
-    let renderer = Renderer::new(&render_state.device, ViewTexture::TARGET);
-    let view = ViewTexture::new(&render_state.device, render_state.target_format);
-    render_state.renderer.write().callback_resources.insert(Resources { renderer, view });
+    let smoothed_samples = ViewTexture::samples_on(&render_state.adapter);
+    let output = render_state.target_format;
+    let view = ViewTexture::new(&render_state.device, output, 1);
+    let renderer = Renderer::new(&render_state.device, view.target_format());
+    let resources = Resources { renderer, view, output, smoothed_samples };
+    render_state.renderer.write().callback_resources.insert(resources);
 }
 
 struct Resources {
     renderer: Renderer,
     view: ViewTexture,
+    /// The format of egui's pass, which the view is copied into.
+    output: wgpu::TextureFormat,
+    /// The samples per pixel of a view with smoothed edges on this GPU.
+    smoothed_samples: u32,
+}
+
+impl Resources {
+    /// Makes the view and its renderer anew when they draw with other than
+    /// `samples` (pipelines are made for one sample count); the new
+    /// renderer uploads what the next frame shows, as at start-up.
+    fn draw_with(&mut self, device: &wgpu::Device, samples: u32) {
+        if self.view.target_format().samples != samples {
+            self.view = ViewTexture::new(device, self.output, samples);
+            self.renderer = Renderer::new(device, self.view.target_format());
+        }
+    }
 }
 
 /// What the viewport draws, as its last upload left it (written by the
@@ -62,6 +84,11 @@ pub struct Viewport {
     shown: Arc<Mutex<Shown>>,
     /// Frames whose callback drew the view again (the others copied the last one).
     views_drawn: Arc<AtomicU64>,
+    /// Whether the edges are smoothed (anti-aliased with several samples
+    /// per pixel where the GPU allows; off, a frame costs less).
+    pub smooth_edges: bool,
+    /// The samples per pixel of the view's last frame (0 before the first).
+    view_samples: Arc<AtomicU32>,
 }
 
 /// What a hover pick depends on: the pointer, the camera and the instances' revision.
@@ -80,6 +107,8 @@ impl Default for Viewport {
             hovered: None,
             shown: Default::default(),
             views_drawn: Default::default(),
+            smooth_edges: true,
+            view_samples: Default::default(),
         }
     }
 }
@@ -98,6 +127,10 @@ struct Paint {
     size: [u32; 2],
     shown: Arc<Mutex<Shown>>,
     views_drawn: Arc<AtomicU64>,
+    /// Whether to draw with smoothed edges: the artist's choice, once the
+    /// first instances are on screen.
+    smooth: bool,
+    view_samples: Arc<AtomicU32>,
 }
 
 impl CallbackTrait for Paint {
@@ -110,6 +143,9 @@ impl CallbackTrait for Paint {
         resources: &mut CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         let Some(res) = resources.get_mut::<Resources>() else { return Vec::new() };
+        let samples = if self.smooth { res.smoothed_samples } else { 1 };
+        res.draw_with(device, samples);
+        self.view_samples.store(samples, Ordering::Relaxed);
         res.renderer.set_meshes(device, &self.meshes);
         res.renderer.set_materials(queue, &self.materials.table, &self.materials.of_meshes);
         let result = res.renderer.update_instances(device, queue, &self.evaluation.instances, self.revision);
@@ -252,6 +288,11 @@ impl Viewport {
         self.views_drawn.load(Ordering::Relaxed)
     }
 
+    /// The samples per pixel the view drew its last frame with (0 before the first).
+    pub fn view_samples(&self) -> u32 {
+        self.view_samples.load(Ordering::Relaxed)
+    }
+
     /// The instance under a point of the viewport's rect.
     fn pick(&self, snapshot: &Snapshot, rect: egui::Rect, at: egui::Pos2) -> Option<u32> {
         let evaluation = &snapshot.evaluation;
@@ -350,6 +391,8 @@ impl Viewport {
             size,
             shown: self.shown.clone(),
             views_drawn: self.views_drawn.clone(),
+            smooth: self.smooth_edges && self.shown().revision.is_some(),
+            view_samples: self.view_samples.clone(),
         };
         ui.painter_at(rect).add(egui_wgpu::Callback::new_paint_callback(rect, paint));
         if let Some(marked) = self.marked
@@ -391,6 +434,10 @@ impl Viewport {
         ui.selectable_value(&mut self.style.colors, ColorScheme::Shape, "shape");
         ui.selectable_value(&mut self.style.colors, ColorScheme::Depth, "depth");
         ui.checkbox(&mut self.style.grid, "grid");
+        let smooth = ui
+            .checkbox(&mut self.smooth_edges, "smooth edges")
+            .on_hover_text("Anti-aliased edges (four samples per pixel); off, a frame of many instances costs less");
+        crate::layout::record(ui.ctx(), "view/smooth-edges", smooth.rect);
         if ui.button("Frame all").on_hover_text("F over the viewport").clicked() {
             self.frame_all();
         }

@@ -65,8 +65,7 @@ impl Offscreen {
             ..Default::default()
         }))
         .map_err(|e| RenderError::Device(e.to_string()))?;
-        let samples =
-            if adapter.get_texture_format_features(OFFSCREEN_COLOR).flags.sample_count_supported(4) { 4 } else { 1 };
+        let samples = crate::renderer::four_samples_if_supported(&adapter, OFFSCREEN_COLOR);
         let renderer = Renderer::new(&device, TargetFormat { color: OFFSCREEN_COLOR, depth: DEPTH_FORMAT, samples });
         Ok(Offscreen { device, queue, adapter_info: adapter.get_info(), renderer, revision: 0 })
     }

@@ -37,6 +37,18 @@ pub struct TargetFormat {
     pub samples: u32,
 }
 
+/// Four samples where `adapter` can draw `color` and [`DEPTH_FORMAT`] with
+/// four and resolve `color`, else one: the anti-aliasing of every Greeble
+/// pass that has a choice (offscreen images, the editor's view).
+pub(crate) fn four_samples_if_supported(adapter: &wgpu::Adapter, color: wgpu::TextureFormat) -> u32 {
+    let colour = adapter.get_texture_format_features(color).flags;
+    let depth = adapter.get_texture_format_features(DEPTH_FORMAT).flags;
+    let four = colour.sample_count_supported(4)
+        && colour.contains(wgpu::TextureFormatFeatureFlags::MULTISAMPLE_RESOLVE)
+        && depth.sample_count_supported(4);
+    if four { 4 } else { 1 }
+}
+
 /// How instances are coloured.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum ColorScheme {
@@ -1103,7 +1115,7 @@ mod tests {
     fn a_revision_that_ran_out_of_memory_is_not_uploaded_again() {
         let offscreen = crate::Offscreen::new().unwrap();
         let (device, queue) = (offscreen.device(), offscreen.queue());
-        let mut renderer = Renderer::new(device, crate::ViewTexture::TARGET);
+        let mut renderer = Renderer::new(device, crate::ViewTexture::target(1));
         // One cube (the cube's batch comes first).
         let cube = greeble::ShapeBatch::from_parts(vec![Mat4::IDENTITY], vec![bytemuck::Zeroable::zeroed()], vec![0]);
         let instances = Instances::from_batches(vec![cube.unwrap()]);

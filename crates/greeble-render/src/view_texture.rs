@@ -1,7 +1,8 @@
 //! A view's own textures: a [`Renderer`] draws a frame into them (an sRGB
 //! colour texture and a depth texture, remade when the view's size
-//! changes), and the frame is then copied into another pass, such as egui's,
-//! one texel per pixel.
+//! changes; with four samples where the GPU allows, resolved into a
+//! single-sampled colour texture), and the frame is then copied into
+//! another pass, such as egui's, one texel per pixel.
 //!
 //! The textures keep their frame: a view draws again only when what it
 //! shows has changed ([`Renderer::changes`]) or its size has, so the frames
@@ -18,6 +19,9 @@
 
 use crate::renderer::{DEPTH_FORMAT, Renderer, TargetFormat};
 
+/// The colour format a view's frame is drawn in.
+const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
 /// The WGSL source of the copy.
 pub const PRESENT_SOURCE: &str = concat!(include_str!("srgb.wgsl"), include_str!("present.wgsl"));
 
@@ -26,6 +30,7 @@ pub const PRESENT_SOURCE: &str = concat!(include_str!("srgb.wgsl"), include_str!
 pub struct ViewTexture {
     layout: wgpu::BindGroupLayout,
     present: wgpu::RenderPipeline,
+    samples: u32,
     frame: Option<FrameTextures>,
 }
 
@@ -34,19 +39,34 @@ struct FrameTextures {
     size: [u32; 2],
     /// The [`Renderer::changes`] the textures hold a frame of.
     drawn: Option<u64>,
+    /// The finished frame, single-sampled: what [`ViewTexture::present`] copies.
     colour: wgpu::TextureView,
+    /// Where the frame is drawn when the view has more than one sample,
+    /// resolved into `colour` at the end of its pass.
+    multisampled: Option<wgpu::TextureView>,
     depth: wgpu::TextureView,
     bind_group: wgpu::BindGroup,
 }
 
 impl ViewTexture {
-    /// The formats of the renderer that draws into a view texture.
-    pub const TARGET: TargetFormat =
-        TargetFormat { color: wgpu::TextureFormat::Rgba8UnormSrgb, depth: DEPTH_FORMAT, samples: 1 };
+    /// The formats of the renderer that draws into a view texture of
+    /// `samples` samples.
+    pub const fn target(samples: u32) -> TargetFormat {
+        TargetFormat { color: COLOR_FORMAT, depth: DEPTH_FORMAT, samples }
+    }
 
-    /// A view whose frames are copied into passes with a colour target of
-    /// `output` and no depth attachment, single-sampled.
-    pub fn new(device: &wgpu::Device, output: wgpu::TextureFormat) -> ViewTexture {
+    /// The samples a view draws with on `adapter`: four (the edges
+    /// anti-aliased) where its colour and depth formats can be
+    /// multisampled and resolved, one otherwise.
+    pub fn samples_on(adapter: &wgpu::Adapter) -> u32 {
+        crate::renderer::four_samples_if_supported(adapter, COLOR_FORMAT)
+    }
+
+    /// A view drawn with `samples` samples (1 or what
+    /// [`ViewTexture::samples_on`] gives) whose frames are copied into
+    /// passes with a colour target of `output` and no depth attachment,
+    /// single-sampled.
+    pub fn new(device: &wgpu::Device, output: wgpu::TextureFormat, samples: u32) -> ViewTexture {
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("greeble present"),
             source: wgpu::ShaderSource::Wgsl(PRESENT_SOURCE.into()),
@@ -95,7 +115,12 @@ impl ViewTexture {
             multiview_mask: None,
             cache: None,
         });
-        ViewTexture { layout, present, frame: None }
+        ViewTexture { layout, present, samples, frame: None }
+    }
+
+    /// The formats of the renderer that draws into this view.
+    pub fn target_format(&self) -> TargetFormat {
+        Self::target(self.samples)
     }
 
     /// Draws `renderer`'s frame (its instances and [`Renderer::prepare`]'s
@@ -103,7 +128,7 @@ impl ViewTexture {
     /// them anew when the size changed, and submits it; returns whether it
     /// drew, which it does not when the textures already hold this frame
     /// (neither the size nor [`Renderer::changes`] changed). `renderer` must
-    /// have been made for [`ViewTexture::TARGET`].
+    /// have been made for [`ViewTexture::target_format`].
     ///
     /// It submits its own commands rather than recording into the caller's
     /// encoder because the frame is then kept: egui drops its frame's
@@ -122,7 +147,10 @@ impl ViewTexture {
         }
         let mut encoder =
             device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("greeble view") });
-        renderer.paint_cleared(&mut encoder, &frame.colour, None, &frame.depth);
+        match &frame.multisampled {
+            Some(multisampled) => renderer.paint_cleared(&mut encoder, multisampled, Some(&frame.colour), &frame.depth),
+            None => renderer.paint_cleared(&mut encoder, &frame.colour, None, &frame.depth),
+        }
         queue.submit([encoder.finish()]);
         frame.drawn = Some(renderer.changes());
         true
@@ -138,13 +166,13 @@ impl ViewTexture {
     }
 
     fn textures(&self, device: &wgpu::Device, size: [u32; 2]) -> FrameTextures {
-        let texture = |label, format, usage| {
+        let texture = |label, format, samples, usage| {
             device
                 .create_texture(&wgpu::TextureDescriptor {
                     label: Some(label),
                     size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
                     mip_level_count: 1,
-                    sample_count: 1,
+                    sample_count: samples,
                     dimension: wgpu::TextureDimension::D2,
                     format,
                     usage,
@@ -154,15 +182,19 @@ impl ViewTexture {
         };
         let colour = texture(
             "greeble view colour",
-            Self::TARGET.color,
+            COLOR_FORMAT,
+            1,
             wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
         );
-        let depth = texture("greeble view depth", Self::TARGET.depth, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let multisampled = (self.samples > 1).then(|| {
+            texture("greeble view samples", COLOR_FORMAT, self.samples, wgpu::TextureUsages::RENDER_ATTACHMENT)
+        });
+        let depth = texture("greeble view depth", DEPTH_FORMAT, self.samples, wgpu::TextureUsages::RENDER_ATTACHMENT);
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("greeble present"),
             layout: &self.layout,
             entries: &[wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&colour) }],
         });
-        FrameTextures { size, drawn: None, colour, depth, bind_group }
+        FrameTextures { size, drawn: None, colour, multisampled, depth, bind_group }
     }
 }

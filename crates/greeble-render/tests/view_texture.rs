@@ -79,9 +79,9 @@ fn the_view_texture_copies_the_frame_the_renderer_draws_into_a_plain_pass() {
     let expected = offscreen.read_back(&direct_target).unwrap();
 
     // Through the view texture, drawn first at another size (the textures are remade).
-    let mut viewed = Renderer::new(&device, ViewTexture::TARGET);
+    let mut viewed = Renderer::new(&device, ViewTexture::target(1));
     viewed.update_instances(&device, &queue, &instances, 1).unwrap();
-    let mut view = ViewTexture::new(&device, PASS_FORMAT);
+    let mut view = ViewTexture::new(&device, PASS_FORMAT, 1);
     let copied_target = texture(&offscreen, size, PASS_FORMAT);
     for at in [[97, 61], size] {
         viewed.prepare(&queue, &camera, at, &style);
@@ -98,6 +98,63 @@ fn the_view_texture_copies_the_frame_the_renderer_draws_into_a_plain_pass() {
     // Not a blank frame on both sides: the tower covers about a tenth of the view.
     let lit = copied.chunks(4).filter(|p| p[..3].iter().any(|&c| c > 80)).count();
     assert!(lit > size[0] as usize * size[1] as usize / 20, "only {lit} lit pixels");
+}
+
+/// A view of four samples resolves them: its frame is the single-sampled
+/// one wherever a pixel is inside one surface, and differs only along
+/// edges (the tower's silhouette against the background, anti-aliased).
+#[test]
+fn a_view_of_four_samples_smooths_the_edges_and_nothing_else() {
+    let offscreen = Offscreen::new().unwrap();
+    let (device, queue) = (offscreen.device().clone(), offscreen.queue().clone());
+    assert_eq!(offscreen.renderer().target().samples, 4, "the test's adapter multisamples, as the editor's GPUs do");
+    let instances = tower();
+    let size = [160, 120];
+    let mut camera = OrbitCamera::new(glam::Vec3::ZERO, 35f32.to_radians(), 25f32.to_radians(), 1.0);
+    camera.frame(&instances.bounds().unwrap(), size[0] as f32 / size[1] as f32);
+    // No grid: its lines are drawn with their own smoothing at any sample count.
+    let style = ViewStyle { grid: false, ..ViewStyle::default() };
+    let target = texture(&offscreen, size, PASS_FORMAT);
+    let draw = |samples: u32| {
+        let mut view = ViewTexture::new(&device, PASS_FORMAT, samples);
+        let mut renderer = Renderer::new(&device, view.target_format());
+        renderer.update_instances(&device, &queue, &instances, 1).unwrap();
+        renderer.prepare(&queue, &camera, size, &style);
+        assert!(view.render(&device, &queue, &renderer, size));
+        let mut encoder = device.create_command_encoder(&Default::default());
+        view.present(&mut pass(&mut encoder, &target.create_view(&Default::default())));
+        queue.submit([encoder.finish()]);
+        offscreen.read_back(&target).unwrap()
+    };
+    let (single, four) = (draw(1), draw(4));
+    let (width, height) = (size[0] as usize, size[1] as usize);
+    let pixel = |image: &[u8], x: usize, y: usize| -> [u8; 3] {
+        let at = (y * width + x) * 4;
+        [image[at], image[at + 1], image[at + 2]]
+    };
+    let close = |a: [u8; 3], b: [u8; 3]| a.iter().zip(b).all(|(a, b)| a.abs_diff(b) <= 3);
+    let mut smoothed = 0;
+    for y in 1..height - 1 {
+        for x in 1..width - 1 {
+            let (one, resolved) = (pixel(&single, x, y), pixel(&four, x, y));
+            if close(one, resolved) {
+                continue;
+            }
+            // Only on an edge of either frame: beside a pixel of another
+            // colour (a sliver thinner than a pixel may miss every pixel's
+            // centre, and so show only in the resolved frame).
+            let around = [(x - 1, y), (x + 1, y), (x, y - 1), (x, y + 1)];
+            let on_edge =
+                |image: &[u8], centre: [u8; 3]| around.iter().any(|&(x, y)| !close(pixel(image, x, y), centre));
+            assert!(
+                on_edge(&single, one) || on_edge(&four, resolved),
+                "pixel ({x}, {y}) differs ({one:?} against {resolved:?}) inside a surface"
+            );
+            smoothed += 1;
+        }
+    }
+    // The silhouette of 618 instances at this size crosses hundreds of pixels.
+    assert!(smoothed > 200, "only {smoothed} pixels smoothed");
 }
 
 /// Thumbnails: egui reads a native texture's bytes as encoded colours, so
@@ -147,8 +204,9 @@ fn the_view_texture_draws_again_only_when_its_frame_changes() {
     let size = [120, 90];
     let mut camera = OrbitCamera::default();
     camera.frame(&instances.bounds().unwrap(), size[0] as f32 / size[1] as f32);
-    let mut renderer = Renderer::new(&device, ViewTexture::TARGET);
-    let mut view = ViewTexture::new(&device, PASS_FORMAT);
+    // With four samples, as the editor draws where the GPU allows.
+    let mut view = ViewTexture::new(&device, PASS_FORMAT, 4);
+    let mut renderer = Renderer::new(&device, view.target_format());
     let target = texture(&offscreen, size, PASS_FORMAT);
     // One editor frame: the uniforms, the view's frame if it must be drawn, the copy.
     let mut frame = |renderer: &mut Renderer, camera: &OrbitCamera, style: &ViewStyle, at: [u32; 2]| {
@@ -209,7 +267,7 @@ fn the_view_texture_draws_again_only_when_its_frame_changes() {
 
     // Another renderer at the same camera draws, though it has changed as
     // often as this one: no two renderers share a change number.
-    let mut other = Renderer::new(&device, ViewTexture::TARGET);
+    let mut other = Renderer::new(&device, ViewTexture::target(4));
     other.update_instances(&device, &queue, &instances, 1).unwrap();
     assert_ne!(other.changes(), renderer.changes());
     assert!(frame(&mut other, &turned, &no_grid, [100, 90]).0, "another renderer");
@@ -223,7 +281,7 @@ fn refused_instances_leave_the_kept_frame_alone() {
     let offscreen = Offscreen::new().unwrap();
     let (device, queue) = (offscreen.device().clone(), offscreen.queue().clone());
     let instances = tower();
-    let mut renderer = Renderer::new(&device, ViewTexture::TARGET);
+    let mut renderer = Renderer::new(&device, ViewTexture::target(1));
     renderer.update_instances(&device, &queue, &instances, 1).unwrap();
     renderer.set_buffer_limit(64);
     let before = renderer.changes();

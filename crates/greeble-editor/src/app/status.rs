@@ -41,6 +41,8 @@ pub struct Status {
     pub repeated_passes: u64,
     /// How many frames drew the view again (see `Viewport::views_drawn`).
     pub views_drawn: u64,
+    /// The samples per pixel of the view's last frame (see `Viewport::view_samples`).
+    pub view_samples: u32,
     pub undo_steps: usize,
     pub scope: Option<String>,
     pub banner: Option<String>,
@@ -98,6 +100,7 @@ impl Status {
             export_ms: app.timing.export_ms,
             repeated_passes: app.timing.repeated_passes,
             views_drawn: app.viewport.views_drawn(),
+            view_samples: app.viewport.view_samples(),
             undo_steps: editor.history().len(),
             scope: editor.scope().map(str::to_owned),
             banner: app.banner.clone(),
@@ -242,6 +245,7 @@ impl Status {
                 "export_ms": self.export_ms,
                 "repeated_passes": self.repeated_passes,
                 "views_drawn": self.views_drawn,
+                "view_samples": self.view_samples,
                 "worker": self.worker,
             });
             timings.set_text_content(Some(&json.to_string()));
