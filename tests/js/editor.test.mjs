@@ -36,9 +36,11 @@ async function toggleSmoothing(page, samples) {
 }
 
 /** A screenshot of the viewport once two in a row agree (the page shows a
- * frame the app drew a frame or two later), the pointer away from it. */
+ * frame the app drew a frame or two later), the pointer away from it: on
+ * the empty right end of the menu bar, where nothing shows a tooltip (one
+ * over the viewport would differ between pictures). */
 async function settledView(page, viewport) {
-  await page.mouse.move(viewport.x + viewport.width / 2, 5);
+  await page.mouse.move(page.viewportSize().width - 8, 11);
   let last = await page.screenshot({ clip: viewport });
   for (let i = 0; i < 20; i++) {
     await page.waitForTimeout(300);
