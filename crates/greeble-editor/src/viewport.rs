@@ -27,32 +27,17 @@ use crate::editor::{Editor, Snapshot};
 /// textures and pipelines (about 0.12 s of the first frame on SwiftShader).
 pub fn install(render_state: &egui_wgpu::RenderState) {
     let smoothed_samples = ViewTexture::samples_on(&render_state.adapter);
-    let output = render_state.target_format;
-    let view = ViewTexture::new(&render_state.device, output, 1);
+    let view = ViewTexture::new(&render_state.device, render_state.target_format, 1);
     let renderer = Renderer::new(&render_state.device, view.target_format());
-    let resources = Resources { renderer, view, output, smoothed_samples };
+    let resources = Resources { renderer, view, smoothed_samples };
     render_state.renderer.write().callback_resources.insert(resources);
 }
 
 struct Resources {
     renderer: Renderer,
     view: ViewTexture,
-    /// The format of egui's pass, which the view is copied into.
-    output: wgpu::TextureFormat,
     /// The samples per pixel of a view with smoothed edges on this GPU.
     smoothed_samples: u32,
-}
-
-impl Resources {
-    /// Makes the view and its renderer anew when they draw with other than
-    /// `samples` (pipelines are made for one sample count); the new
-    /// renderer uploads what the next frame shows, as at start-up.
-    fn draw_with(&mut self, device: &wgpu::Device, samples: u32) {
-        if self.view.target_format().samples != samples {
-            self.view = ViewTexture::new(device, self.output, samples);
-            self.renderer = Renderer::new(device, self.view.target_format());
-        }
-    }
 }
 
 /// What the viewport draws, as its last upload left it (written by the
@@ -144,7 +129,8 @@ impl CallbackTrait for Paint {
     ) -> Vec<wgpu::CommandBuffer> {
         let Some(res) = resources.get_mut::<Resources>() else { return Vec::new() };
         let samples = if self.smooth { res.smoothed_samples } else { 1 };
-        res.draw_with(device, samples);
+        res.view.set_samples(samples);
+        res.renderer.set_samples(device, samples);
         self.view_samples.store(samples, Ordering::Relaxed);
         res.renderer.set_meshes(device, &self.meshes);
         res.renderer.set_materials(queue, &self.materials.table, &self.materials.of_meshes);
@@ -391,7 +377,7 @@ impl Viewport {
             size,
             shown: self.shown.clone(),
             views_drawn: self.views_drawn.clone(),
-            smooth: self.smooth_edges && self.shown().revision.is_some(),
+            smooth: self.smooth_edges && self.shown.lock().is_ok_and(|shown| shown.revision.is_some()),
             view_samples: self.view_samples.clone(),
         };
         ui.painter_at(rect).add(egui_wgpu::Callback::new_paint_callback(rect, paint));

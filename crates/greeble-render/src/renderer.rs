@@ -356,6 +356,8 @@ enum OnDemand {
 }
 
 impl OnDemand {
+    const ALL: [OnDemand; 4] = [OnDemand::TwoSided, OnDemand::Upright, OnDemand::Mirrored, OnDemand::Outline];
+
     fn stages(self) -> Stages {
         match self {
             // Imported meshes may be open or wound either way: both sides drawn.
@@ -468,6 +470,15 @@ impl Pipelines {
 
     fn get(&self, kind: OnDemand) -> Option<&wgpu::RenderPipeline> {
         self.made[kind as usize].as_ref()
+    }
+
+    /// The same pipelines (the grid's and those made so far) for `target`.
+    fn for_target(&self, device: &wgpu::Device, target: TargetFormat) -> Pipelines {
+        let mut pipelines = Pipelines::new(device, target, self.layout.clone(), self.shader.clone());
+        for kind in OnDemand::ALL.into_iter().filter(|kind| self.get(*kind).is_some()) {
+            pipelines.make(device, kind);
+        }
+        pipelines
     }
 
     fn create(
@@ -700,6 +711,19 @@ impl Renderer {
         self.target
     }
 
+    /// Draws with `samples` samples from now on (into passes of that many):
+    /// its pipelines are made again for them, and what it holds (meshes,
+    /// materials, instances) stays uploaded. The next frame counts as a
+    /// change ([`Renderer::changes`]).
+    pub fn set_samples(&mut self, device: &wgpu::Device, samples: u32) {
+        if self.target.samples == samples {
+            return;
+        }
+        self.target.samples = samples;
+        self.pipelines = self.pipelines.for_target(device, self.target);
+        self.changes = next_change();
+    }
+
     /// The bounds of the uploaded instances (for framing the camera).
     pub fn bounds(&self) -> Option<Aabb> {
         self.bounds
@@ -855,8 +879,8 @@ impl Renderer {
     /// The pipelines made so far, by label (for tests: they are made by the
     /// first upload that needs each, besides the grid's).
     pub fn pipelines_made(&self) -> Vec<&'static str> {
-        let lazy = [OnDemand::TwoSided, OnDemand::Upright, OnDemand::Mirrored, OnDemand::Outline];
-        let made = lazy.into_iter().filter(|kind| self.pipelines.get(*kind).is_some()).map(|kind| kind.label());
+        let made =
+            OnDemand::ALL.into_iter().filter(|kind| self.pipelines.get(*kind).is_some()).map(|kind| kind.label());
         std::iter::once(grid().label).chain(made).collect()
     }
 

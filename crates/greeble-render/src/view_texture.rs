@@ -123,6 +123,16 @@ impl ViewTexture {
         Self::target(self.samples)
     }
 
+    /// Draws with `samples` samples from now on (its textures are made
+    /// anew by the next [`ViewTexture::render`]); the renderer must follow
+    /// ([`Renderer::set_samples`]).
+    pub fn set_samples(&mut self, samples: u32) {
+        if self.samples != samples {
+            self.samples = samples;
+            self.frame = None;
+        }
+    }
+
     /// Draws `renderer`'s frame (its instances and [`Renderer::prepare`]'s
     /// uniforms, for a viewport of `size`) into the view's textures, making
     /// them anew when the size changed, and submits it; returns whether it

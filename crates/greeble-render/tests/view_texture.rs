@@ -157,6 +157,45 @@ fn a_view_of_four_samples_smooths_the_edges_and_nothing_else() {
     assert!(smoothed > 200, "only {smoothed} pixels smoothed");
 }
 
+/// Changing a view's and its renderer's samples keeps what was uploaded:
+/// the frame drawn after the change, without uploading again, is the frame
+/// a renderer made for four samples from the start draws.
+#[test]
+fn changing_the_samples_keeps_the_upload_and_gives_the_same_frame() {
+    let offscreen = Offscreen::new().unwrap();
+    let (device, queue) = (offscreen.device().clone(), offscreen.queue().clone());
+    let instances = tower();
+    let size = [120, 90];
+    let mut camera = OrbitCamera::default();
+    camera.frame(&instances.bounds().unwrap(), size[0] as f32 / size[1] as f32);
+    let style = ViewStyle::default();
+    let target = texture(&offscreen, size, PASS_FORMAT);
+    let picture = |view: &mut ViewTexture, renderer: &mut Renderer| {
+        renderer.prepare(&queue, &camera, size, &style);
+        assert!(view.render(&device, &queue, renderer, size), "drawn");
+        let mut encoder = device.create_command_encoder(&Default::default());
+        view.present(&mut pass(&mut encoder, &target.create_view(&Default::default())));
+        queue.submit([encoder.finish()]);
+        offscreen.read_back(&target).unwrap()
+    };
+    let mut view = ViewTexture::new(&device, PASS_FORMAT, 1);
+    let mut renderer = Renderer::new(&device, view.target_format());
+    renderer.update_instances(&device, &queue, &instances, 1).unwrap();
+    let single = picture(&mut view, &mut renderer);
+    view.set_samples(4);
+    renderer.set_samples(&device, 4);
+    assert_eq!(renderer.target(), view.target_format());
+    assert!(renderer.update_instances(&device, &queue, &instances, 1).unwrap().skipped, "nothing uploaded again");
+    let switched = picture(&mut view, &mut renderer);
+
+    let mut fresh_view = ViewTexture::new(&device, PASS_FORMAT, 4);
+    let mut fresh = Renderer::new(&device, fresh_view.target_format());
+    fresh.update_instances(&device, &queue, &instances, 1).unwrap();
+    let four = picture(&mut fresh_view, &mut fresh);
+    assert_eq!(switched, four, "the same frame as four samples from the start");
+    assert_ne!(switched, single, "smoothed");
+}
+
 /// Thumbnails: egui reads a native texture's bytes as encoded colours, so
 /// the frame in a plain 8-bit texture must hold the bytes an sRGB one holds.
 /// (Drawn into an sRGB texture, a thumbnail's background showed as
