@@ -7,8 +7,13 @@
 // separated, beside GREEBLE_URL) the builds are loaded in turn, so that the
 // hour's drift on a shared VM falls on both alike, and the pairs'
 // differences are printed: one build against another is compared this way.
+// With BENCH_CPU=1 (Linux) it also prints the CPU time each kind of
+// Chromium thread spent from just before the navigation to the first frame
+// with geometry (from /proc, per load, averaged over the loads of the first
+// URL): what the load's work is made of, and where it competes for the cores.
 // Usage:
-//   GREEBLE_URL=http://127.0.0.1:8123/ node bench-start.mjs [LOADS] [webgl2,webgpu]
+//   GREEBLE_URL=http://127.0.0.1:8123/ [BENCH_CPU=1] node bench-start.mjs [LOADS] [webgl2,webgpu]
+import { readdirSync, readFileSync } from 'node:fs';
 import { APP_URL, BACKENDS, launch } from './editor-flow.mjs';
 
 const loads = Number(process.argv[2] ?? 8);
@@ -16,16 +21,48 @@ const backends = (process.argv[3] ?? Object.keys(BACKENDS).join(',')).split(',')
 const urls = [APP_URL, ...(process.env.BENCH_COMPARE ? process.env.BENCH_COMPARE.split(',') : [])];
 if (!APP_URL) throw new Error('GREEBLE_URL names the served app');
 
-/** One load: the app's first_geometry_ms, polled from #timings (up to a minute). */
+const cpuWanted = process.env.BENCH_CPU === '1';
+
+/** CPU ms so far of every Chromium thread, summed by process type and thread
+ * name ("gpu-process Thread<#>"; digits folded so that a pool is one line). */
+function chromiumCpuMs() {
+  const byKind = {};
+  for (const pid of readdirSync('/proc').filter((entry) => /^\d+$/.test(entry))) {
+    try {
+      const command = readFileSync(`/proc/${pid}/cmdline`, 'utf8');
+      if (!command.includes('chromium')) continue;
+      const type = command.match(/--type=([a-z-]+)/)?.[1] ?? 'browser';
+      for (const tid of readdirSync(`/proc/${pid}/task`)) {
+        const stat = readFileSync(`/proc/${pid}/task/${tid}/stat`, 'utf8');
+        const name = stat.slice(stat.indexOf('(') + 1, stat.lastIndexOf(')')).replace(/\d+/g, '#');
+        // utime and stime (fields 14 and 15), in clock ticks of 10 ms.
+        const fields = stat.slice(stat.lastIndexOf(')') + 2).split(' ');
+        const kind = `${type} ${name}`;
+        byKind[kind] = (byKind[kind] ?? 0) + (Number(fields[11]) + Number(fields[12])) * 10;
+      }
+    } catch {
+      // A process or thread that ended while being read.
+    }
+  }
+  return byKind;
+}
+
+/** One load: the app's first_geometry_ms, polled from #timings (up to a
+ * minute), and with BENCH_CPU the CPU ms each kind of thread spent. */
 async function firstGeometryMs(url, backend) {
   const browser = await launch(backend);
   try {
     const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+    const before = cpuWanted ? chromiumCpuMs() : {};
     await page.goto(url);
     for (const end = Date.now() + 60_000; Date.now() < end; await page.waitForTimeout(100)) {
       const text = await page.textContent('#timings');
       const ms = text ? JSON.parse(text).first_geometry_ms : null;
-      if (ms != null) return ms;
+      if (ms != null) {
+        if (!cpuWanted) return { ms };
+        const after = chromiumCpuMs();
+        return { ms, cpu: Object.fromEntries(Object.entries(after).map(([k, v]) => [k, v - (before[k] ?? 0)])) };
+      }
     }
     throw new Error(`${url} (${backend}) drew no geometry within a minute`);
   } finally {
@@ -40,8 +77,13 @@ const median = (values) => {
 };
 for (const backend of backends) {
   const times = urls.map(() => []);
+  const cpu = {};
   for (let i = 0; i < loads; i++) {
-    for (const [u, url] of urls.entries()) times[u].push(Math.round(await firstGeometryMs(url, backend)));
+    for (const [u, url] of urls.entries()) {
+      const load = await firstGeometryMs(url, backend);
+      times[u].push(Math.round(load.ms));
+      for (const [kind, ms] of Object.entries(u === 0 ? (load.cpu ?? {}) : {})) cpu[kind] = (cpu[kind] ?? 0) + ms / loads;
+    }
   }
   for (const [u, url] of urls.entries()) {
     console.log(`${backend} ${url}: first_geometry_ms ${times[u].join(', ')} (median ${median(times[u])})`);
@@ -49,5 +91,11 @@ for (const backend of backends) {
       const differences = times[u].map((t, i) => t - times[0][i]);
       console.log(`  minus ${urls[0]}, pair by pair: ${differences.join(', ')} (median ${median(differences)})`);
     }
+  }
+  if (cpuWanted) {
+    const kinds = Object.entries(cpu).sort((a, b) => b[1] - a[1]);
+    const total = kinds.reduce((sum, [, ms]) => sum + ms, 0);
+    console.log(`${backend} ${urls[0]}: CPU ms per load, navigation to first geometry (${total.toFixed(0)} in all):`);
+    for (const [kind, ms] of kinds.filter(([, ms]) => ms >= 10)) console.log(`  ${ms.toFixed(0).padStart(6)}  ${kind}`);
   }
 }
