@@ -9,8 +9,8 @@
 // differences are printed: one build against another is compared this way.
 // With BENCH_CPU=1 (Linux) it also prints the CPU time each kind of
 // Chromium thread spent from just before the navigation to the first frame
-// with geometry (from /proc, per load, averaged over the loads of the first
-// URL): what the load's work is made of, and where it competes for the cores.
+// with geometry (from /proc, averaged over each URL's loads): what the
+// load's work is made of, and where it competes for the cores.
 // Usage:
 //   GREEBLE_URL=http://127.0.0.1:8123/ [BENCH_CPU=1] node bench-start.mjs [LOADS] [webgl2,webgpu]
 import { readdirSync, readFileSync } from 'node:fs';
@@ -77,12 +77,12 @@ const median = (values) => {
 };
 for (const backend of backends) {
   const times = urls.map(() => []);
-  const cpu = {};
+  const cpu = urls.map(() => ({}));
   for (let i = 0; i < loads; i++) {
     for (const [u, url] of urls.entries()) {
       const load = await firstGeometryMs(url, backend);
       times[u].push(Math.round(load.ms));
-      for (const [kind, ms] of Object.entries(u === 0 ? (load.cpu ?? {}) : {})) cpu[kind] = (cpu[kind] ?? 0) + ms / loads;
+      for (const [kind, ms] of Object.entries(load.cpu ?? {})) cpu[u][kind] = (cpu[u][kind] ?? 0) + ms / loads;
     }
   }
   for (const [u, url] of urls.entries()) {
@@ -92,10 +92,10 @@ for (const backend of backends) {
       console.log(`  minus ${urls[0]}, pair by pair: ${differences.join(', ')} (median ${median(differences)})`);
     }
   }
-  if (cpuWanted) {
-    const kinds = Object.entries(cpu).sort((a, b) => b[1] - a[1]);
+  for (const [u, url] of cpuWanted ? urls.entries() : []) {
+    const kinds = Object.entries(cpu[u]).sort((a, b) => b[1] - a[1]);
     const total = kinds.reduce((sum, [, ms]) => sum + ms, 0);
-    console.log(`${backend} ${urls[0]}: CPU ms per load, navigation to first geometry (${total.toFixed(0)} in all):`);
+    console.log(`${backend} ${url}: CPU ms per load, navigation to first geometry (${total.toFixed(0)} in all):`);
     for (const [kind, ms] of kinds.filter(([, ms]) => ms >= 10)) console.log(`  ${ms.toFixed(0).padStart(6)}  ${kind}`);
   }
 }
