@@ -55,7 +55,10 @@ async function firstGeometryMs(url, backend) {
     const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
     const before = cpuWanted ? chromiumCpuMs() : {};
     await page.goto(url);
-    for (const end = Date.now() + 60_000; Date.now() < end; await page.waitForTimeout(100)) {
+    // With BENCH_CPU the page is asked more often, so that little of the
+    // work after that frame (the next one, drawn with four samples, costs the
+    // GPU process about 0.4 s here) falls inside the CPU window.
+    for (const end = Date.now() + 60_000; Date.now() < end; await page.waitForTimeout(cpuWanted ? 20 : 100)) {
       const text = await page.textContent('#timings');
       const ms = text ? JSON.parse(text).first_geometry_ms : null;
       if (ms != null) {
