@@ -11,22 +11,15 @@
 import { deflateRawSync } from 'node:zlib';
 import { readFileSync, statSync } from 'node:fs';
 import { resolve } from 'node:path';
-import { APP_URL, clickOn, launch, layout, menu } from './editor-flow.mjs';
+import { APP_URL, clickOn, launch, layout, menu, waitForTimings as waitForApp } from './editor-flow.mjs';
 
 const exports = Number(process.argv[2] ?? 3);
 const fig2 = JSON.parse(readFileSync(resolve(import.meta.dirname, '../../assets/examples/paper-fig2.json'), 'utf8'));
 fig2.nodes.find((n) => n.id === 'cubes').selection.n = 9524;
 const link = `#g1.${deflateRawSync(Buffer.from(JSON.stringify(fig2))).toString('base64url')}`;
 
-const timings = async (page) => JSON.parse((await page.textContent('#timings', { timeout: 600_000 })) || '{}');
-/** Polls `#timings` until `ready` holds (up to ten minutes: a frame of a million cubes on SwiftShader takes seconds). */
-async function waitForTimings(page, ready) {
-  for (const end = Date.now() + 600_000; Date.now() < end; await page.waitForTimeout(250)) {
-    const t = await timings(page);
-    if (ready(t)) return t;
-  }
-  throw new Error('timed out waiting for the page');
-}
+/** Polls the timings until `ready` holds (up to ten minutes: a frame of a million cubes on SwiftShader takes seconds). */
+const waitForTimings = (page, ready) => waitForApp(page, ready, { timeout: 600_000 });
 
 const browser = await launch();
 try {

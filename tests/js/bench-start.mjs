@@ -14,7 +14,7 @@
 // Usage:
 //   GREEBLE_URL=http://127.0.0.1:8123/ [BENCH_CPU=1] node bench-start.mjs [LOADS] [webgl2,webgpu]
 import { readdirSync, readFileSync } from 'node:fs';
-import { APP_URL, BACKENDS, launch } from './editor-flow.mjs';
+import { APP_URL, BACKENDS, launch, waitForTimings } from './editor-flow.mjs';
 
 const loads = Number(process.argv[2] ?? 8);
 const backends = (process.argv[3] ?? Object.keys(BACKENDS).join(',')).split(',');
@@ -58,16 +58,13 @@ async function firstGeometryMs(url, backend) {
     // With BENCH_CPU the page is asked more often, so that little of the
     // work after that frame (the next one, drawn with four samples, costs the
     // GPU process about 0.4 s here) falls inside the CPU window.
-    for (const end = Date.now() + 60_000; Date.now() < end; await page.waitForTimeout(cpuWanted ? 20 : 100)) {
-      const text = await page.textContent('#timings');
-      const ms = text ? JSON.parse(text).first_geometry_ms : null;
-      if (ms != null) {
-        if (!cpuWanted) return { ms };
-        const after = chromiumCpuMs();
-        return { ms, cpu: Object.fromEntries(Object.entries(after).map(([k, v]) => [k, v - (before[k] ?? 0)])) };
-      }
-    }
-    throw new Error(`${url} (${backend}) drew no geometry within a minute`);
+    const { first_geometry_ms: ms } = await waitForTimings(page, (t) => t.first_geometry_ms != null, {
+      every: cpuWanted ? 20 : 100,
+      what: `${url} (${backend}) to draw geometry`,
+    });
+    if (!cpuWanted) return { ms };
+    const after = chromiumCpuMs();
+    return { ms, cpu: Object.fromEntries(Object.entries(after).map(([k, v]) => [k, v - (before[k] ?? 0)])) };
   } finally {
     await browser.close();
   }

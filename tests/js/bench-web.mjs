@@ -13,7 +13,7 @@
 import { deflateRawSync } from 'node:zlib';
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { BACKENDS, launch, readWorkerMessage, rectOf, servedWorker } from './editor-flow.mjs';
+import { appTimings, BACKENDS, launch, readWorkerMessage, rectOf, servedWorker } from './editor-flow.mjs';
 import { threeFrame } from './three-frame.mjs';
 
 const url = process.env.GREEBLE_URL;
@@ -52,7 +52,7 @@ function gridMatrices(n, scale) {
 
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 // A frame of 100k cubes on SwiftShader can take tens of seconds, and the page answers between frames.
-const timings = async (page) => JSON.parse((await page.textContent('#timings', { timeout: 300_000 })) || '{}');
+const timings = (page) => appTimings(page, 300_000);
 /** Grid sides to measure (BENCH_SIZES=1,100,316 by default): 1 is the
  * editor's own frame (panels, node graph, ground grid) with two cubes. */
 const SIZES = (process.env.BENCH_SIZES ?? '1,100,316').split(',').map(Number);

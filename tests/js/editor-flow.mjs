@@ -236,6 +236,22 @@ export async function viewportRect(page) {
   return { x: Math.round(r.x), y: Math.round(r.y), width: Math.floor(r.width), height: Math.floor(r.height) };
 }
 
+/** The app's own timings (`#timings`, JSON; `{}` before its first frame).
+ * A page busy with a long frame answers only after it, hence `timeout`. */
+export async function appTimings(page, timeout = 30_000) {
+  return JSON.parse((await page.textContent('#timings', { timeout })) || '{}');
+}
+
+/** Polls the app's timings every `every` ms until `ready` holds; returns
+ * them, or throws naming `what` after `timeout` ms. */
+export async function waitForTimings(page, ready, { timeout = 60_000, every = 250, what = 'the page' } = {}) {
+  for (const end = Date.now() + timeout; Date.now() < end; await page.waitForTimeout(every)) {
+    const timings = await appTimings(page, timeout);
+    if (ready(timings)) return timings;
+  }
+  throw new Error(`timed out waiting for ${what}`);
+}
+
 export async function status(page) {
   return (await page.textContent('#status')) ?? '';
 }

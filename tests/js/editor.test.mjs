@@ -8,7 +8,7 @@ import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import validator from 'gltf-validator';
 import { PNG } from 'pngjs';
-import { addFromMenu, BACKENDS, centreOf, changedShare, clickOn, clickToClose, drag, launch, menu, regionSum, status, viewportRect, waitForStatus } from './editor-flow.mjs';
+import { addFromMenu, appTimings, BACKENDS, centreOf, changedShare, clickOn, clickToClose, drag, launch, menu, regionSum, status, viewportRect, waitForStatus, waitForTimings } from './editor-flow.mjs';
 
 const url = process.env.GREEBLE_URL;
 const artifacts = resolve(import.meta.dirname, '../artifacts');
@@ -25,14 +25,12 @@ async function colourfulPixels(page, rect) {
 
 /** Clicks "smooth edges" and waits until the view has drawn with `samples` samples. */
 async function toggleSmoothing(page, samples) {
-  const before = JSON.parse(await page.textContent('#timings')).views_drawn;
+  const before = (await appTimings(page)).views_drawn;
   await clickOn(page, 'view/smooth-edges');
-  for (let i = 0; i < 120; i++) {
-    const t = JSON.parse(await page.textContent('#timings'));
-    if (t.view_samples === samples && t.views_drawn > before) return;
-    await page.waitForTimeout(250);
-  }
-  throw new Error(`the view never drew with ${samples} sample(s)`);
+  await waitForTimings(page, (t) => t.view_samples === samples && t.views_drawn > before, {
+    timeout: 30_000,
+    what: `the view to draw with ${samples} sample(s)`,
+  });
 }
 
 /** A screenshot of the viewport once two in a row agree (the page shows a
@@ -100,7 +98,7 @@ for (const backend of Object.keys(BACKENDS)) {
       await page.screenshot({ path: join(artifacts, `editor-${backend}-loaded.png`) });
       assert.ok(pixels >= 500, `geometry drawn in the viewport: ${pixels} colourful pixels`);
       assert.ok((await status(page)).includes(BACKEND_LABEL[backend]), `drawn with ${BACKEND_LABEL[backend]}: ${await status(page)}`);
-      const timings = JSON.parse(await page.textContent('#timings'));
+      const timings = await appTimings(page);
       assert.equal(timings.worker, true, 'evaluation runs in the web worker, off the UI thread');
       // The app's own measure (from the navigation's start to the frame after
       // the one that drew instances), without this test's screenshot polling.
@@ -112,8 +110,8 @@ for (const backend of Object.keys(BACKENDS)) {
       // draws one, and the picture changes along the edges only; on again,
       // it is the first picture.
       // The first frame with instances is drawn with one sample, the next smoothed.
-      for (let i = 0; i < 40 && JSON.parse(await page.textContent('#timings')).view_samples !== 4; i++) await page.waitForTimeout(250);
-      assert.equal(JSON.parse(await page.textContent('#timings')).view_samples, 4, 'the view smooths its edges with four samples');
+      for (let i = 0; i < 40 && (await appTimings(page)).view_samples !== 4; i++) await page.waitForTimeout(250);
+      assert.equal((await appTimings(page)).view_samples, 4, 'the view smooths its edges with four samples');
       const smoothed = await settledView(page, viewport);
       await toggleSmoothing(page, 1);
       const jagged = await settledView(page, viewport);

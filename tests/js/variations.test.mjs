@@ -12,7 +12,7 @@ import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, readdirSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
-import { APP_URL, menu, pageTest, rectOf, regionSum, servedWorker, status, waitForStatus } from './editor-flow.mjs';
+import { APP_URL, appTimings, menu, pageTest, rectOf, regionSum, servedWorker, status, waitForStatus } from './editor-flow.mjs';
 
 const root = resolve(import.meta.dirname, '../..');
 const greeble = process.env.GREEBLE_BIN ?? join(root, 'target/debug/greeble');
@@ -72,7 +72,7 @@ pageTest('the gallery shows variants as they arrive, a click adopts one and undo
   // Printed, not asserted: the app's own time from asking to the first
   // variant's thumbnail, and what this test saw (its menu clicks and
   // screenshot polling included).
-  const timings = JSON.parse(await page.textContent('#timings'));
+  const timings = await appTimings(page);
   console.log(`the first variant was made ${Math.round(timings.first_variant_ms)} ms after Variations was chosen; ` +
     `its thumbnail was seen ${Date.now() - opened} ms after the test began opening the menu`);
   const drawn = await thumbnail(tile);

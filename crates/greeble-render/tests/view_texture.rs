@@ -51,6 +51,34 @@ fn pass<'a>(encoder: &'a mut wgpu::CommandEncoder, target: &'a wgpu::TextureView
     })
 }
 
+/// The default camera framing `instances` in a view of `size`.
+fn framed(instances: &greeble::Instances, size: [u32; 2]) -> OrbitCamera {
+    let mut camera = OrbitCamera::default();
+    camera.frame(&instances.bounds().unwrap(), size[0] as f32 / size[1] as f32);
+    camera
+}
+
+/// One editor frame of `view` at `size`: `renderer`'s uniforms for `camera`
+/// and `style`, its frame drawn if it must be, and the copy into a pass over
+/// `target`. Whether the view drew, and `target`'s pixels.
+fn editor_frame(
+    offscreen: &Offscreen,
+    target: &wgpu::Texture,
+    view: &mut ViewTexture,
+    renderer: &mut Renderer,
+    camera: &OrbitCamera,
+    style: &ViewStyle,
+    size: [u32; 2],
+) -> (bool, Vec<u8>) {
+    let (device, queue) = (offscreen.device(), offscreen.queue());
+    renderer.prepare(queue, camera, size, style);
+    let drew = view.render(device, queue, renderer, size);
+    let mut encoder = device.create_command_encoder(&Default::default());
+    view.present(&mut pass(&mut encoder, &target.create_view(&Default::default())));
+    queue.submit([encoder.finish()]);
+    (drew, offscreen.read_back(target).unwrap())
+}
+
 #[test]
 fn the_view_texture_copies_the_frame_the_renderer_draws_into_a_plain_pass() {
     let offscreen = Offscreen::new().unwrap();
@@ -119,12 +147,9 @@ fn a_view_of_four_samples_smooths_the_edges_and_nothing_else() {
         let mut view = ViewTexture::new(&device, PASS_FORMAT, samples);
         let mut renderer = Renderer::new(&device, view.target_format());
         renderer.update_instances(&device, &queue, &instances, 1).unwrap();
-        renderer.prepare(&queue, &camera, size, &style);
-        assert!(view.render(&device, &queue, &renderer, size));
-        let mut encoder = device.create_command_encoder(&Default::default());
-        view.present(&mut pass(&mut encoder, &target.create_view(&Default::default())));
-        queue.submit([encoder.finish()]);
-        offscreen.read_back(&target).unwrap()
+        let (drew, pixels) = editor_frame(&offscreen, &target, &mut view, &mut renderer, &camera, &style, size);
+        assert!(drew);
+        pixels
     };
     let (single, four) = (draw(1), draw(4));
     let (width, height) = (size[0] as usize, size[1] as usize);
@@ -166,17 +191,13 @@ fn changing_the_samples_keeps_the_upload_and_gives_the_same_frame() {
     let (device, queue) = (offscreen.device().clone(), offscreen.queue().clone());
     let instances = tower();
     let size = [120, 90];
-    let mut camera = OrbitCamera::default();
-    camera.frame(&instances.bounds().unwrap(), size[0] as f32 / size[1] as f32);
+    let camera = framed(&instances, size);
     let style = ViewStyle::default();
     let target = texture(&offscreen, size, PASS_FORMAT);
     let picture = |view: &mut ViewTexture, renderer: &mut Renderer| {
-        renderer.prepare(&queue, &camera, size, &style);
-        assert!(view.render(&device, &queue, renderer, size), "drawn");
-        let mut encoder = device.create_command_encoder(&Default::default());
-        view.present(&mut pass(&mut encoder, &target.create_view(&Default::default())));
-        queue.submit([encoder.finish()]);
-        offscreen.read_back(&target).unwrap()
+        let (drew, pixels) = editor_frame(&offscreen, &target, view, renderer, &camera, &style, size);
+        assert!(drew, "drawn");
+        pixels
     };
     let mut view = ViewTexture::new(&device, PASS_FORMAT, 1);
     let mut renderer = Renderer::new(&device, view.target_format());
@@ -241,20 +262,14 @@ fn the_view_texture_draws_again_only_when_its_frame_changes() {
     let (device, queue) = (offscreen.device().clone(), offscreen.queue().clone());
     let instances = tower();
     let size = [120, 90];
-    let mut camera = OrbitCamera::default();
-    camera.frame(&instances.bounds().unwrap(), size[0] as f32 / size[1] as f32);
+    let camera = framed(&instances, size);
     // With four samples, as the editor draws where the GPU allows.
     let mut view = ViewTexture::new(&device, PASS_FORMAT, 4);
     let mut renderer = Renderer::new(&device, view.target_format());
     let target = texture(&offscreen, size, PASS_FORMAT);
     // One editor frame: the uniforms, the view's frame if it must be drawn, the copy.
     let mut frame = |renderer: &mut Renderer, camera: &OrbitCamera, style: &ViewStyle, at: [u32; 2]| {
-        renderer.prepare(&queue, camera, at, style);
-        let drew = view.render(&device, &queue, renderer, at);
-        let mut encoder = device.create_command_encoder(&Default::default());
-        view.present(&mut pass(&mut encoder, &target.create_view(&Default::default())));
-        queue.submit([encoder.finish()]);
-        (drew, offscreen.read_back(&target).unwrap())
+        editor_frame(&offscreen, &target, &mut view, renderer, camera, style, at)
     };
     let style = ViewStyle::default();
     renderer.update_instances(&device, &queue, &instances, 1).unwrap();
