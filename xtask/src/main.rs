@@ -8,12 +8,14 @@
 //!   `cargo xtask dist` only writes the static site to `dist/`.
 //! - `cargo xtask bench-wasm`: the evaluation benchmark compiled to
 //!   WebAssembly (wasm32-wasip1) and run under Node, beside the native run.
-//! - `cargo xtask bench-web [frames | worker | export | start]`: the web
-//!   editor's benchmarks in headless Chromium, all four by default: its
-//!   frame and edit-to-frame times beside three.js drawing the same cubes
-//!   (`BENCH_SIZES` picks the grids), the evaluation worker's calls of 1M
-//!   placements, the nodes-layout export of 1M placements, and loads in a
-//!   fresh browser timed to the first frame with geometry.
+//! - `cargo xtask bench-web [frames | worker | export | start | floor]`: the
+//!   web editor's benchmarks in headless Chromium, the first four by
+//!   default: its frame and edit-to-frame times beside three.js drawing the
+//!   same cubes (`BENCH_SIZES` picks the grids), the evaluation worker's
+//!   calls of 1M placements, the nodes-layout export of 1M placements, and
+//!   loads in a fresh browser timed to the first frame with geometry;
+//!   `floor` times those loads against the same page starting a one-panel
+//!   eframe app instead of the editor (the stack's own start).
 //! - `cargo xtask fuzz [SECONDS]`: every fuzz target (`fuzz/`) under
 //!   cargo-fuzz on the nightly toolchain for SECONDS each (default 60),
 //!   starting from the seed corpus; findings are reported, never hidden.
@@ -34,11 +36,11 @@ fn main() -> ExitCode {
         Some("bench-wasm") => bench_wasm(),
         Some("bench-web") => bench_web(args.get(1).map(String::as_str)),
         Some("fuzz") => fuzz(args.get(1).and_then(|s| s.parse().ok()).unwrap_or(60)),
-        Some("dist") => dist(&root().join("dist")).map(|_| ()),
-        Some("serve") => dist(&root().join("dist")).and_then(|dir| serve(&dir)),
+        Some("dist") => dist(&root().join("dist"), App::Editor).map(|_| ()),
+        Some("serve") => dist(&root().join("dist"), App::Editor).and_then(|dir| serve(&dir)),
         _ => {
             eprintln!(
-                "usage: cargo xtask <test | bench-wasm | bench-web [frames | worker | export | start] | fuzz [SECONDS] | serve | dist>"
+                "usage: cargo xtask <test | bench-wasm | bench-web [frames | worker | export | start | floor] | fuzz [SECONDS] | serve | dist>"
             );
             return ExitCode::from(2);
         }
@@ -194,7 +196,13 @@ fn serve_for_tests() -> std::result::Result<String, String> {
     if !root().join("tests/js/node_modules").exists() {
         run_in(&root().join("tests/js"), "npm", &["ci", "--no-audit", "--no-fund"])?;
     }
-    let dir = dist(&root().join("target/dist-test"))?;
+    serve_build(&root().join("target/dist-test"), App::Editor)
+}
+
+/// Builds `app` into `out` and serves it on a free local port (in a thread,
+/// for as long as the xtask runs); returns its URL.
+fn serve_build(out: &Path, app: App) -> std::result::Result<String, String> {
+    let dir = dist(out, app)?;
     let listener = std::net::TcpListener::bind(("127.0.0.1", 0)).map_err(|e| e.to_string())?;
     let url = format!("http://127.0.0.1:{}/", listener.local_addr().map_err(|e| e.to_string())?.port());
     std::thread::spawn(move || serve_on(listener, &dir));
@@ -203,11 +211,17 @@ fn serve_for_tests() -> std::result::Result<String, String> {
 
 /// Runs node in tests/js with GREEBLE_URL set.
 fn node_with_app(url: &str, args: &[&str]) -> Result {
+    node_with_apps(url, &[], args)
+}
+
+/// Runs node in tests/js with GREEBLE_URL and `env` set.
+fn node_with_apps(url: &str, env: &[(&str, &str)], args: &[&str]) -> Result {
     eprintln!("xtask: $ node {} (tests/js, {url})", args.join(" "));
     let status = Command::new("node")
         .args(args)
         .current_dir(root().join("tests/js"))
         .env("GREEBLE_URL", url)
+        .envs(env.iter().copied())
         .status()
         .map_err(|e| format!("cannot start node: {e}"))?;
     if status.success() {
@@ -242,7 +256,8 @@ fn browser_tests() -> Result {
 /// (tests/js/bench-web.mjs), the worker's 1M calls in Node and Chromium
 /// (bench-worker.mjs), the nodes-layout export of 1M (bench-export.mjs) and
 /// eight fresh loads per backend to the first frame with geometry
-/// (bench-start.mjs).
+/// (bench-start.mjs). `floor`, asked for by name only, alternates those
+/// loads with the same page starting [`App::StartFloor`] instead.
 fn bench_web(which: Option<&str>) -> Result {
     let benchmarks: [(&str, &[&str]); 4] = [
         ("frames", &["bench-web.mjs"]),
@@ -250,10 +265,17 @@ fn bench_web(which: Option<&str>) -> Result {
         ("export", &["bench-export.mjs", "3"]),
         ("start", &["bench-start.mjs", "8"]),
     ];
+    if which == Some("floor") {
+        // The floor first: the editor's build after it leaves target/ as `dist` wants it.
+        let floor = serve_build(&root().join("target/dist-floor"), App::StartFloor)?;
+        let url = serve_for_tests()?;
+        eprintln!("xtask: the start's floor is at {floor}");
+        return node_with_apps(&url, &[("BENCH_COMPARE", &floor)], &["bench-start.mjs", "8"]);
+    }
     if let Some(name) = which
         && !benchmarks.iter().any(|(known, _)| *known == name)
     {
-        return Err(format!("unknown benchmark {name}: frames, worker, export or start"));
+        return Err(format!("unknown benchmark {name}: frames, worker, export, start or floor"));
     }
     let url = serve_for_tests()?;
     for (name, args) in benchmarks {
@@ -343,26 +365,37 @@ fn bench_wasm() -> Result {
     run("node", &["--no-warnings", runner.to_str().unwrap(), wasm.to_str().unwrap()])
 }
 
-/// Builds the web editor into `out`: the release wasm, its JS bindings, and `web/`.
-fn dist(out: &Path) -> std::result::Result<PathBuf, String> {
+/// What the page's module starts.
+#[derive(Clone, Copy)]
+enum App {
+    /// The editor.
+    Editor,
+    /// A one-panel app on the editor's eframe setup (greeble-editor's
+    /// `start-floor` feature): the start's floor, for `bench-web floor`.
+    StartFloor,
+}
+
+/// Builds the web editor (or `app`) into `out`: the release wasm, its JS bindings, and `web/`.
+fn dist(out: &Path, app: App) -> std::result::Result<PathBuf, String> {
     let cargo = cargo();
     ensure_target("wasm32-unknown-unknown")?;
     // The app, and the evaluation worker's own module.
-    run(
-        &cargo,
-        &[
-            "build",
-            "--profile",
-            "web",
-            "--target",
-            "wasm32-unknown-unknown",
-            "-p",
-            "greeble-editor",
-            "-p",
-            "greeble-worker",
-            "--lib",
-        ],
-    )?;
+    let mut args = vec![
+        "build",
+        "--profile",
+        "web",
+        "--target",
+        "wasm32-unknown-unknown",
+        "-p",
+        "greeble-editor",
+        "-p",
+        "greeble-worker",
+        "--lib",
+    ];
+    if let App::StartFloor = app {
+        args.extend(["--features", "greeble-editor/start-floor"]);
+    }
+    run(&cargo, &args)?;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     for module in ["greeble_editor", "greeble_worker"] {
         eprintln!("xtask: generating JS bindings for {module}");

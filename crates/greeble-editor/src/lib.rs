@@ -26,6 +26,8 @@ pub mod notices;
 pub mod organisation;
 pub mod properties;
 pub mod selection;
+#[cfg(all(target_arch = "wasm32", feature = "start-floor"))]
+pub mod start_floor;
 pub mod templates;
 pub mod thumbnails;
 pub mod viewport;
@@ -52,8 +54,11 @@ pub fn start() {
         };
         // No depth buffer for egui's pass: the viewport draws into a view texture with its own.
         let options = eframe::WebOptions::default();
-        let result =
-            eframe::WebRunner::new().start(canvas, options, Box::new(|cc| Ok(Box::new(app::App::new(cc))))).await;
+        #[cfg(not(feature = "start-floor"))]
+        let app: eframe::AppCreator<'static> = Box::new(|cc| Ok(Box::new(app::App::new(cc))));
+        #[cfg(feature = "start-floor")]
+        let app: eframe::AppCreator<'static> = Box::new(|cc| Ok(Box::new(start_floor::StartFloor::new(cc))));
+        let result = eframe::WebRunner::new().start(canvas, options, app).await;
         let loading = document.get_element_by_id("loading");
         match result {
             Ok(()) => {

@@ -1,0 +1,49 @@
+//! The start's floor, for `cargo xtask bench-web floor` only (the
+//! `start-floor` feature): the page starts this one-panel app instead of
+//! the editor, on the same eframe, wgpu, egui setup and fonts, and writes
+//! the editor's `first_geometry_ms` field at the start of its second frame,
+//! the moment the editor writes it after its first frame with geometry.
+//!
+//! What the editor's first frame costs beyond this app is the editor's own
+//! work; what this app costs is the stack's, which no change to the editor
+//! can take away (docs/performance.md, "The start's floor").
+
+use eframe::egui;
+
+/// A heading and a line of text, like the editor's status bar.
+#[derive(Default)]
+pub struct StartFloor {
+    frames: u32,
+}
+
+impl StartFloor {
+    /// The egui settings [`crate::app::App::new`] makes before its document.
+    pub fn new(cc: &eframe::CreationContext<'_>) -> StartFloor {
+        cc.egui_ctx.set_theme(egui::ThemePreference::System);
+        cc.egui_ctx.set_fonts(crate::fonts::definitions());
+        cc.egui_ctx.all_styles_mut(|style| style.interaction.selectable_labels = false);
+        StartFloor::default()
+    }
+}
+
+impl eframe::App for StartFloor {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        if ui.ctx().current_pass_index() == 0 {
+            self.frames += 1;
+            if self.frames == 2 {
+                let timings = web_sys::window().and_then(|w| w.document()).and_then(|d| d.get_element_by_id("timings"));
+                if let Some(timings) = timings {
+                    let json = serde_json::json!({ "first_geometry_ms": crate::files::now_ms() });
+                    timings.set_text_content(Some(&json.to_string()));
+                }
+            }
+        }
+        egui::CentralPanel::default().show(ui, |ui| {
+            ui.heading("Greeble");
+            ui.label("The start's floor: eframe, wgpu and egui with the editor's fonts, and no editor.");
+        });
+        if self.frames < 2 {
+            ui.ctx().request_repaint();
+        }
+    }
+}
