@@ -131,6 +131,22 @@ fn test() -> Result {
             "warnings",
         ],
     )?;
+    // The editor's build for `bench-web floor`, so that it stays compiled.
+    run(
+        &cargo,
+        &[
+            "clippy",
+            "--target",
+            "wasm32-unknown-unknown",
+            "-p",
+            "greeble-editor",
+            "--features",
+            "start-floor",
+            "--",
+            "-D",
+            "warnings",
+        ],
+    )?;
     run(&cargo, &["test", "--workspace", "--all-targets"])?;
     run(&cargo, &["test", "--workspace", "--doc"])?;
     // The web editor runs the core and the document in the browser.
