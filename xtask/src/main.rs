@@ -115,38 +115,11 @@ fn test() -> Result {
     house_rules()?;
     run(&cargo, &["fmt", "--all", "--check"])?;
     run(&cargo, &["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
-    // The browser-only code of the editor and the worker.
-    run(
-        &cargo,
-        &[
-            "clippy",
-            "--target",
-            "wasm32-unknown-unknown",
-            "-p",
-            "greeble-editor",
-            "-p",
-            "greeble-worker",
-            "--",
-            "-D",
-            "warnings",
-        ],
-    )?;
-    // The editor's build for `bench-web floor`, so that it stays compiled.
-    run(
-        &cargo,
-        &[
-            "clippy",
-            "--target",
-            "wasm32-unknown-unknown",
-            "-p",
-            "greeble-editor",
-            "--features",
-            "start-floor",
-            "--",
-            "-D",
-            "warnings",
-        ],
-    )?;
+    // The browser-only code of the editor and the worker, and the editor's
+    // build for `bench-web floor` (so that it stays compiled).
+    let wasm_clippy = ["clippy", "--target", "wasm32-unknown-unknown", "-p", "greeble-editor"];
+    run(&cargo, &[&wasm_clippy[..], &["-p", "greeble-worker", "--", "-D", "warnings"]].concat())?;
+    run(&cargo, &[&wasm_clippy[..], &["--features", "start-floor", "--", "-D", "warnings"]].concat())?;
     run(&cargo, &["test", "--workspace", "--all-targets"])?;
     run(&cargo, &["test", "--workspace", "--doc"])?;
     // The web editor runs the core and the document in the browser.
