@@ -10,18 +10,16 @@
 
 use eframe::egui;
 
-/// A heading and a line of text, like the editor's status bar.
+/// A heading and a line of text in one panel; counts its frames.
 #[derive(Default)]
 pub struct StartFloor {
     frames: u32,
 }
 
 impl StartFloor {
-    /// The egui settings [`crate::app::App::new`] makes before its document.
+    /// With the editor's egui settings ([`crate::app::configure_egui`]).
     pub fn new(cc: &eframe::CreationContext<'_>) -> StartFloor {
-        cc.egui_ctx.set_theme(egui::ThemePreference::System);
-        cc.egui_ctx.set_fonts(crate::fonts::definitions());
-        cc.egui_ctx.all_styles_mut(|style| style.interaction.selectable_labels = false);
+        crate::app::configure_egui(&cc.egui_ctx);
         StartFloor::default()
     }
 }

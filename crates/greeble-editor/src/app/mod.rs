@@ -141,11 +141,7 @@ impl App {
             None => (false, "no GPU"),
         };
         log::info!("drawing with {backend}");
-        // Light or dark as the system (the browser) prefers, and as it changes.
-        cc.egui_ctx.set_theme(egui::ThemePreference::System);
-        cc.egui_ctx.set_fonts(crate::fonts::definitions());
-        // Labels are not text to select: Ctrl+C copies nodes.
-        cc.egui_ctx.all_styles_mut(|style| style.interaction.selectable_labels = false);
+        configure_egui(&cc.egui_ctx);
         #[cfg(not(target_arch = "wasm32"))]
         let (document, banner) = (crate::examples::startup(), None);
         // In the browser, the autosaved work (if any) opens instead of the example.
@@ -225,6 +221,16 @@ fn age(seconds: f64) -> String {
         s if s < 5400.0 => format!("{:.0} min", s / 60.0),
         s => format!("{:.0} h", s / 3600.0),
     }
+}
+
+/// The editor's egui settings, made before anything is drawn (also by the
+/// start's floor, `start_floor.rs`, so that it measures the same setup).
+pub fn configure_egui(ctx: &egui::Context) {
+    // Light or dark as the system (the browser) prefers, and as it changes.
+    ctx.set_theme(egui::ThemePreference::System);
+    ctx.set_fonts(crate::fonts::definitions());
+    // Labels are not text to select: Ctrl+C copies nodes.
+    ctx.all_styles_mut(|style| style.interaction.selectable_labels = false);
 }
 
 impl eframe::App for App {
