@@ -410,12 +410,16 @@ fn dist(out: &Path, app: App) -> std::result::Result<PathBuf, String> {
 /// The files the browser downloads, which are sent compressed.
 const COMPRESSED_KINDS: [&str; 5] = ["wasm", "js", "html", "json", "svg"];
 
-/// Writes `NAME.br` (Brotli, quality 11) and `NAME.gz` (gzip, level 9)
+/// Writes `NAME.br` (Brotli, quality 11) and `NAME.gz` (gzip by Zopfli)
 /// beside each file of `dir` the browser downloads, so that a static host
 /// (and `serve`) sends them compressed without compressing on each request;
 /// prints the sizes a browser downloads.
+///
+/// Zopfli writes ordinary gzip that any browser reads, 4 to 5 % smaller than
+/// gzip's level 9 on the editor's module (#16's download target is counted
+/// gzipped). Its slowness is paid once per build, beside Brotli's on the
+/// other core.
 fn precompress(dir: &Path) -> Result {
-    use std::io::Write;
     let (mut plain, mut gzipped, mut brotli_bytes) = (0, 0, 0);
     for entry in std::fs::read_dir(dir).map_err(|e| e.to_string())? {
         let path = entry.map_err(|e| e.to_string())?.path();
@@ -424,13 +428,13 @@ fn precompress(dir: &Path) -> Result {
             continue;
         }
         let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
-        gz.write_all(&bytes).and_then(|()| gz.try_finish()).map_err(|e| e.to_string())?;
-        let gz = gz.get_ref();
-        let params = brotli::enc::BrotliEncoderParams { quality: 11, lgwin: 24, ..Default::default() };
-        let mut br = Vec::new();
-        brotli::BrotliCompress(&mut &bytes[..], &mut br, &params).map_err(|e| e.to_string())?;
-        for (suffix, data) in [("gz", gz), ("br", &br)] {
+        let (gz, br) = std::thread::scope(|scope| {
+            let gz = scope.spawn(|| zopfli_gzip(&bytes));
+            let br = brotli_best(&bytes);
+            (gz.join().expect("the gzip thread does not panic"), br)
+        });
+        let (gz, br) = (gz?, br?);
+        for (suffix, data) in [("gz", &gz), ("br", &br)] {
             let name = format!("{}.{suffix}", path.display());
             std::fs::write(&name, data).map_err(|e| format!("{name}: {e}"))?;
         }
@@ -444,6 +448,24 @@ fn precompress(dir: &Path) -> Result {
         mb(plain)
     );
     Ok(())
+}
+
+/// `bytes` gzipped by Zopfli. Five iterations: on the 7.5 MB module fifteen
+/// saved 11 bytes more in twice the time, and one left it 0.2 % larger.
+fn zopfli_gzip(bytes: &[u8]) -> std::result::Result<Vec<u8>, String> {
+    let options =
+        zopfli::Options { iteration_count: std::num::NonZeroU64::new(5).expect("5 is not 0"), ..Default::default() };
+    let mut gz = Vec::new();
+    zopfli::compress(options, zopfli::Format::Gzip, bytes, &mut gz).map_err(|e| format!("gzip: {e}"))?;
+    Ok(gz)
+}
+
+/// `bytes` at Brotli's best (quality 11, the largest window).
+fn brotli_best(bytes: &[u8]) -> std::result::Result<Vec<u8>, String> {
+    let params = brotli::enc::BrotliEncoderParams { quality: 11, lgwin: 24, ..Default::default() };
+    let mut br = Vec::new();
+    brotli::BrotliCompress(&mut &bytes[..], &mut br, &params).map_err(|e| format!("brotli: {e}"))?;
+    Ok(br)
 }
 
 /// Shrinks the module with Binaryen's wasm-opt (npm `binaryen`, pinned in
