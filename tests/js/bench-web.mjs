@@ -6,7 +6,7 @@
 // camera the view's frame (the time between frames that draw the view
 // again) and the status bar's frame times.
 // Beside each, in the same browser, three.js draws the same cubes (the
-// placements the served worker module makes of the same document) on a
+// placements the served module makes of the same document) on a
 // canvas the size of Greeble's viewport (tests/js/three-frame.mjs), with 4x
 // MSAA as asked and without it (Greeble's viewport draws with one sample,
 // into its view texture). `cargo xtask bench-web` builds and serves the app and runs this.

@@ -1,6 +1,6 @@
 // The evaluation worker's hot path, for docs/performance.md (a benchmark,
-// not a test: it asserts nothing it measures). The served worker module
-// (the same code `web/worker.js` runs) evaluates the paper's Fig. 2 tree at
+// not a test: it asserts nothing it measures). The served module's
+// evaluation (`evaluate_json`, what `web/worker.js` runs) evaluates the paper's Fig. 2 tree at
 // 1,000,021 placements (9524 cubes around the root cylinder) several times
 // in a row, as the editor's worker does on each edit, two ways in
 // alternation: each answer written into a new buffer, and into the buffer
@@ -68,12 +68,13 @@ async function inChromium() {
   const browser = await launch();
   try {
     const page = await browser.newPage();
-    // A page of the app's origin that starts nothing (the module's own
-    // source), so that the worker module imports from it and no editor runs beside.
-    await page.goto(new URL('greeble_worker.js', APP_URL).href);
+    // A page of the app's origin that starts nothing (the bindings' own
+    // source), so that the module imports from it and no editor runs beside
+    // (the editor starts only when the app's page calls `start`).
+    await page.goto(new URL('greeble_editor.js', APP_URL).href);
     return await page.evaluate(
       async ([source, document, limits, calls]) => {
-        const worker = await import(new URL('greeble_worker.js', location.href).href);
+        const worker = await import(new URL('greeble_editor.js', location.href).href);
         await worker.default();
         const measure = new Function(`return ${source}`)();
         return measure(worker, document, limits, calls);

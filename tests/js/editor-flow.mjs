@@ -276,17 +276,18 @@ export async function menu(page, which, entry) {
   await page.waitForTimeout(200);
 }
 
-/** The served app's evaluation worker module (WebAssembly), loaded into
- * Node from its bytes: what the browser's worker runs. */
+/** The served app's module (WebAssembly), loaded into Node from its bytes:
+ * what the browser's evaluation worker runs (its `evaluate_json` and
+ * `variations_json`; the editor itself starts only when `start` is called). */
 export async function servedWorker() {
   const dir = mkdtempSync(join(tmpdir(), 'greeble-worker-'));
-  for (const name of ['greeble_worker.js', 'greeble_worker_bg.wasm']) {
+  for (const name of ['greeble_editor.js', 'greeble_editor_bg.wasm']) {
     const response = await fetch(new URL(name, APP_URL));
     assert.ok(response.ok, `the app serves ${name}`);
     writeFileSync(join(dir, name), Buffer.from(await response.arrayBuffer()));
   }
-  const module = await import(pathToFileURL(join(dir, 'greeble_worker.js')).href);
-  await module.default({ module_or_path: readFileSync(join(dir, 'greeble_worker_bg.wasm')) });
+  const module = await import(pathToFileURL(join(dir, 'greeble_editor.js')).href);
+  await module.default({ module_or_path: readFileSync(join(dir, 'greeble_editor_bg.wasm')) });
   return module;
 }
 

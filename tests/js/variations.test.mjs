@@ -1,7 +1,7 @@
 // Variations in the browser: the gallery opens from the Edit menu, its
 // thumbnails arrive, a click adopts a variant (the saved document is the
 // native command's variant, byte for byte) and undo takes it back; and the
-// served app's evaluation worker module (WebAssembly) makes the same
+// served app's module (WebAssembly, as its evaluation worker runs it) makes the same
 // variants of every example as `greeble variations` (the native command).
 // GREEBLE_URL is the served app (`cargo xtask test`); GREEBLE_BIN the native
 // command (target/debug/greeble by default). Screenshots go to

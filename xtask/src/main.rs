@@ -368,35 +368,28 @@ enum App {
 fn dist(out: &Path, app: App) -> std::result::Result<PathBuf, String> {
     let cargo = cargo();
     ensure_target("wasm32-unknown-unknown")?;
-    // The app, and the evaluation worker's own module.
-    let mut args = vec![
-        "build",
-        "--profile",
-        "web",
-        "--target",
-        "wasm32-unknown-unknown",
-        "-p",
-        "greeble-editor",
-        "-p",
-        "greeble-worker",
-        "--lib",
-    ];
+    // One module for the app and the evaluation worker (greeble-worker's
+    // exports are part of it; `web/worker.js` runs it too).
+    let mut args =
+        vec!["build", "--profile", "web", "--target", "wasm32-unknown-unknown", "-p", "greeble-editor", "--lib"];
     if let App::StartFloor = app {
         args.extend(["--features", "greeble-editor/start-floor"]);
     }
     run(&cargo, &args)?;
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    for module in ["greeble_editor", "greeble_worker"] {
-        eprintln!("xtask: generating JS bindings for {module}");
-        wasm_bindgen_cli_support::Bindgen::new()
-            .input_path(root().join(format!("target/wasm32-unknown-unknown/web/{module}.wasm")))
-            .web(true)
-            .map_err(|e| e.to_string())?
-            .omit_default_module_path(false)
-            .generate(out)
-            .map_err(|e| format!("wasm-bindgen: {e}"))?;
-        optimise_wasm(&out.join(format!("{module}_bg.wasm")));
+    // Afresh, so that no file of an older build is served (or counted in the download).
+    if out.exists() {
+        std::fs::remove_dir_all(out).map_err(|e| format!("cannot clear {}: {e}", out.display()))?;
     }
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    eprintln!("xtask: generating JS bindings");
+    wasm_bindgen_cli_support::Bindgen::new()
+        .input_path(root().join("target/wasm32-unknown-unknown/web/greeble_editor.wasm"))
+        .web(true)
+        .map_err(|e| e.to_string())?
+        .omit_default_module_path(false)
+        .generate(out)
+        .map_err(|e| format!("wasm-bindgen: {e}"))?;
+    optimise_wasm(&out.join("greeble_editor_bg.wasm"));
     for entry in std::fs::read_dir(root().join("web")).map_err(|e| e.to_string())? {
         let entry = entry.map_err(|e| e.to_string())?;
         std::fs::copy(entry.path(), out.join(entry.file_name())).map_err(|e| e.to_string())?;

@@ -35,8 +35,11 @@ pub mod viewport;
 pub mod web;
 
 /// Browser entry point: starts the app on the canvas `greeble-canvas`.
+/// `web/index.html` calls it once the module is instantiated. It is not the
+/// module's start function because the evaluation worker instantiates the
+/// same module (`web/worker.js`) and must not start an editor.
 #[cfg(target_arch = "wasm32")]
-#[wasm_bindgen::prelude::wasm_bindgen(start)]
+#[wasm_bindgen::prelude::wasm_bindgen]
 pub fn start() {
     use wasm_bindgen::JsCast;
     console_error_panic_hook::set_once();

@@ -1,8 +1,8 @@
 //! The browser around the app: local storage for autosave, this tab's id,
 //! the URL fragment that carries share links (read on load and on every
 //! `hashchange`, then cleared so a reload restores the autosave instead of
-//! opening the link again), and the evaluation worker (the one the page
-//! started beside the editor's module, or a fresh one after a restart).
+//! opening the link again), and the evaluation worker, which runs this same
+//! module (the one the page started, or a fresh one after a restart).
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -117,8 +117,8 @@ pub struct EvalWorker {
     failed: Rc<RefCell<Option<String>>>,
 }
 
-/// The evaluation worker `index.html` starts beside the editor's module
-/// (`window.greebleEvalWorker`), with the reason it failed to load if it did
+/// The evaluation worker `index.html` starts while the editor's module
+/// compiles (`window.greebleEvalWorker`), with the reason it failed to load if it did
 /// before the editor listened; taken once, so that a restart starts afresh.
 fn prestarted_worker() -> Option<(web_sys::Worker, Option<String>)> {
     let window = web_sys::window()?;
@@ -142,16 +142,21 @@ impl greeble_worker::MessageSource for JsMessage {
 }
 
 impl EvalWorker {
-    /// Takes the worker the page started (its module loads while the
-    /// editor's does), or starts `worker.js` next to the page; `None` when
-    /// the browser cannot.
+    /// Takes the worker the page started (the page sends it this module as
+    /// soon as it is compiled), or starts `worker.js` next to the page and
+    /// sends it this module; `None` when the browser cannot.
     pub fn start(ctx: &eframe::egui::Context) -> Option<EvalWorker> {
         let (worker, start_error) = match prestarted_worker() {
             Some(prestarted) => prestarted,
             None => {
                 let options = web_sys::WorkerOptions::new();
                 options.set_type(web_sys::WorkerType::Module);
-                (web_sys::Worker::new_with_options("./worker.js", &options).ok()?, None)
+                let worker = web_sys::Worker::new_with_options("./worker.js", &options).ok()?;
+                // The worker runs this module, compiled once: it waits for it.
+                let message = js_sys::Object::new();
+                let _ = js_sys::Reflect::set(&message, &"module".into(), &wasm_bindgen::module());
+                worker.post_message(&message).ok()?;
+                (worker, None)
             }
         };
         let answer: Rc<RefCell<Option<js_sys::Uint8Array>>> = Rc::default();

@@ -1,9 +1,9 @@
 //! # greeble-worker: evaluation off the UI thread
 //!
 //! The editor must not freeze while a large document evaluates, so the
-//! evaluation runs elsewhere: in the browser in a web worker (this crate is
-//! also built as its own small WebAssembly module, loaded by `web/worker.js`),
-//! natively in a thread. Both run [`evaluate`]; the result travels back as
+//! evaluation runs elsewhere: in the browser in a web worker (`web/worker.js`
+//! runs the editor's module, of which this crate's exports are part), natively
+//! in a thread. Both run [`evaluate`]; the result travels back as
 //! one binary message ([`encode`] / [`decode`]): a JSON header (problems,
 //! origins and their instance counts, materials, report, counts) followed by each shape's matrices, infos and
 //! sequence numbers as raw little-endian bytes, so that a million instances
