@@ -209,3 +209,29 @@ for (const backend of Object.keys(BACKENDS)) test(`an artist opens an example, a
     await browser.close();
   }
 });
+
+// Where the page gave the editor no evaluation worker (as after the
+// watchdog's restart), the editor starts its own and sends it the module it
+// runs in (`wasm_bindgen::module()`, crates/greeble-editor/src/web.rs): that
+// worker evaluates the next document, with no restart and no fall-back to
+// the UI thread.
+test('a worker the editor starts itself runs the editor\'s module', { skip: !url && 'GREEBLE_URL not set' }, async () => {
+  const browser = await launch('webgl2');
+  try {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+    const workers = [];
+    page.on('worker', (worker) => workers.push(worker.url()));
+    // The page still starts its worker, but the editor does not find it.
+    await page.addInitScript(() => Object.defineProperty(window, 'greebleEvalWorker', { get: () => undefined, set: () => {} }));
+    await page.goto(url);
+    await page.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
+    // The tower's first evaluation is quick and runs on the UI thread; the next document's goes to the worker.
+    await waitForStatus(page, /618 instances/);
+    await menu(page, 'Examples', 'paper-fig3');
+    await waitForStatus(page, /^13 instances/);
+    assert.equal((await appTimings(page)).worker, true, 'evaluated off the UI thread');
+    assert.equal(workers.length, 2, `the page's worker and the editor's own, none restarted: ${workers.join(', ')}`);
+  } finally {
+    await browser.close();
+  }
+});
