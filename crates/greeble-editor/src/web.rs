@@ -155,7 +155,11 @@ impl EvalWorker {
                 // The worker runs this module, compiled once: it waits for it.
                 let message = js_sys::Object::new();
                 let _ = js_sys::Reflect::set(&message, &"module".into(), &wasm_bindgen::module());
-                worker.post_message(&message).ok()?;
+                if worker.post_message(&message).is_err() {
+                    // Without the module it would wait for ever: let it go.
+                    worker.terminate();
+                    return None;
+                }
                 (worker, None)
             }
         };
