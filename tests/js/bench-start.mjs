@@ -3,16 +3,19 @@
 // Chromium each time (an empty profile: no cached module, no compiled code)
 // at 1280x720 and prints the app's own `first_geometry_ms` (#timings: from
 // the navigation's start to the frame after the one that first drew
-// instances), per backend. With more than one URL (BENCH_COMPARE, comma
+// instances) and, from builds that write it, first_geometry_drawn_ms (when
+// the GPU had finished that frame), per backend. With more than one URL (BENCH_COMPARE, comma
 // separated, beside GREEBLE_URL) the builds are loaded in turn, so that the
 // hour's drift on a shared VM falls on both alike, and the pairs'
 // differences are printed: one build against another is compared this way.
 // With BENCH_CPU=1 (Linux) it also prints the CPU time each kind of
 // Chromium thread spent from just before the navigation to the first frame
 // with geometry (from /proc, averaged over each URL's loads): what the
-// load's work is made of, and where it competes for the cores.
+// load's work is made of, and where it competes for the cores. With
+// BENCH_SETTLE_MS the fresh browser is left idle that long on about:blank
+// before the navigation (see `settleMs`).
 // Usage:
-//   GREEBLE_URL=http://127.0.0.1:8123/ [BENCH_CPU=1] node bench-start.mjs [LOADS] [webgl2,webgpu]
+//   GREEBLE_URL=http://127.0.0.1:8123/ [BENCH_CPU=1] [BENCH_SETTLE_MS=3000] node bench-start.mjs [LOADS] [webgl2,webgpu]
 import { readdirSync, readFileSync } from 'node:fs';
 import { APP_URL, BACKENDS, launch, waitForTimings } from './editor-flow.mjs';
 
@@ -22,6 +25,11 @@ const urls = [APP_URL, ...(process.env.BENCH_COMPARE ? process.env.BENCH_COMPARE
 if (!APP_URL) throw new Error('GREEBLE_URL names the served app');
 
 const cpuWanted = process.env.BENCH_CPU === '1';
+// A browser just launched is still starting while the page loads (its own
+// WebUI renderer and start-up tasks take cores the page would have): with
+// BENCH_SETTLE_MS the browser first waits that long on about:blank, as a
+// browser the artist already has open does.
+const settleMs = Number(process.env.BENCH_SETTLE_MS ?? 0);
 
 /** CPU ms so far of every Chromium thread, summed by process type and thread
  * name ("gpu-process Thread<#>"; digits folded so that a pool is one line). */
@@ -53,18 +61,26 @@ async function firstGeometryMs(url, backend) {
   const browser = await launch(backend);
   try {
     const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+    if (settleMs > 0) {
+      await page.goto('about:blank');
+      await page.waitForTimeout(settleMs);
+    }
     const before = cpuWanted ? chromiumCpuMs() : {};
     await page.goto(url);
     // With BENCH_CPU the page is asked more often, so that little of the
     // work after that frame (the next one, drawn with four samples, costs the
     // GPU process about 0.4 s here) falls inside the CPU window.
-    const { first_geometry_ms: ms } = await waitForTimings(page, (t) => t.first_geometry_ms != null, {
+    // A build that writes first_geometry_drawn_ms is waited for until it has
+    // (the GPU finished that frame), and its CPU window ends there.
+    const drawnToo = (t) => !('first_geometry_drawn_ms' in t) || t.first_geometry_drawn_ms != null;
+    const timings = await waitForTimings(page, (t) => t.first_geometry_ms != null && drawnToo(t), {
       every: cpuWanted ? 20 : 100,
       what: `${url} (${backend}) to draw geometry`,
     });
-    if (!cpuWanted) return { ms };
+    const [ms, drawn] = [timings.first_geometry_ms, timings.first_geometry_drawn_ms ?? null];
+    if (!cpuWanted) return { ms, drawn };
     const after = chromiumCpuMs();
-    return { ms, cpu: Object.fromEntries(Object.entries(after).map(([k, v]) => [k, v - (before[k] ?? 0)])) };
+    return { ms, drawn, cpu: Object.fromEntries(Object.entries(after).map(([k, v]) => [k, v - (before[k] ?? 0)])) };
   } finally {
     await browser.close();
   }
@@ -77,11 +93,13 @@ const median = (values) => {
 };
 for (const backend of backends) {
   const times = urls.map(() => []);
+  const drawnTimes = urls.map(() => []);
   const cpu = urls.map(() => ({}));
   for (let i = 0; i < loads; i++) {
     for (const [u, url] of urls.entries()) {
       const load = await firstGeometryMs(url, backend);
       times[u].push(Math.round(load.ms));
+      if (load.drawn != null) drawnTimes[u].push(Math.round(load.drawn));
       for (const [kind, ms] of Object.entries(load.cpu ?? {})) cpu[u][kind] = (cpu[u][kind] ?? 0) + ms / loads;
     }
   }
@@ -90,6 +108,13 @@ for (const backend of backends) {
     if (u > 0) {
       const differences = times[u].map((t, i) => t - times[0][i]);
       console.log(`  minus ${urls[0]}, pair by pair: ${differences.join(', ')} (median ${median(differences)})`);
+    }
+    if (drawnTimes[u].length === loads) {
+      console.log(`  first_geometry_drawn_ms (the GPU done) ${drawnTimes[u].join(', ')} (median ${median(drawnTimes[u])})`);
+      if (u > 0 && drawnTimes[0].length === loads) {
+        const differences = drawnTimes[u].map((t, i) => t - drawnTimes[0][i]);
+        console.log(`  minus ${urls[0]}'s, pair by pair: ${differences.join(', ')} (median ${median(differences)})`);
+      }
     }
   }
   for (const [u, url] of cpuWanted ? urls.entries() : []) {

@@ -21,13 +21,15 @@ use greeble_render::{ColorScheme, OrbitCamera, Renderer, ViewStyle, ViewTexture}
 use crate::editor::{Editor, Snapshot};
 
 /// Creates the renderer and its view texture in egui's callback resources
-/// (once, at start-up), single-sampled: the first frame with instances is
-/// drawn with one sample, and the next ones smoothed (see [`Paint`]'s
-/// `smooth`), so that the start does not wait for the multisampled
-/// textures and pipelines (about 0.12 s of the first frame on SwiftShader).
+/// (once, at start-up), for the first frame: the first frame with instances
+/// is drawn with one sample into a plain texture, and the next ones into the
+/// sRGB one, smoothed (see [`Paint`]'s `first_frame`), so that the start
+/// does not wait for the multisampled textures and pipelines (about 0.12 s
+/// of the first frame on SwiftShader) nor for the first use of the sRGB
+/// store (about 0.2 s of the GPU process's CPU there).
 pub fn install(render_state: &egui_wgpu::RenderState) {
     let smoothed_samples = ViewTexture::samples_on(&render_state.adapter);
-    let view = ViewTexture::new(&render_state.device, render_state.target_format, 1);
+    let view = ViewTexture::for_first_frame(&render_state.device, render_state.target_format);
     let renderer = Renderer::new(&render_state.device, view.target_format());
     let resources = Resources { renderer, view, smoothed_samples };
     render_state.renderer.write().callback_resources.insert(resources);
@@ -74,6 +76,10 @@ pub struct Viewport {
     pub smooth_edges: bool,
     /// The samples per pixel of the view's last frame (0 before the first).
     view_samples: Arc<AtomicU32>,
+    /// Whether the GPU has finished the first frame with instances (the app
+    /// hears it): until then the view keeps that frame's formats, so that
+    /// making the next frame's pipelines does not delay it.
+    pub first_frame_finished: bool,
 }
 
 /// What a hover pick depends on: the pointer, the camera and the instances' revision.
@@ -94,6 +100,7 @@ impl Default for Viewport {
             views_drawn: Default::default(),
             smooth_edges: true,
             view_samples: Default::default(),
+            first_frame_finished: false,
         }
     }
 }
@@ -112,9 +119,12 @@ struct Paint {
     size: [u32; 2],
     shown: Arc<Mutex<Shown>>,
     views_drawn: Arc<AtomicU64>,
-    /// Whether to draw with smoothed edges: the artist's choice, once the
-    /// first instances are on screen.
-    smooth: bool,
+    /// Whether no instances have been on screen yet, or the GPU has not
+    /// finished the first frame that showed them: the view keeps its first
+    /// frame's formats until it has.
+    first_frame: bool,
+    /// Whether to draw with smoothed edges (the artist's choice) after that.
+    smooth_edges: bool,
     view_samples: Arc<AtomicU32>,
 }
 
@@ -128,10 +138,11 @@ impl CallbackTrait for Paint {
         resources: &mut CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         let Some(res) = resources.get_mut::<Resources>() else { return Vec::new() };
-        let samples = if self.smooth { res.smoothed_samples } else { 1 };
-        res.view.set_samples(samples);
-        res.renderer.set_samples(device, samples);
-        self.view_samples.store(samples, Ordering::Relaxed);
+        if !self.first_frame {
+            res.view.set_samples(device, if self.smooth_edges { res.smoothed_samples } else { 1 });
+            res.renderer.set_target(device, res.view.target_format());
+        }
+        self.view_samples.store(res.view.target_format().samples, Ordering::Relaxed);
         res.renderer.set_meshes(device, &self.meshes);
         res.renderer.set_materials(queue, &self.materials.table, &self.materials.of_meshes);
         let result = res.renderer.update_instances(device, queue, &self.evaluation.instances, self.revision);
@@ -377,7 +388,8 @@ impl Viewport {
             size,
             shown: self.shown.clone(),
             views_drawn: self.views_drawn.clone(),
-            smooth: self.smooth_edges && self.shown.lock().is_ok_and(|shown| shown.revision.is_some()),
+            first_frame: !self.first_frame_finished || self.shown.lock().is_ok_and(|shown| shown.revision.is_none()),
+            smooth_edges: self.smooth_edges,
             view_samples: self.view_samples.clone(),
         };
         ui.painter_at(rect).add(egui_wgpu::Callback::new_paint_callback(rect, paint));

@@ -1,7 +1,8 @@
 // The view texture's copy of a finished frame into another pass (egui's):
-// one triangle over the pass's viewport, one texel per pixel, encoded to
-// sRGB here when that pass's target is not an sRGB format. The frame was
-// drawn into an sRGB texture, which reads back as linear colour.
+// one triangle over the pass's viewport, one texel per pixel. A frame drawn
+// into an sRGB texture reads back as linear colour, and is encoded here when
+// the pass's target is not an sRGB format; a frame drawn into a plain 8-bit
+// texture holds encoded colour, and is decoded here when the target is sRGB.
 
 @group(0) @binding(0) var frame_texture: texture_2d<f32>;
 
@@ -33,6 +34,11 @@ fn fs_present_encoded(in: PresentOut) -> @location(0) vec4<f32> {
 }
 
 @fragment
-fn fs_present_linear(in: PresentOut) -> @location(0) vec4<f32> {
+fn fs_present_as_read(in: PresentOut) -> @location(0) vec4<f32> {
     return vec4<f32>(frame_texel(in.uv), 1.0);
+}
+
+@fragment
+fn fs_present_decoded(in: PresentOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(linear_from_srgb(frame_texel(in.uv)), 1.0);
 }

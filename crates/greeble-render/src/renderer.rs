@@ -711,15 +711,15 @@ impl Renderer {
         self.target
     }
 
-    /// Draws with `samples` samples from now on (into passes of that many):
-    /// its pipelines are made again for them, and what it holds (meshes,
-    /// materials, instances) stays uploaded. The next frame counts as a
-    /// change ([`Renderer::changes`]).
-    pub fn set_samples(&mut self, device: &wgpu::Device, samples: u32) {
-        if self.target.samples == samples {
+    /// Draws into passes of `target` from now on (another sample count, or
+    /// an sRGB colour format instead of a plain one): its pipelines are made
+    /// again for it, and what it holds (meshes, materials, instances) stays
+    /// uploaded. The next frame counts as a change ([`Renderer::changes`]).
+    pub fn set_target(&mut self, device: &wgpu::Device, target: TargetFormat) {
+        if self.target == target {
             return;
         }
-        self.target.samples = samples;
+        self.target = target;
         self.pipelines = self.pipelines.for_target(device, self.target);
         self.changes = next_change();
     }

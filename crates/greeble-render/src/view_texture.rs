@@ -16,10 +16,18 @@
 //! not: for the frame benchmark's 10k overlapping cubes that encoding was a
 //! sixth of the frame; docs/performance.md). Drawn into an sRGB texture the
 //! store encodes, and the copy encodes each pixel once.
+//!
+//! A view can start in a plain 8-bit texture instead
+//! ([`ViewTexture::for_first_frame`]), the shader encoding, until its
+//! samples are set: the same picture, to within rounding, and on
+//! SwiftShader a first frame that costs the GPU process about 0.2 s less
+//! CPU (its first sRGB store and load cost more than the shader's
+//! encoding in one frame; docs/performance.md, "The first frame into a
+//! plain texture").
 
 use crate::renderer::{DEPTH_FORMAT, Renderer, TargetFormat};
 
-/// The colour format a view's frame is drawn in.
+/// The colour format a view's frames are drawn in.
 const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 
 /// The WGSL source of the copy.
@@ -28,9 +36,12 @@ pub const PRESENT_SOURCE: &str = concat!(include_str!("srgb.wgsl"), include_str!
 /// The textures of one view and the pipeline that copies them into a pass
 /// of the output format given to [`ViewTexture::new`].
 pub struct ViewTexture {
+    shader: wgpu::ShaderModule,
     layout: wgpu::BindGroupLayout,
+    pipeline_layout: wgpu::PipelineLayout,
+    output: wgpu::TextureFormat,
     present: wgpu::RenderPipeline,
-    samples: u32,
+    target: TargetFormat,
     frame: Option<FrameTextures>,
 }
 
@@ -49,6 +60,11 @@ struct FrameTextures {
 }
 
 impl ViewTexture {
+    /// The formats of a first frame drawn by [`ViewTexture::for_first_frame`]:
+    /// a plain 8-bit colour texture, which the shader encodes into, and one sample.
+    pub const FIRST_FRAME: TargetFormat =
+        TargetFormat { color: wgpu::TextureFormat::Rgba8Unorm, depth: DEPTH_FORMAT, samples: 1 };
+
     /// The formats of the renderer that draws into a view texture of
     /// `samples` samples.
     pub const fn target(samples: u32) -> TargetFormat {
@@ -67,6 +83,18 @@ impl ViewTexture {
     /// passes with a colour target of `output` and no depth attachment,
     /// single-sampled.
     pub fn new(device: &wgpu::Device, output: wgpu::TextureFormat, samples: u32) -> ViewTexture {
+        ViewTexture::with_target(device, output, ViewTexture::target(samples))
+    }
+
+    /// A view whose frames are drawn in [`ViewTexture::FIRST_FRAME`]'s
+    /// formats until [`ViewTexture::set_samples`] is called, and then as
+    /// [`ViewTexture::new`]'s: for the first frame of an app's start, which
+    /// waits for the first use of every pipeline and format it draws with.
+    pub fn for_first_frame(device: &wgpu::Device, output: wgpu::TextureFormat) -> ViewTexture {
+        ViewTexture::with_target(device, output, ViewTexture::FIRST_FRAME)
+    }
+
+    fn with_target(device: &wgpu::Device, output: wgpu::TextureFormat, target: TargetFormat) -> ViewTexture {
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("greeble present"),
             source: wgpu::ShaderSource::Wgsl(PRESENT_SOURCE.into()),
@@ -89,54 +117,33 @@ impl ViewTexture {
             bind_group_layouts: &[Some(&layout)],
             ..Default::default()
         });
-        let present = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("greeble present"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_present"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                // An sRGB output encodes on store; any other is given encoded values.
-                entry_point: Some(if output.is_srgb() { "fs_present_linear" } else { "fs_present_encoded" }),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: output,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        ViewTexture { layout, present, samples, frame: None }
+        let present = present_pipeline(device, &shader, &pipeline_layout, target.color, output);
+        ViewTexture { shader, layout, pipeline_layout, output, present, target, frame: None }
     }
 
     /// The formats of the renderer that draws into this view.
     pub fn target_format(&self) -> TargetFormat {
-        Self::target(self.samples)
+        self.target
     }
 
-    /// Draws with `samples` samples from now on (its textures are made
-    /// anew by the next [`ViewTexture::render`]); the renderer must follow
-    /// ([`Renderer::set_samples`]).
-    pub fn set_samples(&mut self, samples: u32) {
-        if self.samples != samples {
-            self.samples = samples;
-            self.frame = None;
+    /// Draws with `samples` samples, into the sRGB texture, from now on (its
+    /// textures are made anew by the next [`ViewTexture::render`]); the
+    /// renderer must follow ([`Renderer::set_target`] with
+    /// [`ViewTexture::target_format`]).
+    pub fn set_samples(&mut self, device: &wgpu::Device, samples: u32) {
+        let target = ViewTexture::target(samples);
+        if self.target == target {
+            return;
         }
+        if self.target.color != target.color {
+            self.present = present_pipeline(device, &self.shader, &self.pipeline_layout, target.color, self.output);
+        }
+        self.target = target;
+        self.frame = None;
     }
 
-    /// Draws `renderer`'s frame (its instances and [`Renderer::prepare`]'s
-    /// uniforms, for a viewport of `size`) into the view's textures, making
-    /// them anew when the size changed, and submits it; returns whether it
-    /// drew, which it does not when the textures already hold this frame
+    /// Draws the renderer's frame into the textures (made at `size`,
+    /// clamped to the device's largest texture) unless they hold it already
     /// (neither the size nor [`Renderer::changes`] changed). `renderer` must
     /// have been made for [`ViewTexture::target_format`].
     ///
@@ -192,14 +199,15 @@ impl ViewTexture {
         };
         let colour = texture(
             "greeble view colour",
-            COLOR_FORMAT,
+            self.target.color,
             1,
             wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
         );
-        let multisampled = (self.samples > 1).then(|| {
-            texture("greeble view samples", COLOR_FORMAT, self.samples, wgpu::TextureUsages::RENDER_ATTACHMENT)
+        let samples = self.target.samples;
+        let multisampled = (samples > 1).then(|| {
+            texture("greeble view samples", self.target.color, samples, wgpu::TextureUsages::RENDER_ATTACHMENT)
         });
-        let depth = texture("greeble view depth", DEPTH_FORMAT, self.samples, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let depth = texture("greeble view depth", self.target.depth, samples, wgpu::TextureUsages::RENDER_ATTACHMENT);
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("greeble present"),
             layout: &self.layout,
@@ -207,4 +215,47 @@ impl ViewTexture {
         });
         FrameTextures { size, drawn: None, colour, multisampled, depth, bind_group }
     }
+}
+
+/// The copy of a frame stored in `stored` into passes of `output`: the
+/// texels as they read, or encoded, or decoded, so that the pass holds what
+/// an sRGB store of the frame's linear colours would.
+fn present_pipeline(
+    device: &wgpu::Device,
+    shader: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+    stored: wgpu::TextureFormat,
+    output: wgpu::TextureFormat,
+) -> wgpu::RenderPipeline {
+    // An sRGB frame reads back linear; a plain one holds the shader's encoded values.
+    let entry_point = match (stored.is_srgb(), output.is_srgb()) {
+        (true, true) | (false, false) => "fs_present_as_read",
+        (true, false) => "fs_present_encoded",
+        (false, true) => "fs_present_decoded",
+    };
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("greeble present"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module: shader,
+            entry_point: Some("vs_present"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: shader,
+            entry_point: Some(entry_point),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: output,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }

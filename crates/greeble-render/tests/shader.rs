@@ -26,6 +26,6 @@ fn the_shader_validates() {
 fn the_view_texture_copy_validates() {
     assert_validates(
         greeble_render::view_texture::PRESENT_SOURCE,
-        &["vs_present", "fs_present_encoded", "fs_present_linear"],
+        &["vs_present", "fs_present_encoded", "fs_present_as_read", "fs_present_decoded"],
     );
 }

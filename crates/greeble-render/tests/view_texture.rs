@@ -4,7 +4,8 @@
 //! its shader: the same image to within rounding, texel for pixel, ground
 //! grid included. And a frame drawn into a plain 8-bit texture (as the
 //! editor's thumbnails are, which egui samples as encoded values) stores
-//! what an sRGB texture stores, background included.
+//! what an sRGB texture stores, background included, and so a view's first
+//! frame, drawn into such a texture, shows what its later ones do.
 
 #![allow(clippy::unwrap_used, clippy::expect_used, reason = "a test: a failure is a bug to see, with its message")]
 
@@ -128,6 +129,52 @@ fn the_view_texture_copies_the_frame_the_renderer_draws_into_a_plain_pass() {
     assert!(lit > size[0] as usize * size[1] as usize / 20, "only {lit} lit pixels");
 }
 
+/// A view made for the first frame draws it into a plain 8-bit texture
+/// (the shader encoding) and copies it into the pass as the sRGB view
+/// copies its own: the same pixels to within rounding, grid included, into
+/// a plain pass (egui's) or an sRGB one. Setting its samples moves it to
+/// the sRGB texture with the upload kept, and it then draws the sRGB
+/// view's very frame.
+#[test]
+fn a_first_frame_in_the_plain_texture_shows_the_srgb_views_frame() {
+    let offscreen = Offscreen::new().unwrap();
+    let (device, queue) = (offscreen.device().clone(), offscreen.queue().clone());
+    let instances = tower();
+    let size = [160, 120];
+    let camera = framed(&instances, size);
+    let style = ViewStyle::default();
+    assert!(style.grid);
+    for output in [PASS_FORMAT, wgpu::TextureFormat::Rgba8UnormSrgb] {
+        let target = texture(&offscreen, size, output);
+        let mut first = ViewTexture::for_first_frame(&device, output);
+        assert_eq!(first.target_format(), ViewTexture::FIRST_FRAME);
+        let mut renderer = Renderer::new(&device, first.target_format());
+        renderer.update_instances(&device, &queue, &instances, 1).unwrap();
+        let (drew, first_frame) = editor_frame(&offscreen, &target, &mut first, &mut renderer, &camera, &style, size);
+        assert!(drew);
+
+        let mut srgb = ViewTexture::new(&device, output, 1);
+        let mut srgb_renderer = Renderer::new(&device, srgb.target_format());
+        srgb_renderer.update_instances(&device, &queue, &instances, 1).unwrap();
+        let (_, expected) = editor_frame(&offscreen, &target, &mut srgb, &mut srgb_renderer, &camera, &style, size);
+        let largest = expected.iter().zip(&first_frame).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+        assert!(
+            largest <= 2,
+            "into {output:?}: the first frame differs from the sRGB view's by up to {largest} levels"
+        );
+        let lit = first_frame.chunks(4).filter(|p| p[..3].iter().any(|&c| c > 80)).count();
+        assert!(lit > size[0] as usize * size[1] as usize / 20, "into {output:?}: only {lit} lit pixels");
+
+        first.set_samples(&device, 1);
+        renderer.set_target(&device, first.target_format());
+        assert_eq!(first.target_format(), ViewTexture::target(1));
+        assert!(renderer.update_instances(&device, &queue, &instances, 1).unwrap().skipped, "nothing uploaded again");
+        let (drew, second_frame) = editor_frame(&offscreen, &target, &mut first, &mut renderer, &camera, &style, size);
+        assert!(drew, "drawn again in the sRGB texture");
+        assert_eq!(second_frame, expected, "into {output:?}: the sRGB view's frame");
+    }
+}
+
 /// A view of four samples resolves them: its frame is the single-sampled
 /// one wherever a pixel is inside one surface, and differs only along
 /// edges (the tower's silhouette against the background, anti-aliased).
@@ -203,8 +250,8 @@ fn changing_the_samples_keeps_the_upload_and_gives_the_same_frame() {
     let mut renderer = Renderer::new(&device, view.target_format());
     renderer.update_instances(&device, &queue, &instances, 1).unwrap();
     let single = picture(&mut view, &mut renderer);
-    view.set_samples(4);
-    renderer.set_samples(&device, 4);
+    view.set_samples(&device, 4);
+    renderer.set_target(&device, view.target_format());
     assert_eq!(renderer.target(), view.target_format());
     assert!(renderer.update_instances(&device, &queue, &instances, 1).unwrap().skipped, "nothing uploaded again");
     let switched = picture(&mut view, &mut renderer);

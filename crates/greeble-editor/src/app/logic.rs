@@ -94,7 +94,7 @@ impl App {
             })
         } else if let Some(job) = self.gallery.next_job(self.editor.allowance()) {
             Some(job)
-        } else if self.has_renderer {
+        } else if self.has_renderer && !self.first_frame_pending(now) {
             self.thumbnails.next_job(self.editor.document(), self.editor.revisions().document, now)
         } else {
             None
@@ -106,6 +106,16 @@ impl App {
             self.take_answer(answer, now);
             ctx.request_repaint();
         }
+    }
+
+    /// Whether the document's first instances are still to be drawn, or to
+    /// be finished by the GPU: library thumbnails wait for that frame, since
+    /// their renderer's first pipelines and draws would share the GPU with
+    /// it (a view that refused the instances waits for nothing).
+    fn first_frame_pending(&self, now: f64) -> bool {
+        !self.timing.first_frame_finished(now)
+            && self.editor.snapshot().is_some_and(|snapshot| !snapshot.evaluation.instances.is_empty())
+            && self.viewport.shown().error.is_none()
     }
 
     fn take_answer(&mut self, answer: crate::evaluation::Answer, now: f64) {

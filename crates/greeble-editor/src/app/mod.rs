@@ -26,7 +26,13 @@ use crate::viewport::{self, Viewport};
 
 pub use status::Status;
 
-/// Frame and edit-to-frame times, for the status bar and benchmarks.
+/// How long the view waits for the GPU to finish its first frame with
+/// instances before it draws in its later formats anyway.
+const FIRST_FRAME_PATIENCE_MS: f64 = 2000.0;
+
+/// Frame and edit-to-frame times, for the status bar and benchmarks, and
+/// when the GPU finished the first frame with instances (the view waits for
+/// it before it draws in its later formats).
 #[derive(Default)]
 struct Timing {
     last_frame_at: f64,
@@ -37,6 +43,11 @@ struct Timing {
     /// When the viewport first showed instances (in the browser, since the
     /// navigation began): the start of the frame after the one that drew them.
     first_geometry_ms: Option<f64>,
+    /// When the GPU had finished that frame (its work-done callback, heard
+    /// at a later poll). Where the page waits for each frame to be read back
+    /// (WebGL2 on a software compositor) this is about `first_geometry_ms`;
+    /// where submitting does not wait (WebGPU) it is when the pixels exist.
+    first_geometry_drawn_ms: Option<f64>,
     /// How long the last export took, from writing its files to offering
     /// them (in the browser, the `Blob`s and their downloads included).
     export_ms: Option<f64>,
@@ -52,6 +63,8 @@ struct Timing {
     gpu_frame_ms: Option<f64>,
     /// The finishes seen by the last update.
     gpu_seen: GpuFinishes,
+    /// How many work-done callbacks have been asked for.
+    gpu_asked: u64,
 }
 
 /// How many frames the GPU has finished, and when it finished the last.
@@ -59,6 +72,10 @@ struct Timing {
 struct GpuFinishes {
     count: u64,
     last_at: f64,
+    /// The finish that ends the first frame with instances, once known, and
+    /// when it came.
+    first_geometry: Option<u64>,
+    first_geometry_at: Option<f64>,
 }
 
 impl Timing {
@@ -67,15 +84,47 @@ impl Timing {
     /// GPU's frame time from the finishes heard since the last call.
     fn time_gpu_frames(&mut self, queue: &eframe::wgpu::Queue) {
         let gpu = self.gpu.clone();
+        self.gpu_asked += 1;
         queue.on_submitted_work_done(move || {
             if let Ok(mut finishes) = gpu.lock() {
-                *finishes = GpuFinishes { count: finishes.count + 1, last_at: now_ms() };
+                let (count, at) = (finishes.count + 1, now_ms());
+                if finishes.first_geometry == Some(count) {
+                    finishes.first_geometry_at = Some(at);
+                }
+                finishes.count = count;
+                finishes.last_at = at;
             }
         });
         let Ok(now) = self.gpu.lock().map(|f| *f) else { return };
+        if self.first_geometry_drawn_ms.is_none() {
+            self.first_geometry_drawn_ms = now.first_geometry_at;
+        }
         let seen = std::mem::replace(&mut self.gpu_seen, now);
         if seen.count > 0 && now.count > seen.count {
             self.gpu_frame_ms = Some((now.last_at - seen.last_at) / (now.count - seen.count) as f64);
+        }
+    }
+
+    /// Whether the GPU has finished the first frame with instances, or
+    /// [`FIRST_FRAME_PATIENCE_MS`] have passed since it was submitted
+    /// without a word from the GPU (a frame far larger than a start's,
+    /// which should not keep the view unsmoothed that long).
+    fn first_frame_finished(&self, now: f64) -> bool {
+        self.first_geometry_drawn_ms.is_some()
+            || self.first_geometry_ms.is_some_and(|submitted| now - submitted > FIRST_FRAME_PATIENCE_MS)
+    }
+
+    /// Called in the frame after the first with instances: the callback
+    /// this frame asked for (before its own submission) ends that frame.
+    fn await_first_geometry_drawn(&mut self, now: f64) {
+        let Ok(mut finishes) = self.gpu.lock() else { return };
+        if self.gpu_asked == 0 {
+            return;
+        }
+        finishes.first_geometry = Some(self.gpu_asked);
+        // Heard already (a backend that calls back at once): it is no later than now.
+        if finishes.count >= self.gpu_asked {
+            finishes.first_geometry_at = Some(now);
         }
     }
 }
@@ -258,6 +307,12 @@ impl eframe::App for App {
         self.logic(ui.ctx(), now);
         if self.timing.first_geometry_ms.is_none() && self.viewport.shown().instances > 0 {
             self.timing.first_geometry_ms = Some(now);
+            self.timing.await_first_geometry_drawn(now);
+        }
+        self.viewport.first_frame_finished = self.timing.first_frame_finished(now);
+        // The callback is heard at a poll, and a poll needs a frame.
+        if self.timing.first_geometry_ms.is_some() && !self.viewport.first_frame_finished {
+            ui.ctx().request_repaint();
         }
         let status = Status::gather(self);
         // Once a frame: checking the thumbnails frees those of things gone.

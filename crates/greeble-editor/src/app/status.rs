@@ -35,6 +35,8 @@ pub struct Status {
     pub first_variant_ms: Option<f64>,
     /// When the viewport first showed geometry (in the browser, since the navigation began).
     pub first_geometry_ms: Option<f64>,
+    /// When the GPU had finished drawing that frame.
+    pub first_geometry_drawn_ms: Option<f64>,
     /// How long the last export took, its files written and offered.
     pub export_ms: Option<f64>,
     /// How many frames ran their UI a second time (egui discarded a pass).
@@ -97,6 +99,7 @@ impl Status {
             gpu_frame_ms: app.timing.gpu_frame_ms,
             first_variant_ms: app.gallery.generations.last().and_then(|g| g.first_made_ms),
             first_geometry_ms: app.timing.first_geometry_ms,
+            first_geometry_drawn_ms: app.timing.first_geometry_drawn_ms,
             export_ms: app.timing.export_ms,
             repeated_passes: app.timing.repeated_passes,
             views_drawn: app.viewport.views_drawn(),
@@ -242,6 +245,7 @@ impl Status {
                 "gpu_frame_ms": self.gpu_frame_ms,
                 "first_variant_ms": self.first_variant_ms,
                 "first_geometry_ms": self.first_geometry_ms,
+                "first_geometry_drawn_ms": self.first_geometry_drawn_ms,
                 "export_ms": self.export_ms,
                 "repeated_passes": self.repeated_passes,
                 "views_drawn": self.views_drawn,
