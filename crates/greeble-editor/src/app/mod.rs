@@ -30,11 +30,18 @@ pub use status::Status;
 /// instances before it draws in its later formats anyway.
 const FIRST_FRAME_PATIENCE_MS: f64 = 2000.0;
 
+/// How long after the start the library's thumbnails wait for that frame
+/// at most (a view that never paints, in a window too small for it, must
+/// not keep them away).
+const THUMBNAILS_WAIT_MS: f64 = 10_000.0;
+
 /// Frame and edit-to-frame times, for the status bar and benchmarks, and
 /// when the GPU finished the first frame with instances (the view waits for
 /// it before it draws in its later formats).
 #[derive(Default)]
 struct Timing {
+    /// When the app was made.
+    started_at: f64,
     last_frame_at: f64,
     frame_ms: f64,
     /// When the first edit not yet on screen was made.
@@ -229,7 +236,10 @@ impl App {
             banner,
             hover: None,
             show_shortcuts: false,
-            timing: Timing { last_frame_at: now_ms(), ..Timing::default() },
+            timing: {
+                let started_at = now_ms();
+                Timing { started_at, last_frame_at: started_at, ..Timing::default() }
+            },
             has_renderer,
             render_state: cc.wgpu_render_state.clone(),
             backend,
