@@ -22,8 +22,8 @@
 //! samples are set: the same picture, to within rounding, and on
 //! SwiftShader a first frame that costs the GPU process about 0.2 s less
 //! CPU (its first sRGB store and load cost more than the shader's
-//! encoding in one frame; docs/performance.md, "The first frame into a
-//! plain texture").
+//! encoding in one frame; docs/performance.md, "The start in a browser
+//! already open, to the GPU's finish").
 
 use crate::renderer::{DEPTH_FORMAT, Renderer, TargetFormat};
 
@@ -142,8 +142,10 @@ impl ViewTexture {
         self.frame = None;
     }
 
-    /// Draws the renderer's frame into the textures (made at `size`,
-    /// clamped to the device's largest texture) unless they hold it already
+    /// Draws `renderer`'s frame (its instances and [`Renderer::prepare`]'s
+    /// uniforms, for a viewport of `size`) into the view's textures, making
+    /// them anew when the size changed, and submits it; returns whether it
+    /// drew, which it does not when the textures already hold this frame
     /// (neither the size nor [`Renderer::changes`] changed). `renderer` must
     /// have been made for [`ViewTexture::target_format`].
     ///
