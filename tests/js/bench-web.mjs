@@ -2,9 +2,10 @@
 // asserts nothing). For 10k and 100k cube instances it opens a grid document
 // from a share link, then edits it (a link with another stud scale, opened in
 // the same tab: evaluation, upload and the frame that shows it) and reads the
-// status bar's timings: edit to frame, and while the pointer orbits the
+// app's timings: edit to frame (to the frame that submits it, and to the
+// GPU's finish of the view's draw of it), and while the pointer orbits the
 // camera the view's frame (the time between frames that draw the view
-// again) and the status bar's frame times.
+// again), the GPU's time for each draw, and the intervals between updates.
 // Beside each, in the same browser, three.js draws the same cubes (the
 // placements the served module makes of the same document) on a
 // canvas the size of Greeble's viewport (tests/js/three-frame.mjs), with 4x
@@ -66,14 +67,14 @@ const BACKENDS_RUN = (process.env.BENCH_BACKENDS ?? Object.keys(BACKENDS).join('
 for (const backend of BACKENDS_RUN) if (!(backend in BACKENDS)) throw new Error(`unknown backend ${backend}`);
 if (!(EDITS >= 1 && EDITS <= 5 && FRAMES >= 1)) throw new Error('BENCH_EDITS must be 1 to 5 and BENCH_FRAMES at least 1');
 
-/** Waits for an evaluation after `generation`, then for the frame that shows it. */
+/** Waits for an evaluation after `generation`, then for the GPU's finish of the view's draw that shows it. */
 async function nextEvaluation(page, generation) {
   // Up to ten minutes: at 100k cubes on SwiftShader an edit's frames take minutes.
   for (const end = Date.now() + 600_000; Date.now() < end; ) {
     const t = await timings(page);
     // The document the page opens with has no edit to time when its first
     // evaluation ran on the UI thread (small documents): its frame is enough.
-    if (t.generation > generation && (t.edit_to_frame_ms != null || (generation === 0 && t.first_geometry_ms != null))) {
+    if (t.generation > generation && (t.edit_to_frame_drawn_ms != null || (generation === 0 && t.first_geometry_ms != null))) {
       await page.waitForTimeout(1000);
       return timings(page);
     }
@@ -92,10 +93,12 @@ for (const backend of BACKENDS_RUN) {
       await page.waitForSelector('#loading', { state: 'detached', timeout: 120_000 });
       let t = await nextEvaluation(page, 0);
       const edits = [];
+      const editsDrawn = [];
       for (const scale of [0.4, 0.6, 0.3, 0.5, 0.45].slice(5 - EDITS)) {
         await page.evaluate((hash) => { location.hash = hash; }, gridLink(n, scale));
         t = await nextEvaluation(page, t.generation);
         edits.push(t.edit_to_frame_ms);
+        editsDrawn.push(t.edit_to_frame_drawn_ms);
       }
       // While the pointer orbits the camera (held down, moving a little
       // every 30 ms in one direction), the view's frame: the time between
@@ -107,6 +110,7 @@ for (const backend of BACKENDS_RUN) {
       // not wait for), which count those copies too.
       const frames = [];
       const gpu = [];
+      const viewGpu = [];
       const viewport = await rectOf(page, 'viewport', 300_000);
       const [x, y] = [viewport.x + viewport.width / 4, viewport.y + viewport.height / 2];
       await page.mouse.move(x, y);
@@ -133,6 +137,7 @@ for (const backend of BACKENDS_RUN) {
         if (i < FRAMES) {
           frames.push(now.frame_ms);
           if (now.gpu_frame_ms != null) gpu.push(now.gpu_frame_ms);
+          if (now.view_gpu_ms != null) viewGpu.push(now.view_gpu_ms);
         }
         end = await viewClock();
       }
@@ -152,6 +157,7 @@ for (const backend of BACKENDS_RUN) {
       const threeNoMsaa = await threeFrame(browser, { ...size, matrices, antialias: false, frames: threeFrames });
       results.push({
         backend, instances: t.instances, eval_ms: t.eval_ms, edit_to_frame_ms: median(edits),
+        edit_to_frame_drawn_ms: median(editsDrawn), view_gpu_ms: viewGpu.length ? median(viewGpu) : null,
         view_ms: viewMs, views_drawn: views, view_window_ms: end.at - start.at,
         frame_ms: median(frames), gpu_frame_ms: gpu.length ? median(gpu) : null,
         // Frames (since the page opened) whose UI egui ran twice.

@@ -127,6 +127,20 @@ for (const backend of Object.keys(BACKENDS)) {
       assert.deepEqual(inside, [], 'and nothing inside a surface');
       assert.equal(edgeDifferences(smoothedAgain, smoothed, viewport).differing, 0, 'smoothed again, the view is the first picture');
       assert.equal(edgeDifferences(jaggedAgain, jagged, viewport).differing, 0, 'and without smoothing, the same picture each time');
+
+      // An edit is on screen when the GPU has drawn it: the app times the
+      // view's draw of the new evaluation past the frame that submits it
+      // (on WebGPU submitting does not wait), and the status line's frame
+      // is what a frame costs, the UI thread's part and the view's GPU time.
+      const before = await appTimings(page);
+      await menu(page, 'Examples', 'paper-fig3');
+      const edited = await waitForTimings(page, (t) => t.generation > before.generation && t.edit_to_frame_drawn_ms != null, { what: 'the edit drawn' });
+      assert.equal(edited.instances, 13, `the example is shown: ${JSON.stringify(edited)}`);
+      assert.ok(edited.edit_to_frame_ms > 0 && edited.edit_to_frame_drawn_ms >= edited.edit_to_frame_ms,
+        `the edit ends no sooner than its frame: ${JSON.stringify(edited)}`);
+      assert.ok(edited.views_drawn > before.views_drawn && edited.view_gpu_ms > 0 && edited.ui_ms > 0,
+        `the view's draw and the frame are timed: ${JSON.stringify(edited)}`);
+      console.log(`${backend}: edit to frame ${edited.edit_to_frame_ms.toFixed(1)} ms, drawn ${edited.edit_to_frame_drawn_ms.toFixed(1)} ms, view ${edited.view_gpu_ms.toFixed(1)} ms, UI ${edited.ui_ms.toFixed(1)} ms`);
       assert.deepEqual(errors.filter((e) => !e.includes('favicon')), [], 'no errors in the console');
     } finally {
       await browser.close();

@@ -6,10 +6,11 @@
 //!
 //! The callback uploads an evaluation by its revision (so nothing is
 //! uploaded twice) and records what it drew in [`Shown`], which is what the
-//! status line reports, and counts the frames in which the view was drawn
-//! again rather than copied (benchmarks time the view by them).
+//! status line reports, and counts and times the frames in which the view
+//! was drawn again rather than copied ([`ViewDraws`]: benchmarks time the
+//! view by them, the status line shows the GPU's time for the last).
 
-use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, Mutex};
 
 use eframe::egui::{self, Ui};
@@ -19,6 +20,7 @@ use greeble_graph::{Edit, Settings};
 use greeble_render::{ColorScheme, OrbitCamera, Renderer, ViewStyle, ViewTexture};
 
 use crate::editor::{Editor, Snapshot};
+use crate::files::now_ms;
 
 /// Creates the renderer and its view texture in egui's callback resources
 /// (once, at start-up), for the first frame: the first frame with instances
@@ -54,6 +56,51 @@ pub struct Shown {
     pub error: Option<String>,
 }
 
+/// The view's draws: how many, and when the GPU finished them (written by
+/// the paint callback as it submits one, and by the queue's work-done
+/// callback as the GPU finishes it; read by the app's timings).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ViewDraws {
+    /// Frames whose callback drew the view again since start-up (the others
+    /// copied the last one); the last draw submitted is number `submitted`.
+    pub submitted: u64,
+    /// The last draw the GPU is known to have finished (0 before the first).
+    pub finished: u64,
+    /// When it finished, on [`now_ms`]'s clock, as heard: a WebGPU browser
+    /// calls back when the GPU is done; wgpu's GL backend hears it at its
+    /// next submission or poll, up to a frame later.
+    pub finished_at: f64,
+    /// The GPU's time for that draw: from its submission, or from the finish
+    /// of the draw before it if the GPU was still busy with that, to its own
+    /// finish. The interval between updates does not show it where
+    /// submitting does not wait (WebGPU), nor where frames are far apart.
+    pub gpu_ms: Option<f64>,
+    /// A draw whose finish the app waits for (an edit's), and when it came.
+    pub watched: Option<u64>,
+    pub watched_at: Option<f64>,
+}
+
+impl ViewDraws {
+    /// Counts a draw just submitted; returns its number.
+    fn submit(&mut self) -> u64 {
+        self.submitted += 1;
+        self.submitted
+    }
+
+    /// The GPU finished draw `number`, submitted at `submitted_at`, heard at `at`.
+    fn finish(&mut self, number: u64, submitted_at: f64, at: f64) {
+        // A queue runs its submissions in order: a draw queued behind the
+        // previous one starts when that one ends.
+        let began = if self.finished > 0 { submitted_at.max(self.finished_at) } else { submitted_at };
+        self.gpu_ms = Some((at - began).max(0.0));
+        self.finished = number;
+        self.finished_at = at;
+        if self.watched == Some(number) {
+            self.watched_at = Some(at);
+        }
+    }
+}
+
 /// The viewport's own state.
 pub struct Viewport {
     pub camera: OrbitCamera,
@@ -69,8 +116,7 @@ pub struct Viewport {
     /// The last hover pick, reused while nothing it depends on moved.
     hovered: Option<(HoverKey, Option<u32>)>,
     shown: Arc<Mutex<Shown>>,
-    /// Frames whose callback drew the view again (the others copied the last one).
-    views_drawn: Arc<AtomicU64>,
+    draws: Arc<Mutex<ViewDraws>>,
     /// Whether the edges are smoothed (anti-aliased with several samples
     /// per pixel where the GPU allows; off, a frame costs less).
     pub smooth_edges: bool,
@@ -97,7 +143,7 @@ impl Default for Viewport {
             framed_revision: None,
             hovered: None,
             shown: Default::default(),
-            views_drawn: Default::default(),
+            draws: Default::default(),
             smooth_edges: true,
             view_samples: Default::default(),
             first_frame_finished: false,
@@ -118,7 +164,10 @@ struct Paint {
     highlight: Option<u32>,
     size: [u32; 2],
     shown: Arc<Mutex<Shown>>,
-    views_drawn: Arc<AtomicU64>,
+    draws: Arc<Mutex<ViewDraws>>,
+    /// Asked to paint again when the GPU has finished a draw (so that the
+    /// app hears it without waiting for input).
+    repaint: egui::Context,
     /// Whether the GPU has not yet finished the first frame with instances
     /// (none on screen yet included): the view keeps its first frame's
     /// formats until it has.
@@ -166,7 +215,7 @@ impl CallbackTrait for Paint {
         res.renderer.update_highlight(device, queue, &self.evaluation.instances, self.highlight);
         res.renderer.prepare(queue, &self.camera, self.size, &self.style);
         if res.view.render(device, queue, &res.renderer, self.size) {
-            self.views_drawn.fetch_add(1, Ordering::Relaxed);
+            self.time_draw(queue);
         }
         Vec::new()
     }
@@ -180,6 +229,22 @@ impl CallbackTrait for Paint {
         if let Some(res) = resources.get::<Resources>() {
             res.view.present(pass);
         }
+    }
+}
+
+impl Paint {
+    /// Counts the draw just submitted and asks to hear when the GPU has
+    /// finished it (the view submits its own commands, so that is this draw).
+    fn time_draw(&self, queue: &wgpu::Queue) {
+        let submitted_at = now_ms();
+        let Ok(number) = self.draws.lock().map(|mut draws| draws.submit()) else { return };
+        let (draws, repaint) = (self.draws.clone(), self.repaint.clone());
+        queue.on_submitted_work_done(move || {
+            if let Ok(mut draws) = draws.lock() {
+                draws.finish(number, submitted_at, now_ms());
+            }
+            repaint.request_repaint();
+        });
     }
 }
 
@@ -279,10 +344,20 @@ impl Viewport {
         self.shown.lock().map(|s| s.clone()).unwrap_or_default()
     }
 
-    /// How many frames drew the view again since start-up (a frame in which
-    /// nothing it shows changed copies the last one instead).
-    pub fn views_drawn(&self) -> u64 {
-        self.views_drawn.load(Ordering::Relaxed)
+    /// The view's draws since start-up (a frame in which nothing it shows
+    /// changed copies the last one instead), and the GPU's time for them.
+    pub fn draws(&self) -> ViewDraws {
+        self.draws.lock().map(|d| *d).unwrap_or_default()
+    }
+
+    /// Watches the next draw (this frame's, if it draws the view): its finish
+    /// shows in [`ViewDraws::watched_at`]. Returns its number.
+    pub fn watch_next_draw(&self) -> Option<u64> {
+        let mut draws = self.draws.lock().ok()?;
+        let next = draws.submitted + 1;
+        draws.watched = Some(next);
+        draws.watched_at = None;
+        Some(next)
     }
 
     /// The samples per pixel the view drew its last frame with (0 before the first).
@@ -387,7 +462,8 @@ impl Viewport {
             highlight: self.highlight,
             size,
             shown: self.shown.clone(),
-            views_drawn: self.views_drawn.clone(),
+            draws: self.draws.clone(),
+            repaint: ui.ctx().clone(),
             first_frame: !self.first_frame_finished,
             smooth_edges: self.smooth_edges,
             view_samples: self.view_samples.clone(),
@@ -439,5 +515,38 @@ impl Viewport {
         if ui.button("Frame all").on_hover_text("F over the viewport").clicked() {
             self.frame_all();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ViewDraws;
+
+    #[test]
+    fn a_draw_s_gpu_time_starts_at_its_submission_or_behind_the_draw_before_it() {
+        let mut draws = ViewDraws::default();
+        assert_eq!(draws.submit(), 1);
+        draws.finish(1, 100.0, 340.0);
+        assert_eq!((draws.finished, draws.finished_at, draws.gpu_ms), (1, 340.0, Some(240.0)));
+        // Submitted while the GPU was idle: from its submission.
+        assert_eq!(draws.submit(), 2);
+        draws.finish(2, 1000.0, 1100.0);
+        assert_eq!(draws.gpu_ms, Some(100.0));
+        // Two queued: the second starts when the first ends.
+        let (third, fourth) = (draws.submit(), draws.submit());
+        draws.finish(third, 2000.0, 2500.0);
+        draws.finish(fourth, 2010.0, 2800.0);
+        assert_eq!((draws.submitted, draws.finished, draws.gpu_ms), (4, 4, Some(300.0)));
+    }
+
+    #[test]
+    fn a_watched_draw_s_finish_is_kept_as_later_ones_come() {
+        let mut draws = ViewDraws { submitted: 6, watched: Some(7), ..ViewDraws::default() };
+        let (seventh, eighth) = (draws.submit(), draws.submit());
+        draws.finish(6, 0.0, 50.0);
+        assert_eq!(draws.watched_at, None);
+        draws.finish(seventh, 60.0, 400.0);
+        draws.finish(eighth, 70.0, 700.0);
+        assert_eq!((draws.watched, draws.watched_at, draws.finished_at), (Some(7), Some(400.0), 700.0));
     }
 }

@@ -1012,8 +1012,8 @@ impl Renderer {
     }
 
     /// Records a pass of its own: clears `color` to [`BACKGROUND`] (resolving
-    /// into `resolve` when `color` is multisampled) and `depth` to far, then
-    /// paints. For drawing into textures (offscreen images, thumbnails). A
+    /// into `resolve` when `color` is multisampled, and then discarding the
+    /// samples) and `depth` to far, then paints. For drawing into textures (offscreen images, thumbnails). A
     /// target that is not sRGB stores the clear colour as given, so it is
     /// given encoded: the background looks the same in either.
     pub fn paint_cleared(
@@ -1031,7 +1031,9 @@ impl Renderer {
                 resolve_target: resolve,
                 ops: wgpu::Operations {
                     load: wgpu::LoadOp::Clear(self.stored_background()),
-                    store: wgpu::StoreOp::Store,
+                    // The samples are read only by the resolve: a tiled GPU
+                    // need not write them back to memory.
+                    store: if resolve.is_some() { wgpu::StoreOp::Discard } else { wgpu::StoreOp::Store },
                 },
             })],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {

@@ -112,9 +112,9 @@ impl App {
     /// be finished by the GPU, early in the start: library thumbnails wait
     /// for that frame, since their renderer's first pipelines and draws
     /// would share the GPU with it (a view that refused the instances waits
-    /// for nothing, and none waits past [`super::THUMBNAILS_WAIT_MS`]).
+    /// for nothing, and none waits past [`super::timing::THUMBNAILS_WAIT_MS`]).
     fn first_frame_pending(&self, now: f64) -> bool {
-        now - self.timing.started_at < super::THUMBNAILS_WAIT_MS
+        now - self.timing.started_at < super::timing::THUMBNAILS_WAIT_MS
             && !self.timing.first_frame_finished(now)
             && self.editor.snapshot().is_some_and(|snapshot| !snapshot.evaluation.instances.is_empty())
             && self.viewport.shown().error.is_none()

@@ -13,6 +13,7 @@ mod menu;
 mod panels;
 mod shortcuts;
 mod status;
+mod timing;
 mod variations;
 
 use eframe::egui::{self, Ui};
@@ -23,119 +24,9 @@ use crate::files::{Inbox, now_ms};
 use crate::graph_view::GraphView;
 use crate::thumbnails::Thumbnails;
 use crate::viewport::{self, Viewport};
+use timing::Timing;
 
 pub use status::Status;
-
-/// How long the view waits for the GPU to finish its first frame with
-/// instances before it draws in its later formats anyway.
-const FIRST_FRAME_PATIENCE_MS: f64 = 2000.0;
-
-/// How long after the start the library's thumbnails wait for that frame
-/// at most (a view that never paints, in a window too small for it, must
-/// not keep them away).
-const THUMBNAILS_WAIT_MS: f64 = 10_000.0;
-
-/// Frame and edit-to-frame times, for the status bar and benchmarks, and
-/// when the GPU finished the first frame with instances (the view waits for
-/// it before it draws in its later formats).
-#[derive(Default)]
-struct Timing {
-    /// When the app was made.
-    started_at: f64,
-    last_frame_at: f64,
-    frame_ms: f64,
-    /// When the first edit not yet on screen was made.
-    edit_at: Option<f64>,
-    edit_to_frame_ms: Option<f64>,
-    /// When the viewport first showed instances (in the browser, since the
-    /// navigation began): the start of the frame after the one that drew them.
-    first_geometry_ms: Option<f64>,
-    /// How long the last export took, from writing its files to offering
-    /// them (in the browser, the `Blob`s and their downloads included).
-    export_ms: Option<f64>,
-    /// How many of the frames so far ran their UI twice (egui discarded the
-    /// first pass): the UI's cost counted twice, the GPU's once.
-    repeated_passes: u64,
-    /// When the GPU finished each frame, written by the queue's callbacks.
-    gpu: std::sync::Arc<std::sync::Mutex<GpuFinishes>>,
-    /// The interval between the GPU's finishing two frames, averaged over
-    /// those finished since the last update: what a frame costs the GPU.
-    /// `frame_ms`, the interval between updates, does not wait for the GPU
-    /// where submitting does not block (WebGPU).
-    gpu_frame_ms: Option<f64>,
-    /// The finishes seen by the last update.
-    gpu_seen: GpuFinishes,
-    /// How many work-done callbacks have been asked for.
-    gpu_asked: u64,
-}
-
-/// How many frames the GPU has finished, and when it finished the last.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct GpuFinishes {
-    count: u64,
-    last_at: f64,
-    /// The finish that ends the first frame with instances, once known, and
-    /// when it came.
-    first_geometry: Option<u64>,
-    first_geometry_at: Option<f64>,
-}
-
-impl Timing {
-    /// Called as a frame starts: asks to hear when the GPU finishes the last
-    /// submission before this frame's (the previous frame), and takes the
-    /// GPU's frame time from the finishes heard since the last call.
-    fn time_gpu_frames(&mut self, queue: &eframe::wgpu::Queue) {
-        let gpu = self.gpu.clone();
-        self.gpu_asked += 1;
-        queue.on_submitted_work_done(move || {
-            if let Ok(mut finishes) = gpu.lock() {
-                let (count, at) = (finishes.count + 1, now_ms());
-                if finishes.first_geometry == Some(count) {
-                    finishes.first_geometry_at = Some(at);
-                }
-                finishes.count = count;
-                finishes.last_at = at;
-            }
-        });
-        let Ok(now) = self.gpu.lock().map(|f| *f) else { return };
-        let seen = std::mem::replace(&mut self.gpu_seen, now);
-        if seen.count > 0 && now.count > seen.count {
-            self.gpu_frame_ms = Some((now.last_at - seen.last_at) / (now.count - seen.count) as f64);
-        }
-    }
-
-    /// When the GPU had finished the first frame with instances, as the last
-    /// frame's start saw it (the work-done callback is heard at a later
-    /// poll). Where the page waits for each frame to be read back (WebGL2 on
-    /// a software compositor) this is about `first_geometry_ms`; where
-    /// submitting does not wait (WebGPU) it is when the pixels exist.
-    fn first_geometry_drawn_ms(&self) -> Option<f64> {
-        self.gpu_seen.first_geometry_at
-    }
-
-    /// Whether the GPU has finished the first frame with instances, or
-    /// [`FIRST_FRAME_PATIENCE_MS`] have passed since it was submitted
-    /// without a word from the GPU (a frame far larger than a start's,
-    /// which should not keep the view unsmoothed that long).
-    fn first_frame_finished(&self, now: f64) -> bool {
-        self.first_geometry_drawn_ms().is_some()
-            || self.first_geometry_ms.is_some_and(|submitted| now - submitted > FIRST_FRAME_PATIENCE_MS)
-    }
-
-    /// Called in the frame after the first with instances: the callback
-    /// this frame asked for (before its own submission) ends that frame.
-    fn await_first_geometry_drawn(&mut self, now: f64) {
-        if self.gpu_asked == 0 {
-            return;
-        }
-        let Ok(mut finishes) = self.gpu.lock() else { return };
-        finishes.first_geometry = Some(self.gpu_asked);
-        // Heard already (a backend that calls back at once): it is no later than now.
-        if finishes.count >= self.gpu_asked {
-            finishes.first_geometry_at = Some(now);
-        }
-    }
-}
 
 /// Autosave, share links arriving in the URL, in the browser.
 #[cfg(target_arch = "wasm32")]
@@ -237,10 +128,7 @@ impl App {
             banner,
             hover: None,
             show_shortcuts: false,
-            timing: {
-                let started_at = now_ms();
-                Timing { started_at, last_frame_at: started_at, ..Timing::default() }
-            },
+            timing: Timing::new(now_ms()),
             has_renderer,
             render_state: cc.wgpu_render_state.clone(),
             backend,
@@ -294,7 +182,7 @@ pub fn configure_egui(ctx: &egui::Context) {
 }
 
 impl eframe::App for App {
-    fn ui(&mut self, ui: &mut Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut Ui, frame: &mut eframe::Frame) {
         let now = now_ms();
         // Frames, not passes: egui runs a frame's UI again at once when a
         // pass asks to be discarded, and a second pass has nothing of its own
@@ -306,6 +194,10 @@ impl eframe::App for App {
             }
             self.timing.frame_ms = now - self.timing.last_frame_at;
             self.timing.last_frame_at = now;
+            self.timing.ui_ms = frame.info().cpu_usage.map(|seconds| f64::from(seconds) * 1000.0);
+            if let Some(after) = self.timing.hear_edit_drawn(&self.viewport.draws(), now) {
+                ui.ctx().request_repaint_after(after);
+            }
         } else {
             self.timing.repeated_passes += 1;
         }
@@ -375,7 +267,13 @@ impl App {
             self.timing.edit_at.get_or_insert(now);
             ui.ctx().request_repaint();
         } else if let Some(at) = self.timing.edit_at.take() {
-            self.timing.edit_to_frame_ms = Some(now_ms() - at);
+            // This frame's painting uploads the new evaluation and draws the
+            // view, when there is one to show; the GPU's finish of that draw
+            // ends the edit.
+            let drawing = self.render_state.is_some()
+                && self.editor.snapshot().is_some_and(|s| self.viewport.shown().revision != Some(s.revision));
+            let draw = if drawing { self.viewport.watch_next_draw() } else { None };
+            self.timing.edit_shown(at, now_ms(), draw);
         }
     }
 }

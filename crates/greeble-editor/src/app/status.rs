@@ -26,10 +26,18 @@ pub struct Status {
     /// Instances that could not be drawn (GPU limits or memory).
     pub not_drawn: Option<String>,
     pub eval_ms: Option<f64>,
+    /// From the last edit to the frame that shows it, and to the GPU's
+    /// finish of the view's draw of it (see `Timing`).
     pub edit_to_frame_ms: Option<f64>,
+    pub edit_to_frame_drawn_ms: Option<f64>,
+    /// The interval between the last two updates.
     pub frame_ms: f64,
     /// The interval between the GPU's finishing frames.
     pub gpu_frame_ms: Option<f64>,
+    /// The UI thread's time for the last frame, its painting included.
+    pub ui_ms: Option<f64>,
+    /// The GPU's time for the view's last draw (see `ViewDraws::gpu_ms`).
+    pub view_gpu_ms: Option<f64>,
     /// How long the newest generation of variants took to make its first
     /// (from asking to the thumbnail's texture).
     pub first_variant_ms: Option<f64>,
@@ -41,7 +49,7 @@ pub struct Status {
     pub export_ms: Option<f64>,
     /// How many frames ran their UI a second time (egui discarded a pass).
     pub repeated_passes: u64,
-    /// How many frames drew the view again (see `Viewport::views_drawn`).
+    /// How many frames drew the view again (see `ViewDraws::submitted`).
     pub views_drawn: u64,
     /// The samples per pixel of the view's last frame (see `Viewport::view_samples`).
     pub view_samples: u32,
@@ -63,6 +71,7 @@ impl Status {
     pub fn gather(app: &App) -> Status {
         let editor = &app.editor;
         let shown = app.viewport.shown();
+        let draws = app.viewport.draws();
         // What the viewport is asked to draw: a hovered variant, or the document's evaluation.
         let preview = app.gallery.preview();
         let snapshot = preview.or(editor.snapshot());
@@ -95,14 +104,17 @@ impl Status {
             not_drawn: shown.error.clone(),
             eval_ms,
             edit_to_frame_ms: app.timing.edit_to_frame_ms,
+            edit_to_frame_drawn_ms: app.timing.edit_to_frame_drawn_ms,
             frame_ms: app.timing.frame_ms,
             gpu_frame_ms: app.timing.gpu_frame_ms,
+            ui_ms: app.timing.ui_ms,
+            view_gpu_ms: draws.gpu_ms,
             first_variant_ms: app.gallery.generations.last().and_then(|g| g.first_made_ms),
             first_geometry_ms: app.timing.first_geometry_ms,
             first_geometry_drawn_ms: app.timing.first_geometry_drawn_ms(),
             export_ms: app.timing.export_ms,
             repeated_passes: app.timing.repeated_passes,
-            views_drawn: app.viewport.views_drawn(),
+            views_drawn: draws.submitted,
             view_samples: app.viewport.view_samples(),
             undo_steps: editor.history().len(),
             scope: editor.scope().map(str::to_owned),
@@ -191,14 +203,22 @@ impl Status {
                 ui.colored_label(ERROR, format!("not drawn: {e}"));
             }
             ui.separator();
-            if let Some(ms) = self.edit_to_frame_ms {
+            // The edit on screen once the GPU has drawn it; until then, its frame.
+            if let Some(ms) = self.edit_to_frame_drawn_ms.or(self.edit_to_frame_ms) {
                 ui.label(format!("edit to frame {ms:.1} ms"));
                 ui.separator();
             }
-            // The longer of the interval between updates and the GPU's
-            // between frames (which the first does not wait for on WebGPU).
-            ui.label(format!("frame {:.1} ms", self.frame_ms.max(self.gpu_frame_ms.unwrap_or(0.0))));
-            ui.separator();
+            // What a frame costs, not the interval between frames (which is
+            // the time between two inputs when nothing moves): the UI
+            // thread's part and the GPU's drawing of the view.
+            if let Some(ms) = self.ui_ms {
+                ui.label(format!("frame {ms:.1} ms"));
+                ui.separator();
+            }
+            if let Some(ms) = self.view_gpu_ms {
+                ui.label(format!("view {ms:.1} ms"));
+                ui.separator();
+            }
             let counts = format!("{} errors, {} warnings", self.errors, self.warnings);
             if self.errors > 0 {
                 ui.colored_label(ERROR, counts)
@@ -241,8 +261,11 @@ impl Status {
                 "generation": self.revision,
                 "eval_ms": self.eval_ms,
                 "edit_to_frame_ms": self.edit_to_frame_ms,
+                "edit_to_frame_drawn_ms": self.edit_to_frame_drawn_ms,
                 "frame_ms": self.frame_ms,
                 "gpu_frame_ms": self.gpu_frame_ms,
+                "ui_ms": self.ui_ms,
+                "view_gpu_ms": self.view_gpu_ms,
                 "first_variant_ms": self.first_variant_ms,
                 "first_geometry_ms": self.first_geometry_ms,
                 "first_geometry_drawn_ms": self.first_geometry_drawn_ms,

@@ -1,0 +1,253 @@
+//! The app's own timings: frame and edit-to-frame times for the status
+//! line and the benchmarks (`#timings`), and when the GPU finished the first
+//! frame with instances (the view waits for it before it draws in its later
+//! formats, the library's thumbnails before they are made).
+
+use std::time::Duration;
+
+use crate::files::now_ms;
+use crate::viewport::ViewDraws;
+
+/// How long the view waits for the GPU to finish its first frame with
+/// instances before it draws in its later formats anyway.
+const FIRST_FRAME_PATIENCE_MS: f64 = 2000.0;
+
+/// How long after the start the library's thumbnails wait for that frame
+/// at most (a view that never paints, in a window too small for it, must
+/// not keep them away).
+pub(super) const THUMBNAILS_WAIT_MS: f64 = 10_000.0;
+
+/// How long an edit's view draw is waited for at most (a draw of 100k
+/// overlapping cubes takes tens of seconds on a software GPU; a GPU that
+/// never says, lost, must not keep the app painting).
+const EDIT_DRAW_PATIENCE_MS: f64 = 120_000.0;
+
+/// How often the app looks for the GPU's word on an edit's draw while it
+/// waits: wgpu's GL backend hears the GPU only at a submission or a poll,
+/// so it needs frames (a WebGPU browser calls back, and the view asks for
+/// a frame then).
+const EDIT_DRAW_POLL: Duration = Duration::from_millis(30);
+
+/// Frame and edit-to-frame times, for the status bar and benchmarks, and
+/// when the GPU finished the first frame with instances (the view waits for
+/// it before it draws in its later formats).
+#[derive(Default)]
+pub(super) struct Timing {
+    /// When the app was made.
+    pub started_at: f64,
+    pub last_frame_at: f64,
+    /// The interval between the last two updates (benchmarks read it while
+    /// the pointer moves; apart, it is the time between two inputs).
+    pub frame_ms: f64,
+    /// The UI thread's time for the last frame: its UI and its painting
+    /// (eframe's `cpu_usage`).
+    pub ui_ms: Option<f64>,
+    /// When the first edit not yet on screen was made.
+    pub edit_at: Option<f64>,
+    /// From the last edit to the end of the UI of the frame that shows it
+    /// (its painting and the GPU's drawing still to come).
+    pub edit_to_frame_ms: Option<f64>,
+    /// From the last edit to when the GPU had finished the view's draw that
+    /// shows it ([`ViewDraws`]): what the artist waits for. The same as
+    /// `edit_to_frame_ms` when that frame had nothing new to draw.
+    pub edit_to_frame_drawn_ms: Option<f64>,
+    /// The edit whose view draw is awaited.
+    edit_drawn: Option<AwaitedDraw>,
+    /// When the viewport first showed instances (in the browser, since the
+    /// navigation began): the start of the frame after the one that drew them.
+    pub first_geometry_ms: Option<f64>,
+    /// How long the last export took, from writing its files to offering
+    /// them (in the browser, the `Blob`s and their downloads included).
+    pub export_ms: Option<f64>,
+    /// How many of the frames so far ran their UI twice (egui discarded the
+    /// first pass): the UI's cost counted twice, the GPU's once.
+    pub repeated_passes: u64,
+    /// When the GPU finished each frame, written by the queue's callbacks.
+    gpu: std::sync::Arc<std::sync::Mutex<GpuFinishes>>,
+    /// The interval between the GPU's finishing two frames, averaged over
+    /// those finished since the last update: what a frame costs the GPU.
+    /// `frame_ms`, the interval between updates, does not wait for the GPU
+    /// where submitting does not block (WebGPU).
+    pub gpu_frame_ms: Option<f64>,
+    /// The finishes seen by the last update.
+    gpu_seen: GpuFinishes,
+    /// How many work-done callbacks have been asked for.
+    gpu_asked: u64,
+}
+
+/// An edit on screen whose view draw the GPU is drawing: when the edit was
+/// made, the draw that shows it and when the frame that submits it ran.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct AwaitedDraw {
+    edit_at: f64,
+    draw: u64,
+    shown_at: f64,
+}
+
+/// How many frames the GPU has finished, and when it finished the last.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct GpuFinishes {
+    count: u64,
+    last_at: f64,
+    /// The finish that ends the first frame with instances, once known, and
+    /// when it came.
+    first_geometry: Option<u64>,
+    first_geometry_at: Option<f64>,
+}
+
+impl Timing {
+    /// The timings of an app made at `started_at`.
+    pub fn new(started_at: f64) -> Timing {
+        Timing { started_at, last_frame_at: started_at, ..Timing::default() }
+    }
+
+    /// Called as a frame starts: asks to hear when the GPU finishes the last
+    /// submission before this frame's (the previous frame), and takes the
+    /// GPU's frame time from the finishes heard since the last call.
+    pub fn time_gpu_frames(&mut self, queue: &eframe::wgpu::Queue) {
+        let gpu = self.gpu.clone();
+        self.gpu_asked += 1;
+        queue.on_submitted_work_done(move || {
+            if let Ok(mut finishes) = gpu.lock() {
+                let (count, at) = (finishes.count + 1, now_ms());
+                if finishes.first_geometry == Some(count) {
+                    finishes.first_geometry_at = Some(at);
+                }
+                finishes.count = count;
+                finishes.last_at = at;
+            }
+        });
+        let Ok(now) = self.gpu.lock().map(|f| *f) else { return };
+        let seen = std::mem::replace(&mut self.gpu_seen, now);
+        if seen.count > 0 && now.count > seen.count {
+            self.gpu_frame_ms = Some((now.last_at - seen.last_at) / (now.count - seen.count) as f64);
+        }
+    }
+
+    /// When the GPU had finished the first frame with instances, as the last
+    /// frame's start saw it (the work-done callback is heard at a later
+    /// poll). Where the page waits for each frame to be read back (WebGL2 on
+    /// a software compositor) this is about `first_geometry_ms`; where
+    /// submitting does not wait (WebGPU) it is when the pixels exist.
+    pub fn first_geometry_drawn_ms(&self) -> Option<f64> {
+        self.gpu_seen.first_geometry_at
+    }
+
+    /// Whether the GPU has finished the first frame with instances, or
+    /// [`FIRST_FRAME_PATIENCE_MS`] have passed since it was submitted
+    /// without a word from the GPU (a frame far larger than a start's,
+    /// which should not keep the view unsmoothed that long).
+    pub fn first_frame_finished(&self, now: f64) -> bool {
+        self.first_geometry_drawn_ms().is_some()
+            || self.first_geometry_ms.is_some_and(|submitted| now - submitted > FIRST_FRAME_PATIENCE_MS)
+    }
+
+    /// Called in the frame after the first with instances: the callback
+    /// this frame asked for (before its own submission) ends that frame.
+    pub fn await_first_geometry_drawn(&mut self, now: f64) {
+        if self.gpu_asked == 0 {
+            return;
+        }
+        let Ok(mut finishes) = self.gpu.lock() else { return };
+        finishes.first_geometry = Some(self.gpu_asked);
+        // Heard already (a backend that calls back at once): it is no later than now.
+        if finishes.count >= self.gpu_asked {
+            finishes.first_geometry_at = Some(now);
+        }
+    }
+
+    /// The edit made at `edit_at` is shown by the frame whose UI ends at
+    /// `shown_at`; `draw` is the view's draw of it that this frame submits,
+    /// if it draws one (a new evaluation to show), whose finish is then
+    /// awaited ([`Timing::hear_edit_drawn`]).
+    pub fn edit_shown(&mut self, edit_at: f64, shown_at: f64, draw: Option<u64>) {
+        self.edit_to_frame_ms = Some(shown_at - edit_at);
+        self.edit_to_frame_drawn_ms = match draw {
+            Some(_) => None,
+            None => self.edit_to_frame_ms,
+        };
+        self.edit_drawn = draw.map(|draw| AwaitedDraw { edit_at, draw, shown_at });
+    }
+
+    /// Called as a frame starts: takes the awaited edit's draw from the
+    /// view's draws once the GPU has finished it. Returns how soon to look
+    /// again while it waits.
+    pub fn hear_edit_drawn(&mut self, draws: &ViewDraws, now: f64) -> Option<Duration> {
+        let awaited = self.edit_drawn?;
+        if draws.watched == Some(awaited.draw)
+            && let Some(at) = draws.watched_at
+        {
+            self.edit_to_frame_drawn_ms = Some(at - awaited.edit_at);
+        } else if draws.submitted < awaited.draw {
+            // The frame that showed the edit did not draw the view (it was
+            // not painted): that frame is all there was to wait for.
+            self.edit_to_frame_drawn_ms = self.edit_to_frame_ms;
+        } else if now - awaited.shown_at < EDIT_DRAW_PATIENCE_MS {
+            return Some(EDIT_DRAW_POLL);
+        }
+        self.edit_drawn = None;
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn draws(submitted: u64, watched: Option<u64>, watched_at: Option<f64>) -> ViewDraws {
+        ViewDraws { submitted, watched, watched_at, ..ViewDraws::default() }
+    }
+
+    #[test]
+    fn an_edit_ends_when_the_gpu_has_finished_the_draw_that_shows_it() {
+        let mut timing = Timing::new(0.0);
+        timing.edit_shown(100.0, 130.0, Some(4));
+        assert_eq!((timing.edit_to_frame_ms, timing.edit_to_frame_drawn_ms), (Some(30.0), None));
+        // Submitted, still drawing: look again soon.
+        assert_eq!(timing.hear_edit_drawn(&draws(4, Some(4), None), 160.0), Some(EDIT_DRAW_POLL));
+        assert_eq!(timing.edit_to_frame_drawn_ms, None);
+        // The GPU finished it at 1350: 1250 ms after the edit, and nothing more to wait for.
+        assert_eq!(timing.hear_edit_drawn(&draws(5, Some(4), Some(1350.0)), 1400.0), None);
+        assert_eq!(timing.edit_to_frame_drawn_ms, Some(1250.0));
+        assert_eq!(timing.edit_to_frame_ms, Some(30.0));
+        assert_eq!(timing.hear_edit_drawn(&draws(5, Some(4), Some(1350.0)), 1500.0), None);
+    }
+
+    #[test]
+    fn an_edit_with_nothing_new_to_draw_ends_with_its_frame() {
+        let mut timing = Timing::new(0.0);
+        timing.edit_shown(100.0, 112.0, None);
+        assert_eq!(timing.edit_to_frame_drawn_ms, Some(12.0));
+        assert_eq!(timing.hear_edit_drawn(&draws(3, None, None), 150.0), None);
+        assert_eq!(timing.edit_to_frame_drawn_ms, Some(12.0));
+    }
+
+    #[test]
+    fn an_edit_whose_frame_drew_no_view_ends_with_that_frame() {
+        let mut timing = Timing::new(0.0);
+        timing.edit_shown(100.0, 140.0, Some(8));
+        // The view was not painted: draw 8 was never submitted.
+        assert_eq!(timing.hear_edit_drawn(&draws(7, Some(8), None), 170.0), None);
+        assert_eq!(timing.edit_to_frame_drawn_ms, Some(40.0));
+    }
+
+    #[test]
+    fn a_gpu_that_never_says_is_waited_for_only_so_long() {
+        let mut timing = Timing::new(0.0);
+        timing.edit_shown(0.0, 10.0, Some(1));
+        assert!(timing.hear_edit_drawn(&draws(1, Some(1), None), 10.0 + EDIT_DRAW_PATIENCE_MS - 1.0).is_some());
+        assert_eq!(timing.hear_edit_drawn(&draws(1, Some(1), None), 10.0 + EDIT_DRAW_PATIENCE_MS), None);
+        assert_eq!(timing.edit_to_frame_drawn_ms, None);
+    }
+
+    #[test]
+    fn a_newer_edit_replaces_the_one_awaited() {
+        let mut timing = Timing::new(0.0);
+        timing.edit_shown(0.0, 10.0, Some(1));
+        timing.edit_shown(500.0, 520.0, Some(2));
+        // Draw 1's finish is not the newer edit's.
+        assert!(timing.hear_edit_drawn(&draws(2, Some(2), None), 600.0).is_some());
+        assert_eq!(timing.hear_edit_drawn(&draws(2, Some(2), Some(900.0)), 950.0), None);
+        assert_eq!(timing.edit_to_frame_drawn_ms, Some(400.0));
+    }
+}
