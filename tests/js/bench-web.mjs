@@ -137,7 +137,8 @@ for (const backend of BACKENDS_RUN) {
         if (i < FRAMES) {
           frames.push(now.frame_ms);
           if (now.gpu_frame_ms != null) gpu.push(now.gpu_frame_ms);
-          if (now.view_gpu_ms != null) viewGpu.push(now.view_gpu_ms);
+          // Each draw's time once (a slow draw stays the last for many readings).
+          if (now.view_gpu_ms != null && now.view_gpu_ms !== viewGpu.at(-1)) viewGpu.push(now.view_gpu_ms);
         }
         end = await viewClock();
       }

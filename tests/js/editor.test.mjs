@@ -134,8 +134,7 @@ for (const backend of Object.keys(BACKENDS)) {
       // is what a frame costs, the UI thread's part and the view's GPU time.
       const before = await appTimings(page);
       await menu(page, 'Examples', 'paper-fig3');
-      const edited = await waitForTimings(page, (t) => t.generation > before.generation && t.edit_to_frame_drawn_ms != null, { what: 'the edit drawn' });
-      assert.equal(edited.instances, 13, `the example is shown: ${JSON.stringify(edited)}`);
+      const edited = await waitForTimings(page, (t) => t.generation > before.generation && t.instances === 13 && t.edit_to_frame_drawn_ms != null, { what: 'the edit drawn' });
       assert.ok(edited.edit_to_frame_ms > 0 && edited.edit_to_frame_drawn_ms >= edited.edit_to_frame_ms,
         `the edit ends no sooner than its frame: ${JSON.stringify(edited)}`);
       assert.ok(edited.views_drawn > before.views_drawn && edited.view_gpu_ms > 0 && edited.ui_ms > 0,

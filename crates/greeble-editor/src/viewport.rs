@@ -33,15 +33,32 @@ pub fn install(render_state: &egui_wgpu::RenderState) {
     let smoothed_samples = ViewTexture::samples_on(&render_state.adapter);
     let view = ViewTexture::for_first_frame(&render_state.device, render_state.target_format);
     let renderer = Renderer::new(&render_state.device, view.target_format());
-    let resources = Resources { renderer, view, smoothed_samples };
+    // A WebGPU browser calls back when the GPU is done; wgpu elsewhere
+    // (its GL backend in the browser, every native one) hears it only at a
+    // later submission or poll.
+    let calls_back =
+        cfg!(target_arch = "wasm32") && render_state.adapter.get_info().backend == wgpu::Backend::BrowserWebGpu;
+    let resources = Resources { renderer, view, smoothed_samples, hears_at_submissions: !calls_back };
     render_state.renderer.write().callback_resources.insert(resources);
 }
+
+/// How often a view whose GPU is heard only at submissions asks for a
+/// frame while a draw is unheard, so that its finish is heard this late at most.
+const UNHEARD_DRAW_POLL: std::time::Duration = std::time::Duration::from_millis(30);
+
+/// How long after its submission an unheard draw keeps frames coming (a
+/// draw of 100k overlapping cubes takes tens of seconds on a software GPU;
+/// a GPU that never says, lost, must not keep the app painting).
+const UNHEARD_DRAW_PATIENCE_MS: f64 = 120_000.0;
 
 struct Resources {
     renderer: Renderer,
     view: ViewTexture,
     /// The samples per pixel of a view with smoothed edges on this GPU.
     smoothed_samples: u32,
+    /// Whether the GPU's finish of a draw is heard only at a later
+    /// submission or poll (see [`install`]), so that frames must keep coming.
+    hears_at_submissions: bool,
 }
 
 /// What the viewport draws, as its last upload left it (written by the
@@ -67,24 +84,36 @@ pub struct ViewDraws {
     /// The last draw the GPU is known to have finished (0 before the first).
     pub finished: u64,
     /// When it finished, on [`now_ms`]'s clock, as heard: a WebGPU browser
-    /// calls back when the GPU is done; wgpu's GL backend hears it at its
-    /// next submission or poll, up to a frame later.
+    /// calls back when the GPU is done; elsewhere wgpu hears it at a later
+    /// submission or poll, and the view keeps frames coming while a draw is
+    /// unheard, so up to a frame and [`UNHEARD_DRAW_POLL`] later.
     pub finished_at: f64,
     /// The GPU's time for that draw: from its submission, or from the finish
-    /// of the draw before it if the GPU was still busy with that, to its own
-    /// finish. The interval between updates does not show it where
+    /// of the view's draw before it if the GPU was still busy with that, to
+    /// its own finish. Other work queued ahead of it (egui's last frame, a
+    /// thumbnail, the uploads submitted with it) counts too: it is what the
+    /// view waited for. The interval between updates does not show it where
     /// submitting does not wait (WebGPU), nor where frames are far apart.
     pub gpu_ms: Option<f64>,
+    /// When the last draw was submitted.
+    pub submitted_at: f64,
     /// A draw whose finish the app waits for (an edit's), and when it came.
     pub watched: Option<u64>,
     pub watched_at: Option<f64>,
 }
 
 impl ViewDraws {
-    /// Counts a draw just submitted; returns its number.
-    fn submit(&mut self) -> u64 {
+    /// Counts a draw just submitted at `at`; returns its number.
+    fn submit(&mut self, at: f64) -> u64 {
         self.submitted += 1;
+        self.submitted_at = at;
         self.submitted
+    }
+
+    /// Whether a draw submitted is still unheard at `now`, and not so long
+    /// that the GPU is taken never to say.
+    fn awaits_word(&self, now: f64) -> bool {
+        self.finished < self.submitted && now - self.submitted_at < UNHEARD_DRAW_PATIENCE_MS
     }
 
     /// The GPU finished draw `number`, submitted at `submitted_at`, heard at `at`.
@@ -217,6 +246,9 @@ impl CallbackTrait for Paint {
         if res.view.render(device, queue, &res.renderer, self.size) {
             self.time_draw(queue);
         }
+        if res.hears_at_submissions && self.draws.lock().is_ok_and(|draws| draws.awaits_word(now_ms())) {
+            self.repaint.request_repaint_after(UNHEARD_DRAW_POLL);
+        }
         Vec::new()
     }
 
@@ -237,7 +269,7 @@ impl Paint {
     /// finished it (the view submits its own commands, so that is this draw).
     fn time_draw(&self, queue: &wgpu::Queue) {
         let submitted_at = now_ms();
-        let Ok(number) = self.draws.lock().map(|mut draws| draws.submit()) else { return };
+        let Ok(number) = self.draws.lock().map(|mut draws| draws.submit(submitted_at)) else { return };
         let (draws, repaint) = (self.draws.clone(), self.repaint.clone());
         queue.on_submitted_work_done(move || {
             if let Ok(mut draws) = draws.lock() {
@@ -520,20 +552,20 @@ impl Viewport {
 
 #[cfg(test)]
 mod tests {
-    use super::ViewDraws;
+    use super::{UNHEARD_DRAW_PATIENCE_MS, ViewDraws};
 
     #[test]
     fn a_draw_s_gpu_time_starts_at_its_submission_or_behind_the_draw_before_it() {
         let mut draws = ViewDraws::default();
-        assert_eq!(draws.submit(), 1);
+        assert_eq!(draws.submit(100.0), 1);
         draws.finish(1, 100.0, 340.0);
         assert_eq!((draws.finished, draws.finished_at, draws.gpu_ms), (1, 340.0, Some(240.0)));
         // Submitted while the GPU was idle: from its submission.
-        assert_eq!(draws.submit(), 2);
+        assert_eq!(draws.submit(1000.0), 2);
         draws.finish(2, 1000.0, 1100.0);
         assert_eq!(draws.gpu_ms, Some(100.0));
         // Two queued: the second starts when the first ends.
-        let (third, fourth) = (draws.submit(), draws.submit());
+        let (third, fourth) = (draws.submit(2000.0), draws.submit(2010.0));
         draws.finish(third, 2000.0, 2500.0);
         draws.finish(fourth, 2010.0, 2800.0);
         assert_eq!((draws.submitted, draws.finished, draws.gpu_ms), (4, 4, Some(300.0)));
@@ -542,11 +574,23 @@ mod tests {
     #[test]
     fn a_watched_draw_s_finish_is_kept_as_later_ones_come() {
         let mut draws = ViewDraws { submitted: 6, watched: Some(7), ..ViewDraws::default() };
-        let (seventh, eighth) = (draws.submit(), draws.submit());
+        let (seventh, eighth) = (draws.submit(60.0), draws.submit(70.0));
         draws.finish(6, 0.0, 50.0);
         assert_eq!(draws.watched_at, None);
         draws.finish(seventh, 60.0, 400.0);
         draws.finish(eighth, 70.0, 700.0);
         assert_eq!((draws.watched, draws.watched_at, draws.finished_at), (Some(7), Some(400.0), 700.0));
+    }
+
+    #[test]
+    fn frames_keep_coming_while_a_draw_is_unheard_and_no_longer_than_the_patience() {
+        let mut draws = ViewDraws::default();
+        assert!(!draws.awaits_word(0.0), "nothing drawn, nothing to hear");
+        let number = draws.submit(1000.0);
+        assert!(draws.awaits_word(1030.0));
+        assert!(draws.awaits_word(1000.0 + UNHEARD_DRAW_PATIENCE_MS - 1.0));
+        assert!(!draws.awaits_word(1000.0 + UNHEARD_DRAW_PATIENCE_MS), "a GPU that never says");
+        draws.finish(number, 1000.0, 1200.0);
+        assert!(!draws.awaits_word(1300.0));
     }
 }

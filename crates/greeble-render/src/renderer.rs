@@ -1013,9 +1013,10 @@ impl Renderer {
 
     /// Records a pass of its own: clears `color` to [`BACKGROUND`] (resolving
     /// into `resolve` when `color` is multisampled, and then discarding the
-    /// samples) and `depth` to far, then paints. For drawing into textures (offscreen images, thumbnails). A
-    /// target that is not sRGB stores the clear colour as given, so it is
-    /// given encoded: the background looks the same in either.
+    /// samples) and `depth` to far, then paints. For drawing into textures
+    /// (offscreen images, thumbnails). A target that is not sRGB stores the
+    /// clear colour as given, so it is given encoded: the background looks
+    /// the same in either.
     pub fn paint_cleared(
         &self,
         encoder: &mut wgpu::CommandEncoder,

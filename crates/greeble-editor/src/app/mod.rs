@@ -195,9 +195,7 @@ impl eframe::App for App {
             self.timing.frame_ms = now - self.timing.last_frame_at;
             self.timing.last_frame_at = now;
             self.timing.ui_ms = frame.info().cpu_usage.map(|seconds| f64::from(seconds) * 1000.0);
-            if let Some(after) = self.timing.hear_edit_drawn(&self.viewport.draws(), now) {
-                ui.ctx().request_repaint_after(after);
-            }
+            self.timing.hear_edit_drawn(&self.viewport.draws());
         } else {
             self.timing.repeated_passes += 1;
         }
@@ -268,10 +266,14 @@ impl App {
             ui.ctx().request_repaint();
         } else if let Some(at) = self.timing.edit_at.take() {
             // This frame's painting uploads the new evaluation and draws the
-            // view, when there is one to show; the GPU's finish of that draw
-            // ends the edit.
+            // view, when there is one to show (not while a variant is
+            // previewed, nor when the GPU cannot hold it); the GPU's finish
+            // of that draw ends the edit.
+            let shown = self.viewport.shown();
             let drawing = self.render_state.is_some()
-                && self.editor.snapshot().is_some_and(|s| self.viewport.shown().revision != Some(s.revision));
+                && self.gallery.preview().is_none()
+                && shown.error.is_none()
+                && self.editor.snapshot().is_some_and(|s| shown.revision != Some(s.revision));
             let draw = if drawing { self.viewport.watch_next_draw() } else { None };
             self.timing.edit_shown(at, now_ms(), draw);
         }

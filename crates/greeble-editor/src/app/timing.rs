@@ -3,8 +3,6 @@
 //! frame with instances (the view waits for it before it draws in its later
 //! formats, the library's thumbnails before they are made).
 
-use std::time::Duration;
-
 use crate::files::now_ms;
 use crate::viewport::ViewDraws;
 
@@ -16,17 +14,6 @@ const FIRST_FRAME_PATIENCE_MS: f64 = 2000.0;
 /// at most (a view that never paints, in a window too small for it, must
 /// not keep them away).
 pub(super) const THUMBNAILS_WAIT_MS: f64 = 10_000.0;
-
-/// How long an edit's view draw is waited for at most (a draw of 100k
-/// overlapping cubes takes tens of seconds on a software GPU; a GPU that
-/// never says, lost, must not keep the app painting).
-const EDIT_DRAW_PATIENCE_MS: f64 = 120_000.0;
-
-/// How often the app looks for the GPU's word on an edit's draw while it
-/// waits: wgpu's GL backend hears the GPU only at a submission or a poll,
-/// so it needs frames (a WebGPU browser calls back, and the view asks for
-/// a frame then).
-const EDIT_DRAW_POLL: Duration = Duration::from_millis(30);
 
 /// Frame and edit-to-frame times, for the status bar and benchmarks, and
 /// when the GPU finished the first frame with instances (the view waits for
@@ -76,12 +63,11 @@ pub(super) struct Timing {
 }
 
 /// An edit on screen whose view draw the GPU is drawing: when the edit was
-/// made, the draw that shows it and when the frame that submits it ran.
+/// made and the draw that shows it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct AwaitedDraw {
     edit_at: f64,
     draw: u64,
-    shown_at: f64,
 }
 
 /// How many frames the GPU has finished, and when it finished the last.
@@ -166,14 +152,14 @@ impl Timing {
             Some(_) => None,
             None => self.edit_to_frame_ms,
         };
-        self.edit_drawn = draw.map(|draw| AwaitedDraw { edit_at, draw, shown_at });
+        self.edit_drawn = draw.map(|draw| AwaitedDraw { edit_at, draw });
     }
 
     /// Called as a frame starts: takes the awaited edit's draw from the
-    /// view's draws once the GPU has finished it. Returns how soon to look
-    /// again while it waits.
-    pub fn hear_edit_drawn(&mut self, draws: &ViewDraws, now: f64) -> Option<Duration> {
-        let awaited = self.edit_drawn?;
+    /// view's draws once the GPU has finished it (the view keeps frames
+    /// coming until it is heard).
+    pub fn hear_edit_drawn(&mut self, draws: &ViewDraws) {
+        let Some(awaited) = self.edit_drawn else { return };
         if draws.watched == Some(awaited.draw)
             && let Some(at) = draws.watched_at
         {
@@ -182,11 +168,10 @@ impl Timing {
             // The frame that showed the edit did not draw the view (it was
             // not painted): that frame is all there was to wait for.
             self.edit_to_frame_drawn_ms = self.edit_to_frame_ms;
-        } else if now - awaited.shown_at < EDIT_DRAW_PATIENCE_MS {
-            return Some(EDIT_DRAW_POLL);
+        } else {
+            return;
         }
         self.edit_drawn = None;
-        None
     }
 }
 
@@ -203,14 +188,27 @@ mod tests {
         let mut timing = Timing::new(0.0);
         timing.edit_shown(100.0, 130.0, Some(4));
         assert_eq!((timing.edit_to_frame_ms, timing.edit_to_frame_drawn_ms), (Some(30.0), None));
-        // Submitted, still drawing: look again soon.
-        assert_eq!(timing.hear_edit_drawn(&draws(4, Some(4), None), 160.0), Some(EDIT_DRAW_POLL));
+        // Submitted, still drawing.
+        timing.hear_edit_drawn(&draws(4, Some(4), None));
         assert_eq!(timing.edit_to_frame_drawn_ms, None);
-        // The GPU finished it at 1350: 1250 ms after the edit, and nothing more to wait for.
-        assert_eq!(timing.hear_edit_drawn(&draws(5, Some(4), Some(1350.0)), 1400.0), None);
+        // The GPU finished it at 1350: 1250 ms after the edit.
+        timing.hear_edit_drawn(&draws(5, Some(4), Some(1350.0)));
         assert_eq!(timing.edit_to_frame_drawn_ms, Some(1250.0));
         assert_eq!(timing.edit_to_frame_ms, Some(30.0));
-        assert_eq!(timing.hear_edit_drawn(&draws(5, Some(4), Some(1350.0)), 1500.0), None);
+        // Nothing more to wait for: a later draw's finish changes nothing.
+        timing.hear_edit_drawn(&draws(6, Some(6), Some(2000.0)));
+        assert_eq!(timing.edit_to_frame_drawn_ms, Some(1250.0));
+    }
+
+    #[test]
+    fn an_edit_heard_late_is_still_recorded() {
+        let mut timing = Timing::new(0.0);
+        timing.edit_shown(0.0, 20.0, Some(1));
+        for _ in 0..1000 {
+            timing.hear_edit_drawn(&draws(1, Some(1), None));
+        }
+        timing.hear_edit_drawn(&draws(1, Some(1), Some(300_000.0)));
+        assert_eq!(timing.edit_to_frame_drawn_ms, Some(300_000.0));
     }
 
     #[test]
@@ -218,7 +216,7 @@ mod tests {
         let mut timing = Timing::new(0.0);
         timing.edit_shown(100.0, 112.0, None);
         assert_eq!(timing.edit_to_frame_drawn_ms, Some(12.0));
-        assert_eq!(timing.hear_edit_drawn(&draws(3, None, None), 150.0), None);
+        timing.hear_edit_drawn(&draws(3, None, None));
         assert_eq!(timing.edit_to_frame_drawn_ms, Some(12.0));
     }
 
@@ -227,17 +225,8 @@ mod tests {
         let mut timing = Timing::new(0.0);
         timing.edit_shown(100.0, 140.0, Some(8));
         // The view was not painted: draw 8 was never submitted.
-        assert_eq!(timing.hear_edit_drawn(&draws(7, Some(8), None), 170.0), None);
+        timing.hear_edit_drawn(&draws(7, Some(8), None));
         assert_eq!(timing.edit_to_frame_drawn_ms, Some(40.0));
-    }
-
-    #[test]
-    fn a_gpu_that_never_says_is_waited_for_only_so_long() {
-        let mut timing = Timing::new(0.0);
-        timing.edit_shown(0.0, 10.0, Some(1));
-        assert!(timing.hear_edit_drawn(&draws(1, Some(1), None), 10.0 + EDIT_DRAW_PATIENCE_MS - 1.0).is_some());
-        assert_eq!(timing.hear_edit_drawn(&draws(1, Some(1), None), 10.0 + EDIT_DRAW_PATIENCE_MS), None);
-        assert_eq!(timing.edit_to_frame_drawn_ms, None);
     }
 
     #[test]
@@ -245,9 +234,10 @@ mod tests {
         let mut timing = Timing::new(0.0);
         timing.edit_shown(0.0, 10.0, Some(1));
         timing.edit_shown(500.0, 520.0, Some(2));
-        // Draw 1's finish is not the newer edit's.
-        assert!(timing.hear_edit_drawn(&draws(2, Some(2), None), 600.0).is_some());
-        assert_eq!(timing.hear_edit_drawn(&draws(2, Some(2), Some(900.0)), 950.0), None);
+        // The view watches draw 2 now: draw 1's finish is not the newer edit's.
+        timing.hear_edit_drawn(&draws(2, Some(2), None));
+        assert_eq!(timing.edit_to_frame_drawn_ms, None);
+        timing.hear_edit_drawn(&draws(2, Some(2), Some(900.0)));
         assert_eq!(timing.edit_to_frame_drawn_ms, Some(400.0));
     }
 }
