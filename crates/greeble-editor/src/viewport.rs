@@ -383,13 +383,12 @@ impl Viewport {
     }
 
     /// Watches the next draw (this frame's, if it draws the view): its finish
-    /// shows in [`ViewDraws::watched_at`]. Returns its number.
-    pub fn watch_next_draw(&self) -> Option<u64> {
-        let mut draws = self.draws.lock().ok()?;
-        let next = draws.submitted + 1;
-        draws.watched = Some(next);
+    /// shows in [`ViewDraws::watched_at`]. Returns whether it is watched.
+    pub fn watch_next_draw(&self) -> bool {
+        let Ok(mut draws) = self.draws.lock() else { return false };
+        draws.watched = Some(draws.submitted + 1);
         draws.watched_at = None;
-        Some(next)
+        true
     }
 
     /// The samples per pixel the view drew its last frame with (0 before the first).

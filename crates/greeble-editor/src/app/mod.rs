@@ -253,6 +253,20 @@ impl App {
         &self.gallery
     }
 
+    /// What the viewport is asked to draw: a hovered variant, or the document's evaluation.
+    fn viewed_snapshot(&self) -> Option<&crate::editor::Snapshot> {
+        self.gallery.preview().or(self.editor.snapshot())
+    }
+
+    /// Whether the viewport, as `shown` leaves it, has an evaluation to
+    /// upload and draw as this frame paints (none when the GPU could not
+    /// hold the last one).
+    fn upload_pending(&self, shown: &viewport::Shown) -> bool {
+        self.has_renderer
+            && shown.error.is_none()
+            && self.viewed_snapshot().is_some_and(|s| shown.revision != Some(s.revision))
+    }
+
     /// Ends a gesture when nothing is held, and keeps painting until an edit is on screen.
     fn end_of_frame(&mut self, ui: &Ui, before: crate::editor::Revisions, now: f64) {
         // A gesture (drag, typing in a field) ends when the pointer is up and
@@ -266,16 +280,12 @@ impl App {
             ui.ctx().request_repaint();
         } else if let Some(at) = self.timing.edit_at.take() {
             // This frame's painting uploads the new evaluation and draws the
-            // view, when there is one to show (not while a variant is
-            // previewed, nor when the GPU cannot hold it); the GPU's finish
-            // of that draw ends the edit.
-            let shown = self.viewport.shown();
-            let drawing = self.render_state.is_some()
-                && self.gallery.preview().is_none()
-                && shown.error.is_none()
-                && self.editor.snapshot().is_some_and(|s| shown.revision != Some(s.revision));
-            let draw = if drawing { self.viewport.watch_next_draw() } else { None };
-            self.timing.edit_shown(at, now_ms(), draw);
+            // view, when it shows the document (not a previewed variant); the
+            // GPU's finish of that draw ends the edit.
+            let drawing = self.gallery.preview().is_none()
+                && self.upload_pending(&self.viewport.shown())
+                && self.viewport.watch_next_draw();
+            self.timing.edit_shown(at, now_ms(), drawing);
         }
     }
 }

@@ -72,9 +72,8 @@ impl Status {
         let editor = &app.editor;
         let shown = app.viewport.shown();
         let draws = app.viewport.draws();
-        // What the viewport is asked to draw: a hovered variant, or the document's evaluation.
         let preview = app.gallery.preview();
-        let snapshot = preview.or(editor.snapshot());
+        let snapshot = app.viewed_snapshot();
         let (shown_count, truncated, eval_ms, revision) = match (&shown.revision, snapshot) {
             (Some(r), Some(s)) if *r == s.revision => {
                 (Some(shown.instances), s.evaluation.report.truncated, Some(s.eval_ms), Some(*r))
@@ -89,9 +88,7 @@ impl Status {
         // A result the GPU cannot hold is an error of its own (the problems list shows it first).
         let errors = editor.problems().iter().filter(|p| p.is_error()).count() + usize::from(shown.error.is_some());
         // Evaluating, or the new evaluation is not drawn yet (it is uploaded as this frame paints).
-        let drawing =
-            app.has_renderer && shown.error.is_none() && snapshot.is_some_and(|s| shown.revision != Some(s.revision));
-        let evaluating = editor.is_stale() || drawing;
+        let evaluating = editor.is_stale() || app.upload_pending(&shown);
         let previewing = preview.is_some();
         // The same words as the notice over the viewport.
         let older = if !evaluating && revision.is_some() { editor.stale_reason() } else { None };

@@ -38,8 +38,9 @@ pub(super) struct Timing {
     /// shows it ([`ViewDraws`]): what the artist waits for. The same as
     /// `edit_to_frame_ms` when that frame had nothing new to draw.
     pub edit_to_frame_drawn_ms: Option<f64>,
-    /// The edit whose view draw is awaited.
-    edit_drawn: Option<AwaitedDraw>,
+    /// When the edit whose view draw is awaited was made (the draw is the
+    /// one the view watches: [`ViewDraws::watched`]).
+    awaited_edit_at: Option<f64>,
     /// When the viewport first showed instances (in the browser, since the
     /// navigation began): the start of the frame after the one that drew them.
     pub first_geometry_ms: Option<f64>,
@@ -60,14 +61,6 @@ pub(super) struct Timing {
     gpu_seen: GpuFinishes,
     /// How many work-done callbacks have been asked for.
     gpu_asked: u64,
-}
-
-/// An edit on screen whose view draw the GPU is drawing: when the edit was
-/// made and the draw that shows it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct AwaitedDraw {
-    edit_at: f64,
-    draw: u64,
 }
 
 /// How many frames the GPU has finished, and when it finished the last.
@@ -143,35 +136,28 @@ impl Timing {
     }
 
     /// The edit made at `edit_at` is shown by the frame whose UI ends at
-    /// `shown_at`; `draw` is the view's draw of it that this frame submits,
-    /// if it draws one (a new evaluation to show), whose finish is then
-    /// awaited ([`Timing::hear_edit_drawn`]).
-    pub fn edit_shown(&mut self, edit_at: f64, shown_at: f64, draw: Option<u64>) {
+    /// `shown_at`. `drawing`: this frame's painting draws it into the view
+    /// (a new evaluation to show), and [`crate::viewport::Viewport::watch_next_draw`]
+    /// watches that draw, whose finish is then awaited ([`Timing::hear_edit_drawn`]).
+    pub fn edit_shown(&mut self, edit_at: f64, shown_at: f64, drawing: bool) {
         self.edit_to_frame_ms = Some(shown_at - edit_at);
-        self.edit_to_frame_drawn_ms = match draw {
-            Some(_) => None,
-            None => self.edit_to_frame_ms,
-        };
-        self.edit_drawn = draw.map(|draw| AwaitedDraw { edit_at, draw });
+        self.edit_to_frame_drawn_ms = if drawing { None } else { self.edit_to_frame_ms };
+        self.awaited_edit_at = drawing.then_some(edit_at);
     }
 
     /// Called as a frame starts: takes the awaited edit's draw from the
     /// view's draws once the GPU has finished it (the view keeps frames
     /// coming until it is heard).
     pub fn hear_edit_drawn(&mut self, draws: &ViewDraws) {
-        let Some(awaited) = self.edit_drawn else { return };
-        if draws.watched == Some(awaited.draw)
-            && let Some(at) = draws.watched_at
-        {
-            self.edit_to_frame_drawn_ms = Some(at - awaited.edit_at);
-        } else if draws.submitted < awaited.draw {
+        let (Some(edit_at), Some(watched)) = (self.awaited_edit_at, draws.watched) else { return };
+        self.edit_to_frame_drawn_ms = match draws.watched_at {
+            Some(at) => Some(at - edit_at),
             // The frame that showed the edit did not draw the view (it was
             // not painted): that frame is all there was to wait for.
-            self.edit_to_frame_drawn_ms = self.edit_to_frame_ms;
-        } else {
-            return;
-        }
-        self.edit_drawn = None;
+            None if draws.submitted < watched => self.edit_to_frame_ms,
+            None => return,
+        };
+        self.awaited_edit_at = None;
     }
 }
 
@@ -186,7 +172,7 @@ mod tests {
     #[test]
     fn an_edit_ends_when_the_gpu_has_finished_the_draw_that_shows_it() {
         let mut timing = Timing::new(0.0);
-        timing.edit_shown(100.0, 130.0, Some(4));
+        timing.edit_shown(100.0, 130.0, true);
         assert_eq!((timing.edit_to_frame_ms, timing.edit_to_frame_drawn_ms), (Some(30.0), None));
         // Submitted, still drawing.
         timing.hear_edit_drawn(&draws(4, Some(4), None));
@@ -203,7 +189,7 @@ mod tests {
     #[test]
     fn an_edit_heard_late_is_still_recorded() {
         let mut timing = Timing::new(0.0);
-        timing.edit_shown(0.0, 20.0, Some(1));
+        timing.edit_shown(0.0, 20.0, true);
         for _ in 0..1000 {
             timing.hear_edit_drawn(&draws(1, Some(1), None));
         }
@@ -214,7 +200,7 @@ mod tests {
     #[test]
     fn an_edit_with_nothing_new_to_draw_ends_with_its_frame() {
         let mut timing = Timing::new(0.0);
-        timing.edit_shown(100.0, 112.0, None);
+        timing.edit_shown(100.0, 112.0, false);
         assert_eq!(timing.edit_to_frame_drawn_ms, Some(12.0));
         timing.hear_edit_drawn(&draws(3, None, None));
         assert_eq!(timing.edit_to_frame_drawn_ms, Some(12.0));
@@ -223,7 +209,7 @@ mod tests {
     #[test]
     fn an_edit_whose_frame_drew_no_view_ends_with_that_frame() {
         let mut timing = Timing::new(0.0);
-        timing.edit_shown(100.0, 140.0, Some(8));
+        timing.edit_shown(100.0, 140.0, true);
         // The view was not painted: draw 8 was never submitted.
         timing.hear_edit_drawn(&draws(7, Some(8), None));
         assert_eq!(timing.edit_to_frame_drawn_ms, Some(40.0));
@@ -232,8 +218,8 @@ mod tests {
     #[test]
     fn a_newer_edit_replaces_the_one_awaited() {
         let mut timing = Timing::new(0.0);
-        timing.edit_shown(0.0, 10.0, Some(1));
-        timing.edit_shown(500.0, 520.0, Some(2));
+        timing.edit_shown(0.0, 10.0, true);
+        timing.edit_shown(500.0, 520.0, true);
         // The view watches draw 2 now: draw 1's finish is not the newer edit's.
         timing.hear_edit_drawn(&draws(2, Some(2), None));
         assert_eq!(timing.edit_to_frame_drawn_ms, None);
