@@ -312,3 +312,9 @@ export function readWorkerMessage(bytes) {
   assert.equal(at, bytes.length, 'the message is read to its end');
   return { header, matrices };
 }
+
+/** The JSON chunk of a GLB (a file's bytes, as a Buffer). */
+export function glbJson(bytes) {
+  const length = bytes.readUInt32LE(12);
+  return JSON.parse(bytes.subarray(20, 20 + length).toString('utf8'));
+}

@@ -4,13 +4,16 @@
 // Screenshots of every step are kept in tests/artifacts/ and checked by pixels.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import validator from 'gltf-validator';
 import { PNG } from 'pngjs';
-import { addFromMenu, appTimings, BACKENDS, centreOf, changedShare, clickOn, clickToClose, drag, launch, menu, regionSum, status, viewportRect, waitForStatus, waitForTimings } from './editor-flow.mjs';
+import { addFromMenu, appTimings, BACKENDS, centreOf, changedShare, clickOn, clickToClose, drag, glbJson, launch, menu, regionSum, status, viewportRect, waitForStatus, waitForTimings } from './editor-flow.mjs';
 
 const url = process.env.GREEBLE_URL;
+// The native command, whose export the editor's download must match.
+const greeble = process.env.GREEBLE_BIN ?? resolve(import.meta.dirname, '../../target/debug/greeble');
 const artifacts = resolve(import.meta.dirname, '../artifacts');
 mkdirSync(artifacts, { recursive: true });
 
@@ -208,6 +211,13 @@ for (const backend of Object.keys(BACKENDS)) test(`an artist opens an example, a
     const report = await validator.validateBytes(new Uint8Array(readFileSync(glbPath)));
     assert.equal(report.issues.numErrors, 0);
     assert.equal(report.issues.numWarnings, 0);
+    // Its nodes are the `greeble` command's for the same document: named as
+    // the artist named the graph nodes, their extras tracing the nodes' ids.
+    const cliPath = join(artifacts, `flow-${backend}-export-cli.glb`);
+    execFileSync(greeble, ['export', saved, '-o', cliPath], { stdio: ['ignore', 'pipe', 'pipe'] });
+    const nodesOf = (path) => glbJson(readFileSync(path)).nodes.map((n) => ({ name: n.name, extras: n.extras }));
+    assert.deepEqual(nodesOf(glbPath), nodesOf(cliPath));
+    assert.ok(nodesOf(glbPath).some((n) => n.name.startsWith('Cylinder') && n.extras?.greeble_node === 'trunk'), JSON.stringify(nodesOf(glbPath)));
 
     // A malformed file: a clear message, and the document stays.
     const bad = join(artifacts, `flow-${backend}-malformed.json`);

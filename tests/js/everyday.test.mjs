@@ -7,7 +7,7 @@
 import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { addFromMenu, changedShare, clickOn, clickToClose, layout, menu, pageTest, rectOf, status, viewportRect, waitForStatus } from './editor-flow.mjs';
+import { addFromMenu, changedShare, clickOn, clickToClose, glbJson, layout, menu, pageTest, rectOf, status, viewportRect, waitForStatus } from './editor-flow.mjs';
 
 const artifacts = resolve(import.meta.dirname, '../artifacts');
 mkdirSync(artifacts, { recursive: true });
@@ -39,12 +39,6 @@ async function clickEmptyGraph(page) {
 
 function errorCount(text) {
   return Number(/(\d+) errors/.exec(text)?.[1]);
-}
-
-/** The JSON chunk of a GLB. */
-function glbJson(bytes) {
-  const length = bytes.readUInt32LE(12);
-  return JSON.parse(bytes.subarray(20, 20 + length).toString('utf8'));
 }
 
 browserTest('Shift+A and Tab open the add menu, whose search finds selections', async (page) => {
@@ -169,4 +163,7 @@ browserTest('the export dialog offers the layouts and names nodes as the artist 
   const names = gltf.nodes.map((n) => n.name ?? '');
   assert.equal(names.filter((n) => n.startsWith('cubeSegment')).length, 12, `named by the artist: ${names.slice(0, 20)}`);
   assert.equal(names.filter((n) => n.startsWith('Cylinder')).length, 1);
+  const traced = gltf.nodes.filter((n) => n.extras?.greeble_node === 'cube-segment');
+  assert.equal(traced.length, 12, 'the extras trace each placement to its node by id');
+  assert.ok(traced.every((n) => n.name.startsWith('cubeSegment #')), `${traced.map((n) => n.name)}`);
 });

@@ -8,7 +8,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { changedShare, clickOn, clickToClose, launch, layout, menu, rectOf, regionSum, viewportRect, waitForStatus } from './editor-flow.mjs';
+import { changedShare, clickOn, clickToClose, glbJson, launch, layout, menu, rectOf, regionSum, viewportRect, waitForStatus } from './editor-flow.mjs';
 
 const url = process.env.GREEBLE_URL;
 const root = resolve(import.meta.dirname, '../..');
@@ -39,11 +39,6 @@ async function nodeId(page, stem) {
   const names = Object.keys(await layout(page)).filter((n) => n.startsWith(`node/${stem}`) && n.split('/').length === 2);
   assert.equal(names.length, 1, `one ${stem} node: ${names}`);
   return names[0];
-}
-
-function glbJson(bytes) {
-  const length = bytes.readUInt32LE(12);
-  return JSON.parse(bytes.subarray(20, 20 + length).toString('utf8'));
 }
 
 test('a dropped hull is greebled with a dropped kit part on its up-facing faces, and exported', { skip: !url && 'GREEBLE_URL not set' }, async () => {

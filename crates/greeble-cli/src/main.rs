@@ -462,7 +462,10 @@ fn export(
     let mesh_names: Vec<String> = doc.assets.iter().map(|a| a.name.clone()).collect();
     let doc_name = doc.name.clone();
     let (out, _) = evaluate(&compiled);
-    let names: Vec<String> = compiled.origins.iter().map(ToString::to_string).collect();
+    // The nodes by their ids (what traces a placement back) and by the
+    // artist's names (what the file's nodes are called), as the editor's export.
+    let ids: Vec<String> = compiled.origins.iter().map(ToString::to_string).collect();
+    let labels: Vec<String> = compiled.origins.iter().map(|node| doc.qualified_label(node)).collect();
     let name = if doc_name.is_empty() {
         path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
     } else {
@@ -471,7 +474,8 @@ fn export(
     let scene = greeble_gltf::Scene {
         name: &name,
         instances: &out.instances,
-        origin_names: &names,
+        origin_ids: &ids,
+        origin_labels: &labels,
         meshes: compiled.program.meshes(),
         mesh_names: &mesh_names,
         frame,

@@ -340,8 +340,8 @@ fn commands_work_on_documents_with_assets() {
     }
     let script = std::fs::read_to_string(dir.path().join("hull.py")).unwrap();
     assert!(
-        script.contains("om.MFnMesh().create(") && script.contains("_place_mesh(0, 'hull_0'"),
-        "the Maya script builds and instances the meshes"
+        script.contains("om.MFnMesh().create(") && script.contains("_place_mesh(0, 'Hull_0'"),
+        "the Maya script builds and instances the meshes, named as the artist named their nodes"
     );
     let o = greeble(&["export", hull, "-o", dir.path().join("x.glb").to_str().unwrap(), "--units-of", "nothing"]);
     assert!(!o.status.success() && stderr(&o).contains("no asset `nothing`"), "{}", stderr(&o));

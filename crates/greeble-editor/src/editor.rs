@@ -328,8 +328,7 @@ impl Editor {
     /// A problem in words for the artist: the node by its name, then what is wrong.
     fn describe(&self, problem: &Problem) -> String {
         let Some(at) = &problem.node else { return problem.message.clone() };
-        let graph = self.document.graph_of(at.subgraph.as_deref());
-        let label = graph.and_then(|g| g.node(&at.node)).map_or(at.node.as_str(), |n| n.label());
+        let label = self.document.label_of(at);
         match &at.subgraph {
             Some(subgraph) => format!("{label} (in {subgraph}): {}", problem.message),
             None => format!("{label}: {}", problem.message),

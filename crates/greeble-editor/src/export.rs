@@ -66,19 +66,10 @@ pub fn export(editor: &Editor, options: &ExportOptions) -> Result<Vec<ExportFile
         return Err(ExportError::HasErrors);
     }
     let doc = editor.document();
-    // The artist's names for the nodes (their ids where they have none).
-    let names: Vec<String> = snapshot
-        .origins
-        .iter()
-        .map(|node| {
-            let graph = doc.graph_of(node.subgraph.as_deref());
-            let label = graph.and_then(|g| g.node(&node.node)).map_or(node.node.as_str(), |n| n.label());
-            match &node.subgraph {
-                Some(s) => format!("{s}/{label}"),
-                None => label.to_owned(),
-            }
-        })
-        .collect();
+    // The nodes by their ids (what traces a placement back) and by the
+    // artist's names (what the file's nodes are called), as the CLI's export.
+    let ids: Vec<String> = snapshot.origins.iter().map(ToString::to_string).collect();
+    let labels: Vec<String> = snapshot.origins.iter().map(|node| doc.qualified_label(node)).collect();
     let mesh_names: Vec<String> = doc.assets.iter().map(|a| a.name.clone()).collect();
     let frame = options
         .units_of
@@ -87,7 +78,8 @@ pub fn export(editor: &Editor, options: &ExportOptions) -> Result<Vec<ExportFile
     let scene = greeble_gltf::Scene {
         name: &doc.name,
         instances: &snapshot.evaluation.instances,
-        origin_names: &names,
+        origin_ids: &ids,
+        origin_labels: &labels,
         meshes: &snapshot.meshes,
         mesh_names: &mesh_names,
         frame,

@@ -792,8 +792,7 @@ impl<W: Write> NodeWriter<'_, '_, W> {
         root.children = Some(root_children.into_iter().map(json::Index::new).collect());
         self.node(&root)?;
         for (g, group) in plan.groups.iter().enumerate() {
-            let origin = scene.origin_name(group.origin);
-            let mut name = format!("{origin}{}", group.material.suffix());
+            let mut name = format!("{}{}", scene.origin_label(group.origin), group.material.suffix());
             if group.pre_rotation.is_some() {
                 name.push_str(&format!(" (sheared {g})"));
             }
@@ -803,9 +802,11 @@ impl<W: Write> NodeWriter<'_, '_, W> {
             let mut others = serde_json::Map::new();
             others.insert(INSTANCING.into(), json!({ "attributes": { "TRANSLATION": t, "ROTATION": r, "SCALE": s } }));
             node.extensions = Some(json::extensions::scene::Node { others });
-            node.extras = extras(
-                json!({ "greeble_node": origin, "shape": scene.shape_name(group.shape), "instances": group.members.len() }),
-            );
+            node.extras = extras(json!({
+                "greeble_node": scene.origin_id(group.origin),
+                "shape": scene.shape_name(group.shape),
+                "instances": group.members.len()
+            }));
             self.node(&node)?;
         }
         for &depth in &depth_groups {
@@ -832,14 +833,14 @@ impl<W: Write> NodeWriter<'_, '_, W> {
             let info = batch.info()[i as usize];
             let sequence = batch.sequence()[i as usize];
             let mesh = plan.node_meshes[k];
-            let (origin, shape_name) = names.of(info.origin, shape);
+            let (label, id, shape_name) = names.of(info.origin, shape);
             line.0.clear();
             if !self.first {
                 line.raw(",");
             }
             self.first = false;
-            line.raw(r#"{"name":""#).raw(origin).raw(" #").uint(sequence);
-            line.raw(r#"","extras":{"greeble_node":""#).raw(origin).raw(r#"","shape":""#).raw(shape_name);
+            line.raw(r#"{"name":""#).raw(label).raw(" #").uint(sequence);
+            line.raw(r#"","extras":{"greeble_node":""#).raw(id).raw(r#"","shape":""#).raw(shape_name);
             line.raw(r#"","depth":"#).uint(info.depth).raw(r#","index":"#).uint(sequence).raw("}");
             match decompose(&batch.transforms()[i as usize]) {
                 Decomposed::Trs { translation, rotation, scale } => {
@@ -848,7 +849,7 @@ impl<W: Write> NodeWriter<'_, '_, W> {
                 Decomposed::Sheared { translation, rotation, scale, pre_rotation } => {
                     debug_assert!(plan.node_sheared[k]);
                     line.trs(translation, rotation, scale);
-                    line.raw(r#","children":["#).uint(index + 1).raw(r#"]},{"name":""#).raw(origin).raw(" #");
+                    line.raw(r#","children":["#).uint(index + 1).raw(r#"]},{"name":""#).raw(label).raw(" #");
                     line.uint(sequence).raw(r#" mesh""#);
                     line.trs(Vec3::ZERO, pre_rotation, Vec3::ONE);
                 }
@@ -906,24 +907,28 @@ impl JsonLine {
     }
 }
 
-/// Each origin's and shape's name as the inside of a JSON string, escaped
-/// once and kept (by origin and shape slot) for the placements that share it.
+/// Each origin's label and id and each shape's name as the inside of a JSON
+/// string, escaped once and kept (by origin and shape slot) for the
+/// placements that share it.
 struct PlacementNames<'s> {
     scene: &'s Scene<'s>,
-    origins: Vec<Option<String>>,
+    labels: Vec<Option<String>>,
+    ids: Vec<Option<String>>,
     shapes: Vec<Option<String>>,
 }
 
 impl<'s> PlacementNames<'s> {
     fn new(scene: &'s Scene<'s>) -> Self {
-        PlacementNames { scene, origins: Vec::new(), shapes: Vec::new() }
+        PlacementNames { scene, labels: Vec::new(), ids: Vec::new(), shapes: Vec::new() }
     }
 
-    fn of(&mut self, origin: u32, shape: Shape) -> (&str, &str) {
+    /// The label and id of `origin`'s node, and the name of `shape`.
+    fn of(&mut self, origin: u32, shape: Shape) -> (&str, &str, &str) {
         let scene = self.scene;
-        let origin = cached(&mut self.origins, origin as usize, || scene.origin_name(origin));
+        let label = cached(&mut self.labels, origin as usize, || scene.origin_label(origin));
+        let id = cached(&mut self.ids, origin as usize, || scene.origin_id(origin));
         let shape = cached(&mut self.shapes, shape.slot(), || scene.shape_name(shape));
-        (origin, shape)
+        (label, id, shape)
     }
 }
 

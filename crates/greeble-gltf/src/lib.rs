@@ -21,16 +21,22 @@ pub mod decompose;
 pub mod gltf;
 pub mod maya;
 
-/// What to export: the instances, the names of the graph nodes that made
-/// them (indexed by instance `origin`), and the meshes they place.
+/// What to export: the instances, the graph nodes that made them (indexed
+/// by instance `origin`), and the meshes they place.
 #[derive(Clone, Copy)]
 pub struct Scene<'a> {
     /// The document's name, used for the scene and the root node.
     pub name: &'a str,
     pub instances: &'a greeble::Instances,
-    /// The name of the node behind each origin; an origin past the end is
-    /// named `node <origin>`.
-    pub origin_names: &'a [String],
+    /// What traces each origin's placements back to the document: its graph
+    /// node's id (`id`, or `subgraph/id` inside a subgraph), which stays
+    /// when the artist renames the node and is unique in the document. The
+    /// extras' `greeble_node`. An origin past the end is `node <origin>`.
+    pub origin_ids: &'a [String],
+    /// What the artist calls each origin's node (its name, `subgraph/name`
+    /// inside a subgraph): the glTF nodes' and the Maya objects' names. An
+    /// origin past the end is called by its id.
+    pub origin_labels: &'a [String],
     /// The program's mesh table: what [`Shape::Mesh`] instances place.
     pub meshes: &'a [Arc<MeshAsset>],
     /// What each mesh is called (the document's asset names); a mesh past
@@ -48,12 +54,14 @@ pub struct Scene<'a> {
 }
 
 impl<'a> Scene<'a> {
-    /// A scene of primitives only, in Greeble's units.
-    pub fn new(name: &'a str, instances: &'a greeble::Instances, origin_names: &'a [String]) -> Scene<'a> {
+    /// A scene of primitives only, in Greeble's units, its nodes called by
+    /// their ids.
+    pub fn new(name: &'a str, instances: &'a greeble::Instances, origin_ids: &'a [String]) -> Scene<'a> {
         Scene {
             name,
             instances,
-            origin_names,
+            origin_ids,
+            origin_labels: &[],
             meshes: &[],
             mesh_names: &[],
             frame: Mat4::IDENTITY,
@@ -89,11 +97,19 @@ impl<'a> Scene<'a> {
         }
     }
 
-    /// The name of the graph node behind `origin`.
-    pub fn origin_name(&self, origin: u32) -> std::borrow::Cow<'_, str> {
-        match self.origin_names.get(origin as usize) {
-            Some(name) => name.as_str().into(),
+    /// The id of the graph node behind `origin` (see [`Scene::origin_ids`]).
+    pub fn origin_id(&self, origin: u32) -> std::borrow::Cow<'_, str> {
+        match self.origin_ids.get(origin as usize) {
+            Some(id) => id.as_str().into(),
             None => format!("node {origin}").into(),
+        }
+    }
+
+    /// What the artist calls the graph node behind `origin` (see [`Scene::origin_labels`]).
+    pub fn origin_label(&self, origin: u32) -> std::borrow::Cow<'_, str> {
+        match self.origin_labels.get(origin as usize) {
+            Some(label) => label.as_str().into(),
+            None => self.origin_id(origin),
         }
     }
 }

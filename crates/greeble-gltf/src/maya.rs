@@ -165,7 +165,7 @@ pub fn write_script(scene: &Scene<'_>, out: impl Write) -> io::Result<usize> {
     }
     let mut count = 0;
     for p in instances.iter_canonical() {
-        let name = format!("{}_{count}", identifier(&scene.origin_name(p.origin)));
+        let name = format!("{}_{count}", identifier(&scene.origin_label(p.origin)));
         let matrix = scene.frame * p.transform;
         let numbers: Vec<String> = matrix.to_cols_array().iter().map(|v| v.to_string()).collect();
         let look = look_of[&(p.shape, p.material)];

@@ -13,7 +13,8 @@ use serde_json::Value;
 struct Example {
     name: String,
     out: greeble::Evaluation,
-    origins: Vec<String>,
+    origin_ids: Vec<String>,
+    origin_labels: Vec<String>,
     meshes: Vec<std::sync::Arc<greeble::MeshAsset>>,
     mesh_names: Vec<String>,
     materials: Vec<greeble::Material>,
@@ -27,7 +28,8 @@ fn example(file: &str) -> Example {
     Example {
         name: doc.name.clone(),
         out: compiled.evaluate(),
-        origins: compiled.origins.iter().map(ToString::to_string).collect(),
+        origin_ids: compiled.origins.iter().map(ToString::to_string).collect(),
+        origin_labels: compiled.origins.iter().map(|node| doc.qualified_label(node)).collect(),
         meshes: compiled.program.meshes().to_vec(),
         mesh_names: doc.assets.iter().map(|a| a.name.clone()).collect(),
         materials: compiled.program.materials().to_vec(),
@@ -42,7 +44,8 @@ impl Example {
             mesh_names: &self.mesh_names,
             materials: &self.materials,
             mesh_materials: &self.mesh_materials,
-            ..Scene::new(&self.name, &self.out.instances, &self.origins)
+            origin_labels: &self.origin_labels,
+            ..Scene::new(&self.name, &self.out.instances, &self.origin_ids)
         }
     }
 }
@@ -233,22 +236,27 @@ fn fig2_shear_is_instanced_on_turned_meshes() {
 }
 
 #[test]
-fn names_and_extras_trace_back_to_graph_nodes() {
+fn names_are_the_artists_and_extras_trace_back_to_graph_nodes() {
+    // The node `rivets` is named "Corner rivets" in the document.
     let ex = example("scifi-panel.json");
     let glb = export(&ex, &Options::default());
     let nodes = glb.json["nodes"].as_array().unwrap();
-    let rivets = nodes.iter().find(|n| n["name"] == "rivets").expect("an instancing node named after the graph node");
+    let rivets =
+        nodes.iter().find(|n| n["name"] == "Corner rivets").expect("an instancing node named after the graph node");
     assert_eq!(rivets["extras"]["greeble_node"], "rivets");
     assert_eq!(rivets["extras"]["instances"], 48);
     let nodes_layout = export(&ex, &Options { layout: Layout::Nodes, ..Options::default() });
     let placed: Vec<&Value> =
         nodes_layout.json["nodes"].as_array().unwrap().iter().filter(|n| n["extras"]["index"].is_u64()).collect();
     assert_eq!(placed.len(), 129);
-    assert!(
-        placed
-            .iter()
-            .any(|n| n["name"].as_str().unwrap().starts_with("rivets #") && n["extras"]["greeble_node"] == "rivets")
-    );
+    let of_rivets: Vec<&&Value> = placed.iter().filter(|n| n["extras"]["greeble_node"] == "rivets").collect();
+    assert_eq!(of_rivets.len(), 48);
+    assert!(of_rivets.iter().all(|n| n["name"].as_str().unwrap().starts_with("Corner rivets #")));
+    // Inside a subgraph: `subgraph/name` and `subgraph/id`.
+    let tower = export(&example("greebled-tower.json"), &Options { layout: Layout::Nodes, ..Options::default() });
+    let knob =
+        tower.json["nodes"].as_array().unwrap().iter().find(|n| n["extras"]["greeble_node"] == "greeble-box/knobs");
+    assert!(knob.unwrap()["name"].as_str().unwrap().starts_with("greeble-box/Knobs #"), "{knob:?}");
 }
 
 #[test]
@@ -256,16 +264,18 @@ fn node_names_with_quotes_and_backslashes_are_escaped() {
     let mut ex = example("scifi-panel.json");
     let odd = r#"rivet "M3" \ \u0041 line
 break"#;
-    for origin in &mut ex.origins {
-        if origin == "rivets" {
-            *origin = odd.to_owned();
-        }
-    }
+    let rivets = ex.origin_ids.iter().position(|id| id == "rivets").unwrap();
+    ex.origin_ids[rivets] = format!("{odd} id");
+    ex.origin_labels[rivets] = format!("{odd} label");
     let glb = export(&ex, &Options { layout: Layout::Nodes, ..Options::default() });
-    let placed: Vec<&Value> =
-        glb.json["nodes"].as_array().unwrap().iter().filter(|n| n["extras"]["greeble_node"] == odd).collect();
+    let placed: Vec<&Value> = glb.json["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|n| n["extras"]["greeble_node"] == format!("{odd} id"))
+        .collect();
     assert_eq!(placed.len(), 48);
-    assert!(placed[0]["name"].as_str().unwrap().starts_with(&format!("{odd} #")), "{}", placed[0]["name"]);
+    assert!(placed[0]["name"].as_str().unwrap().starts_with(&format!("{odd} label #")), "{}", placed[0]["name"]);
 }
 
 #[test]

@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::asset::Asset;
 use crate::expr::{Num, Vec3Param};
 use crate::material::MaterialParam;
+use crate::problem::NodeRef;
 use greeble::{Face, Shape};
 
 /// The value of the top-level `"format"` field.
@@ -730,6 +731,21 @@ impl Document {
         match scope {
             None => Some(&self.graph),
             Some(id) => self.subgraph(id).map(|s| &s.graph),
+        }
+    }
+
+    /// What the artist calls `node`: its name, or its id where it has none
+    /// (or where the document has no such node).
+    pub fn label_of<'a>(&'a self, node: &'a NodeRef) -> &'a str {
+        self.graph_of(node.subgraph.as_deref()).and_then(|g| g.node(&node.node)).map_or(node.node.as_str(), Node::label)
+    }
+
+    /// [`Document::label_of`] after its subgraph's id (`subgraph/label`), as
+    /// a [`NodeRef`] shows its id: what exported files call the node.
+    pub fn qualified_label(&self, node: &NodeRef) -> String {
+        match &node.subgraph {
+            Some(subgraph) => format!("{subgraph}/{}", self.label_of(node)),
+            None => self.label_of(node).to_owned(),
         }
     }
 

@@ -232,7 +232,8 @@ fn an_export_in_the_hulls_units_lines_up_with_the_hulls_file() {
     let scene = greeble_gltf::Scene {
         name: "hull",
         instances: &out.instances,
-        origin_names: &names,
+        origin_ids: &names,
+        origin_labels: &[],
         meshes: compiled.program.meshes(),
         mesh_names: &mesh_names,
         frame: hull.mesh().fit().to_file(),

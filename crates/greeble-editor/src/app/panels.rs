@@ -156,9 +156,8 @@ impl App {
 
     /// The name of the node behind an instance origin, for the hover label.
     fn origin_name(&self, origin: u32) -> Option<String> {
-        let node = self.editor.snapshot()?.origins.get(origin as usize)?.clone();
-        let graph = self.editor.document().graph_of(node.subgraph.as_deref())?;
-        let label = graph.node(&node.node).map_or(node.node.clone(), |n| n.label().to_owned());
+        let node = self.editor.snapshot()?.origins.get(origin as usize)?;
+        let label = self.editor.document().label_of(node).to_owned();
         Some(match &node.subgraph {
             Some(s) => format!("{label} (in {s})"),
             None => label,
