@@ -21,6 +21,26 @@ pub mod decompose;
 pub mod gltf;
 pub mod maya;
 
+/// The most bytes of a node's or mesh's name that a file writes where it
+/// may write it once per placement (the nodes layout, the Maya script): a
+/// longer name is cut there, ending in `…`, so that a document's long
+/// names cannot make an export of a million placements a million times
+/// larger. Far above the names artists give (and the ids Greeble makes).
+pub const MAX_NAME_BYTES: usize = 256;
+
+/// `name`, cut to [`MAX_NAME_BYTES`] at a character's boundary.
+fn bounded(name: std::borrow::Cow<'_, str>) -> std::borrow::Cow<'_, str> {
+    if name.len() <= MAX_NAME_BYTES {
+        return name;
+    }
+    let ellipsis = '…';
+    let mut end = MAX_NAME_BYTES - ellipsis.len_utf8();
+    while !name.is_char_boundary(end) {
+        end -= 1;
+    }
+    format!("{}{ellipsis}", &name[..end]).into()
+}
+
 /// What to export: the instances, the graph nodes that made them (indexed
 /// by instance `origin`), and the meshes they place.
 #[derive(Clone, Copy)]
@@ -77,12 +97,13 @@ impl<'a> Scene<'a> {
         greeble::material::look(shape, set, own)
     }
 
-    /// What a shape is called in the file: the primitive's name, or the mesh's.
+    /// What a shape is called in the file: the primitive's name, or the
+    /// mesh's (cut to [`MAX_NAME_BYTES`]).
     pub fn shape_name(&self, shape: Shape) -> std::borrow::Cow<'_, str> {
         match shape.mesh() {
             None => shape.name().into(),
             Some(id) => match self.mesh_names.get(id.0 as usize) {
-                Some(name) => name.as_str().into(),
+                Some(name) => bounded(name.as_str().into()),
                 None => format!("mesh {}", id.0).into(),
             },
         }
@@ -97,18 +118,20 @@ impl<'a> Scene<'a> {
         }
     }
 
-    /// The id of the graph node behind `origin` (see [`Scene::origin_ids`]).
+    /// The id of the graph node behind `origin` (see [`Scene::origin_ids`]),
+    /// cut to [`MAX_NAME_BYTES`].
     pub fn origin_id(&self, origin: u32) -> std::borrow::Cow<'_, str> {
         match self.origin_ids.get(origin as usize) {
-            Some(id) => id.as_str().into(),
+            Some(id) => bounded(id.as_str().into()),
             None => format!("node {origin}").into(),
         }
     }
 
-    /// What the artist calls the graph node behind `origin` (see [`Scene::origin_labels`]).
+    /// What the artist calls the graph node behind `origin` (see
+    /// [`Scene::origin_labels`]), cut to [`MAX_NAME_BYTES`].
     pub fn origin_label(&self, origin: u32) -> std::borrow::Cow<'_, str> {
         match self.origin_labels.get(origin as usize) {
-            Some(label) => label.as_str().into(),
+            Some(label) => bounded(label.as_str().into()),
             None => self.origin_id(origin),
         }
     }

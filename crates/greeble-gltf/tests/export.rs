@@ -279,6 +279,35 @@ break"#;
 }
 
 #[test]
+fn long_names_are_cut_where_each_placement_repeats_them() {
+    // A hostile document: a megabyte-long name and id on a node that
+    // places 48 rivets (and a million in a document with a larger count).
+    let mut ex = example("scifi-panel.json");
+    let rivets = ex.origin_ids.iter().position(|id| id == "rivets").unwrap();
+    ex.origin_ids[rivets] = "i".repeat(1 << 20);
+    ex.origin_labels[rivets] = format!("{}Corner rivets", "é".repeat(1 << 19));
+    let glb = export(&ex, &Options { layout: Layout::Nodes, ..Options::default() });
+    let text = serde_json::to_string(&glb.json).unwrap();
+    assert!(text.len() < 100_000, "{} bytes of JSON for 129 placements", text.len());
+    let placed: Vec<&Value> =
+        glb.json["nodes"].as_array().unwrap().iter().filter(|n| n["extras"]["index"].is_u64()).collect();
+    let cut_id = format!("{}…", "i".repeat(greeble_gltf::MAX_NAME_BYTES - 3));
+    let of_rivets: Vec<&&Value> = placed.iter().filter(|n| n["extras"]["greeble_node"] == cut_id.as_str()).collect();
+    assert_eq!(of_rivets.len(), 48);
+    // Cut at a character's boundary: "é" is two bytes.
+    let cut_label = format!("{}… #", "é".repeat((greeble_gltf::MAX_NAME_BYTES - 4) / 2));
+    assert!(of_rivets.iter().all(|n| n["name"].as_str().unwrap().starts_with(&cut_label)), "{}", of_rivets[0]["name"]);
+    // Names within the bound are written whole.
+    assert!(placed.iter().any(|n| n["name"].as_str().unwrap().starts_with("Armour plates #")));
+    let script = {
+        let mut bytes = Vec::new();
+        greeble_gltf::maya::write_script(&ex.scene(), &mut bytes).unwrap();
+        String::from_utf8(bytes).unwrap()
+    };
+    assert!(script.len() < 200_000, "{} bytes of Maya script for 129 placements", script.len());
+}
+
+#[test]
 fn materials_per_shape_or_per_depth() {
     let ex = example("paper-fig2.json");
     let per_shape = export(&ex, &Options::default());
