@@ -42,7 +42,9 @@ fn assets(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::Text
                 }
                 ui.vertical(|ui| {
                     let mut name = asset.name.clone();
-                    let field = egui::TextEdit::singleline(&mut name).desired_width(ui.available_width());
+                    let field = egui::TextEdit::singleline(&mut name)
+                        .char_limit(greeble_graph::MAX_TEXT_CHARS)
+                        .desired_width(ui.available_width());
                     let from = if asset.source.is_empty() { String::new() } else { format!(", from {}", asset.source) };
                     let field = ui.add(field).on_hover_text(format!("mesh `{id}`{from}"));
                     crate::layout::record(ui.ctx(), format!("library/asset/{id}/name"), field.rect);
@@ -134,7 +136,9 @@ fn subgraphs(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::T
                 // The name above the buttons, as wide as the panel, so long names show whole.
                 ui.vertical(|ui| {
                     let mut name = sub.name.clone();
-                    let field = egui::TextEdit::singleline(&mut name).desired_width(ui.available_width());
+                    let field = egui::TextEdit::singleline(&mut name)
+                        .char_limit(greeble_graph::MAX_TEXT_CHARS)
+                        .desired_width(ui.available_width());
                     if ui.add(field).on_hover_text(&sub.name).changed() {
                         editor.apply_or_report(Edit::RenameSubgraph { id: id.clone(), name });
                     }
@@ -167,7 +171,11 @@ fn subgraphs(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::T
                     // Renames apply when the field is left, so a half-typed name never renames.
                     let key = ui.id().with(("rename", &param.name));
                     let mut text = ui.data_mut(|d| d.get_temp::<String>(key)).unwrap_or_else(|| param.name.clone());
-                    let field = ui.add(egui::TextEdit::singleline(&mut text).desired_width(80.0));
+                    let field = ui.add(
+                        egui::TextEdit::singleline(&mut text)
+                            .char_limit(greeble_graph::MAX_TEXT_CHARS)
+                            .desired_width(80.0),
+                    );
                     if field.changed() {
                         ui.data_mut(|d| d.insert_temp(key, text.clone()));
                     }

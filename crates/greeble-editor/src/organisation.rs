@@ -179,7 +179,14 @@ pub fn show(
             response.context_menu(|ui| {
                 let mut text = comment.text.clone();
                 ui.label("Comment:");
-                if ui.add(egui::TextEdit::multiline(&mut text).desired_width(COMMENT_WIDTH)).changed() {
+                if ui
+                    .add(
+                        egui::TextEdit::multiline(&mut text)
+                            .char_limit(greeble_graph::MAX_NOTE_CHARS)
+                            .desired_width(COMMENT_WIDTH),
+                    )
+                    .changed()
+                {
                     edits.push(Edit::SetComment { id: comment.id.clone(), text });
                 }
                 if ui.button("Remove comment").clicked() {
@@ -199,7 +206,7 @@ fn frame_menu(ui: &mut egui::Ui, graph: &Graph, id: &str, edits: &mut Vec<Edit>)
     let mut changed = false;
     ui.horizontal(|ui| {
         ui.label("title");
-        changed |= ui.text_edit_singleline(&mut title).changed();
+        changed |= ui.add(egui::TextEdit::singleline(&mut title).char_limit(greeble_graph::MAX_TEXT_CHARS)).changed();
     });
     ui.horizontal(|ui| {
         ui.label("colour");

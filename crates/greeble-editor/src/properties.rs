@@ -286,7 +286,11 @@ impl Fields<'_> {
                 Num::Expr(e) => {
                     let id = ui.id().with(&key);
                     let mut text = ui.data_mut(|d| d.get_temp::<String>(id)).unwrap_or_else(|| e.text().to_owned());
-                    let response = ui.add(egui::TextEdit::singleline(&mut text).desired_width(120.0));
+                    let response = ui.add(
+                        egui::TextEdit::singleline(&mut text)
+                            .char_limit(greeble_graph::expr::MAX_EXPRESSION_CHARS)
+                            .desired_width(120.0),
+                    );
                     rect = Some(response.rect);
                     if response.changed() {
                         ui.data_mut(|d| d.insert_temp(id, text.clone()));
@@ -391,7 +395,9 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
     if ui
         .horizontal(|ui| {
             ui.label("name").on_hover_text(tips::NAME);
-            ui.text_edit_singleline(&mut name).on_hover_text(tips::NAME).changed()
+            ui.add(egui::TextEdit::singleline(&mut name).char_limit(greeble_graph::MAX_TEXT_CHARS))
+                .on_hover_text(tips::NAME)
+                .changed()
         })
         .inner
     {
@@ -452,7 +458,8 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
             let mut changed = ui
                 .horizontal(|ui| {
                     ui.label("variable").on_hover_text(tips::VALUE);
-                    ui.text_edit_singleline(&mut v.variable).changed()
+                    ui.add(egui::TextEdit::singleline(&mut v.variable).char_limit(greeble_graph::MAX_TEXT_CHARS))
+                        .changed()
                 })
                 .inner;
             match &mut v.values {
@@ -614,7 +621,7 @@ fn selection_editor(ui: &mut Ui, fields: &mut Fields<'_>, selection: &mut Select
             changed |= ui
                 .horizontal(|ui| {
                     ui.label("axes").on_hover_text(tips::AXES);
-                    ui.text_edit_singleline(axes).changed()
+                    ui.add(egui::TextEdit::singleline(axes).char_limit(greeble_graph::MAX_TEXT_CHARS)).changed()
                 })
                 .inner;
         }

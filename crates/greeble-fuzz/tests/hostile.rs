@@ -71,7 +71,7 @@ fn a_huge_expression_is_refused_on_load_naming_its_node() {
     let err = Document::from_json(&hostile::long_expression(200_000)).unwrap_err();
     let LoadError::Invalid(problems) = err else { panic!("{err}") };
     assert_eq!(problems[0].node.as_ref().unwrap().node, "long");
-    assert!(problems[0].message.contains("characters long"), "{}", problems[0].message);
+    assert!(problems[0].message.contains("characters, more than the 1024"), "{}", problems[0].message);
 }
 
 #[test]

@@ -309,8 +309,40 @@ pub enum EditError {
     NoSuchAsset(String),
     #[error("the mesh `{id}` is placed by {}; give them another shape first", .nodes.join(", "))]
     AssetInUse { id: String, nodes: Vec<String> },
+    /// A text longer than a document may hold ([`crate::MAX_TEXT_CHARS`]).
+    #[error("refused: {0}")]
+    TooLong(String),
     #[error(transparent)]
     Refactor(#[from] RefactorError),
+}
+
+/// The texts `edit` writes into the document (names, ids, titles, notes, a
+/// node's fields) as JSON, for the bounds that loading applies
+/// ([`crate::json::overlong_text`]); `None` for the edits that bring no new
+/// text, or whose text was read as a document (Replace, Import, Paste).
+fn texts_brought_by(edit: &Edit) -> Option<serde_json::Value> {
+    use serde_json::json;
+    Some(match edit {
+        Edit::AddNode { node, .. } => crate::json::node_value(node),
+        Edit::SetKind { id, kind } => {
+            crate::json::node_value(&Node { id: id.clone(), name: None, position: [0.0; 2], kind: kind.clone() })
+        }
+        Edit::SetName { name: Some(name), .. }
+        | Edit::SetDocumentName(name)
+        | Edit::RenameSubgraph { name, .. }
+        | Edit::RenameParam { to: name, .. }
+        | Edit::AddParam { name, .. }
+        | Edit::RenameAsset { name, .. } => json!({ "name": name }),
+        Edit::Group { name, exposed, .. } => {
+            json!({ "name": name, "params": exposed.iter().map(|e| &e.name).collect::<Vec<_>>() })
+        }
+        Edit::AddFrame { title, .. } | Edit::SetFrame { title, .. } => json!({ "title": title }),
+        Edit::AddComment { text, .. } | Edit::SetComment { text, .. } => json!({ "text": text }),
+        Edit::AddAssets(assets) => {
+            json!({ "assets": assets.iter().map(|a| json!({ "id": a.id, "name": a.name, "source": a.source })).collect::<Vec<_>>() })
+        }
+        _ => return None,
+    })
 }
 
 /// The errors of `after` that `before` did not have (compared by kind and node).
@@ -331,6 +363,9 @@ impl Document {
         let main_only = || if scope.is_some() { Err(EditError::MainGraphOnly) } else { Ok(()) };
         // An opened document is taken as it is: its problems are shown, not refused.
         let checked = !matches!(edit, Edit::Replace { .. });
+        if let Some((message, _)) = texts_brought_by(&edit).as_ref().and_then(crate::json::overlong_text) {
+            return Err(EditError::TooLong(message));
+        }
         match edit {
             Edit::AddNode { node, from, to } => {
                 let graph = scoped(&mut next, scope)?;
@@ -497,7 +532,7 @@ impl Document {
                         continue;
                     }
                     let mut copy = original.clone();
-                    copy.id = fresh_id(&original.id, &taken);
+                    copy.id = fresh_id(&original.id, |c| taken.contains(c));
                     taken.insert(copy.id.clone());
                     copy.position = [copy.position[0] + offset[0], copy.position[1] + offset[1]];
                     renamed.insert(original.id.clone(), copy.id.clone());
@@ -716,22 +751,28 @@ fn scoped<'d>(next: &'d mut Document, scope: Option<&str>) -> Result<&'d mut Gra
     next.graph_of_mut(scope).ok_or(EditError::NoScope)
 }
 
-/// `base` if it is free, else `stem-2`, `stem-3`, …
-pub(crate) fn fresh_id(base: &str, taken: &HashSet<String>) -> String {
-    if !taken.contains(base) {
+/// `base` if `taken` says it is free, else `stem-2`, `stem-3`, … (its
+/// trailing number replaced), the stem cut so that the id stays within
+/// [`crate::MAX_TEXT_CHARS`] and the document that gets it can be saved and
+/// read again.
+pub(crate) fn fresh_id(base: &str, taken: impl Fn(&str) -> bool) -> String {
+    if !taken(base) {
         return base.to_owned();
     }
     let stem = base.trim_end_matches(|c: char| c.is_ascii_digit()).trim_end_matches('-');
     let stem = if stem.is_empty() { "node" } else { stem };
-    (2u64..).map(|i| format!("{stem}-{i}")).find(|c| !taken.contains(c)).unwrap_or_else(|| format!("{stem}-x"))
+    // Room for the dash and any number.
+    let stem: String = stem.chars().take(crate::MAX_TEXT_CHARS - 1 - 20).collect();
+    // Finitely many ids are taken, so some number is free.
+    (2u64..).map(|i| format!("{stem}-{i}")).find(|c| !taken(c)).unwrap_or_else(|| format!("{stem}-{}", u64::MAX))
 }
 
-/// `a`, `a and b`, `a, b and c`, or `5 nodes` for long lists.
 /// A node by the name the artist sees (its id when it has none or is gone).
 fn label_in<'a>(graph: &'a Graph, id: &'a str) -> &'a str {
     graph.node(id).map_or(id, |n| n.label())
 }
 
+/// `a`, `a and b`, `a, b and c`, or `5 nodes` for long lists.
 fn list_for_people(items: &[String]) -> String {
     match items {
         [] => "nothing".into(),

@@ -19,6 +19,17 @@ use crate::problem::{NodeRef, Problem, ProblemKind};
 pub const MAX_DOCUMENT_BYTES: usize = 64 * 1024 * 1024;
 /// Loading stops collecting problems after this many (and says how many more there were).
 pub const MAX_LOAD_PROBLEMS: usize = 1000;
+/// The most characters of any text in a document (a name, an id, an
+/// expression, a value's or a parameter's name, a frame's title) but a
+/// comment's, an asset's source path and an asset's geometry. Every frame
+/// of the editor lays out and draws the names it shows, so without a bound
+/// a small share link naming a node with a few million characters (they
+/// compress to almost nothing) would hold each frame for seconds.
+/// Expressions have the same bound of their own
+/// ([`crate::expr::MAX_EXPRESSION_CHARS`]).
+pub const MAX_TEXT_CHARS: usize = 1024;
+/// The most characters of a comment's text or an asset's source path.
+pub const MAX_NOTE_CHARS: usize = 8192;
 
 /// Why a document could not be loaded. Loading never changes anything the
 /// caller already has; it either returns a whole document or this.
@@ -93,6 +104,9 @@ impl Document {
         }
         let value: Value = serde_json::from_str(text).map_err(|e| LoadError::Syntax(e.to_string()))?;
         let value = migrate::to_current(value)?;
+        if let Some((message, node)) = overlong_text(&value) {
+            return Err(LoadError::Invalid(vec![Problem::error(ProblemKind::TooLarge, node, message)]));
+        }
         read_document(value)
     }
 
@@ -116,6 +130,104 @@ impl Document {
     pub fn to_value(&self) -> Value {
         serde_json::to_value(Out(self)).unwrap_or(Value::Null)
     }
+}
+
+/// The first text in `value` (a string or an object's key, anywhere in it)
+/// longer than [`MAX_TEXT_CHARS`], or than [`MAX_NOTE_CHARS`] for the
+/// fields `text` and `source`, as a message naming where it is
+/// (`nodes[3].name`), with the node it is in when it is in one. An
+/// asset's geometry (base64 in `positions`, `normals`, `indices` and
+/// `polygons`) has its own bound, [`crate::MAX_ASSET_BYTES`].
+pub(crate) fn overlong_text(value: &Value) -> Option<(String, Option<NodeRef>)> {
+    fn too_long(text: &str, max: usize) -> bool {
+        // Bytes bound characters from above: count only the texts that may be over.
+        text.len() > max && text.chars().count() > max
+    }
+    fn walk<'v>(value: &'v Value, max: usize, path: &mut Vec<PathStep<'v>>) -> Option<String> {
+        let place = |path: &[PathStep<'_>]| -> String {
+            let mut text = String::new();
+            for step in path {
+                match step {
+                    PathStep::Key(key) if text.is_empty() => text.push_str(key),
+                    PathStep::Key(key) => text.push_str(&format!(".{key}")),
+                    PathStep::Index(index) => text.push_str(&format!("[{index}]")),
+                }
+            }
+            if text.is_empty() { "the document".to_owned() } else { text }
+        };
+        match value {
+            Value::String(text) if too_long(text, max) => Some(format!(
+                "{}: a text of {} characters, more than the {max} a document's texts may have here",
+                place(path),
+                text.chars().count()
+            )),
+            Value::Array(items) => items.iter().enumerate().find_map(|(index, item)| {
+                path.push(PathStep::Index(index));
+                let found = walk(item, max, path);
+                path.pop();
+                found
+            }),
+            Value::Object(map) => map.iter().find_map(|(key, item)| {
+                if too_long(key, MAX_TEXT_CHARS) {
+                    return Some(format!(
+                        "{}: a field name of {} characters, more than the {MAX_TEXT_CHARS} a document's texts may have",
+                        place(path),
+                        key.chars().count()
+                    ));
+                }
+                let max = match key.as_str() {
+                    "positions" | "normals" | "indices" | "polygons" => usize::MAX,
+                    "text" | "source" => MAX_NOTE_CHARS,
+                    _ => MAX_TEXT_CHARS,
+                };
+                path.push(PathStep::Key(key));
+                let found = walk(item, max, path);
+                path.pop();
+                found
+            }),
+            _ => None,
+        }
+    }
+    let mut path = Vec::new();
+    let message = walk(value, MAX_TEXT_CHARS, &mut path)?;
+    let node = node_at(value, &message);
+    Some((message, node))
+}
+
+/// The node whose text [`overlong_text`]'s `message` names, from the place
+/// it starts with (`nodes[3]`, `subgraphs[1].nodes[0]`), where that node
+/// has an id that is not itself too long.
+fn node_at(value: &Value, message: &str) -> Option<NodeRef> {
+    let index_after = |text: &str, prefix: &str| -> Option<usize> {
+        let rest = text.strip_prefix(prefix)?;
+        rest[..rest.find(']')?].parse().ok()
+    };
+    fn id_of(node: &Value) -> Option<&str> {
+        node.get("id").and_then(Value::as_str).filter(|id| id.len() <= MAX_TEXT_CHARS)
+    }
+    if let Some(i) = index_after(message, "nodes[") {
+        return id_of(value.get("nodes")?.get(i)?).map(NodeRef::main);
+    }
+    let j = index_after(message, "subgraphs[")?;
+    let subgraph = value.get("subgraphs")?.get(j)?;
+    let sub_id = subgraph.get("id").and_then(Value::as_str).filter(|id| id.len() <= MAX_TEXT_CHARS)?;
+    let rest = message.strip_prefix(&format!("subgraphs[{j}]."))?;
+    let i = index_after(rest, "nodes[")?;
+    id_of(subgraph.get("nodes")?.get(i)?).map(|id| NodeRef::new(Some(sub_id), id))
+}
+
+/// One step of the way to a value inside a document's JSON.
+enum PathStep<'v> {
+    Key(&'v str),
+    Index(usize),
+}
+
+/// A node's JSON, as a document writes it.
+pub(crate) fn node_value(node: &Node) -> Value {
+    serde_json::to_value(NodesOut(std::slice::from_ref(node)))
+        .ok()
+        .and_then(|mut list| list.get_mut(0).map(Value::take))
+        .unwrap_or(Value::Null)
 }
 
 /// Writes a document straight to JSON (no intermediate value tree): fields

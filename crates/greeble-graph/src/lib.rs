@@ -50,7 +50,7 @@ pub use document::{
 };
 pub use edit::{Applied, Changes, Edit, EditError};
 pub use expr::{Expr, ExprError, Num, Vec3Param};
-pub use json::LoadError;
+pub use json::{LoadError, MAX_NOTE_CHARS, MAX_TEXT_CHARS};
 pub use material::{Bound, ColorParam, MaterialParam, Srgb};
 pub use problem::{NodeRef, Problem, ProblemKind, Severity};
 pub use refactor::RefactorError;

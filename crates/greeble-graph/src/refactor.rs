@@ -18,6 +18,7 @@ use serde_json::Value;
 
 use crate::asset::Asset;
 use crate::document::{Document, Graph, InstanceNode, Node, NodeKind, ParamDef, ShapeRef, Subgraph, Wire};
+use crate::edit::fresh_id;
 use crate::expr::{Expr, ExprError, Num};
 use crate::json::LoadError;
 use crate::problem::Problem;
@@ -165,11 +166,11 @@ pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) ->
         });
     }
 
-    let subgraph_id = fresh(&slug(name, "group"), |id| doc.subgraph(id).is_some());
+    let subgraph_id = fresh_id(&slug(name, "group"), |id| doc.subgraph(id).is_some());
     let mut inner: Vec<Node> = graph.nodes.iter().filter(|n| is_in(&n.id)).cloned().collect();
     let taken = |id: &str| inside.contains(id);
-    let input_id = fresh("in", taken);
-    let output_id = fresh("out", |id| taken(id) || id == input_id);
+    let input_id = fresh_id("in", taken);
+    let output_id = fresh_id("out", |id| taken(id) || id == input_id);
     let (min_x, max_x, mean_y) = extent(&inner);
     let mut params = Vec::new();
     let mut instance_params = BTreeMap::new();
@@ -229,7 +230,7 @@ pub fn group(doc: &Document, ids: &[String], name: &str, exposed: &[Exposed]) ->
     }
 
     let mut next = doc.clone();
-    let instance_id = fresh(&subgraph_id, |id| graph.node(id).is_some_and(|n| !is_in(&n.id)));
+    let instance_id = fresh_id(&subgraph_id, |id| graph.node(id).is_some_and(|n| !is_in(&n.id)));
     let position = [(min_x + max_x) / 2.0, mean_y];
     let instance = Node {
         id: instance_id.clone(),
@@ -337,7 +338,7 @@ pub fn ungroup(doc: &Document, id: &str) -> Result<Document, RefactorError> {
         if matches!(node.kind, NodeKind::Input | NodeKind::Output) {
             continue;
         }
-        let new_id = fresh(&node.id, |c| taken.contains(c));
+        let new_id = fresh_id(&node.id, |c| taken.contains(c));
         taken.insert(new_id.clone());
         renamed.insert(&node.id, new_id.clone());
         let mut copy = node.clone();
@@ -552,7 +553,7 @@ pub fn import_subgraphs(doc: &Document, library: &[Subgraph]) -> (Document, Vec<
             ids.insert(sub.id.clone(), same.id.clone());
             continue;
         }
-        let id = fresh(&sub.id, |c| next.subgraphs.iter().any(|s| s.id == c) || ids.values().any(|v| v == c));
+        let id = fresh_id(&sub.id, |c| next.subgraphs.iter().any(|s| s.id == c) || ids.values().any(|v| v == c));
         ids.insert(sub.id.clone(), id.clone());
         let mut copy = sub.clone();
         copy.id = id.clone();
@@ -674,7 +675,7 @@ pub fn paste_fragment(
         if matches!(node.kind, NodeKind::Root | NodeKind::Input | NodeKind::Output) {
             continue;
         }
-        let id = fresh(&node.id, |c| taken.contains(c));
+        let id = fresh_id(&node.id, |c| taken.contains(c));
         taken.insert(id.clone());
         let mut copy = node.clone();
         copy.id = id.clone();
@@ -719,7 +720,7 @@ pub fn import_assets(doc: &mut Document, assets: &[Asset]) -> Result<HashMap<Str
         if bytes > crate::MAX_ASSET_BYTES {
             return Err(RefactorError::Asset(crate::AssetError::TooLarge { bytes }));
         }
-        let id = fresh(&asset.id, |c| doc.assets.iter().any(|a| a.id == c));
+        let id = fresh_id(&asset.id, |c| doc.assets.iter().any(|a| a.id == c));
         let mut copy = asset.clone();
         if id != asset.id {
             renamed.insert(asset.id.clone(), id.clone());
@@ -740,17 +741,6 @@ pub(crate) fn rename_asset_refs(nodes: &mut [Node], renamed: &HashMap<String, St
             *id = new.clone();
         }
     }
-}
-
-/// `base` if `taken` says it is free, else `base-2`, `base-3`, …
-fn fresh(base: &str, taken: impl Fn(&str) -> bool) -> String {
-    if !taken(base) {
-        return base.to_owned();
-    }
-    let stem = base.trim_end_matches(|c: char| c.is_ascii_digit()).trim_end_matches('-');
-    let stem = if stem.is_empty() { "node" } else { stem };
-    // Finitely many ids are taken, so some number is free.
-    (2u64..).map(|i| format!("{stem}-{i}")).find(|c| !taken(c)).unwrap_or_else(|| format!("{stem}-{}", u64::MAX))
 }
 
 /// An id made from a name: lower case, letters, digits and dashes

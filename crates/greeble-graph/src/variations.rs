@@ -491,7 +491,7 @@ fn graft(into: &mut Graph, from: &Graph, nodes: &[usize], offset: [f32; 2]) -> S
     let fresh: Vec<String> = ids
         .iter()
         .map(|id| {
-            let fresh = fresh_id(id, &taken);
+            let fresh = fresh_id(id, |c| taken.contains(c));
             taken.insert(fresh.clone());
             fresh
         })
@@ -584,7 +584,7 @@ fn insert_instance(graph: &mut Graph, subgraphs: &[String], rng: &mut Rng) -> Op
         (0..graph.nodes.len()).filter(|&i| matches!(graph.nodes[i].kind, NodeKind::Detail(_))).collect();
     let &parent = rng.pick(&parents)?;
     let taken: HashSet<String> = graph.nodes.iter().map(|n| n.id.clone()).collect();
-    let id = fresh_id(&subgraph, &taken);
+    let id = fresh_id(&subgraph, |c| taken.contains(c));
     let at = graph.nodes[parent].position;
     let kind = NodeKind::Instance(InstanceNode { subgraph: subgraph.clone(), params: BTreeMap::new() });
     let parent_id = graph.nodes[parent].id.clone();

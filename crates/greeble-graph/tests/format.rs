@@ -173,3 +173,81 @@ fn a_node_is_in_one_frame_at_most_and_framing_it_again_takes_it_from_its_old_fra
     assert_eq!(frames, [("frame-1", &["a".to_owned(), "b".to_owned()][..])]);
     assert_eq!(Document::from_json(&applied.to_json()).unwrap(), applied, "and it loads again");
 }
+
+/// Every frame of the editor lays out the names it shows: a document's
+/// texts are bounded, so that a share link of a few kilobytes naming a node
+/// with millions of characters is refused, naming the place, and an edit
+/// cannot bring one in either.
+#[test]
+fn texts_longer_than_a_document_may_hold_are_refused_naming_the_place() {
+    use greeble_graph::{Edit, EditError, MAX_NOTE_CHARS, MAX_TEXT_CHARS};
+    let doc = |name: &str, comment: &str| {
+        json!({ "format": "greeble", "version": FORMAT_VERSION,
+            "nodes": [
+                { "id": "root", "kind": "root" },
+                { "id": "a", "kind": "detail", "name": name, "shape": "cube", "selection": { "kind": "centre" } }
+            ],
+            "wires": [{ "from": "root", "to": "a" }],
+            "comments": [{ "id": "comment-1", "text": comment, "position": [0, 0] }] })
+        .to_string()
+    };
+    // At the bounds (counted in characters, not bytes), read and saved unchanged.
+    let at_bounds = Document::from_json(&doc(&"é".repeat(MAX_TEXT_CHARS), &"✓".repeat(MAX_NOTE_CHARS))).unwrap();
+    assert_eq!(Document::from_json(&at_bounds.to_json()).unwrap(), at_bounds);
+    let err = Document::from_json(&doc(&"W".repeat(3_000_000), "")).unwrap_err();
+    let LoadError::Invalid(problems) = &err else { panic!("{err}") };
+    assert_eq!(problems[0].node, Some(greeble_graph::NodeRef::main("a")), "the problem is the node's");
+    let err = err.to_string();
+    assert!(err.contains("nodes[1].name: a text of 3000000 characters, more than the 1024"), "{err}");
+    // In a subgraph, the subgraph's node.
+    let tower = include_str!("../../../assets/examples/greebled-tower.json");
+    let mut long_in_subgraph: serde_json::Value = serde_json::from_str(tower).unwrap();
+    long_in_subgraph["subgraphs"][0]["nodes"][1]["name"] = json!("W".repeat(5000));
+    let LoadError::Invalid(problems) = Document::from_json(&long_in_subgraph.to_string()).unwrap_err() else {
+        panic!()
+    };
+    assert_eq!(problems[0].node, Some(greeble_graph::NodeRef::new(Some("greeble-box"), "boxes")), "{problems:?}");
+    assert!(problems[0].message.starts_with("subgraphs[0].nodes[1].name: a text of 5000"), "{problems:?}");
+    let err = Document::from_json(&doc("a", &"W".repeat(MAX_NOTE_CHARS + 1))).unwrap_err().to_string();
+    assert!(err.contains("comments[0].text: a text of 8193 characters"), "{err}");
+    // An id, a wire's end and a field's name are texts too.
+    let mut long_id: serde_json::Value = serde_json::from_str(&doc("a", "")).unwrap();
+    long_id["wires"][0]["to"] = json!("x".repeat(MAX_TEXT_CHARS + 1));
+    let err = Document::from_json(&long_id.to_string()).unwrap_err().to_string();
+    assert!(err.contains("wires[0].to: a text of 1025 characters"), "{err}");
+    let mut long_key: serde_json::Value = serde_json::from_str(&doc("a", "")).unwrap();
+    long_key["nodes"][1]["k".repeat(2000)] = json!(1);
+    let err = Document::from_json(&long_key.to_string()).unwrap_err().to_string();
+    assert!(err.contains("nodes[1]: a field name of 2000 characters"), "{err}");
+
+    // Edits: refused with the reason, the document as it was.
+    let at_bounds_name = "n".repeat(MAX_TEXT_CHARS);
+    let long = "n".repeat(MAX_TEXT_CHARS + 1);
+    let doc = at_bounds;
+    let set_name = |name: &str| Edit::SetName { id: "a".into(), name: Some(name.to_owned()) };
+    assert!(doc.apply(set_name(&at_bounds_name), None, &[]).is_ok());
+    for edit in [
+        set_name(&long),
+        Edit::SetDocumentName(long.clone()),
+        Edit::AddComment { text: "c".repeat(MAX_NOTE_CHARS + 1), position: [0.0, 0.0] },
+        Edit::AddFrame { title: long.clone(), nodes: vec!["a".into()] },
+    ] {
+        let err = doc.apply(edit.clone(), None, &[]).unwrap_err();
+        assert!(matches!(&err, EditError::TooLong(m) if m.contains("characters, more than the")), "{edit:?}: {err}");
+    }
+    let mut node = doc.graph.node("a").unwrap().clone();
+    node.id = "b".into();
+    node.name = Some(long);
+    let err = doc.apply(Edit::AddNode { node, from: None, to: None }, None, &[]).unwrap_err();
+    assert!(err.to_string().contains("name: a text of 1025 characters"), "{err}");
+    // A copy of a node whose id is at the bound gets an id within it: what
+    // an edit makes can be saved and read again.
+    let mut node = doc.graph.node("a").unwrap().clone();
+    node.id = "i".repeat(MAX_TEXT_CHARS);
+    let id = node.id.clone();
+    let with_it = doc.apply(Edit::AddNode { node, from: None, to: None }, None, &[]).unwrap().document;
+    let copied = with_it.apply(Edit::Duplicate { ids: vec![id], offset: [10.0, 0.0] }, None, &[]).unwrap().document;
+    assert_eq!(copied.graph.nodes.len(), 4);
+    assert!(copied.graph.nodes.iter().all(|n| n.id.chars().count() <= MAX_TEXT_CHARS));
+    assert_eq!(Document::from_json(&copied.to_json()).unwrap(), copied);
+}

@@ -40,7 +40,7 @@ impl App {
                 ui.label(format!("{} node(s): {}", dialog.ids.len(), dialog.ids.join(", ")));
                 ui.horizontal(|ui| {
                     ui.label("name");
-                    ui.text_edit_singleline(&mut dialog.name);
+                    ui.add(egui::TextEdit::singleline(&mut dialog.name).char_limit(greeble_graph::MAX_TEXT_CHARS));
                 });
                 ui.label("Expose as parameters (their values become the defaults):");
                 egui::ScrollArea::vertical().max_height(260.0).show(ui, |ui| {
@@ -48,7 +48,10 @@ impl App {
                         ui.horizontal(|ui| {
                             ui.checkbox(checked, format!("{} {}", exposed.node, exposed.label));
                             if *checked {
-                                ui.text_edit_singleline(&mut exposed.name);
+                                ui.add(
+                                    egui::TextEdit::singleline(&mut exposed.name)
+                                        .char_limit(greeble_graph::MAX_TEXT_CHARS),
+                                );
                             }
                         });
                     }

@@ -94,6 +94,7 @@ impl App {
         let mut name = self.editor.document().name.clone();
         let field = ui.add(
             egui::TextEdit::singleline(&mut name)
+                .char_limit(greeble_graph::MAX_TEXT_CHARS)
                 .desired_width(180.0)
                 .hint_text("Untitled")
                 .font(egui::TextStyle::Button),
