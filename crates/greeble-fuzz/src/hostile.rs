@@ -13,7 +13,7 @@ pub struct Class {
 }
 
 /// Every class, in the order the benchmark reports them.
-pub const CLASSES: [Class; 12] = [
+pub const CLASSES: [Class; 13] = [
     Class {
         name: "values-explosion",
         what: "values nodes multiplied into one another, ending in done (no detail between them)",
@@ -23,6 +23,7 @@ pub const CLASSES: [Class; 12] = [
     Class { name: "wide-root", what: "20,000 detail nodes on the root", document: || wide_root(20_000) },
     Class { name: "wide-random", what: "one random node with 100,000 alternatives", document: || wide_random(100_000) },
     Class { name: "long-expression", what: "one expression of 200,000 terms", document: || long_expression(200_000) },
+    Class { name: "long-name", what: "a node named with 3,000,000 characters", document: || long_name(3_000_000) },
     Class {
         name: "value-lists",
         what: "forty two-value lists in a row before one detail",
@@ -133,6 +134,14 @@ pub fn long_expression(terms: usize) -> String {
     let node = json!({ "id": "long", "kind": "detail", "shape": "cube", "selection": { "kind": "centre" },
                        "scale": expression });
     document(vec![root(), node], vec![wire("root", "long")], vec![], json!({}))
+}
+
+/// One detail whose name is `chars` letters (a share link of a few
+/// kilobytes: a run of one letter deflates to almost nothing).
+pub fn long_name(chars: usize) -> String {
+    let node = json!({ "id": "named", "kind": "detail", "name": "W".repeat(chars), "shape": "cube",
+                       "selection": { "kind": "centre" } });
+    document(vec![root(), node], vec![wire("root", "named")], vec![], json!({}))
 }
 
 /// `levels` two-value lists in a row, then one detail reading the last.

@@ -75,6 +75,23 @@ fn a_huge_expression_is_refused_on_load_naming_its_node() {
 }
 
 #[test]
+fn a_huge_name_is_refused_on_load_naming_its_node_even_from_a_small_link() {
+    let text = hostile::long_name(3_000_000);
+    // The same document as a link (made from the document in memory, which
+    // no edit or file could have given that name).
+    let mut doc = Document::from_json(&hostile::long_name(1)).unwrap();
+    doc.graph.nodes[1].name = Some("W".repeat(3_000_000));
+    let link = greeble_graph::share::encode(&doc).unwrap();
+    assert!(link.len() < 8 * 1024, "a link of {} characters", link.len());
+    let Err(greeble_graph::ShareError::Document(from_link)) = greeble_graph::share::decode(&link) else { panic!() };
+    for err in [Document::from_json(&text).unwrap_err(), from_link] {
+        let LoadError::Invalid(problems) = err else { panic!("{err}") };
+        assert_eq!(problems[0].node.as_ref().unwrap().node, "named");
+        assert!(problems[0].message.contains("a text of 3000000 characters"), "{}", problems[0].message);
+    }
+}
+
+#[test]
 fn forty_two_value_lists_are_refused_quickly() {
     let outcome = run(&hostile::value_lists(40));
     assert!(outcome.evaluated.is_none());
