@@ -440,6 +440,19 @@ pub fn recurses(doc: &Document, subgraph: &str) -> bool {
     false
 }
 
+/// The subgraph `id` of `doc`, to change it.
+fn subgraph_mut<'d>(doc: &'d mut Document, id: &str) -> Result<&'d mut Subgraph, RefactorError> {
+    doc.subgraphs.iter_mut().find(|s| s.id == id).ok_or_else(|| RefactorError::NoSuchSubgraph(id.to_owned()))
+}
+
+/// Where the parameter `name` of `sub` is in its list.
+fn param_index(sub: &Subgraph, name: &str) -> Result<usize, RefactorError> {
+    sub.params
+        .iter()
+        .position(|p| p.name == name)
+        .ok_or_else(|| RefactorError::NoSuchParameter { subgraph: sub.name.clone(), name: name.to_owned() })
+}
+
 /// Renames the parameter `from` of `subgraph` to `to`: inside it, every
 /// expression that reads it, and in every instance, the value passed, so
 /// instances stay wired as they were.
@@ -448,23 +461,15 @@ pub fn rename_param(doc: &Document, subgraph: &str, from: &str, to: &str) -> Res
         return Err(RefactorError::BadParameterName(to.to_owned()));
     }
     let mut next = doc.clone();
-    let sub = next
-        .subgraphs
-        .iter_mut()
-        .find(|s| s.id == subgraph)
-        .ok_or_else(|| RefactorError::NoSuchSubgraph(subgraph.to_owned()))?;
+    let sub = subgraph_mut(&mut next, subgraph)?;
     if sub.params.iter().any(|p| p.name == to) {
         return Err(RefactorError::ParameterTaken { subgraph: sub.name.clone(), name: to.to_owned() });
     }
     if sub.graph.nodes.iter().any(|n| matches!(&n.kind, NodeKind::Values(v) if v.variable == to)) {
         return Err(RefactorError::ValueTaken { subgraph: sub.name.clone(), name: to.to_owned() });
     }
-    let param = sub
-        .params
-        .iter_mut()
-        .find(|p| p.name == from)
-        .ok_or_else(|| RefactorError::NoSuchParameter { subgraph: sub.name.clone(), name: from.to_owned() })?;
-    param.name = to.to_owned();
+    let index = param_index(sub, from)?;
+    sub.params[index].name = to.to_owned();
     let replacement = Num::Expr(Expr::parse(to)?);
     for node in &mut sub.graph.nodes {
         for (_, num) in node.kind.numbers_mut() {
@@ -482,16 +487,8 @@ pub fn rename_param(doc: &Document, subgraph: &str, from: &str, to: &str) -> Res
 /// Removes the parameter `name` of `subgraph`; inside, its default takes its place.
 pub fn remove_param(doc: &Document, subgraph: &str, name: &str) -> Result<Document, RefactorError> {
     let mut next = doc.clone();
-    let sub = next
-        .subgraphs
-        .iter_mut()
-        .find(|s| s.id == subgraph)
-        .ok_or_else(|| RefactorError::NoSuchSubgraph(subgraph.to_owned()))?;
-    let index = sub
-        .params
-        .iter()
-        .position(|p| p.name == name)
-        .ok_or_else(|| RefactorError::NoSuchParameter { subgraph: sub.name.clone(), name: name.to_owned() })?;
+    let sub = subgraph_mut(&mut next, subgraph)?;
+    let index = param_index(sub, name)?;
     let default = Num::Const(sub.params.remove(index).default);
     for node in &mut sub.graph.nodes {
         for (_, num) in node.kind.numbers_mut() {
@@ -507,16 +504,8 @@ pub fn remove_param(doc: &Document, subgraph: &str, name: &str) -> Result<Docume
 /// Moves the parameter `name` of `subgraph` one place up (`-1`) or down (`1`).
 pub fn move_param(doc: &Document, subgraph: &str, name: &str, by: isize) -> Result<Document, RefactorError> {
     let mut next = doc.clone();
-    let sub = next
-        .subgraphs
-        .iter_mut()
-        .find(|s| s.id == subgraph)
-        .ok_or_else(|| RefactorError::NoSuchSubgraph(subgraph.to_owned()))?;
-    let index = sub
-        .params
-        .iter()
-        .position(|p| p.name == name)
-        .ok_or_else(|| RefactorError::NoSuchParameter { subgraph: sub.name.clone(), name: name.to_owned() })?;
+    let sub = subgraph_mut(&mut next, subgraph)?;
+    let index = param_index(sub, name)?;
     let target = index as isize + by;
     if target < 0 || target as usize >= sub.params.len() {
         return Ok(next);
