@@ -139,87 +139,81 @@ impl Document {
 /// asset's geometry (base64 in `positions`, `normals`, `indices` and
 /// `polygons`) has its own bound, [`crate::MAX_ASSET_BYTES`].
 pub(crate) fn overlong_text(value: &Value) -> Option<(String, Option<NodeRef>)> {
-    fn too_long(text: &str, max: usize) -> bool {
-        // Bytes bound characters from above: count only the texts that may be over.
-        text.len() > max && text.chars().count() > max
-    }
-    fn walk<'v>(value: &'v Value, max: usize, path: &mut Vec<PathStep<'v>>) -> Option<String> {
-        let place = |path: &[PathStep<'_>]| -> String {
-            let mut text = String::new();
-            for step in path {
-                match step {
-                    PathStep::Key(key) if text.is_empty() => text.push_str(key),
-                    PathStep::Key(key) => text.push_str(&format!(".{key}")),
-                    PathStep::Index(index) => text.push_str(&format!("[{index}]")),
-                }
-            }
-            if text.is_empty() { "the document".to_owned() } else { text }
-        };
-        match value {
-            Value::String(text) if too_long(text, max) => Some(format!(
-                "{}: a text of {} characters, more than the {max} a document's texts may have here",
-                place(path),
-                text.chars().count()
-            )),
-            Value::Array(items) => items.iter().enumerate().find_map(|(index, item)| {
-                path.push(PathStep::Index(index));
-                let found = walk(item, max, path);
-                path.pop();
-                found
-            }),
-            Value::Object(map) => map.iter().find_map(|(key, item)| {
-                if too_long(key, MAX_TEXT_CHARS) {
-                    return Some(format!(
-                        "{}: a field name of {} characters, more than the {MAX_TEXT_CHARS} a document's texts may have",
-                        place(path),
-                        key.chars().count()
-                    ));
-                }
-                let max = match key.as_str() {
-                    "positions" | "normals" | "indices" | "polygons" => usize::MAX,
-                    "text" | "source" => MAX_NOTE_CHARS,
-                    _ => MAX_TEXT_CHARS,
-                };
-                path.push(PathStep::Key(key));
-                let found = walk(item, max, path);
-                path.pop();
-                found
-            }),
-            _ => None,
-        }
-    }
     let mut path = Vec::new();
-    let message = walk(value, MAX_TEXT_CHARS, &mut path)?;
-    let node = node_at(value, &message);
-    Some((message, node))
-}
-
-/// The node whose text [`overlong_text`]'s `message` names, from the place
-/// it starts with (`nodes[3]`, `subgraphs[1].nodes[0]`), where that node
-/// has an id that is not itself too long.
-fn node_at(value: &Value, message: &str) -> Option<NodeRef> {
-    let index_after = |text: &str, prefix: &str| -> Option<usize> {
-        let rest = text.strip_prefix(prefix)?;
-        rest[..rest.find(']')?].parse().ok()
-    };
-    fn id_of(node: &Value) -> Option<&str> {
-        node.get("id").and_then(Value::as_str).filter(|id| id.len() <= MAX_TEXT_CHARS)
-    }
-    if let Some(i) = index_after(message, "nodes[") {
-        return id_of(value.get("nodes")?.get(i)?).map(NodeRef::main);
-    }
-    let j = index_after(message, "subgraphs[")?;
-    let subgraph = value.get("subgraphs")?.get(j)?;
-    let sub_id = subgraph.get("id").and_then(Value::as_str).filter(|id| id.len() <= MAX_TEXT_CHARS)?;
-    let rest = message.strip_prefix(&format!("subgraphs[{j}]."))?;
-    let i = index_after(rest, "nodes[")?;
-    id_of(subgraph.get("nodes")?.get(i)?).map(|id| NodeRef::new(Some(sub_id), id))
+    let (what, chars, max) = find_overlong(value, MAX_TEXT_CHARS, &mut path)?;
+    let place = path.iter().enumerate().fold(String::new(), |mut place, (k, step)| {
+        match step {
+            PathStep::Key(key) if k == 0 => place.push_str(key),
+            PathStep::Key(key) => place.push_str(&format!(".{key}")),
+            PathStep::Index(index) => place.push_str(&format!("[{index}]")),
+        }
+        place
+    });
+    let place = if place.is_empty() { "the document" } else { &place };
+    let message = format!("{place}: {what} of {chars} characters, more than the {max} a document allows");
+    Some((message, node_of(value, &path)))
 }
 
 /// One step of the way to a value inside a document's JSON.
 enum PathStep<'v> {
     Key(&'v str),
     Index(usize),
+}
+
+/// [`overlong_text`]'s search, depth first, under a bound of `max`: what
+/// the text is, its length and its bound, with `path` left leading to it.
+fn find_overlong<'v>(
+    value: &'v Value,
+    max: usize,
+    path: &mut Vec<PathStep<'v>>,
+) -> Option<(&'static str, usize, usize)> {
+    // Bytes bound characters from above: only the texts that may be over are counted.
+    let chars_over = |text: &str, max: usize| (text.len() > max).then(|| text.chars().count()).filter(|&n| n > max);
+    match value {
+        Value::String(text) => chars_over(text, max).map(|chars| ("a text", chars, max)),
+        Value::Array(items) => items.iter().enumerate().find_map(|(index, item)| {
+            path.push(PathStep::Index(index));
+            let found = find_overlong(item, max, path);
+            if found.is_none() {
+                path.pop();
+            }
+            found
+        }),
+        Value::Object(map) => map.iter().find_map(|(key, item)| {
+            if let Some(chars) = chars_over(key, MAX_TEXT_CHARS) {
+                return Some(("a field name", chars, MAX_TEXT_CHARS));
+            }
+            let max = match key.as_str() {
+                "positions" | "normals" | "indices" | "polygons" => usize::MAX,
+                "text" | "source" => MAX_NOTE_CHARS,
+                _ => MAX_TEXT_CHARS,
+            };
+            path.push(PathStep::Key(key));
+            let found = find_overlong(item, max, path);
+            if found.is_none() {
+                path.pop();
+            }
+            found
+        }),
+        _ => None,
+    }
+}
+
+/// The node that `path` (into a document's JSON) leads into, where the node
+/// has an id that is not itself too long.
+fn node_of(value: &Value, path: &[PathStep<'_>]) -> Option<NodeRef> {
+    let id_of = |node: &Value| -> Option<String> {
+        node.get("id").and_then(Value::as_str).filter(|id| id.len() <= MAX_TEXT_CHARS).map(str::to_owned)
+    };
+    match path {
+        [PathStep::Key("nodes"), PathStep::Index(i), ..] => Some(NodeRef::main(&id_of(value.get("nodes")?.get(*i)?)?)),
+        [PathStep::Key("subgraphs"), PathStep::Index(j), PathStep::Key("nodes"), PathStep::Index(i), ..] => {
+            let subgraph = value.get("subgraphs")?.get(*j)?;
+            let node = id_of(subgraph.get("nodes")?.get(*i)?)?;
+            Some(NodeRef::new(Some(&id_of(subgraph)?), &node))
+        }
+        _ => None,
+    }
 }
 
 /// A node's JSON, as a document writes it.
