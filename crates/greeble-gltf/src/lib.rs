@@ -53,9 +53,9 @@ pub struct Scene<'a> {
     /// when the artist renames the node and is unique in the document. The
     /// extras' `greeble_node`. An origin past the end is `node <origin>`.
     pub origin_ids: &'a [String],
-    /// What the artist calls each origin's node (its name, `subgraph/name`
-    /// inside a subgraph): the glTF nodes' and the Maya objects' names. An
-    /// origin past the end is called by its id.
+    /// What the artist calls each origin's node (its name, after its
+    /// subgraph's id inside a subgraph: `subgraph/name`): the glTF nodes'
+    /// and the Maya objects' names. An origin past the end is called by its id.
     pub origin_labels: &'a [String],
     /// The program's mesh table: what [`Shape::Mesh`] instances place.
     pub meshes: &'a [Arc<MeshAsset>],
