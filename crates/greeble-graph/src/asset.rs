@@ -132,8 +132,17 @@ impl PartialEq for Asset {
 
 impl Asset {
     /// Checks the geometry (finite, indices in range, at most
-    /// [`greeble::MAX_MESH_TRIANGLES`]) and builds its core mesh.
+    /// [`greeble::MAX_MESH_TRIANGLES`]) and builds its core mesh. An id or
+    /// name longer than a document's texts may be (a file's mesh names are
+    /// the file's to choose) is cut to [`crate::MAX_TEXT_CHARS`] characters,
+    /// the source to [`crate::MAX_NOTE_CHARS`].
     pub fn new(id: String, name: String, source: String, data: MeshData) -> Result<Asset, AssetError> {
+        let cut = |text: String, max: usize| match text.char_indices().nth(max) {
+            Some((end, _)) => text[..end].to_owned(),
+            None => text,
+        };
+        let (id, name) = (cut(id, crate::MAX_TEXT_CHARS), cut(name, crate::MAX_TEXT_CHARS));
+        let source = cut(source, crate::MAX_NOTE_CHARS);
         if data.bytes() > MAX_ASSET_BYTES {
             return Err(AssetError::TooLarge { bytes: data.bytes() });
         }

@@ -176,3 +176,18 @@ fn share_links_carry_small_assets_and_refuse_large_ones() {
     let err = share::encode(&big).unwrap_err();
     assert!(err.to_string().contains("save it as a file"), "{err}");
 }
+
+/// A file chooses its meshes' names: an import of one named with more
+/// characters than a document's texts may have is cut, not refused, and the
+/// document that holds it saves and loads again unchanged.
+#[test]
+fn an_imported_mesh_s_long_name_is_cut_to_what_a_document_holds() {
+    let long = "Ü".repeat(5000);
+    let asset = Asset::new(long.clone(), long.clone(), "s".repeat(20_000), box_data()).unwrap();
+    assert_eq!(asset.name.chars().count(), greeble_graph::MAX_TEXT_CHARS);
+    assert_eq!(asset.id.chars().count(), greeble_graph::MAX_TEXT_CHARS);
+    assert_eq!(asset.source.chars().count(), greeble_graph::MAX_NOTE_CHARS);
+    let doc = Document::new("imported");
+    let doc = doc.apply(Edit::AddAssets(vec![asset]), None, &[]).unwrap().document;
+    assert_eq!(Document::from_json(&doc.to_json()).unwrap(), doc);
+}
