@@ -24,14 +24,52 @@ pub fn show(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::Te
     subgraphs(ui, editor, thumbnails);
 }
 
+/// How tall a row is taken to be before it has been drawn (points).
+const ROW_ESTIMATE: f32 = 56.0;
+
+/// Draws rows `0..count` with `row`, only those in view: a row out of view
+/// takes the height it had when last drawn (kept in egui's memory), so the
+/// scroll bar stays put while a library of thousands costs a frame only
+/// the rows it shows (and a sum of the others' heights).
+fn rows_in_view(ui: &mut Ui, salt: &str, count: usize, mut row: impl FnMut(&mut Ui, usize)) {
+    let id = ui.id().with(salt);
+    let mut heights: Vec<f32> = ui.data_mut(|d| std::mem::take(d.get_temp_mut_or_default::<Vec<f32>>(id)));
+    heights.resize(count, ROW_ESTIMATE);
+    let spacing = ui.spacing().item_spacing.y;
+    let clip = ui.clip_rect();
+    let mut skipped = 0.0;
+    for (k, height) in heights.iter_mut().enumerate() {
+        let top = ui.cursor().top() + skipped;
+        if top > clip.bottom() || top + *height < clip.top() {
+            skipped += *height + spacing;
+            continue;
+        }
+        if skipped > 0.0 {
+            ui.allocate_space(egui::vec2(ui.available_width(), skipped - spacing));
+            skipped = 0.0;
+        }
+        // Drawn straight into `ui` (a scope would add spacing): its height is
+        // how far it moved the cursor, less the spacing after it.
+        let before = ui.cursor().top();
+        row(ui, k);
+        *height = (ui.cursor().top() - before - spacing).max(0.0);
+    }
+    if skipped > 0.0 {
+        ui.allocate_space(egui::vec2(ui.available_width(), skipped - spacing));
+    }
+    ui.data_mut(|d| d.insert_temp(id, heights));
+}
+
 /// The document's meshes.
 fn assets(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::TextureIds) {
     ui.strong("Meshes");
-    let assets = editor.document().assets.clone();
-    if assets.is_empty() {
+    let count = editor.document().assets.len();
+    if count == 0 {
         ui.weak("No meshes yet: File > Import mesh, or drop a .glb, .gltf or .obj file onto the window.");
     }
-    for asset in &assets {
+    rows_in_view(ui, "library-asset", count, |ui, k| {
+        let Some(asset) = editor.document().assets.get(k).cloned() else { return };
+        let asset = &asset;
         let id = asset.id.clone();
         ui.push_id(("asset", &id), |ui| {
             ui.horizontal(|ui| {
@@ -72,7 +110,9 @@ fn assets(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::Text
                                     .map(|s| (s.name().to_owned(), ShapeRef::Primitive(s)))
                                     .collect();
                                 with.extend(
-                                    assets
+                                    editor
+                                        .document()
+                                        .assets
                                         .iter()
                                         .filter(|a| a.id != id)
                                         .map(|a| (a.name.clone(), ShapeRef::Mesh(a.id.clone()))),
@@ -91,7 +131,7 @@ fn assets(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::Text
                 });
             });
         });
-    }
+    });
     ui.separator();
 }
 
@@ -111,12 +151,13 @@ fn add_mesh_detail(editor: &mut Editor, asset: &greeble_graph::Asset) {
 /// The document's subgraphs.
 fn subgraphs(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::TextureIds) {
     ui.strong("Subgraphs");
-    let subgraphs = editor.document().subgraphs.clone();
-    if subgraphs.is_empty() {
+    let count = editor.document().subgraphs.len();
+    if count == 0 {
         ui.weak("No subgraphs yet: select nodes and press Ctrl+G to group them, or import a library (File).");
         return;
     }
-    for sub in subgraphs {
+    rows_in_view(ui, "library-subgraph", count, |ui, k| {
+        let Some(sub) = editor.document().subgraphs.get(k).cloned() else { return };
         let id = sub.id.clone();
         ui.push_id(&id, |ui| {
             ui.horizontal(|ui| {
@@ -139,7 +180,9 @@ fn subgraphs(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::T
                     let field = egui::TextEdit::singleline(&mut name)
                         .char_limit(greeble_graph::MAX_TEXT_CHARS)
                         .desired_width(ui.available_width());
-                    if ui.add(field).on_hover_text(&sub.name).changed() {
+                    let field = ui.add(field).on_hover_text(&sub.name);
+                    crate::layout::record(ui.ctx(), format!("library/{id}/name"), field.rect);
+                    if field.changed() {
                         editor.apply_or_report(Edit::RenameSubgraph { id: id.clone(), name });
                     }
                     ui.horizontal(|ui| {
@@ -164,7 +207,7 @@ fn subgraphs(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::T
                     }
                 }
             });
-            let count = sub.params.len();
+            let params = sub.params.len();
             for (i, param) in sub.params.iter().enumerate() {
                 ui.horizontal(|ui| {
                     ui.add_space(12.0);
@@ -204,7 +247,7 @@ fn subgraphs(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::T
                             by: -1,
                         });
                     }
-                    if ui.add_enabled(i + 1 < count, egui::Button::new("⏷").small()).clicked() {
+                    if ui.add_enabled(i + 1 < params, egui::Button::new("⏷").small()).clicked() {
                         editor.apply_or_report(Edit::MoveParam {
                             subgraph: id.clone(),
                             name: param.name.clone(),
@@ -226,5 +269,5 @@ fn subgraphs(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::T
             }
         });
         ui.separator();
-    }
+    });
 }

@@ -35,6 +35,12 @@ pub const VARIANT_KEY: &str = "variant/";
 const BUDGET: u64 = 50_000;
 /// A thumbnail's evaluation stops after this long.
 const DEADLINE_MS: f64 = 2_000.0;
+/// Thumbnails are drawn for the library's first this many subgraphs, and
+/// as many meshes (each is a texture of 36 KB: a document of a few
+/// megabytes listing thousands of subgraphs must not take the GPU's memory,
+/// nor their evaluations the worker for hours). The others are listed
+/// without one.
+pub const MAX_THUMBNAILS: usize = 256;
 /// egui samples a native texture as encoded (gamma) values, as it does its
 /// own, so thumbnails are drawn into a plain 8-bit target, the renderer
 /// encoding what it stores: drawn into an sRGB one, the sampler decoded
@@ -89,12 +95,12 @@ impl Thumbnails {
             }
         }
         let stale = |t: &Self, s: &Subgraph| t.thumbnails.get(&s.id).is_none_or(|t| !t.fresh);
-        self.pending = doc.subgraphs.iter().any(|s| stale(self, s));
+        self.pending = doc.subgraphs.iter().take(MAX_THUMBNAILS).any(|s| stale(self, s));
         let settled = self.seen.is_some_and(|(_, since)| now_ms - since >= SETTLE_MS) || self.thumbnails.is_empty();
         if !settled || now_ms - self.last_job_ms < SETTLE_MS || self.in_flight.is_some() {
             return None;
         }
-        let subgraph = doc.subgraphs.iter().find(|s| stale(self, s))?.id.clone();
+        let subgraph = doc.subgraphs.iter().take(MAX_THUMBNAILS).find(|s| stale(self, s))?.id.clone();
         self.last_job_ms = now_ms;
         self.in_flight = Some(subgraph.clone());
         let limits = Limits { max_instances: Some(BUDGET), deadline_ms: DEADLINE_MS };
@@ -204,13 +210,17 @@ impl Thumbnails {
     }
 
     /// The thumbnail of each subgraph of `doc` that has one; frees those of
-    /// subgraphs that are gone.
+    /// subgraphs that are gone (or past the first [`MAX_THUMBNAILS`]).
     pub fn textures(&mut self, render_state: &egui_wgpu::RenderState, doc: &Document) -> TextureIds {
-        let keep = |key: &str| {
-            key.starts_with(VARIANT_KEY)
-                || doc.subgraph(key).is_some()
-                || doc.assets.iter().any(|a| crate::library::asset_thumbnail_key(&a.id) == key)
-        };
+        let assets = &doc.assets[..doc.assets.len().min(MAX_THUMBNAILS)];
+        let kept: std::collections::HashSet<String> = doc
+            .subgraphs
+            .iter()
+            .take(MAX_THUMBNAILS)
+            .map(|s| s.id.clone())
+            .chain(assets.iter().map(|a| crate::library::asset_thumbnail_key(&a.id)))
+            .collect();
+        let keep = |key: &str| key.starts_with(VARIANT_KEY) || kept.contains(key);
         let gone: Vec<String> = self.thumbnails.keys().filter(|key| !keep(key)).cloned().collect();
         for key in gone {
             self.meshes_drawn.remove(&key);
@@ -218,7 +228,7 @@ impl Thumbnails {
                 render_state.renderer.write().free_texture(&t.id);
             }
         }
-        for asset in &doc.assets {
+        for asset in assets {
             let key = crate::library::asset_thumbnail_key(&asset.id);
             if self.meshes_drawn.get(&key) != Some(&(std::sync::Arc::as_ptr(asset.mesh()) as usize)) {
                 self.draw_mesh(render_state, &key, asset.mesh(), asset.own_material());

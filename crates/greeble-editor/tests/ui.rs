@@ -584,3 +584,62 @@ fn an_imported_mesh_is_in_the_library_and_placed_from_it_and_deleting_it_asks_fo
     let placed = doc.graph.node(&placed.id).unwrap();
     assert!(matches!(&placed.kind, NodeKind::Detail(d) if d.shape == greeble::Shape::Cube.into()));
 }
+
+/// A library of thousands of subgraphs (a document of a few megabytes)
+/// draws the rows in view only, and keeps the others' room, so that the
+/// scroll bar is as long as the list and scrolling brings its end in view.
+#[test]
+fn a_library_of_thousands_draws_the_rows_in_view() {
+    let mut doc = Document::from_json(EXAMPLES.iter().find(|(n, _)| *n == "paper-fig3.json").unwrap().1).unwrap();
+    let template = Document::from_json(EXAMPLES.iter().find(|(n, _)| *n == "greebled-tower.json").unwrap().1)
+        .unwrap()
+        .subgraphs
+        .remove(0);
+    for k in 0..5000 {
+        doc.subgraphs.push(greeble_graph::Subgraph {
+            id: format!("s{k}"),
+            name: format!("Subgraph {k}"),
+            ..template.clone()
+        });
+    }
+    let state = (Editor::new(doc), 0.0f32);
+    let mut harness = Harness::builder().with_size(egui::vec2(300.0, 700.0)).build_ui_state(
+        |ui, (editor, height): &mut (Editor, f32)| {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                *height = ui
+                    .scope(|ui| greeble_editor::library::show(ui, editor, &Default::default()))
+                    .response
+                    .rect
+                    .height();
+            });
+        },
+        state,
+    );
+    harness.run_steps(2);
+    // The rows drawn since the last look (a step may run several passes).
+    let drawn = |harness: &Harness<'_, (Editor, f32)>| -> std::collections::BTreeSet<String> {
+        greeble_editor::layout::take(&harness.ctx)
+            .into_iter()
+            .filter_map(|(name, _)| {
+                name.strip_prefix("library/").and_then(|n| n.strip_suffix("/name")).map(str::to_owned)
+            })
+            .collect()
+    };
+    harness.run_steps(1);
+    let first = drawn(&harness);
+    assert!(first.contains("s0") && first.len() < 40, "{} rows drawn: {first:?}", first.len());
+    let height = harness.state().1;
+    assert!(height > 5000.0 * 40.0, "the list keeps every row's room: {height}");
+    // Scrolled to its end, the last rows are drawn, and only those.
+    harness.hover_at(egui::pos2(150.0, 350.0));
+    harness.event(egui::Event::MouseWheel {
+        phase: egui::TouchPhase::Move,
+        unit: egui::MouseWheelUnit::Page,
+        delta: egui::vec2(0.0, -100_000.0),
+        modifiers: egui::Modifiers::NONE,
+    });
+    harness.run_steps(3);
+    harness.run_steps(1);
+    let last = drawn(&harness);
+    assert!(last.contains("s4999") && last.len() < 40, "{} rows drawn: {last:?}", last.len());
+}
