@@ -1,8 +1,9 @@
 //! How long the editor's UI thread spends on a large document: opening it,
 //! one edit (applied, validated, recorded for undo), handing it to the
-//! evaluation, and a frame of the node editor and of the panels. The
+//! evaluation, and a frame of the node editor and of the library. The
 //! documents are the hostile classes that are large but valid (20,000
-//! nodes, 2.5 MB of JSON). Recorded in docs/performance.md.
+//! nodes, 2.5 MB of JSON; 20,000 subgraphs, 3.6 MB). Recorded in
+//! docs/performance.md.
 //!
 //!     cargo run --release -p greeble-editor --example ui_thread
 
@@ -25,16 +26,22 @@ fn main() {
         ("wide-root (20,000 details)", greeble_fuzz::hostile::wide_root(20_000)),
         ("detail-chain (20,000 details)", greeble_fuzz::hostile::detail_chain(20_000)),
         ("random-chain (20,000 random nodes)", greeble_fuzz::hostile::random_chain(20_000)),
+        ("many-subgraphs (20,000 subgraphs)", greeble_fuzz::hostile::many_subgraphs(20_000)),
     ] {
         let doc = Document::from_json(&text).unwrap();
         let start = Instant::now();
         let mut editor = Editor::new(doc);
         let open_ms = ms(start);
         let id = editor.document().graph.nodes[1].id.clone();
-        let Some(NodeKind::Detail(mut d)) = editor.graph().node(&id).map(|n| n.kind.clone()) else { panic!("{id}") };
-        d.scale = Vec3Param::Uniform(Num::Const(0.7));
+        let edit = match editor.graph().node(&id).map(|n| n.kind.clone()) {
+            Some(NodeKind::Detail(mut d)) => {
+                d.scale = Vec3Param::Uniform(Num::Const(0.7));
+                Edit::SetKind { id, kind: NodeKind::Detail(d) }
+            }
+            _ => Edit::SetName { id, name: Some("renamed".into()) },
+        };
         let start = Instant::now();
-        editor.apply(Edit::SetKind { id, kind: NodeKind::Detail(d) }).unwrap();
+        editor.apply(edit).unwrap();
         let edit_ms = ms(start);
         let start = Instant::now();
         let request = editor.take_request().unwrap();
@@ -48,8 +55,21 @@ fn main() {
         let start = Instant::now();
         harness.run_steps(5);
         let frame_ms = ms(start) / 5.0;
+        // The library, in a side panel's scroll area (no GPU here, so no thumbnails).
+        let editor = harness.into_state().1;
+        let mut harness = Harness::builder().with_size(egui::vec2(300.0, 700.0)).build_ui_state(
+            |ui, editor: &mut Editor| {
+                egui::ScrollArea::vertical()
+                    .show(ui, |ui| greeble_editor::library::show(ui, editor, &Default::default()));
+            },
+            editor,
+        );
+        harness.run_steps(2);
+        let start = Instant::now();
+        harness.run_steps(5);
+        let library_ms = ms(start) / 5.0;
         println!(
-            "{name}: open {open_ms:.1} ms, one edit {edit_ms:.1} ms, request (copy + {:.1} MB of JSON for the worker) {request_ms:.1} ms, node editor frame {frame_ms:.1} ms",
+            "{name}: open {open_ms:.1} ms, one edit {edit_ms:.1} ms, request (copy + {:.1} MB of JSON for the worker) {request_ms:.1} ms, node editor frame {frame_ms:.1} ms, library frame {library_ms:.1} ms",
             json.len() as f64 / 1e6
         );
     }

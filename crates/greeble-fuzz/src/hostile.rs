@@ -13,7 +13,7 @@ pub struct Class {
 }
 
 /// Every class, in the order the benchmark reports them.
-pub const CLASSES: [Class; 13] = [
+pub const CLASSES: [Class; 14] = [
     Class {
         name: "values-explosion",
         what: "values nodes multiplied into one another, ending in done (no detail between them)",
@@ -24,6 +24,11 @@ pub const CLASSES: [Class; 13] = [
     Class { name: "wide-random", what: "one random node with 100,000 alternatives", document: || wide_random(100_000) },
     Class { name: "long-expression", what: "one expression of 200,000 terms", document: || long_expression(200_000) },
     Class { name: "long-name", what: "a node named with 3,000,000 characters", document: || long_name(3_000_000) },
+    Class {
+        name: "many-subgraphs",
+        what: "20,000 subgraphs in the library, one of them instanced",
+        document: || many_subgraphs(20_000),
+    },
     Class {
         name: "value-lists",
         what: "forty two-value lists in a row before one detail",
@@ -114,6 +119,20 @@ pub fn wide_root(n: usize) -> String {
         wires.push(wire("root", &id));
     }
     document(nodes, wires, vec![], json!({}))
+}
+
+/// A library of `n` small subgraphs (a cube each), the first instanced on
+/// the root: what the library panel and its thumbnails must bear.
+pub fn many_subgraphs(n: usize) -> String {
+    let subgraphs = (0..n)
+        .map(|i| {
+            json!({ "id": format!("s{i}"), "name": format!("Subgraph {i}"), "params": [],
+                    "nodes": [{ "id": "in", "kind": "input" }, cube("part", json!({ "kind": "centre" }))],
+                    "wires": [wire("in", "part")] })
+        })
+        .collect();
+    let instance = json!({ "id": "uses", "kind": "instance", "subgraph": "s0" });
+    document(vec![root(), instance], vec![wire("root", "uses")], subgraphs, json!({}))
 }
 
 /// One random node choosing among `n` details.

@@ -92,6 +92,13 @@ fn a_huge_name_is_refused_on_load_naming_its_node_even_from_a_small_link() {
 }
 
 #[test]
+fn a_library_of_twenty_thousand_subgraphs_validates_and_evaluates() {
+    let outcome = run(&hostile::many_subgraphs(20_000));
+    assert!(outcome.problems.iter().all(|p| !p.is_error()), "{:?}", outcome.problems);
+    assert_eq!(instances(&outcome), 1, "the one instance's cube");
+}
+
+#[test]
 fn forty_two_value_lists_are_refused_quickly() {
     let outcome = run(&hostile::value_lists(40));
     assert!(outcome.evaluated.is_none());
