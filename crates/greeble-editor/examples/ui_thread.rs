@@ -1,9 +1,10 @@
 //! How long the editor's UI thread spends on a large document: opening it,
 //! one edit (applied, validated, recorded for undo), handing it to the
-//! evaluation, and a frame of the node editor and of the library. The
+//! evaluation, and a frame of the node editor, of the properties of its
+//! second node (a random node's, in wide-random) and of the library. The
 //! documents are the hostile classes that are large but valid (20,000
-//! nodes, 2.5 MB of JSON; 20,000 subgraphs, 3.6 MB). Recorded in
-//! docs/performance.md.
+//! nodes, 2.5 MB of JSON; a random node picking among 100,000; 20,000
+//! subgraphs, 4.4 MB). Recorded in docs/performance.md.
 //!
 //!     cargo run --release -p greeble-editor --example ui_thread
 
@@ -26,6 +27,7 @@ fn main() {
         ("wide-root (20,000 details)", greeble_fuzz::hostile::wide_root(20_000)),
         ("detail-chain (20,000 details)", greeble_fuzz::hostile::detail_chain(20_000)),
         ("random-chain (20,000 random nodes)", greeble_fuzz::hostile::random_chain(20_000)),
+        ("wide-random (100,000 alternatives)", greeble_fuzz::hostile::wide_random(100_000)),
         ("many-subgraphs (20,000 subgraphs)", greeble_fuzz::hostile::many_subgraphs(20_000)),
     ] {
         let doc = Document::from_json(&text).unwrap();
@@ -55,8 +57,22 @@ fn main() {
         let start = Instant::now();
         harness.run_steps(5);
         let frame_ms = ms(start) / 5.0;
-        // The library, in a side panel's scroll area (no GPU here, so no thumbnails).
-        let editor = harness.into_state().1;
+        // The properties of the second node, then the library, in a side
+        // panel's scroll area (no GPU here, so no thumbnails).
+        let mut editor = harness.into_state().1;
+        let second = editor.document().graph.nodes[1].id.clone();
+        editor.selection_mut().select_only(&second);
+        let mut harness = Harness::builder().with_size(egui::vec2(300.0, 700.0)).build_ui_state(
+            |ui, editor: &mut Editor| {
+                egui::ScrollArea::vertical().show(ui, |ui| greeble_editor::properties::show(ui, editor));
+            },
+            editor,
+        );
+        harness.run_steps(2);
+        let start = Instant::now();
+        harness.run_steps(5);
+        let properties_ms = ms(start) / 5.0;
+        let editor = harness.into_state();
         let mut harness = Harness::builder().with_size(egui::vec2(300.0, 700.0)).build_ui_state(
             |ui, editor: &mut Editor| {
                 egui::ScrollArea::vertical()
@@ -69,7 +85,7 @@ fn main() {
         harness.run_steps(5);
         let library_ms = ms(start) / 5.0;
         println!(
-            "{name}: open {open_ms:.1} ms, one edit {edit_ms:.1} ms, request (copy + {:.1} MB of JSON for the worker) {request_ms:.1} ms, node editor frame {frame_ms:.1} ms, library frame {library_ms:.1} ms",
+            "{name}: open {open_ms:.1} ms, one edit {edit_ms:.1} ms, request (copy + {:.1} MB of JSON for the worker) {request_ms:.1} ms, node editor frame {frame_ms:.1} ms, properties frame {properties_ms:.1} ms, library frame {library_ms:.1} ms",
             json.len() as f64 / 1e6
         );
     }

@@ -25,6 +25,7 @@ pub mod markers;
 pub mod notices;
 pub mod organisation;
 pub mod properties;
+pub mod rows;
 pub mod selection;
 #[cfg(all(target_arch = "wasm32", feature = "start-floor"))]
 pub mod start_floor;

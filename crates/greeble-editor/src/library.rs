@@ -24,41 +24,8 @@ pub fn show(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::Te
     subgraphs(ui, editor, thumbnails);
 }
 
-/// How tall a row is taken to be before it has been drawn (points).
+/// How tall a library row is taken to be before it has been drawn (points).
 const ROW_ESTIMATE: f32 = 56.0;
-
-/// Draws rows `0..count` with `row`, only those in view: a row out of view
-/// takes the height it had when last drawn (kept in egui's memory), so the
-/// scroll bar stays put while a library of thousands costs a frame only
-/// the rows it shows (and a sum of the others' heights).
-fn rows_in_view(ui: &mut Ui, salt: &str, count: usize, mut row: impl FnMut(&mut Ui, usize)) {
-    let id = ui.id().with(salt);
-    let mut heights: Vec<f32> = ui.data_mut(|d| std::mem::take(d.get_temp_mut_or_default::<Vec<f32>>(id)));
-    heights.resize(count, ROW_ESTIMATE);
-    let spacing = ui.spacing().item_spacing.y;
-    let clip = ui.clip_rect();
-    let mut skipped = 0.0;
-    for (k, height) in heights.iter_mut().enumerate() {
-        let top = ui.cursor().top() + skipped;
-        if top > clip.bottom() || top + *height < clip.top() {
-            skipped += *height + spacing;
-            continue;
-        }
-        if skipped > 0.0 {
-            ui.allocate_space(egui::vec2(ui.available_width(), skipped - spacing));
-            skipped = 0.0;
-        }
-        // Drawn straight into `ui` (a scope would add spacing): its height is
-        // how far it moved the cursor, less the spacing after it.
-        let before = ui.cursor().top();
-        row(ui, k);
-        *height = (ui.cursor().top() - before - spacing).max(0.0);
-    }
-    if skipped > 0.0 {
-        ui.allocate_space(egui::vec2(ui.available_width(), skipped - spacing));
-    }
-    ui.data_mut(|d| d.insert_temp(id, heights));
-}
 
 /// The document's meshes.
 fn assets(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::TextureIds) {
@@ -67,7 +34,7 @@ fn assets(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::Text
     if count == 0 {
         ui.weak("No meshes yet: File > Import mesh, or drop a .glb, .gltf or .obj file onto the window.");
     }
-    rows_in_view(ui, "library-asset", count, |ui, k| {
+    crate::rows::in_view(ui, "library-asset", count, ROW_ESTIMATE, |ui, k| {
         let Some(asset) = editor.document().assets.get(k).cloned() else { return };
         let asset = &asset;
         let id = asset.id.clone();
@@ -156,7 +123,7 @@ fn subgraphs(ui: &mut Ui, editor: &mut Editor, thumbnails: &crate::thumbnails::T
         ui.weak("No subgraphs yet: select nodes and press Ctrl+G to group them, or import a library (File).");
         return;
     }
-    rows_in_view(ui, "library-subgraph", count, |ui, k| {
+    crate::rows::in_view(ui, "library-subgraph", count, ROW_ESTIMATE, |ui, k| {
         let Some(sub) = editor.document().subgraphs.get(k).cloned() else { return };
         let id = sub.id.clone();
         ui.push_id(&id, |ui| {

@@ -464,10 +464,12 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
                 .inner;
             match &mut v.values {
                 ValueList::List(list) => {
-                    for (i, n) in list.iter_mut().enumerate() {
+                    let row = ui.spacing().interact_size.y;
+                    crate::rows::in_view(ui, "values", list.len(), row, |ui, i| {
                         let label = format!("value {}", i + 1);
+                        let n = &mut list[i];
                         changed |= fields.number(ui, &format!("v{i}"), &label, tips::VALUE, n, Widget::Drag(0.05));
-                    }
+                    });
                     ui.horizontal(|ui| {
                         if ui.button("+ value").clicked() {
                             list.push(list.last().cloned().unwrap_or(Num::Const(0.0)));
@@ -488,12 +490,13 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
             changed
         }
         NodeKind::Random(r) => {
-            // Each weight belongs to a wire, in wire order: say which.
-            let children: Vec<String> = editor
-                .graph()
-                .children(&id)
-                .map(|c| editor.graph().node(c).map_or(c.to_owned(), |n| n.label().to_owned()))
-                .collect();
+            // Each weight belongs to a wire, in wire order: say which (by
+            // its node's name, looked up once: a random node may pick
+            // among thousands).
+            let graph = editor.graph();
+            let labels: std::collections::HashMap<&str, &str> =
+                graph.nodes.iter().map(|n| (n.id.as_str(), n.label())).collect();
+            let children: Vec<&str> = graph.children(&id).map(|c| labels.get(c).copied().unwrap_or(c)).collect();
             while r.weights.len() < children.len() {
                 r.weights.push(Num::Const(1.0));
             }
@@ -501,10 +504,12 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
             if children.is_empty() {
                 ui.weak("Wire the nodes to pick among below this one.");
             }
-            for (i, (w, child)) in r.weights.iter_mut().zip(&children).enumerate() {
-                let label = format!("weight → {child}");
+            let row = ui.spacing().interact_size.y;
+            crate::rows::in_view(ui, "weights", children.len(), row, |ui, i| {
+                let label = format!("weight → {}", children[i]);
+                let w = &mut r.weights[i];
                 changed |= fields.number(ui, &format!("w{i}"), &label, tips::WEIGHT, w, Widget::Drag(0.1));
-            }
+            });
             changed
         }
         NodeKind::Instance(inst) => {

@@ -643,3 +643,28 @@ fn a_library_of_thousands_draws_the_rows_in_view() {
     let last = drawn(&harness);
     assert!(last.contains("s4999") && last.len() < 40, "{} rows drawn: {last:?}", last.len());
 }
+
+/// A random node picking among thousands lists their weights by the rows in
+/// view only (with the names looked up once, not once per weight).
+#[test]
+fn a_random_node_of_thousands_of_alternatives_lists_the_weights_in_view() {
+    let doc = Document::from_json(&greeble_fuzz::hostile::wide_random(5000)).unwrap();
+    let mut e = Editor::new(doc);
+    e.selection_mut().select_only("pick");
+    let mut harness = Harness::builder().with_size(egui::vec2(300.0, 700.0)).build_ui_state(
+        |ui, editor: &mut Editor| {
+            egui::ScrollArea::vertical().show(ui, |ui| greeble_editor::properties::show(ui, editor));
+        },
+        e,
+    );
+    harness.run_steps(2);
+    greeble_editor::layout::take(&harness.ctx);
+    harness.run_steps(1);
+    // The weights' fields, by their place among the node's wires.
+    let weights: std::collections::BTreeSet<usize> = greeble_editor::layout::take(&harness.ctx)
+        .into_iter()
+        .filter_map(|(name, _)| name.strip_prefix("field/w").and_then(|i| i.parse().ok()))
+        .collect();
+    assert!(weights.contains(&0) && weights.len() < 60, "{} weights drawn: {weights:?}", weights.len());
+    harness.get_by_label("weight → a0");
+}
