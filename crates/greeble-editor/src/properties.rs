@@ -494,9 +494,9 @@ pub fn show(ui: &mut Ui, editor: &mut Editor) {
             // its node's name, looked up once: a random node may pick
             // among thousands).
             let graph = editor.graph();
-            let labels: std::collections::HashMap<&str, &str> =
-                graph.nodes.iter().map(|n| (n.id.as_str(), n.label())).collect();
-            let children: Vec<&str> = graph.children(&id).map(|c| labels.get(c).copied().unwrap_or(c)).collect();
+            let index = greeble_graph::index::GraphIndex::new(graph);
+            let children: Vec<&str> =
+                graph.children(&id).map(|c| index.node_by_id(c).map_or(c, |n| n.label())).collect();
             while r.weights.len() < children.len() {
                 r.weights.push(Num::Const(1.0));
             }

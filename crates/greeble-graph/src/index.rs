@@ -44,6 +44,11 @@ impl<'g> GraphIndex<'g> {
         self.by_id.get(id).copied()
     }
 
+    /// The node with this id (a lookup: [`Graph::node`] scans).
+    pub fn node_by_id(&self, id: &str) -> Option<&'g Node> {
+        self.index_of(id).map(|i| &self.graph.nodes[i])
+    }
+
     /// The node at an index from this index.
     pub fn node(&self, index: usize) -> &'g Node {
         &self.graph.nodes[index]

@@ -146,10 +146,11 @@ impl App {
         self.editor.selection_mut().select_only(&node.node);
         self.graph.frame_node = Some(node.node.clone());
         let graph = self.editor.graph();
+        let index = greeble_graph::index::GraphIndex::new(graph);
         let path: Vec<String> = graph
             .path_to(&node.node)
             .iter()
-            .map(|id| graph.node(id).map_or(id.clone(), |n| n.label().to_owned()))
+            .map(|id| index.node_by_id(id).map_or(id.clone(), |n| n.label().to_owned()))
             .collect();
         self.editor.notify(Level::Info, format!("picked {}", path.join(" › ")));
     }

@@ -92,11 +92,11 @@ impl App {
                 self.editor.notify(Level::Info, format!("copied {} node(s)", ids.len()));
                 if cut {
                     // The graph's start (root or input) is never copied, so it is not cut either.
-                    let graph = self.editor.graph();
+                    let index = greeble_graph::index::GraphIndex::new(self.editor.graph());
                     let removable = ids
                         .into_iter()
                         .filter(|id| {
-                            graph.node(id).is_some_and(|n| !matches!(n.kind, NodeKind::Root | NodeKind::Input))
+                            index.node_by_id(id).is_some_and(|n| !matches!(n.kind, NodeKind::Root | NodeKind::Input))
                         })
                         .collect();
                     self.editor.apply_or_report(Edit::RemoveNodes(removable));
