@@ -251,14 +251,18 @@ fn texture(device: &wgpu::Device, format: wgpu::TextureFormat) -> wgpu::Texture 
     })
 }
 
-/// A document holding one instance of `subgraph` on the world, with `doc`'s
-/// library and settings (its budget capped for a thumbnail).
+/// A document holding one instance of `subgraph` on the world, with the
+/// subgraphs of `doc`'s library that it needs (not the whole library: a
+/// job is sent to the worker as JSON) and `doc`'s settings (its budget
+/// capped for a thumbnail).
 pub fn one_instance(doc: &Document, subgraph: &str) -> Document {
     let mut scene = Document::new("thumbnail");
-    scene.subgraphs = doc.subgraphs.clone();
-    scene.settings = Settings { budget: doc.settings.budget.min(BUDGET), ..doc.settings.clone() };
     let kind = NodeKind::Instance(InstanceNode { subgraph: subgraph.to_owned(), params: Default::default() });
-    scene.graph.nodes.push(Node::new("thumbnail", kind));
+    let instance = Node::new("thumbnail", kind);
+    let needed = greeble_graph::refactor::subgraphs_instanced_by(doc, std::slice::from_ref(&instance));
+    scene.subgraphs = doc.subgraphs.iter().filter(|s| needed.contains(s.id.as_str())).cloned().collect();
+    scene.settings = Settings { budget: doc.settings.budget.min(BUDGET), ..doc.settings.clone() };
+    scene.graph.nodes.push(instance);
     scene.graph.wires.push(Wire::new("root", "thumbnail"));
     scene
 }

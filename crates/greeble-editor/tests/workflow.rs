@@ -184,6 +184,12 @@ fn a_thumbnail_shows_one_instance_of_its_subgraph() {
     };
     let antenna = placed("antenna").unwrap();
     assert!(antenna > 3, "the recursive antenna: {antenna}");
+    // It carries the subgraphs it needs, not the whole library.
+    let library = |subgraph: &str| -> Vec<String> {
+        greeble_editor::thumbnails::one_instance(e.document(), subgraph).subgraphs.into_iter().map(|s| s.id).collect()
+    };
+    assert_eq!(library("antenna"), ["antenna"]);
+    assert_eq!(library("greeble-box"), ["greeble-box"]);
     assert!(placed("greeble-box").unwrap() > 0);
     assert!(placed("missing").is_none());
 }

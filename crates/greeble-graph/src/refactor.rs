@@ -562,6 +562,25 @@ pub fn import_subgraphs(doc: &Document, library: &[Subgraph]) -> (Document, Vec<
     (next, all)
 }
 
+/// The ids of the subgraphs of `doc` that `nodes` instance, and of those
+/// they instance in turn: what a copy of the nodes, or a document made of
+/// them, needs of the library.
+pub fn subgraphs_instanced_by<'d>(doc: &'d Document, nodes: &[Node]) -> std::collections::HashSet<&'d str> {
+    let by_id: HashMap<&str, &Subgraph> = doc.subgraphs.iter().map(|s| (s.id.as_str(), s)).collect();
+    let mut needed = std::collections::HashSet::new();
+    let instanced = |node: &Node| match &node.kind {
+        NodeKind::Instance(inst) => by_id.get(inst.subgraph.as_str()).copied(),
+        _ => None,
+    };
+    let mut queue: Vec<&Subgraph> = nodes.iter().filter_map(instanced).collect();
+    while let Some(sub) = queue.pop() {
+        if needed.insert(sub.id.as_str()) {
+            queue.extend(sub.graph.nodes.iter().filter_map(instanced));
+        }
+    }
+    needed
+}
+
 /// The nodes `ids` of `graph`, the wires among them and the subgraphs they
 /// instance (and those instance, in turn) as fragment JSON, for the
 /// clipboard. Root, input and output nodes are left out: a graph has only one.
@@ -582,22 +601,12 @@ pub fn copy_fragment(doc: &Document, graph: &Graph, ids: &[String]) -> Option<St
         .filter(|w| copied.contains(w.from.as_str()) && copied.contains(w.to.as_str()))
         .cloned()
         .collect();
-    let mut needed: Vec<String> = Vec::new();
-    let mut queue: Vec<&Node> = nodes.iter().collect();
-    while let Some(node) = queue.pop() {
-        if let NodeKind::Instance(inst) = &node.kind
-            && !needed.contains(&inst.subgraph)
-            && let Some(sub) = doc.subgraph(&inst.subgraph)
-        {
-            needed.push(sub.id.clone());
-            queue.extend(&sub.graph.nodes);
-        }
-    }
-    let subgraphs = doc.subgraphs.iter().filter(|s| needed.contains(&s.id)).cloned().collect();
+    let needed = subgraphs_instanced_by(doc, &nodes);
+    let subgraphs = doc.subgraphs.iter().filter(|s| needed.contains(s.id.as_str())).cloned().collect();
     // The assets the copied nodes place travel with them.
     let placed: Vec<&str> = nodes
         .iter()
-        .chain(doc.subgraphs.iter().filter(|s| needed.contains(&s.id)).flat_map(|s| &s.graph.nodes))
+        .chain(doc.subgraphs.iter().filter(|s| needed.contains(s.id.as_str())).flat_map(|s| &s.graph.nodes))
         .filter_map(|n| match &n.kind {
             NodeKind::Detail(d) => d.shape.mesh(),
             _ => None,
