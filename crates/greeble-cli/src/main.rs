@@ -464,8 +464,7 @@ fn export(
     let (out, _) = evaluate(&compiled);
     // The nodes by their ids (what traces a placement back) and by the
     // artist's names (what the file's nodes are called), as the editor's export.
-    let ids: Vec<String> = compiled.origins.iter().map(ToString::to_string).collect();
-    let labels: Vec<String> = compiled.origins.iter().map(|node| doc.qualified_label(node)).collect();
+    let (ids, labels) = doc.ids_and_labels(&compiled.origins);
     let name = if doc_name.is_empty() {
         path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
     } else {

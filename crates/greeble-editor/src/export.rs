@@ -68,8 +68,7 @@ pub fn export(editor: &Editor, options: &ExportOptions) -> Result<Vec<ExportFile
     let doc = editor.document();
     // The nodes by their ids (what traces a placement back) and by the
     // artist's names (what the file's nodes are called), as the CLI's export.
-    let ids: Vec<String> = snapshot.origins.iter().map(ToString::to_string).collect();
-    let labels: Vec<String> = snapshot.origins.iter().map(|node| doc.qualified_label(node)).collect();
+    let (ids, labels) = doc.ids_and_labels(&snapshot.origins);
     let mesh_names: Vec<String> = doc.assets.iter().map(|a| a.name.clone()).collect();
     let frame = options
         .units_of

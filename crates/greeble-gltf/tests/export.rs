@@ -25,11 +25,12 @@ fn example(file: &str) -> Example {
     let path = format!("{}/../../assets/examples/{file}", env!("CARGO_MANIFEST_DIR"));
     let doc = greeble_graph::Document::from_json(&std::fs::read_to_string(path).unwrap()).unwrap();
     let compiled = doc.compile().unwrap();
+    let (ids, labels) = doc.ids_and_labels(&compiled.origins);
     Example {
         name: doc.name.clone(),
         out: compiled.evaluate(),
-        origin_ids: compiled.origins.iter().map(ToString::to_string).collect(),
-        origin_labels: compiled.origins.iter().map(|node| doc.qualified_label(node)).collect(),
+        origin_ids: ids,
+        origin_labels: labels,
         meshes: compiled.program.meshes().to_vec(),
         mesh_names: doc.assets.iter().map(|a| a.name.clone()).collect(),
         materials: compiled.program.materials().to_vec(),

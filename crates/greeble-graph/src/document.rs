@@ -740,13 +740,27 @@ impl Document {
         self.graph_of(node.subgraph.as_deref()).and_then(|g| g.node(&node.node)).map_or(node.node.as_str(), Node::label)
     }
 
-    /// [`Document::label_of`] after its subgraph's id (`subgraph/label`), as
-    /// a [`NodeRef`] shows its id: what exported files call the node.
-    pub fn qualified_label(&self, node: &NodeRef) -> String {
-        match &node.subgraph {
-            Some(subgraph) => format!("{subgraph}/{}", self.label_of(node)),
-            None => self.label_of(node).to_owned(),
-        }
+    /// What exported files call each of `nodes`: its id as a [`NodeRef`]
+    /// shows it (`subgraph/id`), which traces a placement back, and the
+    /// artist's name for it ([`Document::label_of`], `subgraph/name`). Each
+    /// graph is indexed once, so that naming every origin of a large
+    /// document is not a scan of its graph per origin.
+    pub fn ids_and_labels(&self, nodes: &[NodeRef]) -> (Vec<String>, Vec<String>) {
+        let main = crate::index::GraphIndex::new(&self.graph);
+        let subgraphs: std::collections::HashMap<&str, crate::index::GraphIndex<'_>> =
+            self.subgraphs.iter().map(|s| (s.id.as_str(), crate::index::GraphIndex::new(&s.graph))).collect();
+        let label = |node: &NodeRef| -> String {
+            let index = match &node.subgraph {
+                None => Some(&main),
+                Some(id) => subgraphs.get(id.as_str()),
+            };
+            let name = index.and_then(|i| i.node_by_id(&node.node)).map_or(node.node.as_str(), Node::label);
+            match &node.subgraph {
+                Some(subgraph) => format!("{subgraph}/{name}"),
+                None => name.to_owned(),
+            }
+        };
+        (nodes.iter().map(ToString::to_string).collect(), nodes.iter().map(label).collect())
     }
 
     /// [`Document::graph_of`], to change it.
